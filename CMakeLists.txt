@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED
+  HINTS ${deal.II_DIR} ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT DEAL_II_WITH_MPI OR NOT DEAL_II_WITH_P4EST)
+  message(FATAL_ERROR "alesph needs deal.II configured with MPI and p4est.")
+endif()
+
+deal_ii_initialize_cached_variables()
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug or Release" FORCE)
+endif()
+
+project(alesph CXX)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# One library holds all of alesph; the application and every test link it.
+file(GLOB_RECURSE ALESPH_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/*.cc)
+add_library(alesph_lib ${ALESPH_SOURCES})
+target_include_directories(alesph_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_options(alesph_lib PRIVATE -Wall -Wextra)
+deal_ii_setup_target(alesph_lib)
+target_precompile_headers(alesph_lib PRIVATE
+  ${CMAKE_SOURCE_DIR}/include/alesph/base/pch.h)
+
+add_executable(alesph applications/alesph.cc)
+target_link_libraries(alesph alesph_lib)
+target_compile_options(alesph PRIVATE -Wall -Wextra)
+deal_ii_setup_target(alesph)
+
+add_executable(alesph_throughput benchmarks/throughput.cc)
+target_link_libraries(alesph_throughput alesph_lib)
+deal_ii_setup_target(alesph_throughput)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,92 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/partitioner.h>
+#include <deal.II/base/types.h>
+#include <deal.II/lac/la_parallel_vector.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace alesph
+{
+  using dealii::types::global_dof_index;
+
+  /**
+   * The geometry of a discretisation as a graph of node pairs with area
+   * vectors: everything a pair loop needs, computed once in the referential
+   * configuration chi and never changed (DESIGN §1). SPH builds it from a
+   * corrected kernel; the vertex-centred FV path builds the same structure
+   * from a median dual. The operators do not know which.
+   *
+   * Index space: nodes 0 .. n_owned-1 are owned by this rank, n_owned ..
+   * n_owned+n_ghost-1 are ghosts in the order of the scalar partitioner.
+   *
+   * Pairs: CSR over owned rows a. Row a holds every neighbour b > a that is
+   * owned, and every ghost neighbour. A pair loop therefore visits each
+   * owned-owned pair once (writing a and b) and each owned-ghost pair on both
+   * ranks (each writing only its owned node). For each pair k = (a, b) the
+   * pseudo-area vectors of (49) are stored, C_ab = 2 Omega_a Omega_b
+   * grad~W_b(chi_a) and C_ba = 2 Omega_a Omega_b grad~W_a(chi_b).
+   */
+  struct PairGraph
+  {
+    MPI_Comm     comm = MPI_COMM_SELF;
+    unsigned int n_owned = 0;
+    unsigned int n_ghost = 0;
+
+    unsigned int
+    n_total() const
+    {
+      return n_owned + n_ghost;
+    }
+    std::size_t
+    n_pairs() const
+    {
+      return col.size();
+    }
+
+    /** Referential positions, 3 per node (owned then ghost). */
+    std::vector<double> chi;
+    /** Referential volumes Omega_a. */
+    std::vector<double> volume;
+    /** Bitmask of the boundary faces a node lies on (see Lattice). */
+    std::vector<std::uint32_t> faces;
+    /** Global index of each local node (contiguous per rank). */
+    std::vector<global_dof_index> global_index;
+    /** Index of the node in the lattice that created it (for probes, tests). */
+    std::vector<global_dof_index> lattice_id;
+
+    std::vector<unsigned int> row_start;
+    std::vector<unsigned int> col;
+    /** C_ab and C_ba, 3 per pair. */
+    std::vector<double> c_ab;
+    std::vector<double> c_ba;
+
+    /** Smoothing length and nominal spacing. */
+    double h  = 0;
+    double dx = 0;
+    global_dof_index n_global = 0;
+
+    std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
+
+    /**
+     * Partitioner for a field of @p n_components doubles per node, laid out
+     * node-major (value c of node a at a*n_components + c), ghosts included.
+     */
+    std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
+    partitioner_for(const unsigned int n_components) const;
+
+    /** Ghosted vector of n_components per node. */
+    void
+    reinit_vector(dealii::LinearAlgebra::distributed::Vector<double> &v,
+                  const unsigned int n_components) const;
+
+  private:
+    mutable std::map<unsigned int,
+                     std::shared_ptr<const dealii::Utilities::MPI::Partitioner>>
+      component_partitioners;
+  };
+} // namespace alesph

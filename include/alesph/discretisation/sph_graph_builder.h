@@ -1,0 +1,60 @@
+#pragma once
+
+#include <alesph/discretisation/kernel.h>
+#include <alesph/discretisation/lattice.h>
+#include <alesph/discretisation/pair_graph.h>
+
+#include <string>
+#include <vector>
+
+namespace alesph
+{
+  /** What the SPH graph builder needs to know. */
+  struct SphGraphParameters
+  {
+    Kernel::Type kernel    = Kernel::Type::wendland_c2;
+    double       h_over_dx = 1.3;
+    /**
+     * mixed: Shepard kernel correction and gradient correction (Bonet &
+     * Kulasegaram 2000), zero- and first-order complete; gradient: first
+     * order correction of the plain kernel gradient only; none: plain kernel
+     * gradient.
+     */
+    enum class Correction
+    {
+      mixed,
+      gradient,
+      none
+    } correction = Correction::mixed;
+  };
+
+  /** Optional output of the builder, used by tests. */
+  struct SphGraphDiagnostics
+  {
+    /** Full neighbour list (lattice ids, sorted, self excluded) per owned node. */
+    std::vector<std::vector<global_dof_index>> neighbours;
+    /** Number of background cells per direction. */
+    unsigned int background_cells[3] = {0, 0, 0};
+  };
+
+  /**
+   * Build the SPH pair graph of a lattice (DESIGN §1, paper (49)):
+   *
+   * 1. a parallel::distributed::Triangulation background grid of cells at
+   *    least one support radius wide covers the body; cells are weighted by
+   *    their particle count and p4est partitions them;
+   * 2. every rank inserts the lattice particles of its owned cells into a
+   *    Particles::ParticleHandler, numbers them in cell order (memory
+   *    locality) and exchanges ghost particles;
+   * 3. neighbours of a particle are searched in the cells that share a vertex
+   *    with its cell (owned and ghost), once, in the referential configuration;
+   * 4. the kernel and gradient corrections are evaluated at owned particles
+   *    and sent to ghosts, and the pseudo-area vectors C_ab, C_ba of every
+   *    pair are stored.
+   */
+  PairGraph
+  build_sph_graph(const Lattice &           lattice,
+                  const SphGraphParameters &parameters,
+                  MPI_Comm                  comm,
+                  SphGraphDiagnostics *     diagnostics = nullptr);
+} // namespace alesph

@@ -1,0 +1,222 @@
+#pragma once
+
+#include <alesph/discretisation/pair_graph.h>
+
+#include <cmath>
+
+namespace alesph
+{
+  /**
+   * Upwind stabilisation of (54a), (65)-(66) and the jump it acts on.
+   *
+   * S_ab = 1/2 rho ||C|| [c_p n (x) n + c_s (I - n (x) n)], with
+   * C = (C_ab - C_ba) / 2 so that S_ab = S_ba and D_ba = -D_ab (conservation)
+   * also next to the boundary, where C_ba != -C_ab.
+   */
+  struct Stabilisation
+  {
+    enum class Reconstruction
+    {
+      linear_limited,
+      linear,
+      constant
+    } reconstruction = Reconstruction::linear;
+    /** rho, c_p, c_s in the referential description, times the factor. */
+    double rho = 0;
+    double c_p = 0;
+    double c_s = 0;
+    double factor = 1;
+  };
+
+  namespace pair_loops
+  {
+    /**
+     * Corrected velocity gradient at owned nodes, (47b) with W = 0:
+     * Omega_a grad v_a = sum_b 1/2 (v_b - v_a) (x) C_ab.
+     *
+     * @p v: velocity of owned and ghost nodes, @p v_stride doubles per node.
+     * @p grad: 9 doubles per owned node (row-major), overwritten.
+     */
+    inline void
+    velocity_gradient(const PairGraph &graph,
+                      const double *   v,
+                      const unsigned   v_stride,
+                      double *         grad,
+                      const unsigned   grad_stride)
+    {
+      const unsigned int n = graph.n_owned;
+      for (unsigned int a = 0; a < n; ++a)
+        for (unsigned int i = 0; i < 9; ++i)
+          grad[grad_stride * a + i] = 0.;
+      const unsigned int *col = graph.col.data();
+      const double *      cab = graph.c_ab.data();
+      const double *      cba = graph.c_ba.data();
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *va   = v + v_stride * a;
+          double        g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
+               ++k)
+            {
+              const unsigned int b  = col[k];
+              const double *     vb = v + v_stride * b;
+              const double       d[3] = {0.5 * (vb[0] - va[0]),
+                                   0.5 * (vb[1] - va[1]),
+                                   0.5 * (vb[2] - va[2])};
+              const double *     c    = cab + 3 * k;
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  g[3 * i + j] += d[i] * c[j];
+              if (b < n)
+                {
+                  const double *cb = cba + 3 * k;
+                  double *      gb = grad + grad_stride * b;
+                  for (unsigned int i = 0; i < 3; ++i)
+                    for (unsigned int j = 0; j < 3; ++j)
+                      gb[3 * i + j] -= d[i] * cb[j];
+                }
+            }
+          double *ga = grad + grad_stride * a;
+          for (unsigned int i = 0; i < 9; ++i)
+            ga[i] += g[i];
+        }
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double s = 1. / graph.volume[a];
+          for (unsigned int i = 0; i < 9; ++i)
+            grad[grad_stride * a + i] *= s;
+        }
+    }
+
+    /**
+     * Internal forces T_a of (47a), (48), (54a) at owned nodes:
+     * T_ab = 1/2 (P_a C_ab - P_b C_ba) + S_ab [[v]], summed into @p force
+     * (3 per owned node, overwritten). Returns this rank's share of the
+     * numerical dissipation rate (64), sum over pairs of (v_b - v_a) . D_ab.
+     *
+     * @p vp: per node v (3 doubles) at offset 0 and P (9, row-major) at
+     * offset 3, stride @p vp_stride; @p grad: grad v per node (ghosts
+     * included), stride 9.
+     */
+    inline double
+    internal_forces(const PairGraph &    graph,
+                    const double *       vp,
+                    const unsigned       vp_stride,
+                    const double *       grad,
+                    const Stabilisation &stab,
+                    double *             force)
+    {
+      const unsigned int n = graph.n_owned;
+      for (unsigned int i = 0; i < 3 * n; ++i)
+        force[i] = 0.;
+      const unsigned int *col   = graph.col.data();
+      const double *      cab_  = graph.c_ab.data();
+      const double *      cba_  = graph.c_ba.data();
+      const double *      chi   = graph.chi.data();
+      const double        s0    = 0.5 * stab.factor * stab.rho;
+      const double        cs    = stab.c_s;
+      const double        cpcs  = stab.c_p - stab.c_s;
+      const bool          upwind = stab.factor > 0.;
+      const bool          recon =
+        stab.reconstruction != Stabilisation::Reconstruction::constant;
+      const bool limited =
+        stab.reconstruction == Stabilisation::Reconstruction::linear_limited;
+      double dissipation = 0.;
+
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *va = vp + vp_stride * a;
+          const double *Pa = va + 3;
+          const double *Ga = grad + 9 * a;
+          const double *xa = chi + 3 * a;
+          double        fa[3] = {0, 0, 0};
+          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
+               ++k)
+            {
+              const unsigned int b   = col[k];
+              const double *     vb  = vp + vp_stride * b;
+              const double *     Pb  = vb + 3;
+              const double *     cab = cab_ + 3 * k;
+              const double *     cba = cba_ + 3 * k;
+              double             f[3];
+              for (unsigned int i = 0; i < 3; ++i)
+                f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
+                              Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
+                              Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
+              if (upwind)
+                {
+                  const double c[3] = {0.5 * (cab[0] - cba[0]),
+                                       0.5 * (cab[1] - cba[1]),
+                                       0.5 * (cab[2] - cba[2])};
+                  const double cn =
+                    std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+                  const double inv = 1. / cn;
+                  const double nv[3] = {c[0] * inv, c[1] * inv, c[2] * inv};
+                  const double s     = s0 * cn;
+                  const double dv[3] = {vb[0] - va[0],
+                                        vb[1] - va[1],
+                                        vb[2] - va[2]};
+                  // S x = s (c_s x + (c_p - c_s) (n . x) n)
+                  double j[3] = {dv[0], dv[1], dv[2]};
+                  if (recon)
+                    {
+                      const double *Gb   = grad + 9 * b;
+                      const double *xb   = chi + 3 * b;
+                      const double  d[3] = {xb[0] - xa[0],
+                                           xb[1] - xa[1],
+                                           xb[2] - xa[2]};
+                      double        R[3];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        R[i] = 0.5 * ((Ga[3 * i] + Gb[3 * i]) * d[0] +
+                                      (Ga[3 * i + 1] + Gb[3 * i + 1]) * d[1] +
+                                      (Ga[3 * i + 2] + Gb[3 * i + 2]) * d[2]);
+                      double phi = 1.;
+                      if (limited)
+                        {
+                          // pair-wise entropy condition: (v_b - v_a) . S j >= 0
+                          const double ndv = nv[0] * dv[0] + nv[1] * dv[1] +
+                                             nv[2] * dv[2];
+                          const double nR =
+                            nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
+                          const double dSd =
+                            cs * (dv[0] * dv[0] + dv[1] * dv[1] +
+                                  dv[2] * dv[2]) +
+                            cpcs * ndv * ndv;
+                          const double dSR =
+                            cs * (dv[0] * R[0] + dv[1] * R[1] + dv[2] * R[2]) +
+                            cpcs * ndv * nR;
+                          if (dSR > dSd)
+                            phi = dSd / dSR;
+                        }
+                      for (unsigned int i = 0; i < 3; ++i)
+                        j[i] -= phi * R[i];
+                    }
+                  const double nj = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
+                  double       D[3];
+                  for (unsigned int i = 0; i < 3; ++i)
+                    {
+                      D[i] = s * (cs * j[i] + cpcs * nj * nv[i]);
+                      f[i] += D[i];
+                    }
+                  const double d_ab = dv[0] * D[0] + dv[1] * D[1] + dv[2] * D[2];
+                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
+                }
+              fa[0] += f[0];
+              fa[1] += f[1];
+              fa[2] += f[2];
+              if (b < n)
+                {
+                  double *fb = force + 3 * b;
+                  fb[0] -= f[0];
+                  fb[1] -= f[1];
+                  fb[2] -= f[2];
+                }
+            }
+          force[3 * a] += fa[0];
+          force[3 * a + 1] += fa[1];
+          force[3 * a + 2] += fa[2];
+        }
+      return dissipation;
+    }
+  } // namespace pair_loops
+} // namespace alesph

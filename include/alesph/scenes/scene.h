@@ -1,0 +1,65 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/tensor.h>
+
+#include <alesph/discretisation/lattice.h>
+#include <alesph/io/parameters.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace alesph
+{
+  /** Strong (essential) condition on the particles of one boundary face. */
+  struct FaceCondition
+  {
+    enum class Type
+    {
+      free,
+      clamped,
+      roller,
+      velocity
+    } type = Type::free;
+    /** For Type::velocity: v(chi, t), three components. */
+    std::shared_ptr<dealii::Function<3>> velocity;
+  };
+
+  /** A point followed in monitors.csv: displacement and accumulated twist. */
+  struct Probe
+  {
+    std::string      name;
+    dealii::Point<3> point;
+    /** Twist is the rotation of (x - axis_point) about axis_direction. */
+    dealii::Point<3>     axis_point;
+    dealii::Tensor<1, 3> axis_direction;
+  };
+
+  /**
+   * Geometry, initial and boundary conditions of one run (paper §11 or a
+   * generic box or cylinder). The material and the discretisation come from
+   * the parameters; a scene only says what the body is and how it is held.
+   */
+  struct Scene
+  {
+    std::string                name;
+    Lattice                    lattice;
+    std::vector<FaceCondition> faces;
+    /** Initial velocity v0(X). */
+    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)> initial_velocity;
+    std::vector<Probe> probes;
+
+    /** True when some face carries clamped, roller or velocity conditions. */
+    bool
+    has_essential_conditions() const;
+    /** True when some face prescribes a velocity (work enters the body). */
+    bool
+    has_prescribed_velocity() const;
+  };
+
+  /** Build the scene named in @p parameters. */
+  Scene
+  make_scene(const RunParameters &parameters);
+} // namespace alesph

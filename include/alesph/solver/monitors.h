@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace alesph
+{
+  /** Global quantities of one monitor row (see README, monitors.csv). */
+  struct Monitors
+  {
+    double       time = 0;
+    unsigned int step = 0;
+    double       dt   = 0;
+    double       kinetic_energy  = 0;
+    double       internal_energy = 0;
+    double       total_energy    = 0;
+    /** Rate (64) of numerical dissipation, RK3-weighted mean over the last
+     * step [W]. */
+    double numerical_dissipation = 0;
+    /** Time integral of the above since t = 0 [J]. */
+    double accumulated_numerical_dissipation = 0;
+    double linear_momentum[3]  = {0, 0, 0};
+    double angular_momentum[3] = {0, 0, 0};
+    /** Per probe: ux, uy, uz, twist. */
+    std::vector<double> probes;
+  };
+
+  /** monitors.csv: header and one row per monitor interval, rank 0 only. */
+  class MonitorWriter
+  {
+  public:
+    void
+    open(const std::string &filename, const std::vector<std::string> &probe_names);
+    void
+    write(const Monitors &m);
+    bool
+    is_open() const
+    {
+      return file != nullptr;
+    }
+    ~MonitorWriter();
+
+    static std::vector<std::string>
+    probe_quantities()
+    {
+      return {"ux", "uy", "uz", "twist"};
+    }
+
+  private:
+    std::FILE *file = nullptr;
+  };
+} // namespace alesph

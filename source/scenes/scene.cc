@@ -1,0 +1,194 @@
+#include <deal.II/base/function_parser.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/scenes/scene.h>
+
+#include <cmath>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  bool
+  Scene::has_essential_conditions() const
+  {
+    for (const auto &f : faces)
+      if (f.type != FaceCondition::Type::free)
+        return true;
+    return false;
+  }
+
+  bool
+  Scene::has_prescribed_velocity() const
+  {
+    for (const auto &f : faces)
+      if (f.type == FaceCondition::Type::velocity)
+        return true;
+    return false;
+  }
+
+  namespace
+  {
+    std::shared_ptr<FunctionParser<3>>
+    parse_vector_function(const std::string &parameter,
+                          const std::string &expressions,
+                          const bool         time_dependent)
+    {
+      auto f = std::make_shared<FunctionParser<3>>(3);
+      try
+        {
+          f->initialize(time_dependent ? "x,y,z,t" : "x,y,z",
+                        expressions,
+                        std::map<std::string, double>{{"pi", M_PI}},
+                        time_dependent);
+        }
+      catch (...)
+        {
+          throw InputError(parameter,
+                           expressions,
+                           "three muParser expressions in x, y, z" +
+                             std::string(time_dependent ? ", t" : "") +
+                             " separated by ';'");
+        }
+      return f;
+    }
+
+    std::vector<FaceCondition>
+    make_faces(const std::string &                         section,
+               const std::vector<std::string> &            names,
+               const FaceConditionParameters *             params,
+               const unsigned int                          n)
+    {
+      std::vector<FaceCondition> faces(n);
+      for (unsigned int f = 0; f < n; ++f)
+        {
+          const auto &p = params[f];
+          if (p.type == "free")
+            faces[f].type = FaceCondition::Type::free;
+          else if (p.type == "clamped")
+            faces[f].type = FaceCondition::Type::clamped;
+          else if (p.type == "roller")
+            faces[f].type = FaceCondition::Type::roller;
+          else
+            {
+              faces[f].type     = FaceCondition::Type::velocity;
+              faces[f].velocity = parse_vector_function(
+                section + "/Face " + names[f] + "/Velocity", p.velocity, true);
+            }
+        }
+      return faces;
+    }
+
+    Probe
+    probe(const std::string &name,
+          const Point<3> &   p,
+          const Point<3> &   axis_point,
+          const unsigned int axis)
+    {
+      Probe pr;
+      pr.name                 = name;
+      pr.point                = p;
+      pr.axis_point           = axis_point;
+      pr.axis_direction[axis] = 1.;
+      return pr;
+    }
+  } // namespace
+
+  Scene
+  make_scene(const RunParameters &prm)
+  {
+    Scene s;
+    s.name = prm.scene;
+    if (prm.scene == "twisting_column")
+      {
+        // §11.4, Table 4: column 1 x 6 x 1 m, cross-section centred on the Y
+        // axis, Y = 0 clamped, v0 = omega(Y) x X with
+        // omega = [0, Omega_0 sin(pi Y / (2 L)), 0], L = 6 m. (The printed
+        // (90) shows only the angular velocity; this is the standard set-up
+        // of the authors' codes, see shared/reference.)
+        const auto n   = RunParameters::column_particles(prm.resolution);
+        s.lattice      = Lattice::box(Point<3>(-0.5, 0., -0.5),
+                                 Point<3>(0.5, 6., 0.5),
+                                 n.data());
+        s.faces.assign(6, FaceCondition());
+        s.faces[2].type  = FaceCondition::Type::clamped;
+        const double w0  = prm.omega0;
+        const double L   = 6.;
+        s.initial_velocity = [w0, L](const Point<3> &X) {
+          const double w = w0 * std::sin(M_PI * X[1] / (2. * L));
+          // [0, w, 0] x [X, Y, Z] = [w Z, 0, -w X]
+          return Tensor<1, 3>({w * X[2], 0., -w * X[0]});
+        };
+        s.probes.push_back(
+          probe("A", Point<3>(0.5, 6., 0.5), Point<3>(0, 0, 0), 1));
+        s.probes.push_back(
+          probe("B", Point<3>(-0.5, 6., -0.5), Point<3>(0, 0, 0), 1));
+      }
+    else if (prm.scene == "rotating_column")
+      {
+        // §11.3, Table 3, as read here: the same 1 x 6 x 1 m column, free in
+        // space, centred at the origin (Y in [-3, 3]) so that it spins about
+        // its own centroid, v0 = omega_0 x X with omega_0 = Omega_0 [0, 0, 1]
+        // (89). All faces traction-free. The probe X = [0.5, 3, 0.5] of
+        // Fig. 7(d) is then a corner of the top face.
+        const auto n = RunParameters::column_particles(prm.resolution);
+        s.lattice    = Lattice::box(Point<3>(-0.5, -3., -0.5),
+                                 Point<3>(0.5, 3., 0.5),
+                                 n.data());
+        s.faces.assign(6, FaceCondition());
+        const double w0    = prm.omega0;
+        s.initial_velocity = [w0](const Point<3> &X) {
+          // [0, 0, w] x [X, Y, Z] = [-w Y, w X, 0]
+          return Tensor<1, 3>({-w0 * X[1], w0 * X[0], 0.});
+        };
+        s.probes.push_back(
+          probe("P", Point<3>(0.5, 3., 0.5), Point<3>(0, 0, 0), 2));
+      }
+    else if (prm.scene == "box")
+      {
+        s.lattice = Lattice::box(prm.box_lower,
+                                 prm.box_upper,
+                                 prm.box_particles.data());
+        s.faces   = make_faces("E - Box",
+                             {"x-", "x+", "y-", "y+", "z-", "z+"},
+                             prm.box_faces.data(),
+                             6);
+        auto v0 = parse_vector_function("E - Box/Initial velocity",
+                                        prm.initial_velocity,
+                                        false);
+        s.initial_velocity = [v0](const Point<3> &X) {
+          return Tensor<1, 3>(
+            {v0->value(X, 0), v0->value(X, 1), v0->value(X, 2)});
+        };
+        Point<3> c = 0.5 * (prm.box_lower + prm.box_upper);
+        s.probes.push_back(probe("corner", prm.box_upper, c, 2));
+      }
+    else if (prm.scene == "cylinder")
+      {
+        s.lattice = Lattice::cylinder(prm.cyl_radius,
+                                      prm.cyl_height,
+                                      prm.cyl_radial,
+                                      prm.cyl_axial,
+                                      prm.cyl_quarter);
+        s.faces   = make_faces("F - Cylinder",
+                             {"lateral", "bottom", "top", "symmetry x=0",
+                              "symmetry y=0"},
+                             prm.cyl_faces.data(),
+                             prm.cyl_quarter ? 5 : 3);
+        auto v0 = parse_vector_function("E - Box/Initial velocity",
+                                        prm.initial_velocity,
+                                        false);
+        s.initial_velocity = [v0](const Point<3> &X) {
+          return Tensor<1, 3>(
+            {v0->value(X, 0), v0->value(X, 1), v0->value(X, 2)});
+        };
+        s.probes.push_back(probe("top",
+                                 Point<3>(0, 0, prm.cyl_height),
+                                 Point<3>(0, 0, 0),
+                                 2));
+        s.probes.push_back(
+          probe("foot", Point<3>(prm.cyl_radius, 0, 0), Point<3>(0, 0, 0), 2));
+      }
+    return s;
+  }
+} // namespace alesph

@@ -1,0 +1,193 @@
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/io/parameters.h>
+#include <alesph/solver/application.h>
+#include <alesph/solver/tl_solver.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    const char *usage =
+      "Usage: alesph [FILE.prm] [--set \"Subsection/Name=value\"]...\n"
+      "       alesph --print-parameters | --help\n"
+      "\n"
+      "Runs the scene described by FILE.prm (deal.II parameter file format).\n"
+      "Without FILE.prm the embedded default scene runs: the twisting column\n"
+      "of the paper's §11.4 at its coarsest resolution (M1, 625 particles).\n"
+      "Scene files for the paper's benchmarks are in prm/, for example\n"
+      "  alesph prm/twisting_column.prm\n"
+      "  alesph prm/rotating_column.prm --set \"A - Scene/Resolution=M3\"\n"
+      "\n"
+      "Options:\n"
+      "  --set \"Sub/Name=value\"  override one parameter (repeatable; applied\n"
+      "                          after FILE.prm)\n"
+      "  --print-parameters      print every parameter with its documentation,\n"
+      "                          unit and default, then exit\n"
+      "  --help                  this text\n"
+      "\n"
+      "Exit codes: 0 done, 2 bad input (nothing written), 3 unstable run (the\n"
+      "last good state is written to the output directory).\n";
+
+    /** The human part of a deal.II exception text. */
+    std::string
+    deal_message(const ExceptionBase &e)
+    {
+      const std::string what = e.what();
+      const std::string key  = "Additional information:";
+      auto              pos  = what.find(key);
+      std::string       msg  = (pos == std::string::npos) ?
+                                 what :
+                                 what.substr(pos + key.size());
+      const auto end = msg.find("Stacktrace:");
+      if (end != std::string::npos)
+        msg = msg.substr(0, end);
+      // collapse whitespace
+      std::string out;
+      bool        space = false;
+      for (const char c : msg)
+        {
+          if (std::isspace(static_cast<unsigned char>(c)))
+            space = !out.empty();
+          else
+            {
+              if (space)
+                out += ' ';
+              out += c;
+              space = false;
+            }
+        }
+      return out;
+    }
+  } // namespace
+
+  int
+  run_application(const std::vector<std::string> &args,
+                  MPI_Comm                        comm,
+                  std::ostream &                  out,
+                  std::ostream &                  err)
+  {
+    const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+    std::string              file;
+    std::vector<std::string> sets;
+    bool                     print_parameters = false;
+    for (unsigned int i = 0; i < args.size(); ++i)
+      {
+        const std::string &a = args[i];
+        if (a == "--help" || a == "-h")
+          {
+            if (root)
+              out << usage;
+            return 0;
+          }
+        else if (a == "--print-parameters")
+          print_parameters = true;
+        else if (a == "--set")
+          {
+            if (i + 1 >= args.size())
+              {
+                if (root)
+                  err << "Error: --set needs an argument \"Subsection/Name=value\".\n";
+                return 2;
+              }
+            sets.push_back(args[++i]);
+          }
+        else if (a.rfind("--set=", 0) == 0)
+          sets.push_back(a.substr(6));
+        else if (!a.empty() && a[0] == '-')
+          {
+            if (root)
+              err << "Error: unknown option '" << a << "'.\n" << usage;
+            return 2;
+          }
+        else if (file.empty())
+          file = a;
+        else
+          {
+            if (root)
+              err << "Error: more than one parameter file given ('" << file
+                  << "', '" << a << "').\n";
+            return 2;
+          }
+      }
+
+    ParameterHandler prm;
+    RunParameters::declare(prm);
+    if (print_parameters)
+      {
+        if (root)
+          prm.print_parameters(out, ParameterHandler::PRM);
+        return 0;
+      }
+
+    RunParameters parameters;
+    try
+      {
+        if (!file.empty())
+          {
+            if (!std::filesystem::exists(file))
+              throw InputError("FILE.prm", file, "an existing parameter file");
+            try
+              {
+                prm.parse_input(file);
+              }
+            catch (const ExceptionBase &e)
+              {
+                throw InputError("(in " + file + ")",
+                                 deal_message(e),
+                                 "the parameters and values listed by "
+                                 "alesph --print-parameters");
+              }
+          }
+        for (const auto &s : sets)
+          set_parameter_from_string(prm, s);
+        parameters.parse(prm);
+      }
+    catch (const InputError &e)
+      {
+        if (root)
+          err << "Error: " << e.what() << "\n";
+        return 2;
+      }
+
+    if (file.empty() && root)
+      out << "alesph: no parameter file given, running the embedded default "
+             "scene (twisting column, paper §11.4, "
+          << parameters.resolution
+          << ").\n        Run another scene with: alesph FILE.prm (see prm/ "
+             "and alesph --help).\n";
+
+    try
+      {
+        TotalLagrangianSolver solver(parameters, comm, out);
+        solver.setup(); // validates what depends on the scene
+        if (root)
+          {
+            std::filesystem::create_directories(parameters.output_directory);
+            std::ofstream used(parameters.output_directory + "/parameters.prm");
+            prm.print_parameters(used, ParameterHandler::PRM);
+          }
+        solver.run();
+      }
+    catch (const InputError &e)
+      {
+        if (root)
+          err << "Error: " << e.what() << "\n";
+        return 2;
+      }
+    catch (const InstabilityError &e)
+      {
+        if (root)
+          err << "Error: " << e.what() << "\n";
+        return 3;
+      }
+    return 0;
+  }
+} // namespace alesph

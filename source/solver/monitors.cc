@@ -1,0 +1,58 @@
+#include <alesph/solver/monitors.h>
+
+#include <stdexcept>
+
+namespace alesph
+{
+  void
+  MonitorWriter::open(const std::string &             filename,
+                      const std::vector<std::string> &probe_names)
+  {
+    file = std::fopen(filename.c_str(), "w");
+    if (!file)
+      throw std::runtime_error("Cannot open " + filename + " for writing.");
+    std::fprintf(file,
+                 "time, step, dt, kinetic_energy, internal_energy, "
+                 "total_energy, numerical_dissipation, linear_momentum_x, "
+                 "linear_momentum_y, linear_momentum_z, angular_momentum_x, "
+                 "angular_momentum_y, angular_momentum_z");
+    for (const auto &n : probe_names)
+      for (const auto &q : probe_quantities())
+        std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
+    std::fprintf(file, "\n");
+    std::fflush(file);
+  }
+
+  void
+  MonitorWriter::write(const Monitors &m)
+  {
+    if (!file)
+      return;
+    std::fprintf(file,
+                 "%.10e, %u, %.10e, %.16e, %.16e, %.16e, %.16e, %.16e, %.16e, "
+                 "%.16e, %.16e, %.16e, %.16e",
+                 m.time,
+                 m.step,
+                 m.dt,
+                 m.kinetic_energy,
+                 m.internal_energy,
+                 m.total_energy,
+                 m.numerical_dissipation,
+                 m.linear_momentum[0],
+                 m.linear_momentum[1],
+                 m.linear_momentum[2],
+                 m.angular_momentum[0],
+                 m.angular_momentum[1],
+                 m.angular_momentum[2]);
+    for (const double p : m.probes)
+      std::fprintf(file, ", %.16e", p);
+    std::fprintf(file, "\n");
+    std::fflush(file);
+  }
+
+  MonitorWriter::~MonitorWriter()
+  {
+    if (file)
+      std::fclose(file);
+  }
+} // namespace alesph
