@@ -6,6 +6,7 @@
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/solver/tl_solver.h>
+#include <alesph/time/ssp_rk3.h>
 
 #include <chrono>
 #include <cmath>
@@ -378,12 +379,9 @@ namespace alesph
           v_n[3 * a + i] = s[stride * a + i];
         }
 
-    // SSP-RK3 (69): U = a U^n + b (U + dt R(U)), and the stage times at
-    // which the strong boundary conditions are evaluated.
-    const double a_coef[3] = {0., 0.75, 1. / 3.};
-    const double b_coef[3] = {1., 0.25, 2. / 3.};
-    const double t_stage[3] = {t + dt, t + 0.5 * dt, t + dt};
-    const double t_start    = t;
+    // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
+    // of stage s at t^n + c_s dt.
+    const double t_start = t;
     for (unsigned int stage = 0; stage < 3; ++stage)
       {
         if (stage > 0)
@@ -396,7 +394,7 @@ namespace alesph
           project_angular_momentum(stage, dt);
 
         TimerOutput::Scope scope(computing_timer, "update");
-        const double  ac = a_coef[stage], bc = b_coef[stage];
+        const double  ac = SspRk3::a[stage], bc = SspRk3::b[stage];
         const double *g  = grad_v.begin();
         for (unsigned int a = 0; a < n; ++a)
           {
@@ -412,7 +410,7 @@ namespace alesph
               F[9 * a + i] = ac * F0[9 * a + i] +
                              bc * (F[9 * a + i] + dt * g[9 * a + i]);
           }
-        t = t_stage[stage];
+        t = t_start + SspRk3::c[stage] * dt;
         update_derived(stage);
         if (stage == 0)
           for (unsigned int a = 0; a < n; ++a)
@@ -430,9 +428,9 @@ namespace alesph
     Utilities::MPI::sum(ArrayView<const double>(stage_dissipation, 3),
                         comm,
                         ArrayView<double>(stage_dissipation, 3));
-    dissipation_rate = (stage_dissipation[0] + stage_dissipation[1] +
-                        4. * stage_dissipation[2]) /
-                       6.;
+    dissipation_rate = 0.;
+    for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
+      dissipation_rate += SspRk3::weight[k] * stage_dissipation[k];
     dissipation_accumulated += dt * dissipation_rate;
 
     check_state("after the step");
@@ -746,7 +744,8 @@ namespace alesph
                  << std::setprecision(4) << t << " s  step " << std::setw(7)
                  << step_number << "  dt = " << dt_last << " s  wall "
                  << std::fixed << std::setprecision(1) << wall << " s  left ~"
-                 << eta << " s" << std::defaultfloat << std::endl;
+                 << eta << " s" << std::endl;
+            pout << std::defaultfloat << std::setprecision(6);
           }
       }
     if (!wrote_last)

@@ -1,0 +1,108 @@
+// Neo-Hookean (85): P equals the finite-difference derivative of the energy,
+// P(I) = 0 and objectivity; SSP-RK3 (69) is third order on an ODE.
+
+#include <alesph/physics/neo_hookean.h>
+#include <alesph/time/ssp_rk3.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <random>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+  const NeoHookean m = NeoHookean::from_young_poisson(1100., 17e6, 0.45);
+
+  std::mt19937                           gen(42);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  double                                 max_err = 0, max_obj = 0;
+  for (unsigned int trial = 0; trial < 50; ++trial)
+    {
+      double F[9];
+      for (unsigned int i = 0; i < 9; ++i)
+        F[i] = (i % 4 == 0 ? 1. : 0.) + u(gen);
+      if (tensor::det(F) < 0.2)
+        continue;
+      double P[9];
+      m.stress(F, P);
+      double scale = 0;
+      for (unsigned int i = 0; i < 9; ++i)
+        scale = std::max(scale, std::abs(P[i]));
+      for (unsigned int i = 0; i < 9; ++i)
+        {
+          double       Fp[9], Fm[9];
+          const double e = 1e-6;
+          for (unsigned int j = 0; j < 9; ++j)
+            Fp[j] = Fm[j] = F[j];
+          Fp[i] += e;
+          Fm[i] -= e;
+          const double fd = (m.energy(Fp) - m.energy(Fm)) / (2 * e);
+          max_err         = std::max(max_err, std::abs(fd - P[i]) / scale);
+        }
+      // objectivity: P(Q F) = Q P(F) for a rotation Q
+      const double th = u(gen) * 4, c = std::cos(th), s = std::sin(th);
+      const double Q[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
+      double       QF[9], PQ[9], QP[9];
+      tensor::mult(Q, F, QF);
+      m.stress(QF, PQ);
+      tensor::mult(Q, P, QP);
+      for (unsigned int i = 0; i < 9; ++i)
+        max_obj = std::max(max_obj, std::abs(PQ[i] - QP[i]) / scale);
+    }
+  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double       P0[9];
+  m.stress(I, P0);
+  double p0 = 0;
+  for (const double x : P0)
+    p0 = std::max(p0, std::abs(x));
+  deallog << "neo-Hookean: P equals the finite-difference derivative of the "
+             "energy to 1e-6 (relative): "
+          << testing::yes_no(max_err < 1e-6) << std::endl;
+  deallog << "neo-Hookean: P(Q F) = Q P(F) to 1e-13: "
+          << testing::yes_no(max_obj < 1e-13)
+          << ", P(I) = 0: " << testing::yes_no(p0 < 1e-9)
+          << ", energy(I) = 0: " << testing::yes_no(m.energy(I) == 0.)
+          << std::endl;
+  double Fs[9] = {1, 0, 0, 0, 1, 0, 0, 0, -0.1}, Ps[9];
+  deallog << "neo-Hookean: J <= 0 is reported: "
+          << testing::yes_no(m.stress(Fs, Ps) <= 0.) << std::endl;
+
+  // SSP-RK3 on y' = y cos t, y(0) = 1, exact y = exp(sin t), to t = 2
+  std::vector<double> errors;
+  for (unsigned int n : {10u, 20u, 40u, 80u})
+    {
+      const double dt = 2. / n;
+      double       y  = 1, t = 0;
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          const double y0 = y;
+          for (unsigned int s = 0; s < SspRk3::n_stages; ++s)
+            {
+              // stage s is evaluated at the time its input state represents
+              const double ts = t + (s == 0 ? 0. : SspRk3::c[s - 1] * dt);
+              const double r  = y * std::cos(ts);
+              SspRk3::update(s, dt, 1, &y0, &r, &y);
+            }
+          t += dt;
+        }
+      errors.push_back(std::abs(y - std::exp(std::sin(2.))));
+    }
+  double min_order = 10;
+  for (unsigned int i = 1; i < errors.size(); ++i)
+    min_order = std::min(min_order, std::log2(errors[i - 1] / errors[i]));
+  deallog << "SSP-RK3: observed order " << testing::rounded(min_order, 2)
+          << " (>= 2.9: " << testing::yes_no(min_order >= 2.9) << ")"
+          << std::endl;
+  double wsum = 0;
+  for (const double w : SspRk3::weight)
+    wsum += w;
+  deallog << "SSP-RK3: stage weights sum to 1: "
+          << testing::yes_no(std::abs(wsum - 1.) < 1e-15) << std::endl;
+}

@@ -1,0 +1,150 @@
+// SPH discretisation: kernel normalisation, neighbour lists against a brute
+// force search, and the corrected gradient exact for linear fields at
+// interior and boundary particles (DESIGN §4), on 1 and 2 ranks.
+
+#include <alesph/discretisation/sph_graph_builder.h>
+#include <alesph/base/tensor_ops.h>
+#include <alesph/operators/tl_pair_loops.h>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+namespace
+{
+  void
+  check_kernel(const Kernel::Type type, const std::string &name)
+  {
+    const double h = 0.37;
+    Kernel       k(type, h);
+    // integral of W over R^3 by composite Simpson on [0, 2h]
+    const unsigned int n  = 4000;
+    const double       dr = k.support_radius() / n;
+    double             I  = 0;
+    for (unsigned int i = 0; i <= n; ++i)
+      {
+        const double r = i * dr;
+        const double w = (i == 0 || i == n) ? 1. : (i % 2 ? 4. : 2.);
+        I += w * 4. * M_PI * r * r * k.value(r);
+      }
+    I *= dr / 3.;
+    double max_fd = 0;
+    for (double r = 0.01 * h; r < 1.99 * h; r += 0.013 * h)
+      {
+        const double e  = 1e-6 * h;
+        const double fd = (k.value(r + e) - k.value(r - e)) / (2 * e);
+        max_fd          = std::max(max_fd,
+                              std::abs(fd - k.derivative(r)) /
+                                std::abs(k.derivative(0.5 * h)));
+      }
+    deallog << name << ": integral over R^3 equals 1 to 1e-10: "
+            << testing::yes_no(std::abs(I - 1.) < 1e-10)
+            << ", derivative matches finite differences to 1e-6: "
+            << testing::yes_no(max_fd < 1e-6)
+            << ", zero outside 2h: "
+            << testing::yes_no(k.value(2. * h) == 0. && k.value(3 * h) == 0.)
+            << std::endl;
+  }
+
+  void
+  check_graph(const Lattice &lattice, const std::string &name, MPI_Comm comm)
+  {
+    for (const auto corr : {SphGraphParameters::Correction::mixed,
+                            SphGraphParameters::Correction::gradient,
+                            SphGraphParameters::Correction::none})
+      {
+        SphGraphParameters gp;
+        gp.correction = corr;
+        SphGraphDiagnostics diag;
+        const PairGraph     g = build_sph_graph(lattice, gp, comm, &diag);
+        const double        support = 2. * g.h;
+
+        // neighbour lists against brute force over the whole lattice
+        unsigned int mismatches = 0;
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          {
+            const auto &                  xa = lattice.position[g.lattice_id[a]];
+            std::vector<global_dof_index> brute;
+            for (std::size_t b = 0; b < lattice.size(); ++b)
+              if (b != g.lattice_id[a] &&
+                  xa.distance(lattice.position[b]) < support)
+                brute.push_back(b);
+            if (brute != diag.neighbours[a])
+              ++mismatches;
+          }
+        const unsigned int checked = Utilities::MPI::sum(g.n_owned, comm);
+        mismatches                 = Utilities::MPI::sum(mismatches, comm);
+
+        // gradient of a linear field f = A chi + c
+        const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
+        LinearAlgebra::distributed::Vector<double> f;
+        g.reinit_vector(f, 3);
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          {
+            double y[3];
+            tensor::vmult(A, &g.chi[3 * a], y);
+            for (unsigned int i = 0; i < 3; ++i)
+              f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
+          }
+        f.update_ghost_values();
+        std::vector<double> grad(9 * g.n_owned);
+        pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
+        double err_interior = 0, err_boundary = 0;
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          {
+            double e = 0;
+            for (unsigned int i = 0; i < 9; ++i)
+              e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
+            (g.faces[a] ? err_boundary : err_interior) =
+              std::max(g.faces[a] ? err_boundary : err_interior, e);
+          }
+        err_interior = Utilities::MPI::max(err_interior, comm);
+        err_boundary = Utilities::MPI::max(err_boundary, comm);
+        const char *cname =
+          corr == SphGraphParameters::Correction::mixed ?
+            "mixed" :
+            (corr == SphGraphParameters::Correction::gradient ? "gradient" :
+                                                                 "none");
+        deallog << name << ", correction " << cname << ": "
+                << "neighbour lists equal brute force for all " << checked
+                << " particles: " << testing::yes_no(mismatches == 0)
+                << std::endl;
+        deallog << name << ", correction " << cname
+                << ": gradient of a linear field exact to 1e-12 at interior "
+                   "particles: "
+                << testing::yes_no(err_interior < 1e-12)
+                << ", at boundary particles: "
+                << testing::yes_no(err_boundary < 1e-12) << std::endl;
+      }
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+
+  check_kernel(Kernel::Type::wendland_c2, "wendland_c2");
+  check_kernel(Kernel::Type::cubic_spline, "cubic_spline");
+
+  // anisotropic box lattice, spacings 0.2, 0.25, 1/6, large enough for
+  // several background cells per direction (ghost particles on 2 ranks)
+  const unsigned int n[3] = {16, 13, 19};
+  check_graph(Lattice::box(Point<3>(0, 0, 0), Point<3>(3, 3, 3), n),
+              "box 16x13x19",
+              MPI_COMM_WORLD);
+  check_graph(Lattice::cylinder(1., 4., 6, 17, true),
+              "quarter cylinder",
+              MPI_COMM_WORLD);
+
+  // volumes of the lattices sum to the body's volume
+  const auto   cyl = Lattice::cylinder(1., 2., 6, 9, false);
+  double       vol = 0;
+  for (const double v : cyl.volume)
+    vol += v;
+  deallog << "cylinder particle volumes sum to pi R^2 H to 1e-12: "
+          << testing::yes_no(std::abs(vol - 2. * M_PI) < 1e-12 * 2 * M_PI)
+          << std::endl;
+}
