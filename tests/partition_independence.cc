@@ -1,0 +1,90 @@
+// The same scene on 2 ranks and on 1 rank gives the same monitors to 1e-10
+// relative at every step: twisting column M1 (clamped, upwinding, probes)
+// and rotating column M1 with the angular momentum projection.
+
+#include <alesph/solver/tl_solver.h>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+namespace
+{
+  std::vector<Monitors>
+  run(RunParameters prm, MPI_Comm comm)
+  {
+    std::ostream quiet(nullptr);
+    prm.write_vtu = false;
+    TotalLagrangianSolver solver(prm, comm, quiet);
+    solver.setup();
+    std::vector<Monitors> history{solver.compute_monitors()};
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        history.push_back(solver.compute_monitors());
+      }
+    return history;
+  }
+
+  double
+  difference(const std::vector<Monitors> &a, const std::vector<Monitors> &b)
+  {
+    if (a.size() != b.size())
+      return 1e300;
+    double d = 0;
+    const auto rel = [&](const double x, const double y, const double scale) {
+      d = std::max(d, std::abs(x - y) / std::max(scale, 1e-300));
+    };
+    for (unsigned int k = 0; k < a.size(); ++k)
+      {
+        const auto &x = a[k], &y = b[k];
+        const double e = std::max(std::abs(x.total_energy), 1e-300);
+        rel(x.time, y.time, x.time + 1e-300);
+        rel(x.kinetic_energy, y.kinetic_energy, e);
+        rel(x.internal_energy, y.internal_energy, e);
+        rel(x.numerical_dissipation, y.numerical_dissipation,
+            std::abs(x.numerical_dissipation) + 1e-300);
+        double A = 0, P = 0;
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            A = std::max(A, std::abs(x.angular_momentum[i]));
+            P = std::max(P, std::sqrt(2. * x.kinetic_energy)); // momentum scale
+          }
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            rel(x.angular_momentum[i], y.angular_momentum[i], A);
+            rel(x.linear_momentum[i], y.linear_momentum[i], P);
+          }
+        for (unsigned int i = 0; i < x.probes.size(); ++i)
+          rel(x.probes[i], y.probes[i], std::abs(x.probes[i]) + 1e-3);
+      }
+    return d;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+
+  RunParameters twisting;
+  twisting.end_time = 0.03;
+  RunParameters rotating;
+  rotating.scene      = "rotating_column";
+  rotating.end_time   = 0.01;
+  rotating.projection = true;
+
+  for (const auto &prm : {twisting, rotating})
+    {
+      const auto parallel = run(prm, MPI_COMM_WORLD);
+      const auto serial   = run(prm, MPI_COMM_SELF);
+      const double d      = difference(parallel, serial);
+      deallog << prm.scene << ": " << serial.size() - 1
+              << " steps, monitors on "
+              << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
+              << " ranks equal those on 1 rank to 1e-10 relative: "
+              << testing::yes_no(d < 1e-10) << std::endl;
+    }
+}
