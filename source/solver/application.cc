@@ -123,7 +123,13 @@ namespace alesph
     if (print_parameters)
       {
         if (root)
-          prm.print_parameters(out, ParameterHandler::PRM);
+          {
+            out << "# alesph parameters: each entry with its documentation "
+                   "and unit; every value\n# shown is the default. A file "
+                   "with any subset of these entries is a valid\n# scene "
+                   "file (alesph FILE.prm).\n";
+            prm.print_parameters(out, ParameterHandler::PRM);
+          }
         return 0;
       }
 
@@ -158,11 +164,17 @@ namespace alesph
       }
 
     if (file.empty() && root)
-      out << "alesph: no parameter file given, running the embedded default "
-             "scene (twisting column, paper §11.4, "
-          << parameters.resolution
-          << ").\n        Run another scene with: alesph FILE.prm (see prm/ "
-             "and alesph --help).\n";
+      {
+        if (sets.empty())
+          out << "alesph: no parameter file given, running the embedded "
+                 "default scene (twisting column, paper §11.4, "
+              << parameters.resolution << ").\n";
+        else
+          out << "alesph: no parameter file given, running scene "
+              << parameters.scene << " from the built-in defaults and --set.\n";
+        out << "        Run another scene with: alesph FILE.prm (see prm/ and "
+               "alesph --help).\n";
+      }
 
     try
       {

@@ -475,12 +475,36 @@ namespace alesph
         const Monitors m = compute_monitors();
         if (!(m.total_energy <= (1. + prm.energy_tolerance) * initial_energy))
           {
+            // where: the fastest particle
+            double       vmax = -1;
+            unsigned int amax = 0;
+            for (unsigned int a = 0; a < n; ++a)
+              {
+                const double *v  = s + stride * a;
+                const double  vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                if (vv > vmax)
+                  {
+                    vmax = vv;
+                    amax = a;
+                  }
+              }
+            const double gmax = Utilities::MPI::max(vmax, comm);
+            const unsigned int owner =
+              Utilities::MPI::min(vmax == gmax && n > 0 ? rank : (1u << 30), comm);
+            std::ostringstream where;
+            if (owner == rank)
+              where << "; the fastest particle is " << pair_graph.lattice_id[amax]
+                    << " (referential " << format_point(&pair_graph.chi[3 * amax])
+                    << ", current " << format_point(s + stride * amax + 12)
+                    << ") with |v| = " << std::sqrt(vmax) << " m/s";
+            const std::string where_text =
+              Utilities::MPI::broadcast(comm, where.str(), owner);
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
                 << ": total energy " << m.total_energy
                 << " J exceeds the initial " << initial_energy << " J by more "
                 << "than the tolerance H - Stability/Energy growth tolerance = "
-                << prm.energy_tolerance << ".";
+                << prm.energy_tolerance << where_text << ".";
             message = msg.str();
           }
       }
