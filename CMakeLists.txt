@@ -24,6 +24,16 @@ file(GLOB_RECURSE ALESPH_SOURCES CONFIGURE_DEPENDS
 add_library(alesph_lib ${ALESPH_SOURCES})
 target_include_directories(alesph_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(alesph_lib PRIVATE -Wall -Wextra)
+# The pair loops are the hot path: let the compiler use the machine's vector
+# units and fused multiply-add (results then differ from a generic build at
+# round-off only).
+option(ALESPH_NATIVE "Optimise for the build machine (-march=native)" ON)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(alesph_lib PUBLIC -O3 -ffp-contract=fast)
+  if(ALESPH_NATIVE)
+    target_compile_options(alesph_lib PUBLIC -march=native)
+  endif()
+endif()
 deal_ii_setup_target(alesph_lib)
 target_precompile_headers(alesph_lib PRIVATE
   ${CMAKE_SOURCE_DIR}/include/alesph/base/pch.h)

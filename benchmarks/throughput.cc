@@ -1,2 +1,66 @@
-// placeholder replaced below
-int main() { return 0; }
+// Throughput of the Total Lagrangian SPH time loop: particle-stage updates
+// per second (particles x RK stages / wall time of the stepping only).
+//
+//   mpirun -np R alesph_throughput box N STEPS      # N^3-particle elastic box
+//   mpirun -np R alesph_throughput twisting M3 STEPS
+//
+// Prints one CSV line: scene,ranks,particles,pairs,steps,wall_s,updates_per_s
+
+#include <deal.II/base/mpi.h>
+
+#include <alesph/solver/tl_solver.h>
+
+#include <chrono>
+#include <iostream>
+
+using namespace alesph;
+using namespace dealii;
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const MPI_Comm                   comm = MPI_COMM_WORLD;
+  const std::string what  = argc > 1 ? argv[1] : "box";
+  const std::string size  = argc > 2 ? argv[2] : "47";
+  const unsigned    steps = argc > 3 ? std::stoi(argv[3]) : 20;
+
+  RunParameters prm;
+  prm.write_vtu = false;
+  prm.end_time  = 1e9;
+  if (what == "box")
+    {
+      const unsigned int n = std::stoi(size);
+      prm.scene            = "box";
+      prm.box_lower        = Point<3>(0, 0, 0);
+      prm.box_upper        = Point<3>(1, 1, 1);
+      prm.box_particles    = {{n, n, n}};
+      prm.initial_velocity = "sin(pi*y); sin(pi*z); sin(pi*x)";
+    }
+  else
+    {
+      prm.scene      = "twisting_column";
+      prm.resolution = size;
+    }
+  std::ostream          quiet(nullptr);
+  TotalLagrangianSolver solver(prm, comm, quiet);
+  const auto            t0 = std::chrono::steady_clock::now();
+  solver.setup();
+  const auto t1 = std::chrono::steady_clock::now();
+  solver.step(); // warm-up
+  MPI_Barrier(comm);
+  const auto t2 = std::chrono::steady_clock::now();
+  for (unsigned int s = 0; s < steps; ++s)
+    solver.step();
+  MPI_Barrier(comm);
+  const auto   t3   = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(t3 - t2).count();
+  const double setup = std::chrono::duration<double>(t1 - t0).count();
+  const auto   np   = solver.graph().n_global;
+  const auto   pairs = Utilities::MPI::sum(solver.graph().n_pairs(), comm);
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+    std::cout << what << " " << size << ","
+              << Utilities::MPI::n_mpi_processes(comm) << "," << np << ","
+              << pairs << "," << steps << "," << wall << ","
+              << 3. * np * steps / wall << ",setup_s=" << setup << std::endl;
+}

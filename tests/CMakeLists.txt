@@ -13,3 +13,17 @@ if(_alesph_tests)
   set_tests_properties(${_alesph_tests} PROPERTIES ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
+
+# Build every test executable with the project (make's parallel build), so
+# that ctest -j never builds the same executable from two tests at once
+# (NAME.output and NAME.mpirun=2.output share one executable).
+file(GLOB _alesph_test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.cc)
+add_custom_target(alesph_test_executables ALL)
+foreach(_src ${_alesph_test_sources})
+  get_filename_component(_name ${_src} NAME_WE)
+  foreach(_build debug release)
+    if(TARGET tests.${_name}.${_build})
+      add_dependencies(alesph_test_executables tests.${_name}.${_build})
+    endif()
+  endforeach()
+endforeach()

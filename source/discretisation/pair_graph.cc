@@ -1,5 +1,7 @@
 #include <alesph/discretisation/pair_graph.h>
 
+#include <cmath>
+
 namespace alesph
 {
   std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
@@ -27,6 +29,61 @@ namespace alesph
       owned_c, ghost_c, comm);
     component_partitioners[n_components] = p;
     return p;
+  }
+
+  void
+  PairGraph::finalise_pairs()
+  {
+    const std::size_t n = n_pairs();
+    normal.resize(3 * n);
+    area.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        double c[3], norm2 = 0;
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            c[i] = 0.5 * (c_ab[3 * k + i] - c_ba[3 * k + i]);
+            norm2 += c[i] * c[i];
+          }
+        const double norm = std::sqrt(norm2);
+        area[k]           = norm;
+        for (unsigned int i = 0; i < 3; ++i)
+          normal[3 * k + i] = norm > 0 ? c[i] / norm : 0.;
+      }
+
+    // full directed list, rows in owned order, columns in increasing order
+    std::vector<unsigned int> count(n_owned + 1, 0);
+    for (unsigned int a = 0; a < n_owned; ++a)
+      for (unsigned int k = row_start[a]; k < row_start[a + 1]; ++k)
+        {
+          ++count[a];
+          if (col[k] < n_owned)
+            ++count[col[k]];
+        }
+    full_row_start.assign(n_owned + 1, 0);
+    for (unsigned int a = 0; a < n_owned; ++a)
+      full_row_start[a + 1] = full_row_start[a] + count[a];
+    full_col.resize(full_row_start[n_owned]);
+    full_c.resize(3 * full_col.size());
+    std::vector<unsigned int> fill(full_row_start.begin(), full_row_start.end() - 1);
+    // rows are visited in increasing a, so the entries (b -> a) with a < b
+    // land in row b before its own (b -> c > b) entries: columns ascend
+    for (unsigned int a = 0; a < n_owned; ++a)
+      for (unsigned int k = row_start[a]; k < row_start[a + 1]; ++k)
+        {
+          const unsigned int b = col[k];
+          unsigned int       j = fill[a]++;
+          full_col[j]          = b;
+          for (unsigned int i = 0; i < 3; ++i)
+            full_c[3 * j + i] = c_ab[3 * k + i];
+          if (b < n_owned)
+            {
+              j           = fill[b]++;
+              full_col[j] = a;
+              for (unsigned int i = 0; i < 3; ++i)
+                full_c[3 * j + i] = c_ba[3 * k + i];
+            }
+        }
   }
 
   void

@@ -398,6 +398,7 @@ namespace alesph
           }
         graph.row_start[a + 1] = graph.col.size();
       }
+    graph.finalise_pairs();
     return graph;
   }
 } // namespace alesph

@@ -64,6 +64,26 @@ namespace alesph
     /** C_ab and C_ba, 3 per pair. */
     std::vector<double> c_ab;
     std::vector<double> c_ba;
+    /**
+     * Unit normal n and norm ||C|| of the symmetric pair vector
+     * C = (C_ab - C_ba) / 2 used by the upwinding (66), 3 + 1 per pair
+     * (precomputed by finalise_pairs()).
+     */
+    std::vector<double> normal;
+    std::vector<double> area;
+
+    /**
+     * The same pairs as a full directed list over owned rows (each owned
+     * neighbour appears in both rows): row a holds every neighbour b with
+     * C_ab. Gather-only loops (gradients) use it: no scattered writes.
+     */
+    std::vector<unsigned int> full_row_start;
+    std::vector<unsigned int> full_col;
+    std::vector<double>       full_c;
+
+    /** Fill normal, area and the full directed list from the half list. */
+    void
+    finalise_pairs();
 
     /** Smoothing length and nominal spacing. */
     double h  = 0;

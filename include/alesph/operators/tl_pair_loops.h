@@ -44,47 +44,43 @@ namespace alesph
                       double *         grad,
                       const unsigned   grad_stride)
     {
-      const unsigned int n = graph.n_owned;
-      for (unsigned int a = 0; a < n; ++a)
-        for (unsigned int i = 0; i < 9; ++i)
-          grad[grad_stride * a + i] = 0.;
-      const unsigned int *col = graph.col.data();
-      const double *      cab = graph.c_ab.data();
-      const double *      cba = graph.c_ba.data();
+      const unsigned int  n   = graph.n_owned;
+      const unsigned int *col = graph.full_col.data();
+      const double *      c   = graph.full_c.data();
+      const unsigned int *row = graph.full_row_start.data();
       for (unsigned int a = 0; a < n; ++a)
         {
-          const double *va   = v + v_stride * a;
-          double        g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
-               ++k)
+          const double va0 = v[v_stride * a], va1 = v[v_stride * a + 1],
+                       va2 = v[v_stride * a + 2];
+          double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0, g6 = 0,
+                 g7 = 0, g8 = 0;
+          for (unsigned int k = row[a]; k < row[a + 1]; ++k)
             {
-              const unsigned int b  = col[k];
-              const double *     vb = v + v_stride * b;
-              const double       d[3] = {0.5 * (vb[0] - va[0]),
-                                   0.5 * (vb[1] - va[1]),
-                                   0.5 * (vb[2] - va[2])};
-              const double *     c    = cab + 3 * k;
-              for (unsigned int i = 0; i < 3; ++i)
-                for (unsigned int j = 0; j < 3; ++j)
-                  g[3 * i + j] += d[i] * c[j];
-              if (b < n)
-                {
-                  const double *cb = cba + 3 * k;
-                  double *      gb = grad + grad_stride * b;
-                  for (unsigned int i = 0; i < 3; ++i)
-                    for (unsigned int j = 0; j < 3; ++j)
-                      gb[3 * i + j] -= d[i] * cb[j];
-                }
+              const double *vb = v + v_stride * col[k];
+              const double *ck = c + 3 * k;
+              const double  d0 = vb[0] - va0, d1 = vb[1] - va1,
+                           d2 = vb[2] - va2;
+              g0 += d0 * ck[0];
+              g1 += d0 * ck[1];
+              g2 += d0 * ck[2];
+              g3 += d1 * ck[0];
+              g4 += d1 * ck[1];
+              g5 += d1 * ck[2];
+              g6 += d2 * ck[0];
+              g7 += d2 * ck[1];
+              g8 += d2 * ck[2];
             }
-          double *ga = grad + grad_stride * a;
-          for (unsigned int i = 0; i < 9; ++i)
-            ga[i] += g[i];
-        }
-      for (unsigned int a = 0; a < n; ++a)
-        {
-          const double s = 1. / graph.volume[a];
-          for (unsigned int i = 0; i < 9; ++i)
-            grad[grad_stride * a + i] *= s;
+          const double s  = 0.5 / graph.volume[a];
+          double *     ga = grad + grad_stride * a;
+          ga[0]           = s * g0;
+          ga[1]           = s * g1;
+          ga[2]           = s * g2;
+          ga[3]           = s * g3;
+          ga[4]           = s * g4;
+          ga[5]           = s * g5;
+          ga[6]           = s * g6;
+          ga[7]           = s * g7;
+          ga[8]           = s * g8;
         }
     }
 
@@ -113,6 +109,8 @@ namespace alesph
       const double *      cab_  = graph.c_ab.data();
       const double *      cba_  = graph.c_ba.data();
       const double *      chi   = graph.chi.data();
+      const double *      normal = graph.normal.data();
+      const double *      area   = graph.area.data();
       const double        s0    = 0.5 * stab.factor * stab.rho;
       const double        cs    = stab.c_s;
       const double        cpcs  = stab.c_p - stab.c_s;
@@ -129,7 +127,7 @@ namespace alesph
           const double *Pa = va + 3;
           const double *Ga = grad + 9 * a;
           const double *xa = chi + 3 * a;
-          double        fa[3] = {0, 0, 0};
+          double        fa0 = 0, fa1 = 0, fa2 = 0;
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
                ++k)
             {
@@ -145,14 +143,8 @@ namespace alesph
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
               if (upwind)
                 {
-                  const double c[3] = {0.5 * (cab[0] - cba[0]),
-                                       0.5 * (cab[1] - cba[1]),
-                                       0.5 * (cab[2] - cba[2])};
-                  const double cn =
-                    std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-                  const double inv = 1. / cn;
-                  const double nv[3] = {c[0] * inv, c[1] * inv, c[2] * inv};
-                  const double s     = s0 * cn;
+                  const double *nv = normal + 3 * k;
+                  const double  s  = s0 * area[k];
                   const double dv[3] = {vb[0] - va[0],
                                         vb[1] - va[1],
                                         vb[2] - va[2]};
@@ -201,9 +193,9 @@ namespace alesph
                   const double d_ab = dv[0] * D[0] + dv[1] * D[1] + dv[2] * D[2];
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
-              fa[0] += f[0];
-              fa[1] += f[1];
-              fa[2] += f[2];
+              fa0 += f[0];
+              fa1 += f[1];
+              fa2 += f[2];
               if (b < n)
                 {
                   double *fb = force + 3 * b;
@@ -212,9 +204,9 @@ namespace alesph
                   fb[2] -= f[2];
                 }
             }
-          force[3 * a] += fa[0];
-          force[3 * a + 1] += fa[1];
-          force[3 * a + 2] += fa[2];
+          force[3 * a] += fa0;
+          force[3 * a + 1] += fa1;
+          force[3 * a + 2] += fa2;
         }
       return dissipation;
     }
