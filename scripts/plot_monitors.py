@@ -6,8 +6,8 @@
 
 Writes PREFIX_energy.png (kinetic, internal, total energy and the energy the
 upwinding dissipated), PREFIX_dissipation.png (rate (64)), PREFIX_momentum.png
-(linear and angular momentum) and PREFIX_probes.png (probe displacement and
-accumulated twist). With several files each curve is labelled, which makes
+(linear and angular momentum), PREFIX_probes.png (probe displacement and
+accumulated twist) and PREFIX_twist.png (accumulated twist alone). With several files each curve is labelled, which makes
 refinement and method comparisons one command.
 Uses only Debian's python3-matplotlib.
 """
@@ -84,11 +84,18 @@ def main():
     # momenta
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
     for name, d in runs:
-        for c in "xyz":
+        a0 = [d["angular_momentum_" + c][0] for c in "xyz"]
+        norm0 = sum(x * x for x in a0) ** 0.5
+        for i, c in enumerate("xyz"):
             axs[0].plot(d["time"], d["linear_momentum_" + c], label=lab(name, c))
-            axs[1].plot(d["time"], d["angular_momentum_" + c], label=lab(name, c))
+            if norm0 > 0:
+                drift = [(x - a0[i]) / norm0 for x in d["angular_momentum_" + c]]
+            else:
+                drift = d["angular_momentum_" + c]
+            axs[1].plot(d["time"], drift, label=lab(name, c))
     axs[0].set_ylabel("linear momentum [kg m/s]")
-    axs[1].set_ylabel("angular momentum [kg m^2/s]")
+    axs[1].set_ylabel("angular momentum change (A(t) - A(0)) / |A(0)|")
+    axs[1].set_yscale("symlog", linthresh=1e-15)
     for a in axs:
         a.set_xlabel("time [s]")
         a.grid(alpha=0.3)
@@ -116,6 +123,20 @@ def main():
         fig.suptitle(args.title)
         fig.tight_layout()
         fig.savefig(args.output + "_probes.png", dpi=120)
+
+        # accumulated twist alone, one panel per probe
+        fig, axs = plt.subplots(1, len(probes), figsize=(5 * len(probes), 4),
+                                squeeze=False)
+        for i, p in enumerate(probes):
+            for name, d in runs:
+                axs[0][i].plot(d["time"], d[f"probe_{p}_twist"], label=name)
+            axs[0][i].set_xlabel("time [s]")
+            axs[0][i].set_ylabel(f"accumulated twist at probe {p} [rad]")
+            axs[0][i].grid(alpha=0.3)
+            axs[0][i].legend(fontsize=8)
+        fig.suptitle(args.title)
+        fig.tight_layout()
+        fig.savefig(args.output + "_twist.png", dpi=120)
 
 
 if __name__ == "__main__":
