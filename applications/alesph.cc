@@ -10,8 +10,11 @@ main(int argc, char **argv)
   try
     {
       dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-      const std::vector<std::string> args(argv + 1, argv + argc);
-      return alesph::run_application(args, MPI_COMM_WORLD, std::cout, std::cerr);
+      const std::vector<std::string>           args(argv + 1, argv + argc);
+      return alesph::run_application(args,
+                                     MPI_COMM_WORLD,
+                                     std::cout,
+                                     std::cerr);
     }
   catch (const std::exception &e)
     {

@@ -20,10 +20,10 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const MPI_Comm                   comm = MPI_COMM_WORLD;
-  const std::string what  = argc > 1 ? argv[1] : "box";
-  const std::string size  = argc > 2 ? argv[2] : "47";
-  const unsigned    steps = argc > 3 ? std::stoi(argv[3]) : 20;
+  const MPI_Comm                   comm  = MPI_COMM_WORLD;
+  const std::string                what  = argc > 1 ? argv[1] : "box";
+  const std::string                size  = argc > 2 ? argv[2] : "47";
+  const unsigned                   steps = argc > 3 ? std::stoi(argv[3]) : 20;
 
   RunParameters prm;
   prm.write_vtu = false;
@@ -53,10 +53,10 @@ main(int argc, char **argv)
   for (unsigned int s = 0; s < steps; ++s)
     solver.step();
   MPI_Barrier(comm);
-  const auto   t3   = std::chrono::steady_clock::now();
-  const double wall = std::chrono::duration<double>(t3 - t2).count();
+  const auto   t3    = std::chrono::steady_clock::now();
+  const double wall  = std::chrono::duration<double>(t3 - t2).count();
   const double setup = std::chrono::duration<double>(t1 - t0).count();
-  const auto   np   = solver.graph().n_global;
+  const auto   np    = solver.graph().n_global;
   const auto   pairs = Utilities::MPI::sum(solver.graph().n_pairs(), comm);
   if (Utilities::MPI::this_mpi_process(comm) == 0)
     std::cout << what << " " << size << ","

@@ -39,7 +39,7 @@ namespace
   }
 
   void
-  bad_input(const std::string &             label,
+  bad_input(const std::string              &label,
             const std::vector<std::string> &args,
             const std::vector<std::string> &must_name)
   {
@@ -76,7 +76,9 @@ main(int argc, char **argv)
     f << "subsection B - Material\n  set Density = heavy\nend\n";
   }
   bad_input("unknown parameter in a file", {"unknown.prm"}, {"Yongs modulus"});
-  bad_input("ill-typed parameter in a file", {"illtyped.prm"}, {"Density", "heavy"});
+  bad_input("ill-typed parameter in a file",
+            {"illtyped.prm"},
+            {"Density", "heavy"});
   bad_input("missing file", {"no-such-file.prm"}, {"no-such-file.prm"});
   bad_input("unknown scene",
             {"--set", "A - Scene/Scene=pancake"},
@@ -97,7 +99,9 @@ main(int argc, char **argv)
             {"--set", "B - Material/Poisson's ratio=-1.2"},
             {"Poisson's ratio", "-1.2", "(-1, 0.5)"});
   bad_input("non-positive resolution",
-            {"--set", "A - Scene/Scene=box", "--set",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
              "E - Box/Particles per direction=0, 5, 5"},
             {"Particles per direction", "0, 5, 5"});
   bad_input("non-positive h/dx",
@@ -106,12 +110,14 @@ main(int argc, char **argv)
   bad_input("unknown parameter in --set",
             {"--set", "B - Material/Stiffness=3"},
             {"B - Material/Stiffness", "3"});
-  bad_input("malformed --set", {"--set", "CFL"}, {"CFL", "Subsection/Name=value"});
+  bad_input("malformed --set",
+            {"--set", "CFL"},
+            {"CFL", "Subsection/Name=value"});
   bad_input("unknown option", {"--fast"}, {"--fast"});
-  bad_input("bad velocity expression",
-            {"--set", "A - Scene/Scene=box", "--set",
-             "E - Box/Initial velocity=1; 2"},
-            {"Initial velocity", "1; 2"});
+  bad_input(
+    "bad velocity expression",
+    {"--set", "A - Scene/Scene=box", "--set", "E - Box/Initial velocity=1; 2"},
+    {"Initial velocity", "1; 2"});
   bad_input("projection with a clamped face",
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
@@ -120,17 +126,22 @@ main(int argc, char **argv)
   for (const std::string &tol : {"0.05", "1e30"})
     {
       fs::remove_all("unstable");
-      const Outcome r = run({"--set", "C - Discretisation/Stabilisation factor=0",
-                             "--set", "D - Time/CFL=1.5",
-                             "--set", "H - Stability/Energy growth tolerance=" + tol,
-                             "--set", "G - Output/Directory=unstable"});
+      const Outcome r = run({"--set",
+                             "C - Discretisation/Stabilisation factor=0",
+                             "--set",
+                             "D - Time/CFL=1.5",
+                             "--set",
+                             "H - Stability/Energy growth tolerance=" + tol,
+                             "--set",
+                             "G - Output/Directory=unstable"});
       std::ifstream pvd("unstable/solution.pvd");
       std::string   line, text;
       unsigned int  datasets = 0;
       while (std::getline(pvd, line))
         datasets += contains(line, "DataSet");
       const bool energy = contains(r.err, "total energy");
-      const bool where  = contains(r.err, "particle") && contains(r.err, "referential");
+      const bool where =
+        contains(r.err, "particle") && contains(r.err, "referential");
       deallog << "unstable run (energy tolerance " << tol
               << "): exit code 3: " << testing::yes_no(r.code == 3)
               << ", message says when: "
@@ -155,10 +166,10 @@ main(int argc, char **argv)
     deallog << "--help: exit code 0 and usage: "
             << testing::yes_no(h.code == 0 && contains(h.out, "Usage: alesph"))
             << "; --print-parameters documents units and defaults: "
-            << testing::yes_no(p.code == 0 &&
-                               contains(p.out, "set Young's modulus = 17e6") &&
-                               contains(p.out, "Young's modulus E [Pa]") &&
-                               contains(p.out, "every value\n# shown is the default"))
+            << testing::yes_no(
+                 p.code == 0 && contains(p.out, "set Young's modulus = 17e6") &&
+                 contains(p.out, "Young's modulus E [Pa]") &&
+                 contains(p.out, "every value\n# shown is the default"))
             << std::endl;
   }
 
@@ -190,10 +201,11 @@ main(int argc, char **argv)
             << std::endl;
     deallog << "default run: monitors.csv header: " << header << std::endl;
     deallog << "default run: writes parameters.prm, a .pvd series and VTU: "
-            << testing::yes_no(fs::exists("default-run/alesph-output/parameters.prm") &&
-                               fs::exists("default-run/alesph-output/solution.pvd") &&
-                               fs::exists("default-run/alesph-output/solution_0000.pvtu") &&
-                               fs::exists("default-run/alesph-output/solution_0000.000.vtu"))
+            << testing::yes_no(
+                 fs::exists("default-run/alesph-output/parameters.prm") &&
+                 fs::exists("default-run/alesph-output/solution.pvd") &&
+                 fs::exists("default-run/alesph-output/solution_0000.pvtu") &&
+                 fs::exists("default-run/alesph-output/solution_0000.000.vtu"))
             << std::endl;
   }
 }

@@ -35,8 +35,8 @@ main(int argc, char **argv)
           p_scale += solver.graph().volume[a] * prm.density *
                      std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         }
-      p_scale = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
-      const double A0 = m0.angular_momentum[2];
+      p_scale            = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
+      const double A0    = m0.angular_momentum[2];
       double       max_L = 0, max_dA = 0;
       while (solver.time() < prm.end_time * (1 - 1e-12))
         {
@@ -51,8 +51,8 @@ main(int argc, char **argv)
                                   std::abs(A0));
             }
         }
-      deallog << (projection ? "with" : "without")
-              << " projection, " << solver.n_steps() << " steps"
+      deallog << (projection ? "with" : "without") << " projection, "
+              << solver.n_steps() << " steps"
               << ": linear momentum at round-off (< 1e-14 sum |p|): "
               << testing::yes_no(max_L < 1e-14);
       if (projection)

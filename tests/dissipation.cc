@@ -14,11 +14,11 @@ namespace
 {
   struct Result
   {
-    double       min_rate  = 1e300;
-    double       gap       = 0;
-    double       lost      = 0;
-    double       twist     = 0;
-    unsigned int steps     = 0;
+    double       min_rate = 1e300;
+    double       gap      = 0;
+    double       lost     = 0;
+    double       twist    = 0;
+    unsigned int steps    = 0;
   };
 
   Result
@@ -60,13 +60,14 @@ main(int argc, char **argv)
           << testing::yes_no(r1.min_rate >= 0.) << std::endl;
   deallog << "energy balance E + D = E(0) within 5% at CFL 0.9: "
           << testing::yes_no(std::abs(r1.gap) < 0.05)
-          << ", within 1% at CFL 0.45: " << testing::yes_no(std::abs(r2.gap) < 0.01)
+          << ", within 1% at CFL 0.45: "
+          << testing::yes_no(std::abs(r2.gap) < 0.01)
           << ", error ratio >= 6 (third order in time): "
           << testing::yes_no(std::abs(r1.gap / r2.gap) >= 6.) << std::endl;
   deallog << "dissipated fraction of the initial energy: "
           << testing::rounded(r1.lost, 2)
-          << ", tip twist angle at probe A [rad]: " << testing::rounded(r1.twist, 2)
-          << std::endl;
+          << ", tip twist angle at probe A [rad]: "
+          << testing::rounded(r1.twist, 2) << std::endl;
 
   const Result r3 = run(0.9, "linear_limited");
   deallog << "limited linear reconstruction: dissipation rate >= 0 at every "

@@ -1,10 +1,10 @@
 // Neo-Hookean (85): P equals the finite-difference derivative of the energy,
 // P(I) = 0 and objectivity; SSP-RK3 (69) is third order on an ODE.
 
+#include <deal.II/base/mpi.h>
+
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/time/ssp_rk3.h>
-
-#include <deal.II/base/mpi.h>
 
 #include <random>
 
@@ -79,7 +79,7 @@ main(int argc, char **argv)
   for (unsigned int n : {10u, 20u, 40u, 80u})
     {
       const double dt = 2. / n;
-      double       y  = 1, t = 0;
+      double       y = 1, t = 0;
       for (unsigned int k = 0; k < n; ++k)
         {
           const double y0 = y;

@@ -24,21 +24,23 @@ main(int argc, char **argv)
   testing::initlog();
 
   const unsigned int n[3] = {9, 11, 8};
-  const Lattice lattice = Lattice::box(Point<3>(0, 0, 0), Point<3>(1, 1.3, 0.9), n);
-  const PairGraph    g  = build_sph_graph(lattice, SphGraphParameters(), comm);
-  const NeoHookean   m  = NeoHookean::from_young_poisson(1100., 17e6, 0.45);
+  const Lattice      lattice =
+    Lattice::box(Point<3>(0, 0, 0), Point<3>(1, 1.3, 0.9), n);
+  const PairGraph  g = build_sph_graph(lattice, SphGraphParameters(), comm);
+  const NeoHookean m = NeoHookean::from_young_poisson(1100., 17e6, 0.45);
 
   // a smooth deformation plus noise, and a random velocity
   LinearAlgebra::distributed::Vector<double> vp;
   g.reinit_vector(vp, 12);
-  std::mt19937                           gen(7 + Utilities::MPI::this_mpi_process(comm));
+  std::mt19937 gen(7 + Utilities::MPI::this_mpi_process(comm));
   std::uniform_real_distribution<double> u(-1., 1.);
   for (unsigned int a = 0; a < g.n_owned; ++a)
     {
       const double *X = &g.chi[3 * a];
       double        F[9];
       for (unsigned int i = 0; i < 9; ++i)
-        F[i] = (i % 4 == 0 ? 1. : 0.) + 0.1 * std::sin(X[i % 3] + i) + 0.02 * u(gen);
+        F[i] =
+          (i % 4 == 0 ? 1. : 0.) + 0.1 * std::sin(X[i % 3] + i) + 0.02 * u(gen);
       for (unsigned int i = 0; i < 3; ++i)
         vp.local_element(12 * a + i) = std::cos(2 * X[i]) + 0.3 * u(gen);
       m.stress(F, vp.begin() + 12 * a + 3);
@@ -55,11 +57,11 @@ main(int argc, char **argv)
                          Stabilisation::Reconstruction::linear,
                          Stabilisation::Reconstruction::linear_limited})
     {
-      const char *name = rec == Stabilisation::Reconstruction::constant ?
-                           "constant" :
-                           (rec == Stabilisation::Reconstruction::linear ?
-                              "linear" :
-                              "linear_limited");
+      const char *name =
+        rec == Stabilisation::Reconstruction::constant ?
+          "constant" :
+          (rec == Stabilisation::Reconstruction::linear ? "linear" :
+                                                          "linear_limited");
       Stabilisation stab;
       stab.reconstruction = rec;
       stab.rho            = m.rho;
@@ -67,9 +69,10 @@ main(int argc, char **argv)
       stab.c_s            = m.shear_wave_speed();
       for (const double factor : {0., 1.})
         {
-          stab.factor = factor;
+          stab.factor       = factor;
           const double diss = Utilities::MPI::sum(
-            pair_loops::internal_forces(g, vp.begin(), 12, grad.begin(), stab, force.data()),
+            pair_loops::internal_forces(
+              g, vp.begin(), 12, grad.begin(), stab, force.data()),
             comm);
           double sum[3] = {0, 0, 0}, abs_sum = 0, power = 0, stress_power = 0;
           for (unsigned int a = 0; a < g.n_owned; ++a)
@@ -81,8 +84,9 @@ main(int argc, char **argv)
                   abs_sum += std::abs(force[3 * a + i]);
                   power += v[i] * force[3 * a + i];
                 }
-              stress_power += g.volume[a] * tensor::ddot(vp.begin() + 12 * a + 3,
-                                                         grad.begin() + 9 * a);
+              stress_power +=
+                g.volume[a] *
+                tensor::ddot(vp.begin() + 12 * a + 3, grad.begin() + 9 * a);
             }
           for (auto &s : sum)
             s = Utilities::MPI::sum(s, comm);
@@ -92,16 +96,17 @@ main(int argc, char **argv)
           const double sum_norm =
             std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
           // power balance: sum v.T = -stress power - dissipation
-          const double imbalance = std::abs(power + stress_power + diss) /
-                                   std::abs(stress_power);
-          deallog << "reconstruction " << name << ", stabilisation factor "
-                  << factor << ": sum of internal forces zero to 1e-13 "
-                  << "(relative): " << testing::yes_no(sum_norm < 1e-13 * abs_sum)
-                  << ", power balance to 1e-12: "
-                  << testing::yes_no(imbalance < 1e-12)
-                  << ", dissipation (64) zero without upwinding, positive with: "
-                  << testing::yes_no(factor == 0. ? diss == 0. : diss > 0.)
-                  << std::endl;
+          const double imbalance =
+            std::abs(power + stress_power + diss) / std::abs(stress_power);
+          deallog
+            << "reconstruction " << name << ", stabilisation factor " << factor
+            << ": sum of internal forces zero to 1e-13 "
+            << "(relative): " << testing::yes_no(sum_norm < 1e-13 * abs_sum)
+            << ", power balance to 1e-12: "
+            << testing::yes_no(imbalance < 1e-12)
+            << ", dissipation (64) zero without upwinding, positive with: "
+            << testing::yes_no(factor == 0. ? diss == 0. : diss > 0.)
+            << std::endl;
         }
     }
 }

@@ -32,18 +32,19 @@ namespace
   {
     if (a.size() != b.size())
       return 1e300;
-    double d = 0;
+    double     d   = 0;
     const auto rel = [&](const double x, const double y, const double scale) {
       d = std::max(d, std::abs(x - y) / std::max(scale, 1e-300));
     };
     for (unsigned int k = 0; k < a.size(); ++k)
       {
-        const auto &x = a[k], &y = b[k];
+        const auto  &x = a[k], &y = b[k];
         const double e = std::max(std::abs(x.total_energy), 1e-300);
         rel(x.time, y.time, x.time + 1e-300);
         rel(x.kinetic_energy, y.kinetic_energy, e);
         rel(x.internal_energy, y.internal_energy, e);
-        rel(x.numerical_dissipation, y.numerical_dissipation,
+        rel(x.numerical_dissipation,
+            y.numerical_dissipation,
             std::abs(x.numerical_dissipation) + 1e-300);
         double A = 0, P = 0;
         for (unsigned int i = 0; i < 3; ++i)
@@ -78,9 +79,9 @@ main(int argc, char **argv)
 
   for (const auto &prm : {twisting, rotating})
     {
-      const auto parallel = run(prm, MPI_COMM_WORLD);
-      const auto serial   = run(prm, MPI_COMM_SELF);
-      const double d      = difference(parallel, serial);
+      const auto   parallel = run(prm, MPI_COMM_WORLD);
+      const auto   serial   = run(prm, MPI_COMM_SELF);
+      const double d        = difference(parallel, serial);
       deallog << prm.scene << ": " << serial.size() - 1
               << " steps, monitors on "
               << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)

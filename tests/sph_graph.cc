@@ -2,8 +2,8 @@
 // force search, and the corrected gradient exact for linear fields at
 // interior and boundary particles (DESIGN §4), on 1 and 2 ranks.
 
-#include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/base/tensor_ops.h>
+#include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/tl_pair_loops.h>
 
 #include "tests.h"
@@ -35,14 +35,13 @@ namespace
         const double e  = 1e-6 * h;
         const double fd = (k.value(r + e) - k.value(r - e)) / (2 * e);
         max_fd          = std::max(max_fd,
-                              std::abs(fd - k.derivative(r)) /
-                                std::abs(k.derivative(0.5 * h)));
+                          std::abs(fd - k.derivative(r)) /
+                            std::abs(k.derivative(0.5 * h)));
       }
     deallog << name << ": integral over R^3 equals 1 to 1e-10: "
             << testing::yes_no(std::abs(I - 1.) < 1e-10)
             << ", derivative matches finite differences to 1e-6: "
-            << testing::yes_no(max_fd < 1e-6)
-            << ", zero outside 2h: "
+            << testing::yes_no(max_fd < 1e-6) << ", zero outside 2h: "
             << testing::yes_no(k.value(2. * h) == 0. && k.value(3 * h) == 0.)
             << std::endl;
   }
@@ -57,14 +56,14 @@ namespace
         SphGraphParameters gp;
         gp.correction = corr;
         SphGraphDiagnostics diag;
-        const PairGraph     g = build_sph_graph(lattice, gp, comm, &diag);
+        const PairGraph     g       = build_sph_graph(lattice, gp, comm, &diag);
         const double        support = 2. * g.h;
 
         // neighbour lists against brute force over the whole lattice
         unsigned int mismatches = 0;
         for (unsigned int a = 0; a < g.n_owned; ++a)
           {
-            const auto &                  xa = lattice.position[g.lattice_id[a]];
+            const auto &xa = lattice.position[g.lattice_id[a]];
             std::vector<global_dof_index> brute;
             for (std::size_t b = 0; b < lattice.size(); ++b)
               if (b != g.lattice_id[a] &&
@@ -105,7 +104,7 @@ namespace
           corr == SphGraphParameters::Correction::mixed ?
             "mixed" :
             (corr == SphGraphParameters::Correction::gradient ? "gradient" :
-                                                                 "none");
+                                                                "none");
         deallog << name << ", correction " << cname << ": "
                 << "neighbour lists equal brute force for all " << checked
                 << " particles: " << testing::yes_no(mismatches == 0)
@@ -140,8 +139,8 @@ main(int argc, char **argv)
               MPI_COMM_WORLD);
 
   // volumes of the lattices sum to the body's volume
-  const auto   cyl = Lattice::cylinder(1., 2., 6, 9, false);
-  double       vol = 0;
+  const auto cyl = Lattice::cylinder(1., 2., 6, 9, false);
+  double     vol = 0;
   for (const double v : cyl.volume)
     vol += v;
   deallog << "cylinder particle volumes sum to pi R^2 H to 1e-12: "

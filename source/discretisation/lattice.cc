@@ -69,7 +69,7 @@ namespace alesph
             for (unsigned int c = 0; c < 3; ++c)
               {
                 // exact end points, no accumulated round-off
-                p[c] = (idx[c] == n[c] - 1) ? hi[c] : lo[c] + idx[c] * d[c];
+                p[c]     = (idx[c] == n[c] - 1) ? hi[c] : lo[c] + idx[c] * d[c];
                 double w = d[c];
                 if (idx[c] == 0)
                   {
@@ -98,16 +98,16 @@ namespace alesph
                     const bool         quarter)
   {
     Lattice l;
-    l.shape         = quarter ? Shape::quarter_cylinder : Shape::cylinder;
-    l.n_faces       = quarter ? 5 : 3;
-    const double dr = R / n_radial;
-    const double dz = H / (n_axial - 1);
-    l.dx            = std::max(dr, dz);
+    l.shape             = quarter ? Shape::quarter_cylinder : Shape::cylinder;
+    l.n_faces           = quarter ? 5 : 3;
+    const double dr     = R / n_radial;
+    const double dz     = H / (n_axial - 1);
+    l.dx                = std::max(dr, dz);
     const double sector = quarter ? 0.5 * M_PI : 2. * M_PI;
     for (unsigned int kz = 0; kz < n_axial; ++kz)
       {
-        const double z  = (kz == n_axial - 1) ? H : kz * dz;
-        double       wz = dz;
+        const double  z  = (kz == n_axial - 1) ? H : kz * dz;
+        double        wz = dz;
         std::uint32_t zf = 0;
         if (kz == 0)
           {
@@ -121,11 +121,11 @@ namespace alesph
           }
         for (unsigned int k = 0; k <= n_radial; ++k)
           {
-            const double r     = k * dr;
-            const double r_in  = std::max(0., r - 0.5 * dr);
-            const double r_out = std::min(R, r + 0.5 * dr);
-            const double area  = 0.5 * sector * (r_out * r_out - r_in * r_in);
-            std::uint32_t rf   = zf | ((k == n_radial) ? 1u : 0u);
+            const double  r     = k * dr;
+            const double  r_in  = std::max(0., r - 0.5 * dr);
+            const double  r_out = std::min(R, r + 0.5 * dr);
+            const double  area  = 0.5 * sector * (r_out * r_out - r_in * r_in);
+            std::uint32_t rf    = zf | ((k == n_radial) ? 1u : 0u);
             if (k == 0)
               {
                 Point<3> p(0, 0, z);
@@ -135,15 +135,13 @@ namespace alesph
                 continue;
               }
             const unsigned int m =
-              std::max(1u,
-                       static_cast<unsigned int>(
-                         std::lround(sector * k)));
+              std::max(1u, static_cast<unsigned int>(std::lround(sector * k)));
             const unsigned int n_points = quarter ? m + 1 : m;
             for (unsigned int q = 0; q < n_points; ++q)
               {
-                const double phi = sector * q / m;
-                double       w   = area / m;
-                std::uint32_t f  = rf;
+                const double  phi = sector * q / m;
+                double        w   = area / m;
+                std::uint32_t f   = rf;
                 if (quarter && q == 0)
                   {
                     w *= 0.5;

@@ -13,8 +13,8 @@ namespace alesph
     if (it != component_partitioners.end())
       return it->second;
 
-    const auto &owned = partitioner->locally_owned_range();
-    const auto &ghost = partitioner->ghost_indices();
+    const auto      &owned = partitioner->locally_owned_range();
+    const auto      &ghost = partitioner->ghost_indices();
     dealii::IndexSet owned_c(n_global * n_components);
     dealii::IndexSet ghost_c(n_global * n_components);
     if (owned.n_elements() > 0)
@@ -25,8 +25,10 @@ namespace alesph
       ghost_c.add_range(g * n_components, (g + 1) * n_components);
     owned_c.compress();
     ghost_c.compress();
-    auto p = std::make_shared<const dealii::Utilities::MPI::Partitioner>(
-      owned_c, ghost_c, comm);
+    auto p =
+      std::make_shared<const dealii::Utilities::MPI::Partitioner>(owned_c,
+                                                                  ghost_c,
+                                                                  comm);
     component_partitioners[n_components] = p;
     return p;
   }
@@ -65,7 +67,8 @@ namespace alesph
       full_row_start[a + 1] = full_row_start[a] + count[a];
     full_col.resize(full_row_start[n_owned]);
     full_c.resize(3 * full_col.size());
-    std::vector<unsigned int> fill(full_row_start.begin(), full_row_start.end() - 1);
+    std::vector<unsigned int> fill(full_row_start.begin(),
+                                   full_row_start.end() - 1);
     // rows are visited in increasing a, so the entries (b -> a) with a < b
     // land in row b before its own (b -> c > b) entries: columns ascend
     for (unsigned int a = 0; a < n_owned; ++a)
@@ -87,8 +90,9 @@ namespace alesph
   }
 
   void
-  PairGraph::reinit_vector(dealii::LinearAlgebra::distributed::Vector<double> &v,
-                           const unsigned int n_components) const
+  PairGraph::reinit_vector(
+    dealii::LinearAlgebra::distributed::Vector<double> &v,
+    const unsigned int                                  n_components) const
   {
     v.reinit(partitioner_for(n_components));
   }

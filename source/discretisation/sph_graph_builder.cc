@@ -41,7 +41,8 @@ namespace alesph
       std::size_t
       linear(const std::array<unsigned int, 3> &ijk) const
       {
-        return ijk[0] + std::size_t(n[0]) * (ijk[1] + std::size_t(n[1]) * ijk[2]);
+        return ijk[0] +
+               std::size_t(n[0]) * (ijk[1] + std::size_t(n[1]) * ijk[2]);
       }
     };
 
@@ -56,12 +57,12 @@ namespace alesph
   } // namespace
 
   PairGraph
-  build_sph_graph(const Lattice &           lattice,
+  build_sph_graph(const Lattice            &lattice,
                   const SphGraphParameters &parameters,
                   MPI_Comm                  comm,
-                  SphGraphDiagnostics *     diagnostics)
+                  SphGraphDiagnostics      *diagnostics)
   {
-    const double h       = parameters.h_over_dx * lattice.dx;
+    const double h = parameters.h_over_dx * lattice.dx;
     const Kernel kernel(parameters.kernel, h);
     const double support = kernel.support_radius();
 
@@ -78,15 +79,15 @@ namespace alesph
           lo[c] = std::min(lo[c], p[c]);
           hi[c] = std::max(hi[c], p[c]);
         }
-    const double margin = 0.25 * lattice.dx;
+    const double              margin = 0.25 * lattice.dx;
     std::vector<unsigned int> reps(3);
     for (unsigned int c = 0; c < 3; ++c)
       {
         lo[c] -= margin;
         hi[c] += margin;
         reps[c]       = std::max(1u,
-                           static_cast<unsigned int>(
-                             std::floor((hi[c] - lo[c]) / (support * 1.000001))));
+                           static_cast<unsigned int>(std::floor(
+                             (hi[c] - lo[c]) / (support * 1.000001))));
         grid.n[c]     = reps[c];
         grid.width[c] = (hi[c] - lo[c]) / reps[c];
       }
@@ -96,7 +97,8 @@ namespace alesph
     GridGenerator::subdivided_hyper_rectangle(tria, reps, lo, hi);
 
     // particle count per background cell: the weight of the partition
-    const std::size_t n_cells = static_cast<std::size_t>(reps[0]) * reps[1] * reps[2];
+    const std::size_t n_cells =
+      static_cast<std::size_t>(reps[0]) * reps[1] * reps[2];
     std::vector<unsigned int> count(n_cells, 0u);
     for (const auto &p : lattice.position)
       ++count[grid.linear(grid.cell_of(p))];
@@ -107,15 +109,16 @@ namespace alesph
       });
     tria.repartition();
 
-    std::unordered_map<std::size_t,
-                       parallel::distributed::Triangulation<3>::active_cell_iterator>
+    std::unordered_map<
+      std::size_t,
+      parallel::distributed::Triangulation<3>::active_cell_iterator>
       owned_cells;
     for (const auto &cell : tria.active_cell_iterators())
       if (cell->is_locally_owned())
         owned_cells[grid.linear(grid.cell_of(cell->center()))] = cell;
 
     // Step 2: insert the particles of owned cells.
-    MappingQ1<3>                 mapping;
+    MappingQ1<3>                  mapping;
     Particles::ParticleHandler<3> handler(tria, mapping, n_props);
     for (std::size_t i = 0; i < lattice.size(); ++i)
       {
@@ -130,8 +133,8 @@ namespace alesph
         const double props[n_props] = {lattice.volume[i],
                                        static_cast<double>(lattice.faces[i]),
                                        0.};
-        handler.insert_particle(p, ref, i, cell,
-                                ArrayView<const double>(props, n_props));
+        handler.insert_particle(
+          p, ref, i, cell, ArrayView<const double>(props, n_props));
       }
     handler.update_cached_numbers();
 
@@ -145,13 +148,14 @@ namespace alesph
     // number owned particles in cell order (locality), contiguous per rank
     global_dof_index offset = 0;
     {
-      const unsigned long long mine = graph.n_owned;
+      const unsigned long long mine   = graph.n_owned;
       unsigned long long       prefix = 0;
       MPI_Exscan(&mine, &prefix, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
       if (Utilities::MPI::this_mpi_process(comm) > 0)
         offset = prefix;
     }
-    std::unordered_map<global_dof_index, unsigned int> owned_local; // lattice id -> local
+    std::unordered_map<global_dof_index, unsigned int>
+      owned_local; // lattice id -> local
     {
       unsigned int local = 0;
       for (const auto &cell : tria.active_cell_iterators())
@@ -185,14 +189,15 @@ namespace alesph
       double           volume;
       std::uint32_t    faces;
     };
-    std::vector<std::vector<Candidate>> full(graph.n_owned);
+    std::vector<std::vector<Candidate>>   full(graph.n_owned);
     std::map<global_dof_index, Candidate> ghost_data;
     {
       unsigned int local = 0;
       for (const auto &cell : tria.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            std::set<parallel::distributed::Triangulation<3>::active_cell_iterator>
+            std::set<
+              parallel::distributed::Triangulation<3>::active_cell_iterator>
               patch;
             for (unsigned int v = 0; v < cell->n_vertices(); ++v)
               for (const auto &n : vertex_to_cells[cell->vertex_index(v)])
@@ -203,7 +208,7 @@ namespace alesph
               for (const auto &particle : handler.particles_in_cell(n))
                 {
                   Candidate c;
-                  c.global  = static_cast<global_dof_index>(
+                  c.global = static_cast<global_dof_index>(
                     std::llround(particle.get_properties()[prop_global]));
                   c.lattice = particle.get_id();
                   c.chi     = particle.get_location();
@@ -212,7 +217,8 @@ namespace alesph
                     particle.get_properties()[prop_faces]);
                   candidates.push_back(c);
                 }
-            for (unsigned int k = 0; k < handler.n_particles_in_cell(cell); ++k, ++local)
+            for (unsigned int k = 0; k < handler.n_particles_in_cell(cell);
+                 ++k, ++local)
               {
                 const Point<3> xa(graph.chi[3 * local],
                                   graph.chi[3 * local + 1],
@@ -283,7 +289,7 @@ namespace alesph
     // Step 4: corrections at owned particles. Per node: Shepard sum S,
     // G = sum_b Omega_b grad W_b, and L = M^{-T} with
     // M = sum_b Omega_b (chi_b - chi_a) (x) grad Wbar_b(chi_a).
-    const unsigned int nc = 13;
+    const unsigned int                         nc = 13;
     LinearAlgebra::distributed::Vector<double> corr;
     graph.reinit_vector(corr, nc);
     double *const cr = corr.begin();
@@ -293,8 +299,8 @@ namespace alesph
       parameters.correction != SphGraphParameters::Correction::none;
     for (unsigned int a = 0; a < graph.n_owned; ++a)
       {
-        const double *xa = &graph.chi[3 * a];
-        double        S  = graph.volume[a] * kernel.value(0.);
+        const double *xa   = &graph.chi[3 * a];
+        double        S    = graph.volume[a] * kernel.value(0.);
         double        G[3] = {0, 0, 0};
         for (const auto &c : full[a])
           {
@@ -337,7 +343,7 @@ namespace alesph
         double L[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         if (gradient)
           {
-            double Minv[9];
+            double       Minv[9];
             const double detM = tensor::invert(M, Minv);
             AssertThrow(std::abs(detM) > 1e-12,
                         ExcMessage("Singular gradient correction at particle " +
@@ -376,10 +382,10 @@ namespace alesph
                 d[i] = xa[i] - c.chi[i]; // chi_a - chi_b
                 r2 += d[i] * d[i];
               }
-            const double r    = std::sqrt(r2);
-            const double w    = kernel.value(r);
-            const double dw   = kernel.derivative(r) / r;
-            const double fac  = 2. * graph.volume[a] * graph.volume[b];
+            const double r   = std::sqrt(r2);
+            const double w   = kernel.value(r);
+            const double dw  = kernel.derivative(r) / r;
+            const double fac = 2. * graph.volume[a] * graph.volume[b];
             double       ga[3], gb[3]; // grad Wbar_b(chi_a), grad Wbar_a(chi_b)
             for (unsigned int i = 0; i < 3; ++i)
               {

@@ -13,8 +13,11 @@ namespace alesph
   namespace
   {
     const char *box_face_names[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-    const char *cyl_face_names[5] = {
-      "lateral", "bottom", "top", "symmetry x=0", "symmetry y=0"};
+    const char *cyl_face_names[5] = {"lateral",
+                                     "bottom",
+                                     "top",
+                                     "symmetry x",
+                                     "symmetry y"};
 
     void
     declare_face(ParameterHandler &prm, const std::string &name)
@@ -36,9 +39,9 @@ namespace alesph
     }
 
     void
-    parse_face(ParameterHandler &       prm,
-               const std::string &      section,
-               const std::string &      name,
+    parse_face(ParameterHandler        &prm,
+               const std::string       &section,
+               const std::string       &name,
                FaceConditionParameters &face)
     {
       prm.enter_subsection("Face " + name);
@@ -64,8 +67,8 @@ namespace alesph
     }
 
     void
-    require_one_of(const std::string &             name,
-                   const std::string &             value,
+    require_one_of(const std::string              &name,
+                   const std::string              &value,
                    const std::vector<std::string> &allowed)
     {
       for (const auto &a : allowed)
@@ -160,10 +163,11 @@ namespace alesph
                       Patterns::Anything(),
                       "total_lagrangian: the ALE system with W = 0 (paper §4.1 "
                       "with c = 0), unknowns p and F.");
-    prm.declare_entry("Kernel",
-                      "wendland_c2",
-                      Patterns::Anything(),
-                      "SPH kernel with support 2h: wendland_c2 | cubic_spline.");
+    prm.declare_entry(
+      "Kernel",
+      "wendland_c2",
+      Patterns::Anything(),
+      "SPH kernel with support 2h: wendland_c2 | cubic_spline.");
     prm.declare_entry("h over dx",
                       "1.3",
                       Patterns::Double(),
@@ -173,15 +177,16 @@ namespace alesph
                       Patterns::Anything(),
                       "Kernel correction: mixed (kernel + gradient, zero- and "
                       "first-order complete) | gradient | none.");
-    prm.declare_entry("Reconstruction",
-                      "linear",
-                      Patterns::Anything(),
-                      "Velocity jump fed to the upwind stabilisation (65)-(66): "
-                      "linear (linear reconstruction of v at the pair midpoint, "
-                      "as in the paper's ref. [44]) | linear_limited (the same, "
-                      "limited pair by pair so that every pair dissipates, "
-                      "(64) >= 0 by construction, at the price of more "
-                      "dissipation) | constant (first order, v_b - v_a).");
+    prm.declare_entry(
+      "Reconstruction",
+      "linear",
+      Patterns::Anything(),
+      "Velocity jump fed to the upwind stabilisation (65)-(66): "
+      "linear (linear reconstruction of v at the pair midpoint, "
+      "as in the paper's ref. [44]) | linear_limited (the same, "
+      "limited pair by pair so that every pair dissipates, "
+      "(64) >= 0 by construction, at the price of more "
+      "dissipation) | constant (first order, v_b - v_a).");
     prm.declare_entry("Stabilisation factor",
                       "1",
                       Patterns::Double(),
@@ -190,7 +195,10 @@ namespace alesph
     prm.leave_subsection();
 
     prm.enter_subsection("D - Time");
-    prm.declare_entry("End time", "0.1", Patterns::Double(), "Final time [s], > 0.");
+    prm.declare_entry("End time",
+                      "0.1",
+                      Patterns::Double(),
+                      "Final time [s], > 0.");
     prm.declare_entry("CFL",
                       "0.9",
                       Patterns::Double(),
@@ -222,23 +230,30 @@ namespace alesph
                       "5, 25, 5",
                       Patterns::List(Patterns::Integer(2), 3, 3),
                       "Particles along x, y, z (a vertex lattice, >= 2 each).");
-    prm.declare_entry("Initial velocity",
-                      "0; 0; 0",
-                      Patterns::Anything(),
-                      "Initial velocity [m/s] of the box and cylinder scenes: "
-                      "three muParser expressions in x, y, z separated by ';'.");
+    prm.declare_entry(
+      "Initial velocity",
+      "0; 0; 0",
+      Patterns::Anything(),
+      "Initial velocity [m/s] of the box and cylinder scenes: "
+      "three muParser expressions in x, y, z separated by ';'.");
     for (const auto *f : box_face_names)
       declare_face(prm, f);
     prm.leave_subsection();
 
     prm.enter_subsection("F - Cylinder");
     prm.declare_entry("Radius", "0.0032", Patterns::Double(), "Radius [m].");
-    prm.declare_entry("Height", "0.0324", Patterns::Double(), "Height [m], axis along z from z = 0.");
+    prm.declare_entry("Height",
+                      "0.0324",
+                      Patterns::Double(),
+                      "Height [m], axis along z from z = 0.");
     prm.declare_entry("Radial particles",
                       "4",
                       Patterns::Integer(1),
                       "Rings from the axis to the surface.");
-    prm.declare_entry("Axial particles", "21", Patterns::Integer(2), "Layers along the axis.");
+    prm.declare_entry("Axial particles",
+                      "21",
+                      Patterns::Integer(2),
+                      "Layers along the axis.");
     prm.declare_entry("Quarter",
                       "true",
                       Patterns::Bool(),
@@ -264,10 +279,12 @@ namespace alesph
                       "1",
                       Patterns::Integer(1),
                       "Steps between rows of monitors.csv.");
-    prm.declare_entry("Progress interval",
-                      "2",
-                      Patterns::Double(),
-                      "Wall-clock seconds between progress lines [s]; 0 = every step.");
+    prm.declare_entry(
+      "Progress interval",
+      "2",
+      Patterns::Double(),
+      "Wall-clock seconds between progress lines [s] (a line is also printed "
+      "at every tenth of the end time); 0 = every step.");
     prm.leave_subsection();
 
     prm.enter_subsection("H - Stability");
@@ -345,7 +362,9 @@ namespace alesph
     prm.leave_subsection();
     require_positive("D - Time/End time", end_time);
     if (!(cfl > 0. && cfl <= 1.5))
-      throw InputError("D - Time/CFL", std::to_string(cfl), "a number in (0, 1.5]");
+      throw InputError("D - Time/CFL",
+                       std::to_string(cfl),
+                       "a number in (0, 1.5]");
 
     prm.enter_subsection("E - Box");
     box_lower = parse_point("E - Box/Lower corner", prm.get("Lower corner"));
@@ -399,13 +418,14 @@ namespace alesph
   }
 
   void
-  set_parameter_from_string(ParameterHandler &prm, const std::string &assignment)
+  set_parameter_from_string(ParameterHandler  &prm,
+                            const std::string &assignment)
   {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos)
       throw InputError("--set", assignment, "\"Subsection/Name=value\"");
-    const std::string path  = assignment.substr(0, eq);
-    const std::string value = assignment.substr(eq + 1);
+    const std::string        path  = assignment.substr(0, eq);
+    const std::string        value = assignment.substr(eq + 1);
     std::vector<std::string> parts;
     {
       std::string::size_type start = 0, slash;
@@ -426,13 +446,18 @@ namespace alesph
       {
         for (unsigned int i = 0; i + 1 < parts.size(); ++i)
           prm.leave_subsection();
-        throw InputError(path, value, "a declared parameter (see --print-parameters)");
+        throw InputError(path,
+                         value,
+                         "a declared parameter (see --print-parameters)");
       }
     catch (const ExceptionBase &e)
       {
         for (unsigned int i = 0; i + 1 < parts.size(); ++i)
           prm.leave_subsection();
-        throw InputError(path, value, "a value matching the parameter's pattern (see --print-parameters)");
+        throw InputError(
+          path,
+          value,
+          "a value matching the parameter's pattern (see --print-parameters)");
       }
     for (unsigned int i = 0; i + 1 < parts.size(); ++i)
       prm.leave_subsection();

@@ -54,10 +54,10 @@ namespace alesph
     }
 
     std::vector<FaceCondition>
-    make_faces(const std::string &                         section,
-               const std::vector<std::string> &            names,
-               const FaceConditionParameters *             params,
-               const unsigned int                          n)
+    make_faces(const std::string              &section,
+               const std::vector<std::string> &names,
+               const FaceConditionParameters  *params,
+               const unsigned int              n)
     {
       std::vector<FaceCondition> faces(n);
       for (unsigned int f = 0; f < n; ++f)
@@ -81,8 +81,8 @@ namespace alesph
 
     Probe
     probe(const std::string &name,
-          const Point<3> &   p,
-          const Point<3> &   axis_point,
+          const Point<3>    &p,
+          const Point<3>    &axis_point,
           const unsigned int axis)
     {
       Probe pr;
@@ -106,14 +106,14 @@ namespace alesph
         // omega = [0, Omega_0 sin(pi Y / (2 L)), 0], L = 6 m. (The printed
         // (90) shows only the angular velocity; this is the standard set-up
         // of the authors' codes, see shared/reference.)
-        const auto n   = RunParameters::column_particles(prm.resolution);
-        s.lattice      = Lattice::box(Point<3>(-0.5, 0., -0.5),
+        const auto n = RunParameters::column_particles(prm.resolution);
+        s.lattice    = Lattice::box(Point<3>(-0.5, 0., -0.5),
                                  Point<3>(0.5, 6., 0.5),
                                  n.data());
         s.faces.assign(6, FaceCondition());
-        s.faces[2].type  = FaceCondition::Type::clamped;
-        const double w0  = prm.omega0;
-        const double L   = 6.;
+        s.faces[2].type    = FaceCondition::Type::clamped;
+        const double w0    = prm.omega0;
+        const double L     = 6.;
         s.initial_velocity = [w0, L](const Point<3> &X) {
           const double w = w0 * std::sin(M_PI * X[1] / (2. * L));
           // [0, w, 0] x [X, Y, Z] = [w Z, 0, -w X]
@@ -146,14 +146,13 @@ namespace alesph
       }
     else if (prm.scene == "box")
       {
-        s.lattice = Lattice::box(prm.box_lower,
-                                 prm.box_upper,
-                                 prm.box_particles.data());
-        s.faces   = make_faces("E - Box",
+        s.lattice =
+          Lattice::box(prm.box_lower, prm.box_upper, prm.box_particles.data());
+        s.faces            = make_faces("E - Box",
                              {"x-", "x+", "y-", "y+", "z-", "z+"},
                              prm.box_faces.data(),
                              6);
-        auto v0 = parse_vector_function("E - Box/Initial velocity",
+        auto v0            = parse_vector_function("E - Box/Initial velocity",
                                         prm.initial_velocity,
                                         false);
         s.initial_velocity = [v0](const Point<3> &X) {
@@ -170,22 +169,20 @@ namespace alesph
                                       prm.cyl_radial,
                                       prm.cyl_axial,
                                       prm.cyl_quarter);
-        s.faces   = make_faces("F - Cylinder",
-                             {"lateral", "bottom", "top", "symmetry x=0",
-                              "symmetry y=0"},
-                             prm.cyl_faces.data(),
-                             prm.cyl_quarter ? 5 : 3);
-        auto v0 = parse_vector_function("E - Box/Initial velocity",
+        s.faces =
+          make_faces("F - Cylinder",
+                     {"lateral", "bottom", "top", "symmetry x", "symmetry y"},
+                     prm.cyl_faces.data(),
+                     prm.cyl_quarter ? 5 : 3);
+        auto v0            = parse_vector_function("E - Box/Initial velocity",
                                         prm.initial_velocity,
                                         false);
         s.initial_velocity = [v0](const Point<3> &X) {
           return Tensor<1, 3>(
             {v0->value(X, 0), v0->value(X, 1), v0->value(X, 2)});
         };
-        s.probes.push_back(probe("top",
-                                 Point<3>(0, 0, prm.cyl_height),
-                                 Point<3>(0, 0, 0),
-                                 2));
+        s.probes.push_back(
+          probe("top", Point<3>(0, 0, prm.cyl_height), Point<3>(0, 0, 0), 2));
         s.probes.push_back(
           probe("foot", Point<3>(prm.cyl_radius, 0, 0), Point<3>(0, 0, 0), 2));
       }

@@ -27,9 +27,11 @@ namespace alesph
       "  alesph prm/rotating_column.prm --set \"A - Scene/Resolution=M3\"\n"
       "\n"
       "Options:\n"
-      "  --set \"Sub/Name=value\"  override one parameter (repeatable; applied\n"
+      "  --set \"Sub/Name=value\"  override one parameter (repeatable; "
+      "applied\n"
       "                          after FILE.prm)\n"
-      "  --print-parameters      print every parameter with its documentation,\n"
+      "  --print-parameters      print every parameter with its "
+      "documentation,\n"
       "                          unit and default, then exit\n"
       "  --help                  this text\n"
       "\n"
@@ -43,9 +45,8 @@ namespace alesph
       const std::string what = e.what();
       const std::string key  = "Additional information:";
       auto              pos  = what.find(key);
-      std::string       msg  = (pos == std::string::npos) ?
-                                 what :
-                                 what.substr(pos + key.size());
+      std::string       msg =
+        (pos == std::string::npos) ? what : what.substr(pos + key.size());
       const auto end = msg.find("Stacktrace:");
       if (end != std::string::npos)
         msg = msg.substr(0, end);
@@ -71,10 +72,10 @@ namespace alesph
   int
   run_application(const std::vector<std::string> &args,
                   MPI_Comm                        comm,
-                  std::ostream &                  out,
-                  std::ostream &                  err)
+                  std::ostream                   &out,
+                  std::ostream                   &err)
   {
-    const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const bool               root = Utilities::MPI::this_mpi_process(comm) == 0;
     std::string              file;
     std::vector<std::string> sets;
     bool                     print_parameters = false;
@@ -94,7 +95,8 @@ namespace alesph
             if (i + 1 >= args.size())
               {
                 if (root)
-                  err << "Error: --set needs an argument \"Subsection/Name=value\".\n";
+                  err << "Error: --set needs an argument "
+                         "\"Subsection/Name=value\".\n";
                 return 2;
               }
             sets.push_back(args[++i]);

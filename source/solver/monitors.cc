@@ -5,7 +5,7 @@
 namespace alesph
 {
   void
-  MonitorWriter::open(const std::string &             filename,
+  MonitorWriter::open(const std::string              &filename,
                       const std::vector<std::string> &probe_names)
   {
     file = std::fopen(filename.c_str(), "w");

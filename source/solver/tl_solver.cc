@@ -71,18 +71,20 @@ namespace alesph
 
   TotalLagrangianSolver::TotalLagrangianSolver(const RunParameters &parameters,
                                                MPI_Comm             comm,
-                                               std::ostream &       log)
-    : prm(parameters)
-    , comm(comm)
-    , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
-    , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
-  {}
+                                               std::ostream        &log)
+      : prm(parameters)
+      , comm(comm)
+      , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
+      , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
+  {
+  }
 
   void
   TotalLagrangianSolver::setup()
   {
     TimerOutput::Scope scope(computing_timer, "setup");
-    material = NeoHookean::from_young_poisson(prm.density, prm.young, prm.poisson);
+    material =
+      NeoHookean::from_young_poisson(prm.density, prm.young, prm.poisson);
     the_scene = make_scene(prm);
     if (prm.projection && the_scene.has_essential_conditions())
       throw InputError("D - Time/Angular momentum projection",
@@ -92,14 +94,14 @@ namespace alesph
     closed_system = !the_scene.has_prescribed_velocity();
 
     SphGraphParameters gp;
-    gp.kernel    = Kernel::parse(prm.kernel);
-    gp.h_over_dx = prm.h_over_dx;
-    gp.correction =
-      prm.correction == "mixed" ?
-        SphGraphParameters::Correction::mixed :
-        (prm.correction == "gradient" ? SphGraphParameters::Correction::gradient :
-                                        SphGraphParameters::Correction::none);
-    pair_graph = build_sph_graph(the_scene.lattice, gp, comm);
+    gp.kernel     = Kernel::parse(prm.kernel);
+    gp.h_over_dx  = prm.h_over_dx;
+    gp.correction = prm.correction == "mixed" ?
+                      SphGraphParameters::Correction::mixed :
+                      (prm.correction == "gradient" ?
+                         SphGraphParameters::Correction::gradient :
+                         SphGraphParameters::Correction::none);
+    pair_graph    = build_sph_graph(the_scene.lattice, gp, comm);
 
     stabilisation.rho    = material.rho;
     stabilisation.c_p    = material.pressure_wave_speed();
@@ -108,8 +110,9 @@ namespace alesph
     stabilisation.reconstruction =
       prm.reconstruction == "linear_limited" ?
         Stabilisation::Reconstruction::linear_limited :
-        (prm.reconstruction == "linear" ? Stabilisation::Reconstruction::linear :
-                                          Stabilisation::Reconstruction::constant);
+        (prm.reconstruction == "linear" ?
+           Stabilisation::Reconstruction::linear :
+           Stabilisation::Reconstruction::constant);
 
     const unsigned int n = pair_graph.n_owned;
     pair_graph.reinit_vector(vpx, stride);
@@ -118,14 +121,14 @@ namespace alesph
     F.assign(9 * n, 0.);
     J.assign(n, 1.);
     force.assign(3 * n, 0.);
-    p0 = p;
-    F0 = F;
-    x0 = p;
+    p0  = p;
+    F0  = F;
+    x0  = p;
     v_n = v_1 = v_2 = p;
-    double *s = vpx.begin();
+    double *s       = vpx.begin();
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double *chi = &pair_graph.chi[3 * a];
+        const double  *chi = &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         const auto     v0 = the_scene.initial_velocity(X);
         for (unsigned int i = 0; i < 3; ++i)
@@ -163,7 +166,7 @@ namespace alesph
                 arg  = a;
               }
           }
-        const double gbest = Utilities::MPI::min(best, comm);
+        const double       gbest = Utilities::MPI::min(best, comm);
         const unsigned int owner =
           Utilities::MPI::min(best == gbest ? rank : 1u << 30, comm);
         if (owner == rank)
@@ -172,10 +175,9 @@ namespace alesph
     track_probes();
     initial_energy = compute_monitors().total_energy;
 
-    pout << "alesph: scene " << the_scene.name << ", "
-         << pair_graph.n_global << " particles on "
-         << Utilities::MPI::n_mpi_processes(comm) << " rank(s), "
-         << Utilities::MPI::sum(pair_graph.n_pairs(), comm)
+    pout << "alesph: scene " << the_scene.name << ", " << pair_graph.n_global
+         << " particles on " << Utilities::MPI::n_mpi_processes(comm)
+         << " rank(s), " << Utilities::MPI::sum(pair_graph.n_pairs(), comm)
          << " stored pairs, h = " << pair_graph.h << " m" << std::endl;
   }
 
@@ -183,15 +185,15 @@ namespace alesph
   TotalLagrangianSolver::apply_boundary_conditions(const double time)
   {
     const unsigned int n     = pair_graph.n_owned;
-    double *           s     = vpx.begin();
-    const auto &       faces = the_scene.faces;
+    double            *s     = vpx.begin();
+    const auto        &faces = the_scene.faces;
     for (unsigned int a = 0; a < n; ++a)
       {
         const std::uint32_t mask = pair_graph.faces[a];
         if (mask == 0)
           continue;
-        double *      v   = s + stride * a;
-        const double *chi = &pair_graph.chi[3 * a];
+        double        *v   = s + stride * a;
+        const double  *chi = &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         bool           clamp = false;
         for (unsigned int f = 0; f < faces.size(); ++f)
@@ -208,7 +210,8 @@ namespace alesph
               if (faces[f].type == FaceCondition::Type::roller)
                 {
                   const auto   nrm = the_scene.lattice.normal(f, X);
-                  const double vn  = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+                  const double vn =
+                    v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
                   for (unsigned int i = 0; i < 3; ++i)
                     v[i] -= vn * nrm[i];
                 }
@@ -224,9 +227,9 @@ namespace alesph
   TotalLagrangianSolver::compute_time_step()
   {
     vpx.update_ghost_values();
-    const double *     s   = vpx.begin();
-    const unsigned int n   = pair_graph.n_owned;
-    double             h2  = std::numeric_limits<double>::max();
+    const double      *s  = vpx.begin();
+    const unsigned int n  = pair_graph.n_owned;
+    double             h2 = std::numeric_limits<double>::max();
     for (unsigned int a = 0; a < n; ++a)
       {
         const double *xa = s + stride * a + 12;
@@ -237,7 +240,7 @@ namespace alesph
             const double *xb = s + stride * pair_graph.col[k] + 12;
             const double  d0 = xb[0] - xa[0], d1 = xb[1] - xa[1],
                          d2 = xb[2] - xa[2];
-            h2 = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
+            h2              = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
           }
       }
     const double h_min = std::sqrt(Utilities::MPI::min(h2, comm));
@@ -257,8 +260,12 @@ namespace alesph
       grad_v.update_ghost_values();
     }
     TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-    stage_dissipation[stage] = pair_loops::internal_forces(
-      pair_graph, vpx.begin(), stride, grad_v.begin(), stabilisation, force.data());
+    stage_dissipation[stage] = pair_loops::internal_forces(pair_graph,
+                                                           vpx.begin(),
+                                                           stride,
+                                                           grad_v.begin(),
+                                                           stabilisation,
+                                                           force.data());
   }
 
   void
@@ -277,7 +284,7 @@ namespace alesph
     // Stage positions of (75): they make the angular momentum of a free body
     // after the whole SSP-RK3 step exactly that before it (derivation in
     // doc/architecture.md).
-    const unsigned int n = pair_graph.n_owned;
+    const unsigned int  n = pair_graph.n_owned;
     std::vector<double> X(3 * n);
     for (unsigned int i = 0; i < 3 * n; ++i)
       {
@@ -344,7 +351,7 @@ namespace alesph
   TotalLagrangianSolver::update_derived(const unsigned int)
   {
     const unsigned int n   = pair_graph.n_owned;
-    double *           s   = vpx.begin();
+    double            *s   = vpx.begin();
     const double       rho = material.rho;
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int i = 0; i < 3; ++i)
@@ -369,7 +376,7 @@ namespace alesph
     if (t + dt > prm.end_time)
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     const unsigned int n = pair_graph.n_owned;
-    double *           s = vpx.begin();
+    double            *s = vpx.begin();
     p0                   = p;
     F0                   = F;
     for (unsigned int a = 0; a < n; ++a)
@@ -394,8 +401,8 @@ namespace alesph
           project_angular_momentum(stage, dt);
 
         TimerOutput::Scope scope(computing_timer, "update");
-        const double  ac = SspRk3::a[stage], bc = SspRk3::b[stage];
-        const double *g  = grad_v.begin();
+        const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
+        const double      *g = grad_v.begin();
         for (unsigned int a = 0; a < n; ++a)
           {
             const double inv_vol = dt / pair_graph.volume[a];
@@ -407,8 +414,8 @@ namespace alesph
                 x = ac * x0[3 * a + i] + bc * (x + dt * s[stride * a + i]);
               }
             for (unsigned int i = 0; i < 9; ++i)
-              F[9 * a + i] = ac * F0[9 * a + i] +
-                             bc * (F[9 * a + i] + dt * g[9 * a + i]);
+              F[9 * a + i] =
+                ac * F0[9 * a + i] + bc * (F[9 * a + i] + dt * g[9 * a + i]);
           }
         t = t_start + SspRk3::c[stage] * dt;
         update_derived(stage);
@@ -442,7 +449,7 @@ namespace alesph
   TotalLagrangianSolver::check_state(const char *)
   {
     const unsigned int n = pair_graph.n_owned;
-    const double *     s = vpx.begin();
+    const double      *s = vpx.begin();
     std::string        local;
     for (unsigned int a = 0; a < n && local.empty(); ++a)
       {
@@ -453,7 +460,8 @@ namespace alesph
         if (!finite)
           what = "a value that is not a number (NaN or inf) in v, P or x";
         else if (!(J[a] > 0.))
-          what = "J = det F = " + std::to_string(J[a]) + " <= 0 (inverted particle)";
+          what =
+            "J = det F = " + std::to_string(J[a]) + " <= 0 (inverted particle)";
         if (!what.empty())
           {
             std::ostringstream m;
@@ -488,14 +496,16 @@ namespace alesph
                     amax = a;
                   }
               }
-            const double gmax = Utilities::MPI::max(vmax, comm);
+            const double       gmax = Utilities::MPI::max(vmax, comm);
             const unsigned int owner =
-              Utilities::MPI::min(vmax == gmax && n > 0 ? rank : (1u << 30), comm);
+              Utilities::MPI::min(vmax == gmax && n > 0 ? rank : (1u << 30),
+                                  comm);
             std::ostringstream where;
             if (owner == rank)
-              where << "; the fastest particle is " << pair_graph.lattice_id[amax]
-                    << " (referential " << format_point(&pair_graph.chi[3 * amax])
-                    << ", current " << format_point(s + stride * amax + 12)
+              where << "; the fastest particle is "
+                    << pair_graph.lattice_id[amax] << " (referential "
+                    << format_point(&pair_graph.chi[3 * amax]) << ", current "
+                    << format_point(s + stride * amax + 12)
                     << ") with |v| = " << std::sqrt(vmax) << " m/s";
             const std::string where_text =
               Utilities::MPI::broadcast(comm, where.str(), owner);
@@ -541,7 +551,7 @@ namespace alesph
       {
         if (probe_local[q] < 0)
           continue;
-        const auto &  pr = the_scene.probes[q];
+        const auto   &pr = the_scene.probes[q];
         const double *x  = s + stride * probe_local[q] + 12;
         double        r[3];
         for (unsigned int i = 0; i < 3; ++i)
@@ -571,14 +581,14 @@ namespace alesph
   TotalLagrangianSolver::compute_monitors() const
   {
     Monitors           m;
-    const unsigned int n = pair_graph.n_owned;
-    const double *     s = vpx.begin();
+    const unsigned int n       = pair_graph.n_owned;
+    const double      *s       = vpx.begin();
     double             sums[8] = {};
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double  w = pair_graph.volume[a];
-        const double *v = s + stride * a;
-        const double *x = s + stride * a + 12;
+        const double  w  = pair_graph.volume[a];
+        const double *v  = s + stride * a;
+        const double *x  = s + stride * a + 12;
         const double *pa = &p[3 * a];
         sums[0] += 0.5 * w * (pa[0] * v[0] + pa[1] * v[1] + pa[2] * v[2]);
         sums[1] += w * material.energy(&F[9 * a]);
@@ -606,13 +616,13 @@ namespace alesph
       Utilities::MPI::sum(ArrayView<const double>(pr.data(), pr.size()),
                           comm,
                           ArrayView<double>(pr.data(), pr.size()));
-    m.time                  = t;
-    m.step                  = step_number;
-    m.dt                    = dt_last;
-    m.kinetic_energy        = sums[0];
-    m.internal_energy       = sums[1];
-    m.total_energy          = sums[0] + sums[1];
-    m.numerical_dissipation = dissipation_rate;
+    m.time                              = t;
+    m.step                              = step_number;
+    m.dt                                = dt_last;
+    m.kinetic_energy                    = sums[0];
+    m.internal_energy                   = sums[1];
+    m.total_energy                      = sums[0] + sums[1];
+    m.numerical_dissipation             = dissipation_rate;
     m.accumulated_numerical_dissipation = dissipation_accumulated;
     for (unsigned int i = 0; i < 3; ++i)
       {
@@ -628,7 +638,7 @@ namespace alesph
   {
     TimerOutput::Scope scope(computing_timer, "output");
     const unsigned int n    = pair_graph.n_owned;
-    const double *     s    = vpx.begin();
+    const double      *s    = vpx.begin();
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     const unsigned int size = Utilities::MPI::n_mpi_processes(comm);
 
@@ -642,19 +652,24 @@ namespace alesph
                                             "von_mises_stress",
                                             "J",
                                             "particle_id"};
-    std::vector<std::tuple<unsigned int,
-                           unsigned int,
-                           std::string,
-                           DataComponentInterpretation::DataComponentInterpretation>>
-      vectors = {{0, 2, "displacement",
+    std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>
+      vectors = {{0,
+                  2,
+                  "displacement",
                   DataComponentInterpretation::component_is_part_of_vector},
-                 {3, 5, "velocity",
+                 {3,
+                  5,
+                  "velocity",
                   DataComponentInterpretation::component_is_part_of_vector}};
 
     std::vector<DataOutBase::Patch<0, 3>> patches(n);
     for (unsigned int a = 0; a < n; ++a)
       {
-        auto &        patch = patches[a];
+        auto         &patch = patches[a];
         const double *x     = s + stride * a + 12;
         const double *v     = s + stride * a;
         const double *P     = s + stride * a + 3;
@@ -706,7 +721,8 @@ namespace alesph
       {
         std::vector<std::string> pieces;
         for (unsigned int r = 0; r < size; ++r)
-          pieces.push_back(base + "." + Utilities::int_to_string(r, 3) + ".vtu");
+          pieces.push_back(base + "." + Utilities::int_to_string(r, 3) +
+                           ".vtu");
         std::ofstream pvtu(prm.output_directory + "/" + base + ".pvtu");
         DataOutBase::write_pvtu_record(pvtu, pieces, names, vectors, flags);
         pvd_records.emplace_back(t, base + ".pvtu");
@@ -739,6 +755,7 @@ namespace alesph
     const auto   wall_start  = std::chrono::steady_clock::now();
     auto         last_report = wall_start;
     double       next_output = prm.output_interval;
+    double       next_report = 0.1 * prm.end_time;
     bool         wrote_last  = true;
     const double eps         = 1e-12 * prm.end_time;
     while (t < prm.end_time - eps &&
@@ -757,12 +774,16 @@ namespace alesph
             while (next_output <= t + eps)
               next_output += prm.output_interval;
           }
-        const auto   now  = std::chrono::steady_clock::now();
-        const double wall = std::chrono::duration<double>(now - wall_start).count();
+        const auto   now = std::chrono::steady_clock::now();
+        const double wall =
+          std::chrono::duration<double>(now - wall_start).count();
         if (std::chrono::duration<double>(now - last_report).count() >=
-            prm.progress_interval)
+              prm.progress_interval ||
+            t >= next_report - eps)
           {
             last_report = now;
+            while (next_report <= t + eps)
+              next_report += 0.1 * prm.end_time;
             const double eta = wall * (prm.end_time - t) / std::max(t, 1e-300);
             pout << "  t = " << std::setw(11) << std::scientific
                  << std::setprecision(4) << t << " s  step " << std::setw(7)
@@ -779,9 +800,8 @@ namespace alesph
     const double wall = std::chrono::duration<double>(
                           std::chrono::steady_clock::now() - wall_start)
                           .count();
-    pout << "alesph: reached t = " << t << " s in " << step_number
-         << " steps, " << wall << " s wall; output in "
-         << prm.output_directory << std::endl;
+    pout << "alesph: reached t = " << t << " s in " << step_number << " steps, "
+         << wall << " s wall; output in " << prm.output_directory << std::endl;
     computing_timer.print_summary();
   }
 } // namespace alesph

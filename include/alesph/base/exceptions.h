@@ -16,11 +16,12 @@ namespace alesph
     InputError(const std::string &parameter,
                const std::string &value,
                const std::string &allowed)
-      : std::runtime_error("Invalid input: parameter '" + parameter +
-                           "' has value '" + value + "'; allowed: " + allowed)
-      , parameter(parameter)
-      , value(value)
-    {}
+        : std::runtime_error("Invalid input: parameter '" + parameter +
+                             "' has value '" + value + "'; allowed: " + allowed)
+        , parameter(parameter)
+        , value(value)
+    {
+    }
 
     std::string parameter;
     std::string value;
@@ -35,7 +36,8 @@ namespace alesph
   {
   public:
     explicit InstabilityError(const std::string &what)
-      : std::runtime_error(what)
-    {}
+        : std::runtime_error(what)
+    {
+    }
   };
 } // namespace alesph

@@ -46,8 +46,8 @@ namespace alesph
     {
       for (unsigned int i = 0; i < 3; ++i)
         for (unsigned int j = 0; j < 3; ++j)
-          C[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] +
-                         A[3 * i + 2] * B[6 + j];
+          C[3 * i + j] =
+            A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
     }
 
     /** y = A x */

@@ -22,9 +22,10 @@ namespace alesph
     };
 
     Kernel(const Type type, const double h)
-      : type(type)
-      , h(h)
-    {}
+        : type(type)
+        , h(h)
+    {
+    }
 
     static Type
     parse(const std::string &name);

@@ -27,7 +27,8 @@ namespace alesph
     std::vector<std::uint32_t> faces;
     /** Largest nominal spacing: the smoothing length is h = (h/dx) * dx. */
     double dx = 0;
-    /** Number of faces the geometry has (6 for a box, 3 or 5 for a cylinder). */
+    /** Number of faces the geometry has (6 for a box, 3 or 5 for a cylinder).
+     */
     unsigned int n_faces = 0;
 
     std::size_t

@@ -33,7 +33,7 @@ namespace alesph
    */
   struct PairGraph
   {
-    MPI_Comm     comm = MPI_COMM_SELF;
+    MPI_Comm     comm    = MPI_COMM_SELF;
     unsigned int n_owned = 0;
     unsigned int n_ghost = 0;
 
@@ -86,8 +86,8 @@ namespace alesph
     finalise_pairs();
 
     /** Smoothing length and nominal spacing. */
-    double h  = 0;
-    double dx = 0;
+    double           h        = 0;
+    double           dx       = 0;
     global_dof_index n_global = 0;
 
     std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;

@@ -31,7 +31,8 @@ namespace alesph
   /** Optional output of the builder, used by tests. */
   struct SphGraphDiagnostics
   {
-    /** Full neighbour list (lattice ids, sorted, self excluded) per owned node. */
+    /** Full neighbour list (lattice ids, sorted, self excluded) per owned node.
+     */
     std::vector<std::vector<global_dof_index>> neighbours;
     /** Number of background cells per direction. */
     unsigned int background_cells[3] = {0, 0, 0};
@@ -53,8 +54,8 @@ namespace alesph
    *    pair are stored.
    */
   PairGraph
-  build_sph_graph(const Lattice &           lattice,
+  build_sph_graph(const Lattice            &lattice,
                   const SphGraphParameters &parameters,
                   MPI_Comm                  comm,
-                  SphGraphDiagnostics *     diagnostics = nullptr);
+                  SphGraphDiagnostics      *diagnostics = nullptr);
 } // namespace alesph

@@ -53,25 +53,25 @@ namespace alesph
     unsigned int max_steps  = 0;
 
     // E - Box
-    dealii::Point<3>            box_lower{-0.5, 0., -0.5};
-    dealii::Point<3>            box_upper{0.5, 6., 0.5};
-    std::array<unsigned int, 3> box_particles{{5, 25, 5}};
-    std::string                 initial_velocity = "0; 0; 0";
+    dealii::Point<3>                       box_lower{-0.5, 0., -0.5};
+    dealii::Point<3>                       box_upper{0.5, 6., 0.5};
+    std::array<unsigned int, 3>            box_particles{{5, 25, 5}};
+    std::string                            initial_velocity = "0; 0; 0";
     std::array<FaceConditionParameters, 6> box_faces;
 
     // F - Cylinder
-    double       cyl_radius   = 0.0032;
-    double       cyl_height   = 0.0324;
-    unsigned int cyl_radial   = 4;
-    unsigned int cyl_axial    = 21;
-    bool         cyl_quarter  = true;
+    double                                 cyl_radius  = 0.0032;
+    double                                 cyl_height  = 0.0324;
+    unsigned int                           cyl_radial  = 4;
+    unsigned int                           cyl_axial   = 21;
+    bool                                   cyl_quarter = true;
     std::array<FaceConditionParameters, 5> cyl_faces;
 
     // G - Output
-    std::string  output_directory = "alesph-output";
-    double       output_interval  = 0.01;
-    unsigned int monitor_interval = 1;
-    bool         write_vtu        = true;
+    std::string  output_directory  = "alesph-output";
+    double       output_interval   = 0.01;
+    unsigned int monitor_interval  = 1;
+    bool         write_vtu         = true;
     double       progress_interval = 2.;
 
     // H - Stability
@@ -95,5 +95,5 @@ namespace alesph
    */
   void
   set_parameter_from_string(dealii::ParameterHandler &prm,
-                            const std::string &       assignment);
+                            const std::string        &assignment);
 } // namespace alesph

@@ -22,9 +22,9 @@ namespace alesph
       constant
     } reconstruction = Reconstruction::linear;
     /** rho, c_p, c_s in the referential description, times the factor. */
-    double rho = 0;
-    double c_p = 0;
-    double c_s = 0;
+    double rho    = 0;
+    double c_p    = 0;
+    double c_s    = 0;
     double factor = 1;
   };
 
@@ -39,27 +39,26 @@ namespace alesph
      */
     inline void
     velocity_gradient(const PairGraph &graph,
-                      const double *   v,
+                      const double    *v,
                       const unsigned   v_stride,
-                      double *         grad,
+                      double          *grad,
                       const unsigned   grad_stride)
     {
       const unsigned int  n   = graph.n_owned;
       const unsigned int *col = graph.full_col.data();
-      const double *      c   = graph.full_c.data();
+      const double       *c   = graph.full_c.data();
       const unsigned int *row = graph.full_row_start.data();
       for (unsigned int a = 0; a < n; ++a)
         {
           const double va0 = v[v_stride * a], va1 = v[v_stride * a + 1],
                        va2 = v[v_stride * a + 2];
-          double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0, g6 = 0,
-                 g7 = 0, g8 = 0;
+          double g0 = 0, g1 = 0, g2 = 0, g3 = 0, g4 = 0, g5 = 0, g6 = 0, g7 = 0,
+                 g8 = 0;
           for (unsigned int k = row[a]; k < row[a + 1]; ++k)
             {
               const double *vb = v + v_stride * col[k];
               const double *ck = c + 3 * k;
-              const double  d0 = vb[0] - va0, d1 = vb[1] - va1,
-                           d2 = vb[2] - va2;
+              const double d0 = vb[0] - va0, d1 = vb[1] - va1, d2 = vb[2] - va2;
               g0 += d0 * ck[0];
               g1 += d0 * ck[1];
               g2 += d0 * ck[2];
@@ -71,7 +70,7 @@ namespace alesph
               g8 += d2 * ck[2];
             }
           const double s  = 0.5 / graph.volume[a];
-          double *     ga = grad + grad_stride * a;
+          double      *ga = grad + grad_stride * a;
           ga[0]           = s * g0;
           ga[1]           = s * g1;
           ga[2]           = s * g2;
@@ -95,25 +94,25 @@ namespace alesph
      * included), stride 9.
      */
     inline double
-    internal_forces(const PairGraph &    graph,
-                    const double *       vp,
+    internal_forces(const PairGraph     &graph,
+                    const double        *vp,
                     const unsigned       vp_stride,
-                    const double *       grad,
+                    const double        *grad,
                     const Stabilisation &stab,
-                    double *             force)
+                    double              *force)
     {
       const unsigned int n = graph.n_owned;
       for (unsigned int i = 0; i < 3 * n; ++i)
         force[i] = 0.;
-      const unsigned int *col   = graph.col.data();
-      const double *      cab_  = graph.c_ab.data();
-      const double *      cba_  = graph.c_ba.data();
-      const double *      chi   = graph.chi.data();
-      const double *      normal = graph.normal.data();
-      const double *      area   = graph.area.data();
-      const double        s0    = 0.5 * stab.factor * stab.rho;
-      const double        cs    = stab.c_s;
-      const double        cpcs  = stab.c_p - stab.c_s;
+      const unsigned int *col    = graph.col.data();
+      const double       *cab_   = graph.c_ab.data();
+      const double       *cba_   = graph.c_ba.data();
+      const double       *chi    = graph.chi.data();
+      const double       *normal = graph.normal.data();
+      const double       *area   = graph.area.data();
+      const double        s0     = 0.5 * stab.factor * stab.rho;
+      const double        cs     = stab.c_s;
+      const double        cpcs   = stab.c_p - stab.c_s;
       const bool          upwind = stab.factor > 0.;
       const bool          recon =
         stab.reconstruction != Stabilisation::Reconstruction::constant;
@@ -123,19 +122,19 @@ namespace alesph
 
       for (unsigned int a = 0; a < n; ++a)
         {
-          const double *va = vp + vp_stride * a;
-          const double *Pa = va + 3;
-          const double *Ga = grad + 9 * a;
-          const double *xa = chi + 3 * a;
+          const double *va  = vp + vp_stride * a;
+          const double *Pa  = va + 3;
+          const double *Ga  = grad + 9 * a;
+          const double *xa  = chi + 3 * a;
           double        fa0 = 0, fa1 = 0, fa2 = 0;
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
                ++k)
             {
               const unsigned int b   = col[k];
-              const double *     vb  = vp + vp_stride * b;
-              const double *     Pb  = vb + 3;
-              const double *     cab = cab_ + 3 * k;
-              const double *     cba = cba_ + 3 * k;
+              const double      *vb  = vp + vp_stride * b;
+              const double      *Pb  = vb + 3;
+              const double      *cab = cab_ + 3 * k;
+              const double      *cba = cba_ + 3 * k;
               double             f[3];
               for (unsigned int i = 0; i < 3; ++i)
                 f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
@@ -143,11 +142,11 @@ namespace alesph
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
               if (upwind)
                 {
-                  const double *nv = normal + 3 * k;
-                  const double  s  = s0 * area[k];
-                  const double dv[3] = {vb[0] - va[0],
-                                        vb[1] - va[1],
-                                        vb[2] - va[2]};
+                  const double *nv    = normal + 3 * k;
+                  const double  s     = s0 * area[k];
+                  const double  dv[3] = {vb[0] - va[0],
+                                         vb[1] - va[1],
+                                         vb[2] - va[2]};
                   // S x = s (c_s x + (c_p - c_s) (n . x) n)
                   double j[3] = {dv[0], dv[1], dv[2]};
                   if (recon)
@@ -155,8 +154,8 @@ namespace alesph
                       const double *Gb   = grad + 9 * b;
                       const double *xb   = chi + 3 * b;
                       const double  d[3] = {xb[0] - xa[0],
-                                           xb[1] - xa[1],
-                                           xb[2] - xa[2]};
+                                            xb[1] - xa[1],
+                                            xb[2] - xa[2]};
                       double        R[3];
                       for (unsigned int i = 0; i < 3; ++i)
                         R[i] = 0.5 * ((Ga[3 * i] + Gb[3 * i]) * d[0] +
@@ -166,13 +165,13 @@ namespace alesph
                       if (limited)
                         {
                           // pair-wise entropy condition: (v_b - v_a) . S j >= 0
-                          const double ndv = nv[0] * dv[0] + nv[1] * dv[1] +
-                                             nv[2] * dv[2];
+                          const double ndv =
+                            nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
                           const double nR =
                             nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
                           const double dSd =
-                            cs * (dv[0] * dv[0] + dv[1] * dv[1] +
-                                  dv[2] * dv[2]) +
+                            cs *
+                              (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) +
                             cpcs * ndv * ndv;
                           const double dSR =
                             cs * (dv[0] * R[0] + dv[1] * R[1] + dv[2] * R[2]) +
@@ -190,7 +189,8 @@ namespace alesph
                       D[i] = s * (cs * j[i] + cpcs * nj * nv[i]);
                       f[i] += D[i];
                     }
-                  const double d_ab = dv[0] * D[0] + dv[1] * D[1] + dv[2] * D[2];
+                  const double d_ab =
+                    dv[0] * D[0] + dv[1] * D[1] + dv[2] * D[2];
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
               fa0 += f[0];

@@ -8,7 +8,8 @@ namespace alesph
 {
   /**
    * Compressible neo-Hookean solid, paper (85):
-   * \f$ \mathcal{E}(F) = \tfrac12 \mu [J^{-2/3} F:F - 3] + \tfrac12 \kappa (J-1)^2 \f$.
+   * \f$ \mathcal{E}(F) = \tfrac12 \mu [J^{-2/3} F:F - 3] + \tfrac12 \kappa
+   * (J-1)^2 \f$.
    *
    * The first Piola-Kirchhoff stress is its derivative,
    * \f$ P = \mu J^{-2/3} (F - \tfrac13 (F:F) F^{-T}) + \kappa (J-1) H \f$,

@@ -48,7 +48,8 @@ namespace alesph
     Lattice                    lattice;
     std::vector<FaceCondition> faces;
     /** Initial velocity v0(X). */
-    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)> initial_velocity;
+    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)>
+                       initial_velocity;
     std::vector<Probe> probes;
 
     /** True when some face carries clamped, roller or velocity conditions. */

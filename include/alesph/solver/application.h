@@ -12,7 +12,7 @@ namespace alesph
    * The command line application `alesph` as a function, so tests can run it
    * in-process:
    *
-   *   alesph [FILE.prm] [--set "Subsection/Name=value"]... 
+   *   alesph [FILE.prm] [--set "Subsection/Name=value"]...
    *   alesph --help | --print-parameters
    *
    * With no file it runs the embedded default scene (twisting column, M1).
@@ -22,6 +22,6 @@ namespace alesph
   int
   run_application(const std::vector<std::string> &args,
                   MPI_Comm                        comm,
-                  std::ostream &                  out,
-                  std::ostream &                  err);
+                  std::ostream                   &out,
+                  std::ostream                   &err);
 } // namespace alesph

@@ -9,9 +9,9 @@ namespace alesph
   /** Global quantities of one monitor row (see README, monitors.csv). */
   struct Monitors
   {
-    double       time = 0;
-    unsigned int step = 0;
-    double       dt   = 0;
+    double       time            = 0;
+    unsigned int step            = 0;
+    double       dt              = 0;
     double       kinetic_energy  = 0;
     double       internal_energy = 0;
     double       total_energy    = 0;
@@ -20,8 +20,8 @@ namespace alesph
     double numerical_dissipation = 0;
     /** Time integral of the above since t = 0 [J]. */
     double accumulated_numerical_dissipation = 0;
-    double linear_momentum[3]  = {0, 0, 0};
-    double angular_momentum[3] = {0, 0, 0};
+    double linear_momentum[3]                = {0, 0, 0};
+    double angular_momentum[3]               = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */
     std::vector<double> probes;
   };
@@ -31,7 +31,8 @@ namespace alesph
   {
   public:
     void
-    open(const std::string &filename, const std::vector<std::string> &probe_names);
+    open(const std::string              &filename,
+         const std::vector<std::string> &probe_names);
     void
     write(const Monitors &m);
     bool

@@ -33,7 +33,7 @@ namespace alesph
   public:
     TotalLagrangianSolver(const RunParameters &parameters,
                           MPI_Comm             comm,
-                          std::ostream &       log);
+                          std::ostream        &log);
 
     /** Build the scene, the pair graph and the initial state. */
     void
@@ -140,10 +140,10 @@ namespace alesph
     void
     track_probes();
 
-    RunParameters               prm;
-    MPI_Comm                    comm;
-    dealii::ConditionalOStream  pout;
-    dealii::TimerOutput         computing_timer;
+    RunParameters              prm;
+    MPI_Comm                   comm;
+    dealii::ConditionalOStream pout;
+    dealii::TimerOutput        computing_timer;
 
     Scene         the_scene;
     PairGraph     pair_graph;
@@ -162,10 +162,10 @@ namespace alesph
     dealii::LinearAlgebra::distributed::Vector<double> vpx;    // ghosted
     dealii::LinearAlgebra::distributed::Vector<double> grad_v; // ghosted
 
-    double       t           = 0;
-    unsigned int step_number = 0;
-    double       dt_last     = 0;
-    double       stage_dissipation[3] = {0, 0, 0};
+    double       t                       = 0;
+    unsigned int step_number             = 0;
+    double       dt_last                 = 0;
+    double       stage_dissipation[3]    = {0, 0, 0};
     double       dissipation_rate        = 0;
     double       dissipation_accumulated = 0;
     double       initial_energy          = 0;
@@ -176,9 +176,9 @@ namespace alesph
     std::vector<double> probe_last_angle;
 
     // output bookkeeping
-    unsigned int                                 output_number = 0;
-    double                                       last_output_time = -1;
-    std::vector<std::pair<double, std::string>>  pvd_records;
-    std::string                                  failure;
+    unsigned int                                output_number    = 0;
+    double                                      last_output_time = -1;
+    std::vector<std::pair<double, std::string>> pvd_records;
+    std::string                                 failure;
   };
 } // namespace alesph

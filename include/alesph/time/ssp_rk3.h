@@ -13,10 +13,10 @@ namespace alesph
    */
   struct SspRk3
   {
-    static constexpr unsigned int n_stages = 3;
-    static constexpr double       a[3]     = {0., 0.75, 1. / 3.};
-    static constexpr double       b[3]     = {1., 0.25, 2. / 3.};
-    static constexpr double       c[3]     = {1., 0.5, 1.};
+    static constexpr unsigned int n_stages  = 3;
+    static constexpr double       a[3]      = {0., 0.75, 1. / 3.};
+    static constexpr double       b[3]      = {1., 0.25, 2. / 3.};
+    static constexpr double       c[3]      = {1., 0.5, 1.};
     static constexpr double       weight[3] = {1. / 6., 1. / 6., 2. / 3.};
 
     /** One stage update of n values: u = a u0 + b (u + dt r). */
@@ -24,9 +24,9 @@ namespace alesph
     update(const unsigned int stage,
            const double       dt,
            const unsigned int n,
-           const double *     u0,
-           const double *     r,
-           double *           u)
+           const double      *u0,
+           const double      *r,
+           double            *u)
     {
       const double as = a[stage], bs = b[stage];
       for (unsigned int i = 0; i < n; ++i)
