@@ -123,7 +123,7 @@ main(int argc, char **argv)
             {"Angular momentum projection", "clamped"});
 
   // instability: no upwinding and a time step above the stability limit
-  for (const std::string &tol : {"0.05", "1e30"})
+  for (const std::string tol : {"0.05", "1e30"})
     {
       fs::remove_all("unstable");
       const Outcome r = run({"--set",
