@@ -8,7 +8,7 @@
 
 #include <deal.II/base/mpi.h>
 
-#include <alesph/solver/tl_solver.h>
+#include <alesph/solver/solver.h>
 
 #include <chrono>
 #include <iostream>

@@ -38,6 +38,18 @@ namespace
     return text.find(what) != std::string::npos;
   }
 
+  /** Some line of @p text contains both @p a and @p b. */
+  bool
+  line_with(const std::string &text, const std::string &a, const std::string &b)
+  {
+    std::istringstream in(text);
+    std::string        line;
+    while (std::getline(in, line))
+      if (contains(line, a) && contains(line, b))
+        return true;
+    return false;
+  }
+
   void
   bad_input(const std::string              &label,
             const std::vector<std::string> &args,
@@ -167,7 +179,7 @@ main(int argc, char **argv)
             << testing::yes_no(h.code == 0 && contains(h.out, "Usage: alesph"))
             << "; --print-parameters documents units and defaults: "
             << testing::yes_no(
-                 p.code == 0 && contains(p.out, "set Young's modulus = 17e6") &&
+                 p.code == 0 && line_with(p.out, "set Young's modulus", "= 17e6") &&
                  contains(p.out, "Young's modulus E [Pa]") &&
                  contains(p.out, "every value\n# shown is the default"))
             << std::endl;

@@ -2,7 +2,7 @@
 // round-off; with the angular momentum projection (75)-(78) the angular
 // momentum is constant to 1e-12 relative, without it it drifts measurably.
 
-#include <alesph/solver/tl_solver.h>
+#include <alesph/solver/solver.h>
 
 #include "tests.h"
 

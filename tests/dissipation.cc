@@ -3,7 +3,7 @@
 // body loses: E(t) + accumulated dissipation = E(0) up to the time
 // discretisation error, which falls at third order with the CFL number.
 
-#include <alesph/solver/tl_solver.h>
+#include <alesph/solver/solver.h>
 
 #include "tests.h"
 

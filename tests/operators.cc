@@ -72,7 +72,7 @@ main(int argc, char **argv)
           stab.factor       = factor;
           const double diss = Utilities::MPI::sum(
             pair_loops::internal_forces(
-              g, vp.begin(), 12, grad.begin(), stab, force.data()),
+              g, vp.begin(), 12, grad.begin(), 9, stab, force.data()),
             comm);
           double sum[3] = {0, 0, 0}, abs_sum = 0, power = 0, stress_power = 0;
           for (unsigned int a = 0; a < g.n_owned; ++a)

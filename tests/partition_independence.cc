@@ -2,7 +2,7 @@
 // relative at every step: twisting column M1 (clamped, upwinding, probes)
 // and rotating column M1 with the angular momentum projection.
 
-#include <alesph/solver/tl_solver.h>
+#include <alesph/solver/solver.h>
 
 #include "tests.h"
 

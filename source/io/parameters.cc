@@ -35,6 +35,16 @@ namespace alesph
                         "Prescribed velocity [m/s] for Condition = velocity: "
                         "three muParser expressions in x, y, z (referential "
                         "position) and t, separated by ';'.");
+      prm.declare_entry("Thermal condition",
+                        "insulated",
+                        Patterns::Anything(),
+                        "Thermal scenes: insulated (no heat flux) | "
+                        "temperature (prescribed, strong).");
+      prm.declare_entry("Temperature",
+                        "293.15",
+                        Patterns::Double(),
+                        "Prescribed temperature [K] for Thermal condition = "
+                        "temperature, > 0.");
       prm.leave_subsection();
     }
 
@@ -45,9 +55,19 @@ namespace alesph
                FaceConditionParameters &face)
     {
       prm.enter_subsection("Face " + name);
-      face.type     = prm.get("Condition");
-      face.velocity = prm.get("Velocity");
+      face.type        = prm.get("Condition");
+      face.velocity    = prm.get("Velocity");
+      face.thermal     = prm.get("Thermal condition");
+      face.temperature = prm.get_double("Temperature");
       prm.leave_subsection();
+      if (face.thermal != "insulated" && face.thermal != "temperature")
+        throw InputError(section + "/Face " + name + "/Thermal condition",
+                         face.thermal,
+                         "insulated | temperature");
+      if (!(face.temperature > 0.))
+        throw InputError(section + "/Face " + name + "/Temperature",
+                         std::to_string(face.temperature),
+                         "a number > 0");
       if (face.type != "free" && face.type != "clamped" &&
           face.type != "roller" && face.type != "velocity")
         throw InputError(section + "/Face " + name + "/Condition",
@@ -125,8 +145,9 @@ namespace alesph
                       "twisting_column",
                       Patterns::Anything(),
                       "twisting_column (paper §11.4) | rotating_column "
-                      "(§11.3) | box (generic box, subsection E) | cylinder "
-                      "(generic cylinder, subsection F).");
+                      "(§11.3) | translation_patch (§11.1) | box (generic "
+                      "box, subsection E) | cylinder (generic cylinder, "
+                      "subsection F).");
     prm.declare_entry("Resolution",
                       "M1",
                       Patterns::Anything(),
@@ -142,7 +163,10 @@ namespace alesph
     prm.declare_entry("Model",
                       "neo_hookean",
                       Patterns::Anything(),
-                      "Constitutive model: neo_hookean (paper (85)).");
+                      "Constitutive model: neo_hookean (paper (85), "
+                      "isothermal) | mie_gruneisen (thermo-elastic (81)-(84): "
+                      "entropy, temperature and heat conduction are "
+                      "modelled).");
     prm.declare_entry("Density",
                       "1100",
                       Patterns::Double(),
@@ -155,6 +179,28 @@ namespace alesph
                       "0.45",
                       Patterns::Double(),
                       "Poisson's ratio nu [-], in (-1, 0.5).");
+    prm.declare_entry("Thermal conductivity",
+                      "10",
+                      Patterns::Double(),
+                      "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen).");
+    prm.declare_entry("Specific heat",
+                      "1",
+                      Patterns::Double(),
+                      "C_v per unit mass [J/(kg K)], > 0 (mie_gruneisen).");
+    prm.declare_entry("Thermal expansion",
+                      "2.223e-4",
+                      Patterns::Double(),
+                      "Linear thermal expansion alpha [1/K] (mie_gruneisen); "
+                      "Gamma_0 = 3 kappa alpha / (rho C_v).");
+    prm.declare_entry("Reference temperature",
+                      "293.15",
+                      Patterns::Double(),
+                      "theta_R [K], > 0 (mie_gruneisen); also the initial "
+                      "temperature.");
+    prm.declare_entry("Mie-Gruneisen q",
+                      "1",
+                      Patterns::Double(),
+                      "Exponent q of (84) [-], in [0, 1].");
     prm.leave_subsection();
 
     prm.enter_subsection("C - Discretisation");
@@ -162,7 +208,12 @@ namespace alesph
                       "total_lagrangian",
                       Patterns::Anything(),
                       "total_lagrangian: the ALE system with W = 0 (paper §4.1 "
-                      "with c = 0), unknowns p and F.");
+                      "with c = 0), unknowns p and F | ale: the complete ALE "
+                      "system (47a)-(47e) with the prescribed motion of "
+                      "subsection I, unknowns p, F_Phi, F_Psi, J_Psi | "
+                      "ale_without_J: J_Psi = det F_Psi instead of (47d) | "
+                      "ale_without_F_J: F_Psi = I, J_Psi = 1 (the reduced "
+                      "systems of the paper's Fig. 3).");
     prm.declare_entry(
       "Kernel",
       "wendland_c2",
@@ -294,6 +345,30 @@ namespace alesph
                       "Stop when the total energy of a closed system exceeds "
                       "its initial value by this fraction [-], > 0.");
     prm.leave_subsection();
+
+    prm.enter_subsection("I - ALE motion");
+    prm.declare_entry("Motion",
+                      "sinusoidal",
+                      Patterns::Anything(),
+                      "Prescribed material velocity W for the ale "
+                      "formulations: sinusoidal (paper (79)-(80) on the "
+                      "scene's bounding box, tangential on its faces) | "
+                      "expression (Velocity below).");
+    prm.declare_entry("Amplitude",
+                      "0.02",
+                      Patterns::Double(),
+                      "beta of (79) [m], >= 0.");
+    prm.declare_entry("Period",
+                      "0.1",
+                      Patterns::Double(),
+                      "T of (79) [s], > 0.");
+    prm.declare_entry("Velocity",
+                      "0; 0; 0",
+                      Patterns::Anything(),
+                      "W [m/s] for Motion = expression: three muParser "
+                      "expressions in x, y, z (referential position) and t; "
+                      "it must be tangential on the boundary.");
+    prm.leave_subsection();
   }
 
   void
@@ -306,8 +381,10 @@ namespace alesph
     prm.leave_subsection();
     require_one_of("A - Scene/Scene",
                    scene,
-                   {"twisting_column", "rotating_column", "box", "cylinder"});
-    if (scene == "twisting_column" || scene == "rotating_column")
+                   {"twisting_column", "rotating_column", "translation_patch",
+                    "box", "cylinder"});
+    if (scene == "twisting_column" || scene == "rotating_column" ||
+        scene == "translation_patch")
       column_particles(resolution); // validates
 
     prm.enter_subsection("B - Material");
@@ -315,8 +392,26 @@ namespace alesph
     density  = prm.get_double("Density");
     young    = prm.get_double("Young's modulus");
     poisson  = prm.get_double("Poisson's ratio");
+    conductivity  = prm.get_double("Thermal conductivity");
+    specific_heat = prm.get_double("Specific heat");
+    expansion     = prm.get_double("Thermal expansion");
+    theta_R       = prm.get_double("Reference temperature");
+    mg_q          = prm.get_double("Mie-Gruneisen q");
     prm.leave_subsection();
-    require_one_of("B - Material/Model", material, {"neo_hookean"});
+    require_one_of("B - Material/Model", material, {"neo_hookean", "mie_gruneisen"});
+    if (material == "mie_gruneisen")
+      {
+        if (!(conductivity >= 0.))
+          throw InputError("B - Material/Thermal conductivity",
+                           std::to_string(conductivity),
+                           "a number >= 0");
+        require_positive("B - Material/Specific heat", specific_heat);
+        require_positive("B - Material/Reference temperature", theta_R);
+        if (!(mg_q >= 0. && mg_q <= 1.))
+          throw InputError("B - Material/Mie-Gruneisen q",
+                           std::to_string(mg_q),
+                           "a number in [0, 1]");
+      }
     require_positive("B - Material/Density", density);
     require_positive("B - Material/Young's modulus", young);
     if (!(poisson > -1. && poisson < 0.5))
@@ -338,7 +433,8 @@ namespace alesph
     prm.leave_subsection();
     require_one_of("C - Discretisation/Formulation",
                    formulation,
-                   {"total_lagrangian"});
+                   {"total_lagrangian", "ale", "ale_without_J",
+                    "ale_without_F_J"});
     require_one_of("C - Discretisation/Kernel",
                    kernel,
                    {"wendland_c2", "cubic_spline"});
@@ -415,6 +511,24 @@ namespace alesph
     energy_tolerance = prm.get_double("Energy growth tolerance");
     prm.leave_subsection();
     require_positive("H - Stability/Energy growth tolerance", energy_tolerance);
+
+    prm.enter_subsection("I - ALE motion");
+    ale_motion   = prm.get("Motion");
+    ale_beta     = prm.get_double("Amplitude");
+    ale_period   = prm.get_double("Period");
+    ale_velocity = prm.get("Velocity");
+    prm.leave_subsection();
+    require_one_of("I - ALE motion/Motion", ale_motion, {"sinusoidal", "expression"});
+    if (!(ale_beta >= 0.))
+      throw InputError("I - ALE motion/Amplitude",
+                       std::to_string(ale_beta),
+                       "a number >= 0");
+    require_positive("I - ALE motion/Period", ale_period);
+    if (projection && is_ale())
+      throw InputError("D - Time/Angular momentum projection",
+                       "true",
+                       "false with an ale formulation (the projection is "
+                       "implemented for the total Lagrangian form only)");
   }
 
   void

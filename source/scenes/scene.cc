@@ -75,6 +75,8 @@ namespace alesph
               faces[f].velocity = parse_vector_function(
                 section + "/Face " + names[f] + "/Velocity", p.velocity, true);
             }
+          faces[f].prescribed_temperature = p.thermal == "temperature";
+          faces[f].temperature            = p.temperature;
         }
       return faces;
     }
@@ -91,6 +93,49 @@ namespace alesph
       pr.axis_point           = axis_point;
       pr.axis_direction[axis] = 1.;
       return pr;
+    }
+  } // namespace
+
+  namespace
+  {
+    /**
+     * The sinusoidal material motion of (79) on the box [lo, lo + (L, H, .)]:
+     * chi~ = chi - lo (coordinates shifted so that the sines vanish on the
+     * faces), hence W is tangential on every face of the box. W is the exact
+     * time derivative of (79); the paper's printed (80) lacks a factor 4 in
+     * its second component (d/dt sin^2(2 pi t/T) = (4 pi/T) sin cos), read
+     * here as a typesetting slip, since Psi must integrate W.
+     */
+    void
+    sinusoidal_motion(Scene &s, const double beta, const double T)
+    {
+      Point<3> lo = s.lattice.position[0], hi = s.lattice.position[0];
+      for (const auto &p : s.lattice.position)
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            lo[c] = std::min(lo[c], p[c]);
+            hi[c] = std::max(hi[c], p[c]);
+          }
+      const double L = hi[0] - lo[0], H = hi[1] - lo[1];
+      const auto   shape = [=](const Point<3> &chi, double &a1, double &a2) {
+        const double x = 2. * M_PI * (chi[0] - lo[0]) / L;
+        const double y = 2. * M_PI * (chi[1] - lo[1]) / H;
+        a1             = beta * std::sin(x) * (std::cos(y) + std::sin(y));
+        a2             = beta * H / L * std::sin(y) * (std::cos(x) + std::sin(x));
+      };
+      s.ale_displacement = [=](const Point<3> &chi, const double t) {
+        double a1, a2;
+        shape(chi, a1, a2);
+        const double s1 = std::sin(M_PI * t / T), s2 = std::sin(2. * M_PI * t / T);
+        return Tensor<1, 3>({a1 * s1 * s1, a2 * s2 * s2, 0.});
+      };
+      s.ale_velocity = [=](const Point<3> &chi, const double t) {
+        double a1, a2;
+        shape(chi, a1, a2);
+        return Tensor<1, 3>({a1 * M_PI / T * std::sin(2. * M_PI * t / T),
+                             a2 * 2. * M_PI / T * std::sin(4. * M_PI * t / T),
+                             0.});
+      };
     }
   } // namespace
 
@@ -144,6 +189,23 @@ namespace alesph
         s.probes.push_back(
           probe("P", Point<3>(0.5, 3., 0.5), Point<3>(0, 0, 0), 2));
       }
+    else if (prm.scene == "translation_patch")
+      {
+        // §11.1, Table 1: the 1 x 6 x 1 m column (cross-section 1 m^2,
+        // length H = 6 m, as in §11.3-11.4), all faces free, uniform
+        // v0 = [3, 4, 0] m/s: a rigid translation that the ALE motion must
+        // not disturb (discrete geometric conservation).
+        const auto n = RunParameters::column_particles(prm.resolution);
+        s.lattice    = Lattice::box(Point<3>(-0.5, 0., -0.5),
+                                 Point<3>(0.5, 6., 0.5),
+                                 n.data());
+        s.faces.assign(6, FaceCondition());
+        s.initial_velocity = [](const Point<3> &) {
+          return Tensor<1, 3>({3., 4., 0.});
+        };
+        s.probes.push_back(
+          probe("tip", Point<3>(0.5, 6., 0.5), Point<3>(0, 0, 0), 1));
+      }
     else if (prm.scene == "box")
       {
         s.lattice =
@@ -185,6 +247,21 @@ namespace alesph
           probe("top", Point<3>(0, 0, prm.cyl_height), Point<3>(0, 0, 0), 2));
         s.probes.push_back(
           probe("foot", Point<3>(prm.cyl_radius, 0, 0), Point<3>(0, 0, 0), 2));
+      }
+
+    // the prescribed ALE motion (used by the ale formulations only)
+    if (prm.ale_motion == "sinusoidal")
+      sinusoidal_motion(s, prm.ale_beta, prm.ale_period);
+    else
+      {
+        auto w = parse_vector_function("I - ALE motion/Velocity",
+                                       prm.ale_velocity,
+                                       true);
+        s.ale_velocity = [w](const Point<3> &chi, const double t) {
+          w->set_time(t);
+          return Tensor<1, 3>(
+            {w->value(chi, 0), w->value(chi, 1), w->value(chi, 2)});
+        };
       }
     return s;
   }

@@ -4,7 +4,7 @@
 #include <alesph/base/exceptions.h>
 #include <alesph/io/parameters.h>
 #include <alesph/solver/application.h>
-#include <alesph/solver/tl_solver.h>
+#include <alesph/solver/solver.h>
 
 #include <filesystem>
 #include <fstream>

@@ -19,7 +19,7 @@ namespace alesph
     for (const auto &n : probe_names)
       for (const auto &q : probe_quantities())
         std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
-    std::fprintf(file, "\n");
+    std::fprintf(file, ", accumulated_numerical_dissipation, ballistic_energy\n");
     std::fflush(file);
   }
 
@@ -46,7 +46,10 @@ namespace alesph
                  m.angular_momentum[2]);
     for (const double p : m.probes)
       std::fprintf(file, ", %.16e", p);
-    std::fprintf(file, "\n");
+    std::fprintf(file,
+                 ", %.16e, %.16e\n",
+                 m.accumulated_numerical_dissipation,
+                 m.ballistic_energy);
     std::fflush(file);
   }
 

@@ -17,6 +17,10 @@ namespace alesph
     /** Three muParser expressions in x, y, z, t (referential position), for
      * type = velocity. */
     std::string velocity = "0; 0; 0";
+    /** insulated | temperature (thermal scenes only). */
+    std::string thermal = "insulated";
+    /** Prescribed temperature [K] for thermal = temperature. */
+    double temperature = 293.15;
   };
 
   /**
@@ -37,6 +41,11 @@ namespace alesph
     double      density  = 1100.;
     double      young    = 17.e6;
     double      poisson  = 0.45;
+    double      conductivity  = 10.;
+    double      specific_heat = 1.;
+    double      expansion     = 2.223e-4;
+    double      theta_R       = 293.15;
+    double      mg_q          = 1.;
 
     // C - Discretisation
     std::string formulation    = "total_lagrangian";
@@ -76,6 +85,25 @@ namespace alesph
 
     // H - Stability
     double energy_tolerance = 0.05;
+
+    // I - ALE motion
+    std::string ale_motion   = "sinusoidal";
+    double      ale_beta     = 0.02;
+    double      ale_period   = 0.1;
+    std::string ale_velocity = "0; 0; 0";
+
+    /** The formulation: W = 0 (total Lagrangian) or prescribed ALE motion. */
+    bool
+    is_ale() const
+    {
+      return formulation != "total_lagrangian";
+    }
+    /** Thermal effects (entropy, temperature, conduction) are modelled. */
+    bool
+    is_thermal() const
+    {
+      return material == "mie_gruneisen";
+    }
 
     static void
     declare(dealii::ParameterHandler &prm);

@@ -91,13 +91,14 @@ namespace alesph
      *
      * @p vp: per node v (3 doubles) at offset 0 and P (9, row-major) at
      * offset 3, stride @p vp_stride; @p grad: grad v per node (ghosts
-     * included), stride 9.
+     * included) at offset 0, stride @p grad_stride.
      */
     inline double
     internal_forces(const PairGraph     &graph,
                     const double        *vp,
                     const unsigned       vp_stride,
                     const double        *grad,
+                    const unsigned       grad_stride,
                     const Stabilisation &stab,
                     double              *force)
     {
@@ -124,7 +125,7 @@ namespace alesph
         {
           const double *va  = vp + vp_stride * a;
           const double *Pa  = va + 3;
-          const double *Ga  = grad + 9 * a;
+          const double *Ga  = grad + grad_stride * a;
           const double *xa  = chi + 3 * a;
           double        fa0 = 0, fa1 = 0, fa2 = 0;
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
@@ -151,7 +152,7 @@ namespace alesph
                   double j[3] = {dv[0], dv[1], dv[2]};
                   if (recon)
                     {
-                      const double *Gb   = grad + 9 * b;
+                      const double *Gb   = grad + grad_stride * b;
                       const double *xb   = chi + 3 * b;
                       const double  d[3] = {xb[0] - xa[0],
                                             xb[1] - xa[1],

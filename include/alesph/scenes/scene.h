@@ -25,6 +25,9 @@ namespace alesph
     } type = Type::free;
     /** For Type::velocity: v(chi, t), three components. */
     std::shared_ptr<dealii::Function<3>> velocity;
+    /** Thermal scenes: prescribe the temperature strongly on this face. */
+    bool   prescribed_temperature = false;
+    double temperature            = 293.15;
   };
 
   /** A point followed in monitors.csv: displacement and accumulated twist. */
@@ -51,6 +54,17 @@ namespace alesph
     std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)>
                        initial_velocity;
     std::vector<Probe> probes;
+
+    /**
+     * Prescribed material velocity W(chi, t) of the ALE formulations (set
+     * for every scene; unused in the total Lagrangian form), and the
+     * material displacement Psi(chi, t) - chi it integrates to, when known
+     * in closed form (for tests and error norms).
+     */
+    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &, double)>
+      ale_velocity;
+    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &, double)>
+      ale_displacement;
 
     /** True when some face carries clamped, roller or velocity conditions. */
     bool

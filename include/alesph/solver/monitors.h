@@ -18,6 +18,8 @@ namespace alesph
     /** Rate (64) of numerical dissipation, RK3-weighted mean over the last
      * step [W]. */
     double numerical_dissipation = 0;
+    /** Ballistic energy (31): K + sum J_Psi E - theta_R sum eta_chi [J]. */
+    double ballistic_energy = 0;
     /** Time integral of the above since t = 0 [J]. */
     double accumulated_numerical_dissipation = 0;
     double linear_momentum[3]                = {0, 0, 0};

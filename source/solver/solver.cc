@@ -5,7 +5,8 @@
 #include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/sph_graph_builder.h>
-#include <alesph/solver/tl_solver.h>
+#include <alesph/operators/ale_pair_loops.h>
+#include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
 
 #include <chrono>
@@ -69,22 +70,37 @@ namespace alesph
     }
   } // namespace
 
-  TotalLagrangianSolver::TotalLagrangianSolver(const RunParameters &parameters,
-                                               MPI_Comm             comm,
-                                               std::ostream        &log)
-      : prm(parameters)
-      , comm(comm)
-      , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
-      , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
-  {
-  }
+  Solver::Solver(const RunParameters &parameters,
+                 MPI_Comm             comm,
+                 std::ostream &       log)
+    : prm(parameters)
+    , comm(comm)
+    , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
+    , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
+  {}
 
   void
-  TotalLagrangianSolver::setup()
+  Solver::setup()
   {
     TimerOutput::Scope scope(computing_timer, "setup");
     material =
       NeoHookean::from_young_poisson(prm.density, prm.young, prm.poisson);
+    thermal_material = MieGruneisen::from_parameters(prm.density,
+                                                     prm.young,
+                                                     prm.poisson,
+                                                     prm.specific_heat,
+                                                     prm.expansion,
+                                                     prm.theta_R,
+                                                     prm.conductivity,
+                                                     prm.mg_q);
+    form.ale     = prm.is_ale();
+    form.thermal = prm.is_thermal();
+    form.variant = prm.formulation == "ale_without_J" ?
+                     Formulation::Variant::without_J :
+                     (prm.formulation == "ale_without_F_J" ?
+                        Formulation::Variant::without_F_J :
+                        Formulation::Variant::complete);
+
     the_scene = make_scene(prm);
     if (prm.projection && the_scene.has_essential_conditions())
       throw InputError("D - Time/Angular momentum projection",
@@ -92,59 +108,90 @@ namespace alesph
                        "false for a scene with clamped, roller or velocity "
                        "faces (support reactions change the angular momentum)");
     closed_system = !the_scene.has_prescribed_velocity();
+    for (const auto &f : the_scene.faces)
+      if (f.prescribed_temperature && form.thermal)
+        closed_system = false;
 
     SphGraphParameters gp;
-    gp.kernel     = Kernel::parse(prm.kernel);
-    gp.h_over_dx  = prm.h_over_dx;
-    gp.correction = prm.correction == "mixed" ?
-                      SphGraphParameters::Correction::mixed :
-                      (prm.correction == "gradient" ?
-                         SphGraphParameters::Correction::gradient :
-                         SphGraphParameters::Correction::none);
-    pair_graph    = build_sph_graph(the_scene.lattice, gp, comm);
+    gp.kernel    = Kernel::parse(prm.kernel);
+    gp.h_over_dx = prm.h_over_dx;
+    gp.correction =
+      prm.correction == "mixed" ?
+        SphGraphParameters::Correction::mixed :
+        (prm.correction == "gradient" ? SphGraphParameters::Correction::gradient :
+                                        SphGraphParameters::Correction::none);
+    pair_graph = build_sph_graph(the_scene.lattice, gp, comm);
 
+    wave_speed = form.thermal ? thermal_material.pressure_wave_speed() :
+                                material.pressure_wave_speed();
     stabilisation.rho    = material.rho;
-    stabilisation.c_p    = material.pressure_wave_speed();
+    stabilisation.c_p    = wave_speed;
     stabilisation.c_s    = material.shear_wave_speed();
     stabilisation.factor = prm.stabilisation;
     stabilisation.reconstruction =
       prm.reconstruction == "linear_limited" ?
         Stabilisation::Reconstruction::linear_limited :
-        (prm.reconstruction == "linear" ?
-           Stabilisation::Reconstruction::linear :
-           Stabilisation::Reconstruction::constant);
+        (prm.reconstruction == "linear" ? Stabilisation::Reconstruction::linear :
+                                          Stabilisation::Reconstruction::constant);
+
+    // layout of the ghosted node vector: only what the formulation needs
+    stride       = form.ale ? 24 : 15;
+    theta_offset = stride;
+    eta_offset   = stride + 1;
+    if (form.thermal)
+      stride += 2;
+    gstride = form.thermal ? 12 : 9;
 
     const unsigned int n = pair_graph.n_owned;
-    pair_graph.reinit_vector(vpx, stride);
-    pair_graph.reinit_vector(grad_v, 9);
+    pair_graph.reinit_vector(nv, stride);
+    pair_graph.reinit_vector(gv, gstride);
     p.assign(3 * n, 0.);
+    F_phi.assign(9 * n, 0.);
     F.assign(9 * n, 0.);
     J.assign(n, 1.);
     force.assign(3 * n, 0.);
-    p0  = p;
-    F0  = F;
-    x0  = p;
-    v_n = v_1 = v_2 = p;
-    double *s       = vpx.begin();
+    x0.assign(3 * n, 0.);
+    v_n.assign(3 * n, 0.);
+    v_1 = v_2 = v_n;
+    if (form.ale)
+      {
+        F_psi.assign(9 * n, 0.);
+        J_psi.assign(n, 1.);
+        psi.assign(3 * n, 0.);
+        dJ.assign(n, 0.);
+        grad_vw.assign(18 * n, 0.);
+      }
+    if (form.thermal)
+      {
+        eta.assign(n, 0.);
+        deta.assign(n, 0.);
+        grad_theta.assign(3 * n, 0.);
+      }
+
+    double *s = nv.begin();
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double  *chi = &pair_graph.chi[3 * a];
+        const double * chi = &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         const auto     v0 = the_scene.initial_velocity(X);
         for (unsigned int i = 0; i < 3; ++i)
           {
             s[stride * a + i]      = v0[i];
             s[stride * a + 12 + i] = chi[i];
-            F[9 * a + 4 * i]       = 1.;
+            F_phi[9 * a + 4 * i]   = 1.;
+            if (form.ale)
+              {
+                F_psi[9 * a + 4 * i] = 1.;
+                psi[3 * a + i]       = chi[i];
+              }
           }
+        // initial temperature theta_R, J = 1: eta = 0
       }
-    apply_boundary_conditions(0.);
     for (unsigned int a = 0; a < n; ++a)
-      {
-        for (unsigned int i = 0; i < 3; ++i)
-          p[3 * a + i] = material.rho * s[stride * a + i];
-        J[a] = material.stress(&F[9 * a], s + stride * a + 3);
-      }
+      for (unsigned int i = 0; i < 3; ++i)
+        p[3 * a + i] = material.rho * s[stride * a + i];
+    t = 0;
+    dispatch_derived();
 
     // probes: the particle nearest to each probe point
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
@@ -178,22 +225,24 @@ namespace alesph
     pout << "alesph: scene " << the_scene.name << ", " << pair_graph.n_global
          << " particles on " << Utilities::MPI::n_mpi_processes(comm)
          << " rank(s), " << Utilities::MPI::sum(pair_graph.n_pairs(), comm)
-         << " stored pairs, h = " << pair_graph.h << " m" << std::endl;
+         << " stored pairs, h = " << pair_graph.h << " m; formulation "
+         << prm.formulation << (form.thermal ? ", thermal" : ", isothermal")
+         << std::endl;
   }
 
   void
-  TotalLagrangianSolver::apply_boundary_conditions(const double time)
+  Solver::apply_boundary_conditions(const double time)
   {
     const unsigned int n     = pair_graph.n_owned;
-    double            *s     = vpx.begin();
-    const auto        &faces = the_scene.faces;
+    double *           s     = nv.begin();
+    const auto &       faces = the_scene.faces;
     for (unsigned int a = 0; a < n; ++a)
       {
         const std::uint32_t mask = pair_graph.faces[a];
         if (mask == 0)
           continue;
-        double        *v   = s + stride * a;
-        const double  *chi = &pair_graph.chi[3 * a];
+        double *       v   = s + stride * a;
+        const double * chi = &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         bool           clamp = false;
         for (unsigned int f = 0; f < faces.size(); ++f)
@@ -224,12 +273,13 @@ namespace alesph
   }
 
   double
-  TotalLagrangianSolver::compute_time_step()
+  Solver::compute_time_step()
   {
-    vpx.update_ghost_values();
-    const double      *s  = vpx.begin();
+    nv.update_ghost_values();
+    const double *     s  = nv.begin();
     const unsigned int n  = pair_graph.n_owned;
     double             h2 = std::numeric_limits<double>::max();
+    double             c2 = 0; // largest |F W|^2: waves move relative to nodes
     for (unsigned int a = 0; a < n; ++a)
       {
         const double *xa = s + stride * a + 12;
@@ -240,50 +290,370 @@ namespace alesph
             const double *xb = s + stride * pair_graph.col[k] + 12;
             const double  d0 = xb[0] - xa[0], d1 = xb[1] - xa[1],
                          d2 = xb[2] - xa[2];
-            h2              = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
+            h2 = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
+          }
+        if (form.ale)
+          {
+            const double *v  = s + stride * a;
+            const double *vh = s + stride * a + 15;
+            double        r2 = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              r2 += (vh[i] - v[i]) * (vh[i] - v[i]);
+            c2 = std::max(c2, r2);
           }
       }
     const double h_min = std::sqrt(Utilities::MPI::min(h2, comm));
-    return prm.cfl * h_min / material.pressure_wave_speed();
+    const double c_rel = form.ale ? std::sqrt(Utilities::MPI::max(c2, comm)) : 0.;
+    return prm.cfl * h_min / (wave_speed + c_rel);
   }
 
+  template <bool ALE, bool THERMAL>
   void
-  TotalLagrangianSolver::evaluate_rhs(const unsigned int stage)
+  Solver::evaluate_rhs(const unsigned int stage)
   {
+    const double *s = nv.begin();
     {
       TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
-      pair_loops::velocity_gradient(
-        pair_graph, vpx.begin(), stride, grad_v.begin(), 9);
+      pair_loops::velocity_gradient(pair_graph, s, stride, gv.begin(), gstride);
+      if constexpr (ALE)
+        pair_loops::component_gradient<6>(
+          pair_graph, s, stride, 15, grad_vw.data(), 18);
+      if constexpr (THERMAL)
+        {
+          pair_loops::component_gradient<1>(
+            pair_graph, s, stride, theta_offset, grad_theta.data(), 3);
+          // Fourier (16) in the referential description:
+          // Q = -h J_Phi^{-1} H_Phi^T H_Phi grad theta
+          const double h = thermal_material.conductivity;
+          for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+            {
+              double H[9];
+              tensor::cofactor(&F_phi[9 * a], H);
+              const double  Jphi = tensor::det(&F_phi[9 * a]);
+              const double *gt   = &grad_theta[3 * a];
+              double        y[3], Q[3] = {0, 0, 0};
+              tensor::vmult(H, gt, y); // H grad theta
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  Q[i] += H[3 * j + i] * y[j]; // H^T (H grad theta)
+              double *out = gv.begin() + gstride * a + 9;
+              for (unsigned int i = 0; i < 3; ++i)
+                out[i] = -h / Jphi * Q[i];
+            }
+        }
     }
     {
       TimerOutput::Scope scope(computing_timer, "ghost exchange");
-      grad_v.update_ghost_values();
+      gv.update_ghost_values();
     }
     TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-    stage_dissipation[stage] = pair_loops::internal_forces(pair_graph,
-                                                           vpx.begin(),
-                                                           stride,
-                                                           grad_v.begin(),
-                                                           stabilisation,
-                                                           force.data());
+    stage_dissipation[stage] = pair_loops::internal_forces(
+      pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
+    if constexpr (ALE || THERMAL)
+      pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
+                                                 s,
+                                                 stride,
+                                                 21,
+                                                 eta_offset,
+                                                 theta_offset,
+                                                 gv.begin(),
+                                                 gstride,
+                                                 dJ.data(),
+                                                 deta.data());
   }
 
   void
-  TotalLagrangianSolver::evaluate_forces(std::vector<double> &forces)
+  Solver::dispatch_rhs(const unsigned int stage)
   {
-    vpx.update_ghost_values();
-    evaluate_rhs(0);
+    if (form.ale)
+      form.thermal ? evaluate_rhs<true, true>(stage) :
+                     evaluate_rhs<true, false>(stage);
+    else
+      form.thermal ? evaluate_rhs<false, true>(stage) :
+                     evaluate_rhs<false, false>(stage);
+  }
+
+  void
+  Solver::evaluate_forces(std::vector<double> &forces)
+  {
+    nv.update_ghost_values();
+    dispatch_rhs(0);
     forces = force;
   }
 
+  template <bool ALE, bool THERMAL>
   void
-  TotalLagrangianSolver::project_angular_momentum(const unsigned int stage,
-                                                  const double       dt)
+  Solver::rk_update(const unsigned int stage, const double dt)
+  {
+    const unsigned int n  = pair_graph.n_owned;
+    double *           s  = nv.begin();
+    const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
+    const double *     g  = gv.begin();
+    const bool evolve_F_psi = form.variant != Formulation::Variant::without_F_J;
+    const bool evolve_J_psi = form.variant == Formulation::Variant::complete;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double inv_vol = dt / pair_graph.volume[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            p[3 * a + i] = ac * p0[3 * a + i] +
+                           bc * (p[3 * a + i] + inv_vol * force[3 * a + i]);
+            // Phi moves with v_hat (ALE) or v (total Lagrangian), (53a)
+            const double rate = ALE ? s[stride * a + 15 + i] : s[stride * a + i];
+            double &     x    = s[stride * a + 12 + i];
+            x = ac * x0[3 * a + i] + bc * (x + dt * rate);
+          }
+        // (47b): F_Phi from grad v_hat (ALE) or grad v
+        const double *gphi = ALE ? &grad_vw[18 * a] : g + gstride * a;
+        for (unsigned int i = 0; i < 9; ++i)
+          F_phi[9 * a + i] =
+            ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
+        if constexpr (ALE)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              psi[3 * a + i] =
+                ac * psi0[3 * a + i] +
+                bc * (psi[3 * a + i] + dt * s[stride * a + 18 + i]);
+            if (evolve_F_psi) // (47c)
+              for (unsigned int i = 0; i < 9; ++i)
+                F_psi[9 * a + i] =
+                  ac * F_psi0[9 * a + i] +
+                  bc * (F_psi[9 * a + i] + dt * grad_vw[18 * a + 9 + i]);
+            if (evolve_J_psi) // (47d)
+              J_psi[a] = ac * J0[a] + bc * (J_psi[a] + inv_vol * dJ[a]);
+          }
+        if constexpr (THERMAL) // (47e)
+          eta[a] = ac * eta0[a] + bc * (eta[a] + inv_vol * deta[a]);
+      }
+  }
+
+  void
+  Solver::dispatch_update(const unsigned int stage, const double dt)
+  {
+    if (form.ale)
+      form.thermal ? rk_update<true, true>(stage, dt) :
+                     rk_update<true, false>(stage, dt);
+    else
+      form.thermal ? rk_update<false, true>(stage, dt) :
+                     rk_update<false, false>(stage, dt);
+  }
+
+  template <bool ALE, bool THERMAL>
+  void
+  Solver::update_derived()
+  {
+    // Algorithm 1 step 8-10 at time t: W, F = F_Phi F_Psi^{-1},
+    // v = p / (J_Psi rho), strong conditions, v_hat = v + F W, theta, P and
+    // the ALE flux P_chi = (P + p_X (x) W) H_Psi, g = H_Psi^T W.
+    const unsigned int n   = pair_graph.n_owned;
+    double *           s   = nv.begin();
+    const double       rho = material.rho;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double *Fa = &F[9 * a];
+        double  Jp = 1.;
+        if constexpr (ALE)
+          {
+            const double * chi = &pair_graph.chi[3 * a];
+            const auto     W   = the_scene.ale_velocity(
+              Point<3>(chi[0], chi[1], chi[2]), t);
+            for (unsigned int i = 0; i < 3; ++i)
+              s[stride * a + 18 + i] = W[i];
+            double *Fpsi = &F_psi[9 * a];
+            if (form.variant == Formulation::Variant::without_F_J)
+              {
+                for (unsigned int i = 0; i < 9; ++i)
+                  Fpsi[i] = (i % 4 == 0) ? 1. : 0.;
+                J_psi[a] = 1.;
+              }
+            else if (form.variant == Formulation::Variant::without_J)
+              J_psi[a] = tensor::det(Fpsi);
+            double Fpsi_inv[9];
+            tensor::invert(Fpsi, Fpsi_inv);
+            tensor::mult(&F_phi[9 * a], Fpsi_inv, Fa);
+            Jp = J_psi[a];
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            Fa[i] = F_phi[9 * a + i];
+        for (unsigned int i = 0; i < 3; ++i)
+          s[stride * a + i] = p[3 * a + i] / (Jp * rho);
+      }
+    apply_boundary_conditions(t);
+    const auto &faces = the_scene.faces;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double *     node = s + stride * a;
+        const double Jp   = ALE ? J_psi[a] : 1.;
+        for (unsigned int i = 0; i < 3; ++i)
+          p[3 * a + i] = Jp * rho * node[i];
+        double P[9];
+        if constexpr (THERMAL)
+          {
+            double eta_X = eta[a] / Jp;
+            // strong temperature conditions (Algorithm 1 step 9)
+            const std::uint32_t mask = pair_graph.faces[a];
+            if (mask)
+              for (unsigned int f = 0; f < faces.size(); ++f)
+                if ((mask & (1u << f)) && faces[f].prescribed_temperature)
+                  {
+                    eta_X  = thermal_material.entropy(tensor::det(&F[9 * a]),
+                                                     faces[f].temperature);
+                    eta[a] = Jp * eta_X;
+                  }
+            double theta;
+            J[a] = thermal_material.stress(&F[9 * a], eta_X, P, theta);
+            node[theta_offset] = theta;
+            node[eta_offset]   = eta_X;
+          }
+        else
+          J[a] = material.stress(&F[9 * a], P);
+        if constexpr (ALE)
+          {
+            const double *W = node + 18;
+            double        FW[3];
+            tensor::vmult(&F[9 * a], W, FW);
+            for (unsigned int i = 0; i < 3; ++i)
+              node[15 + i] = node[i] + FW[i];
+            double H[9];
+            tensor::cofactor(&F_psi[9 * a], H);
+            double g[3] = {0, 0, 0}; // H^T W
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                g[i] += H[3 * j + i] * W[j];
+            // P_chi = P H_Psi + p_X (x) g, p_X = rho v
+            double PH[9];
+            tensor::mult(P, H, PH);
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                node[21 + i] = g[i];
+                for (unsigned int j = 0; j < 3; ++j)
+                  node[3 + 3 * i + j] = PH[3 * i + j] + rho * node[i] * g[j];
+              }
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            node[3 + i] = P[i];
+      }
+  }
+
+  void
+  Solver::dispatch_derived()
+  {
+    if (form.ale)
+      form.thermal ? update_derived<true, true>() :
+                     update_derived<true, false>();
+    else
+      form.thermal ? update_derived<false, true>() :
+                     update_derived<false, false>();
+  }
+
+  double
+  Solver::step()
+  {
+    double dt;
+    {
+      TimerOutput::Scope scope(computing_timer, "time step (CFL)");
+      dt = compute_time_step(); // also brings ghosts up to date for stage 1
+    }
+    if (t + dt > prm.end_time)
+      dt = std::max(prm.end_time - t, 1e-6 * dt);
+    const unsigned int n = pair_graph.n_owned;
+    double *           s = nv.begin();
+    p0                   = p;
+    F0                   = F_phi;
+    if (form.ale)
+      {
+        F_psi0 = F_psi;
+        J0     = J_psi;
+        psi0   = psi;
+      }
+    if (form.thermal)
+      eta0 = eta;
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          x0[3 * a + i]  = s[stride * a + 12 + i];
+          v_n[3 * a + i] = s[stride * a + i];
+        }
+    dissipation_accumulated0 = dissipation_accumulated;
+
+    // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
+    // and the prescribed W of stage s at t^n + c_s dt.
+    const double t_start = t;
+    for (unsigned int stage = 0; stage < SspRk3::n_stages; ++stage)
+      {
+        if (stage > 0)
+          {
+            TimerOutput::Scope scope(computing_timer, "ghost exchange");
+            nv.update_ghost_values();
+          }
+        dispatch_rhs(stage);
+        if (prm.projection)
+          project_angular_momentum(stage, dt);
+        {
+          TimerOutput::Scope scope(computing_timer, "update");
+          dispatch_update(stage, dt);
+          t = t_start + SspRk3::c[stage] * dt;
+          dispatch_derived();
+        }
+        if (stage == 0)
+          for (unsigned int a = 0; a < n; ++a)
+            for (unsigned int i = 0; i < 3; ++i)
+              v_1[3 * a + i] = s[stride * a + i];
+        else if (stage == 1)
+          for (unsigned int a = 0; a < n; ++a)
+            for (unsigned int i = 0; i < 3; ++i)
+              v_2[3 * a + i] = s[stride * a + i];
+      }
+    t = t_start + dt;
+    ++step_number;
+    dt_last = dt;
+
+    Utilities::MPI::sum(ArrayView<const double>(stage_dissipation, 3),
+                        comm,
+                        ArrayView<double>(stage_dissipation, 3));
+    dissipation_rate = 0.;
+    for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
+      dissipation_rate += SspRk3::weight[k] * stage_dissipation[k];
+    dissipation_accumulated += dt * dissipation_rate;
+
+    check_state();
+    track_probes();
+    return dt;
+  }
+
+  void
+  Solver::restore_base_state()
+  {
+    const unsigned int n = pair_graph.n_owned;
+    double *           s = nv.begin();
+    p                    = p0;
+    F_phi                = F0;
+    if (form.ale)
+      {
+        F_psi = F_psi0;
+        J_psi = J0;
+        psi   = psi0;
+      }
+    if (form.thermal)
+      eta = eta0;
+    t -= dt_last;
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        s[stride * a + 12 + i] = x0[3 * a + i];
+    dispatch_derived();
+    --step_number;
+    dissipation_accumulated = dissipation_accumulated0;
+  }
+
+  void
+  Solver::project_angular_momentum(const unsigned int stage, const double dt)
   {
     TimerOutput::Scope scope(computing_timer, "angular momentum projection");
     // Stage positions of (75): they make the angular momentum of a free body
     // after the whole SSP-RK3 step exactly that before it (derivation in
-    // doc/architecture.md).
+    // doc/architecture.md). Total Lagrangian only (v = p / rho).
     const unsigned int  n = pair_graph.n_owned;
     std::vector<double> X(3 * n);
     for (unsigned int i = 0; i < 3 * n; ++i)
@@ -348,108 +718,10 @@ namespace alesph
   }
 
   void
-  TotalLagrangianSolver::update_derived(const unsigned int)
-  {
-    const unsigned int n   = pair_graph.n_owned;
-    double            *s   = vpx.begin();
-    const double       rho = material.rho;
-    for (unsigned int a = 0; a < n; ++a)
-      for (unsigned int i = 0; i < 3; ++i)
-        s[stride * a + i] = p[3 * a + i] / rho;
-    apply_boundary_conditions(t);
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        for (unsigned int i = 0; i < 3; ++i)
-          p[3 * a + i] = rho * s[stride * a + i];
-        J[a] = material.stress(&F[9 * a], s + stride * a + 3);
-      }
-  }
-
-  double
-  TotalLagrangianSolver::step()
-  {
-    double dt;
-    {
-      TimerOutput::Scope scope(computing_timer, "time step (CFL)");
-      dt = compute_time_step(); // also brings ghosts up to date for stage 1
-    }
-    if (t + dt > prm.end_time)
-      dt = std::max(prm.end_time - t, 1e-6 * dt);
-    const unsigned int n = pair_graph.n_owned;
-    double            *s = vpx.begin();
-    p0                   = p;
-    F0                   = F;
-    for (unsigned int a = 0; a < n; ++a)
-      for (unsigned int i = 0; i < 3; ++i)
-        {
-          x0[3 * a + i]  = s[stride * a + 12 + i];
-          v_n[3 * a + i] = s[stride * a + i];
-        }
-
-    // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
-    // of stage s at t^n + c_s dt.
-    const double t_start = t;
-    for (unsigned int stage = 0; stage < 3; ++stage)
-      {
-        if (stage > 0)
-          {
-            TimerOutput::Scope scope(computing_timer, "ghost exchange");
-            vpx.update_ghost_values();
-          }
-        evaluate_rhs(stage);
-        if (prm.projection)
-          project_angular_momentum(stage, dt);
-
-        TimerOutput::Scope scope(computing_timer, "update");
-        const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
-        const double      *g = grad_v.begin();
-        for (unsigned int a = 0; a < n; ++a)
-          {
-            const double inv_vol = dt / pair_graph.volume[a];
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                p[3 * a + i] = ac * p0[3 * a + i] +
-                               bc * (p[3 * a + i] + inv_vol * force[3 * a + i]);
-                double &x = s[stride * a + 12 + i];
-                x = ac * x0[3 * a + i] + bc * (x + dt * s[stride * a + i]);
-              }
-            for (unsigned int i = 0; i < 9; ++i)
-              F[9 * a + i] =
-                ac * F0[9 * a + i] + bc * (F[9 * a + i] + dt * g[9 * a + i]);
-          }
-        t = t_start + SspRk3::c[stage] * dt;
-        update_derived(stage);
-        if (stage == 0)
-          for (unsigned int a = 0; a < n; ++a)
-            for (unsigned int i = 0; i < 3; ++i)
-              v_1[3 * a + i] = s[stride * a + i];
-        else if (stage == 1)
-          for (unsigned int a = 0; a < n; ++a)
-            for (unsigned int i = 0; i < 3; ++i)
-              v_2[3 * a + i] = s[stride * a + i];
-      }
-    t = t_start + dt;
-    ++step_number;
-    dt_last = dt;
-
-    Utilities::MPI::sum(ArrayView<const double>(stage_dissipation, 3),
-                        comm,
-                        ArrayView<double>(stage_dissipation, 3));
-    dissipation_rate = 0.;
-    for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
-      dissipation_rate += SspRk3::weight[k] * stage_dissipation[k];
-    dissipation_accumulated += dt * dissipation_rate;
-
-    check_state("after the step");
-    track_probes();
-    return dt;
-  }
-
-  void
-  TotalLagrangianSolver::check_state(const char *)
+  Solver::check_state()
   {
     const unsigned int n = pair_graph.n_owned;
-    const double      *s = vpx.begin();
+    const double *     s = nv.begin();
     std::string        local;
     for (unsigned int a = 0; a < n && local.empty(); ++a)
       {
@@ -462,6 +734,9 @@ namespace alesph
         else if (!(J[a] > 0.))
           what =
             "J = det F = " + std::to_string(J[a]) + " <= 0 (inverted particle)";
+        else if (form.ale && !(J_psi[a] > 0.))
+          what = "J_Psi = " + std::to_string(J_psi[a]) +
+                 " <= 0 (the ALE motion inverted the material map)";
         if (!what.empty())
           {
             std::ostringstream m;
@@ -496,10 +771,9 @@ namespace alesph
                     amax = a;
                   }
               }
-            const double       gmax = Utilities::MPI::max(vmax, comm);
-            const unsigned int owner =
-              Utilities::MPI::min(vmax == gmax && n > 0 ? rank : (1u << 30),
-                                  comm);
+            const double       gmax  = Utilities::MPI::max(vmax, comm);
+            const unsigned int owner = Utilities::MPI::min(
+              vmax == gmax && n > 0 ? rank : (1u << 30), comm);
             std::ostringstream where;
             if (owner == rank)
               where << "; the fastest particle is "
@@ -512,7 +786,8 @@ namespace alesph
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
                 << ": total energy " << m.total_energy
-                << " J exceeds the initial " << initial_energy << " J by more "
+                << " J exceeds the initial " << initial_energy
+                << " J by more "
                 << "than the tolerance H - Stability/Energy growth tolerance = "
                 << prm.energy_tolerance << where_text << ".";
             message = msg.str();
@@ -522,36 +797,23 @@ namespace alesph
       return;
 
     // restore the last good state (the start of this step) and write it
-    double *sw = vpx.begin();
-    p          = p0;
-    F          = F0;
-    t -= dt_last;
-    for (unsigned int a = 0; a < n; ++a)
-      for (unsigned int i = 0; i < 3; ++i)
-        {
-          sw[stride * a + 12 + i] = x0[3 * a + i];
-          sw[stride * a + i]      = v_n[3 * a + i];
-        }
-    for (unsigned int a = 0; a < n; ++a)
-      J[a] = material.stress(&F[9 * a], sw + stride * a + 3);
-    --step_number;
-    failure = message;
+    restore_base_state();
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
-    throw InstabilityError(message +
-                           " The last good state (t = " + std::to_string(t) +
-                           " s) was written to " + prm.output_directory + ".");
+    throw InstabilityError(message + " The last good state (t = " +
+                           std::to_string(t) + " s) was written to " +
+                           prm.output_directory + ".");
   }
 
   void
-  TotalLagrangianSolver::track_probes()
+  Solver::track_probes()
   {
-    const double *s = vpx.begin();
+    const double *s = nv.begin();
     for (unsigned int q = 0; q < probe_local.size(); ++q)
       {
         if (probe_local[q] < 0)
           continue;
-        const auto   &pr = the_scene.probes[q];
+        const auto &  pr = the_scene.probes[q];
         const double *x  = s + stride * probe_local[q] + 12;
         double        r[3];
         for (unsigned int i = 0; i < 3; ++i)
@@ -578,20 +840,27 @@ namespace alesph
   }
 
   Monitors
-  TotalLagrangianSolver::compute_monitors() const
+  Solver::compute_monitors() const
   {
     Monitors           m;
     const unsigned int n       = pair_graph.n_owned;
-    const double      *s       = vpx.begin();
-    double             sums[8] = {};
+    const double *     s       = nv.begin();
+    double             sums[9] = {};
     for (unsigned int a = 0; a < n; ++a)
       {
         const double  w  = pair_graph.volume[a];
         const double *v  = s + stride * a;
         const double *x  = s + stride * a + 12;
         const double *pa = &p[3 * a];
+        const double  Jp = form.ale ? J_psi[a] : 1.;
         sums[0] += 0.5 * w * (pa[0] * v[0] + pa[1] * v[1] + pa[2] * v[2]);
-        sums[1] += w * material.energy(&F[9 * a]);
+        if (form.thermal)
+          {
+            sums[1] += w * Jp * thermal_material.energy(&F[9 * a], eta[a] / Jp);
+            sums[8] += w * eta[a];
+          }
+        else
+          sums[1] += w * Jp * material.energy(&F[9 * a]);
         double c[3];
         tensor::cross(x, pa, c);
         for (unsigned int i = 0; i < 3; ++i)
@@ -605,13 +874,16 @@ namespace alesph
       if (probe_local[q] >= 0)
         {
           const unsigned int a = probe_local[q];
+          // displacement of the material point at the node: Phi - Psi
           for (unsigned int i = 0; i < 3; ++i)
-            pr[4 * q + i] = s[stride * a + 12 + i] - pair_graph.chi[3 * a + i];
+            pr[4 * q + i] =
+              s[stride * a + 12 + i] -
+              (form.ale ? psi[3 * a + i] : pair_graph.chi[3 * a + i]);
           pr[4 * q + 3] = probe_twist[q];
         }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 8),
+    Utilities::MPI::sum(ArrayView<const double>(sums, 9),
                         comm,
-                        ArrayView<double>(sums, 8));
+                        ArrayView<double>(sums, 9));
     if (!pr.empty())
       Utilities::MPI::sum(ArrayView<const double>(pr.data(), pr.size()),
                           comm,
@@ -622,6 +894,8 @@ namespace alesph
     m.kinetic_energy                    = sums[0];
     m.internal_energy                   = sums[1];
     m.total_energy                      = sums[0] + sums[1];
+    m.ballistic_energy                  = sums[0] + sums[1] -
+                         (form.thermal ? thermal_material.theta_R * sums[8] : 0.);
     m.numerical_dissipation             = dissipation_rate;
     m.accumulated_numerical_dissipation = dissipation_accumulated;
     for (unsigned int i = 0; i < 3; ++i)
@@ -634,24 +908,32 @@ namespace alesph
   }
 
   void
-  TotalLagrangianSolver::write_output()
+  Solver::write_output()
   {
     TimerOutput::Scope scope(computing_timer, "output");
     const unsigned int n    = pair_graph.n_owned;
-    const double      *s    = vpx.begin();
+    const double      *s    = nv.begin();
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     const unsigned int size = Utilities::MPI::n_mpi_processes(comm);
 
-    const std::vector<std::string> names = {"displacement",
-                                            "displacement",
-                                            "displacement",
-                                            "velocity",
-                                            "velocity",
-                                            "velocity",
-                                            "pressure",
-                                            "von_mises_stress",
-                                            "J",
-                                            "particle_id"};
+    std::vector<std::string> names = {"displacement",
+                                      "displacement",
+                                      "displacement",
+                                      "velocity",
+                                      "velocity",
+                                      "velocity",
+                                      "pressure",
+                                      "von_mises_stress",
+                                      "J",
+                                      "particle_id"};
+    if (form.thermal)
+      names.push_back("temperature");
+    if (form.ale)
+      {
+        names.push_back("J_Psi");
+        for (unsigned int i = 0; i < 3; ++i)
+          names.push_back("material_displacement");
+      }
     std::vector<
       std::tuple<unsigned int,
                  unsigned int,
@@ -672,14 +954,32 @@ namespace alesph
         auto         &patch = patches[a];
         const double *x     = s + stride * a + 12;
         const double *v     = s + stride * a;
-        const double *P     = s + stride * a + 3;
+        double        P[9];
+        if (form.ale)
+          {
+            // recover P from P_chi = P H_Psi + p_X (x) g: P = (P_chi - rho v (x) g) H_Psi^{-1}
+            const double *Pchi = s + stride * a + 3;
+            const double *g    = s + stride * a + 21;
+            double        A[9], H[9], Hinv[9];
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                A[3 * i + j] = Pchi[3 * i + j] - material.rho * v[i] * g[j];
+            tensor::cofactor(&F_psi[9 * a], H);
+            tensor::invert(H, Hinv);
+            tensor::mult(A, Hinv, P);
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            P[i] = s[stride * a + 3 + i];
         const double *Fa    = &F[9 * a];
         patch.vertices[0]   = Point<3>(x[0], x[1], x[2]);
         patch.patch_index   = a;
         patch.data.reinit(names.size(), 1);
+        // displacement of the material point at the node, Phi - Psi
+        const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
         for (unsigned int i = 0; i < 3; ++i)
           {
-            patch.data(i, 0)     = x[i] - pair_graph.chi[3 * a + i];
+            patch.data(i, 0)     = x[i] - X[i];
             patch.data(3 + i, 0) = v[i];
           }
         // Cauchy stress sigma = P F^T / J; pressure = tr(sigma) / 3 (mean
@@ -704,6 +1004,15 @@ namespace alesph
         patch.data(7, 0) = std::sqrt(1.5 * dd);
         patch.data(8, 0) = J[a];
         patch.data(9, 0) = pair_graph.lattice_id[a];
+        unsigned int row = 10;
+        if (form.thermal)
+          patch.data(row++, 0) = s[stride * a + theta_offset];
+        if (form.ale)
+          {
+            patch.data(row++, 0) = J_psi[a];
+            for (unsigned int i = 0; i < 3; ++i)
+              patch.data(row++, 0) = psi[3 * a + i] - pair_graph.chi[3 * a + i];
+          }
       }
 
     last_output_time = t;
@@ -733,7 +1042,7 @@ namespace alesph
   }
 
   void
-  TotalLagrangianSolver::run()
+  Solver::run()
   {
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     if (rank == 0)
