@@ -203,6 +203,16 @@ namespace alesph
         s.initial_velocity = [](const Point<3> &) {
           return Tensor<1, 3>({3., 4., 0.});
         };
+        const double theta_R = prm.theta_R;
+        s.exact = [theta_R](const Point<3> &, double, double *v, double *P,
+                            double &theta) {
+          v[0] = 3.;
+          v[1] = 4.;
+          v[2] = 0.;
+          for (unsigned int i = 0; i < 9; ++i)
+            P[i] = 0.;
+          theta = theta_R;
+        };
         s.probes.push_back(
           probe("tip", Point<3>(0.5, 6., 0.5), Point<3>(0, 0, 0), 1));
       }

@@ -6,7 +6,8 @@ namespace alesph
 {
   void
   MonitorWriter::open(const std::string              &filename,
-                      const std::vector<std::string> &probe_names)
+                      const std::vector<std::string> &probe_names,
+                      const bool                      with_errors)
   {
     file = std::fopen(filename.c_str(), "w");
     if (!file)
@@ -19,7 +20,10 @@ namespace alesph
     for (const auto &n : probe_names)
       for (const auto &q : probe_quantities())
         std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
-    std::fprintf(file, ", accumulated_numerical_dissipation, ballistic_energy\n");
+    std::fprintf(file, ", accumulated_numerical_dissipation, ballistic_energy");
+    if (with_errors)
+      std::fprintf(file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
+    std::fprintf(file, "\n");
     std::fflush(file);
   }
 
@@ -47,9 +51,12 @@ namespace alesph
     for (const double p : m.probes)
       std::fprintf(file, ", %.16e", p);
     std::fprintf(file,
-                 ", %.16e, %.16e\n",
+                 ", %.16e, %.16e",
                  m.accumulated_numerical_dissipation,
                  m.ballistic_energy);
+    for (const double e : m.errors)
+      std::fprintf(file, ", %.16e", e);
+    std::fprintf(file, "\n");
     std::fflush(file);
   }
 

@@ -718,6 +718,69 @@ namespace alesph
   }
 
   void
+  Solver::first_piola(const unsigned int a, double *P) const
+  {
+    const double *node = nv.begin() + stride * a;
+    if (form.ale)
+      {
+        // P_chi = P H_Psi + p_X (x) g, so P = (P_chi - rho v (x) g) H_Psi^{-1}
+        const double *Pchi = node + 3;
+        const double *g    = node + 21;
+        double        A[9], H[9], Hinv[9];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            A[3 * i + j] = Pchi[3 * i + j] - material.rho * node[i] * g[j];
+        tensor::cofactor(&F_psi[9 * a], H);
+        tensor::invert(H, Hinv);
+        tensor::mult(A, Hinv, P);
+      }
+    else
+      for (unsigned int i = 0; i < 9; ++i)
+        P[i] = node[3 + i];
+  }
+
+  Solver::FieldErrors
+  Solver::l2_errors(const ExactSolution &exact) const
+  {
+    double             sums[7] = {};
+    const unsigned int n       = pair_graph.n_owned;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
+        double        v[3], P[9], theta = thermal_material.theta_R, Ph[9];
+        exact(Point<3>(X[0], X[1], X[2]), t, v, P, theta);
+        first_piola(a, Ph);
+        const double  w  = pair_graph.volume[a];
+        const double *vh = velocity(a);
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            sums[0] += w * (vh[i] - v[i]) * (vh[i] - v[i]);
+            sums[3] += w * v[i] * v[i];
+          }
+        for (unsigned int i = 0; i < 9; ++i)
+          {
+            sums[1] += w * (Ph[i] - P[i]) * (Ph[i] - P[i]);
+            sums[4] += w * P[i] * P[i];
+          }
+        const double th = form.thermal ? temperature(a) : thermal_material.theta_R;
+        sums[2] += w * (th - theta) * (th - theta);
+        sums[5] += w * theta * theta;
+        sums[6] += w;
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 7),
+                        comm,
+                        ArrayView<double>(sums, 7));
+    FieldErrors e;
+    e.velocity         = std::sqrt(sums[0] / sums[6]);
+    e.stress           = std::sqrt(sums[1] / sums[6]);
+    e.temperature      = std::sqrt(sums[2] / sums[6]);
+    e.velocity_norm    = std::sqrt(sums[3] / sums[6]);
+    e.stress_norm      = std::sqrt(sums[4] / sums[6]);
+    e.temperature_norm = std::sqrt(sums[5] / sums[6]);
+    return e;
+  }
+
+  void
   Solver::check_state()
   {
     const unsigned int n = pair_graph.n_owned;
@@ -904,6 +967,13 @@ namespace alesph
         m.angular_momentum[i] = sums[5 + i];
       }
     m.probes = pr;
+    if (the_scene.exact)
+      {
+        const FieldErrors e = l2_errors(the_scene.exact);
+        m.errors            = {e.velocity / std::max(e.velocity_norm, 1e-300),
+                    e.stress / std::max(e.stress_norm, material.mu),
+                    e.temperature / std::max(e.temperature_norm, 1e-300)};
+      }
     return m;
   }
 
@@ -955,22 +1025,7 @@ namespace alesph
         const double *x     = s + stride * a + 12;
         const double *v     = s + stride * a;
         double        P[9];
-        if (form.ale)
-          {
-            // recover P from P_chi = P H_Psi + p_X (x) g: P = (P_chi - rho v (x) g) H_Psi^{-1}
-            const double *Pchi = s + stride * a + 3;
-            const double *g    = s + stride * a + 21;
-            double        A[9], H[9], Hinv[9];
-            for (unsigned int i = 0; i < 3; ++i)
-              for (unsigned int j = 0; j < 3; ++j)
-                A[3 * i + j] = Pchi[3 * i + j] - material.rho * v[i] * g[j];
-            tensor::cofactor(&F_psi[9 * a], H);
-            tensor::invert(H, Hinv);
-            tensor::mult(A, Hinv, P);
-          }
-        else
-          for (unsigned int i = 0; i < 9; ++i)
-            P[i] = s[stride * a + 3 + i];
+        first_piola(a, P);
         const double *Fa    = &F[9 * a];
         patch.vertices[0]   = Point<3>(x[0], x[1], x[2]);
         patch.patch_index   = a;
@@ -1055,7 +1110,9 @@ namespace alesph
         std::vector<std::string> names;
         for (const auto &pr : the_scene.probes)
           names.push_back(pr.name);
-        monitors.open(prm.output_directory + "/monitors.csv", names);
+        monitors.open(prm.output_directory + "/monitors.csv",
+                      names,
+                      static_cast<bool>(the_scene.exact));
       }
     monitors.write(compute_monitors());
     if (prm.write_vtu)

@@ -66,6 +66,18 @@ namespace alesph
     std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &, double)>
       ale_displacement;
 
+    /**
+     * Exact solution, for verification scenes: v, P and theta at material
+     * point X and time t. When set, monitors.csv reports the relative L2
+     * errors of the three fields.
+     */
+    std::function<void(const dealii::Point<3> &X,
+                       double                  t,
+                       double *                v,
+                       double *                P,
+                       double &                theta)>
+      exact;
+
     /** True when some face carries clamped, roller or velocity conditions. */
     bool
     has_essential_conditions() const;

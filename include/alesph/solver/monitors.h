@@ -26,6 +26,8 @@ namespace alesph
     double angular_momentum[3]               = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */
     std::vector<double> probes;
+    /** Scenes with an exact solution: relative L2 errors of v, P, theta. */
+    std::vector<double> errors;
   };
 
   /** monitors.csv: header and one row per monitor interval, rank 0 only. */
@@ -34,7 +36,8 @@ namespace alesph
   public:
     void
     open(const std::string              &filename,
-         const std::vector<std::string> &probe_names);
+         const std::vector<std::string> &probe_names,
+         const bool                      with_errors = false);
     void
     write(const Monitors &m);
     bool

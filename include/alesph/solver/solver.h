@@ -12,6 +12,7 @@
 #include <alesph/scenes/scene.h>
 #include <alesph/solver/monitors.h>
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -165,6 +166,26 @@ namespace alesph
     {
       return nv.begin()[stride * a + theta_offset];
     }
+    /** First Piola-Kirchhoff stress P of owned node a (recovered from
+     * P_chi with ALE). */
+    void
+    first_piola(const unsigned int a, double *P) const;
+
+    /** Volume-weighted RMS errors against an exact solution, and the RMS of
+     * the exact fields (for relative errors). */
+    struct FieldErrors
+    {
+      double velocity = 0, stress = 0, temperature = 0;
+      double velocity_norm = 0, stress_norm = 0, temperature_norm = 0;
+    };
+    /** Exact v(X, t), P(X, t), theta(X, t) at material point X. */
+    using ExactSolution = std::function<
+      void(const dealii::Point<3> &X, double t, double *v, double *P, double &theta)>;
+    /** Errors of the current state, the nodes' material points being Psi_a
+     * (ALE) or chi_a (total Lagrangian). Global. */
+    FieldErrors
+    l2_errors(const ExactSolution &exact) const;
+
     /** Evaluate the internal forces of the current state (for tests). */
     void
     evaluate_forces(std::vector<double> &forces);
