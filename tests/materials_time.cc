@@ -3,6 +3,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/time/ssp_rk3.h>
 
@@ -73,6 +74,84 @@ main(int argc, char **argv)
   double Fs[9] = {1, 0, 0, 0, 1, 0, 0, 0, -0.1}, Ps[9];
   deallog << "neo-Hookean: J <= 0 is reported: "
           << testing::yes_no(m.stress(Fs, Ps) <= 0.) << std::endl;
+
+  // Mie-Gruneisen (81)-(84), Table 1 parameters
+  for (const double q : {1., 0.5, 0.})
+    {
+      const MieGruneisen mg = MieGruneisen::from_parameters(
+        1100., 17e6, 0.3, 1., 2.223e-4, 293.15, 10., q);
+      double err_P = 0, err_theta = 0, err_trip = 0;
+      for (unsigned int trial = 0; trial < 40; ++trial)
+        {
+          double F[9];
+          for (unsigned int i = 0; i < 9; ++i)
+            F[i] = (i % 4 == 0 ? 1. : 0.) + 0.5 * u(gen);
+          if (tensor::det(F) < 0.3)
+            continue;
+          const double eta = 500. * u(gen); // entropy per material volume
+          double       P[9], theta;
+          mg.stress(F, eta, P, theta);
+          double scale = 0;
+          for (unsigned int i = 0; i < 9; ++i)
+            scale = std::max(scale, std::abs(P[i]));
+          for (unsigned int i = 0; i < 9; ++i)
+            {
+              double       Fp[9], Fm[9];
+              const double e = 1e-6;
+              for (unsigned int j = 0; j < 9; ++j)
+                Fp[j] = Fm[j] = F[j];
+              Fp[i] += e;
+              Fm[i] -= e;
+              const double fd = (mg.energy(Fp, eta) - mg.energy(Fm, eta)) / (2 * e);
+              err_P           = std::max(err_P, std::abs(fd - P[i]) / scale);
+            }
+          const double e  = 1e-2; // entropy scale c_v = 1100 J/(m^3 K)
+          const double fd = (mg.energy(F, eta + e) - mg.energy(F, eta - e)) / (2 * e);
+          err_theta = std::max(err_theta, std::abs(fd - theta) / mg.theta_R);
+          const double J  = tensor::det(F);
+          err_trip = std::max(err_trip,
+                              std::abs(mg.entropy(J, mg.temperature(J, eta)) - eta) /
+                                (std::abs(eta) + mg.c_v));
+        }
+      deallog << "Mie-Gruneisen q = " << q
+              << ": P = dE/dF to 1e-6: " << testing::yes_no(err_P < 1e-6)
+              << ", theta = dE/deta to 1e-8 theta_R: " << testing::yes_no(err_theta < 1e-8)
+              << ", temperature-entropy round trip to 1e-13: "
+              << testing::yes_no(err_trip < 1e-13) << std::endl;
+    }
+  {
+    // Gamma_0 = 3 kappa alpha / c_v; the adiabatic wave speed is the c_d of
+    // (86); the reference state is stress free at theta_R; Gamma_0 = 0
+    // recovers neo-Hookean stresses
+    const MieGruneisen mg = MieGruneisen::from_parameters(
+      1100., 17e6, 0.3, 1., 2.223e-4, 293.15, 10.);
+    const double lambda = mg.kappa - 2. / 3. * mg.mu;
+    const double c_d    = std::sqrt((2 * mg.mu + lambda) / mg.rho +
+                                 mg.theta_R * mg.gamma0 * mg.gamma0 * mg.c_v /
+                                   mg.rho);
+    const double Ii[9]  = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double       P[9], theta;
+    mg.stress(Ii, 0., P, theta);
+    double p_max = 0;
+    for (const double x : P)
+      p_max = std::max(p_max, std::abs(x));
+    MieGruneisen cold = mg;
+    cold.gamma0       = 0;
+    const NeoHookean nh = NeoHookean::from_young_poisson(1100., 17e6, 0.3);
+    double           F[9] = {1.1, 0.2, 0, -0.1, 0.9, 0.05, 0, 0.1, 1.05}, Pc[9],
+           Pn[9];
+    cold.stress(F, 0., Pc, theta);
+    nh.stress(F, Pn);
+    double d = 0;
+    for (unsigned int i = 0; i < 9; ++i)
+      d = std::max(d, std::abs(Pc[i] - Pn[i]) / std::abs(Pn[0]));
+    deallog << "Mie-Gruneisen: Gamma_0 = " << testing::rounded(mg.gamma0, 4)
+            << ", adiabatic wave speed equals c_d of (86): "
+            << testing::yes_no(std::abs(mg.pressure_wave_speed() - c_d) < 1e-12 * c_d)
+            << ", stress free at (I, theta_R): " << testing::yes_no(p_max < 1e-6)
+            << ", Gamma_0 = 0 gives the neo-Hookean stress: "
+            << testing::yes_no(d < 1e-14) << std::endl;
+  }
 
   // SSP-RK3 on y' = y cos t, y(0) = 1, exact y = exp(sin t), to t = 2
   std::vector<double> errors;
