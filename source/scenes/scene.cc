@@ -136,6 +136,20 @@ namespace alesph
                              a2 * 2. * M_PI / T * std::sin(4. * M_PI * t / T),
                              0.});
       };
+      s.ale_n_modes = 2;
+      s.ale_space   = [=](const Point<3> &chi, double *M) {
+        double a1, a2;
+        shape(chi, a1, a2);
+        M[0] = a1;
+        M[1] = M[2] = 0.;
+        M[3]        = 0.;
+        M[4]        = a2;
+        M[5]        = 0.;
+      };
+      s.ale_time = [=](const double t, double *c) {
+        c[0] = M_PI / T * std::sin(2. * M_PI * t / T);
+        c[1] = 2. * M_PI / T * std::sin(4. * M_PI * t / T);
+      };
     }
   } // namespace
 

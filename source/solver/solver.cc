@@ -161,6 +161,17 @@ namespace alesph
         dJ.assign(n, 0.);
         grad_vw.assign(18 * n, 0.);
       }
+    if (form.ale && the_scene.ale_space)
+      {
+        const unsigned int nm = the_scene.ale_n_modes;
+        ale_modes.resize(3 * nm * n);
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double *chi = &pair_graph.chi[3 * a];
+            the_scene.ale_space(Point<3>(chi[0], chi[1], chi[2]),
+                                &ale_modes[3 * nm * a]);
+          }
+      }
     if (form.thermal)
       {
         eta.assign(n, 0.);
@@ -314,10 +325,12 @@ namespace alesph
     const double *s = nv.begin();
     {
       TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
-      pair_loops::velocity_gradient(pair_graph, s, stride, gv.begin(), gstride);
       if constexpr (ALE)
-        pair_loops::component_gradient<6>(
-          pair_graph, s, stride, 15, grad_vw.data(), 18);
+        pair_loops::ale_gradients(
+          pair_graph, s, stride, gv.begin(), gstride, grad_vw.data());
+      else
+        pair_loops::velocity_gradient(
+          pair_graph, s, stride, gv.begin(), gstride);
       if constexpr (THERMAL)
         {
           pair_loops::component_gradient<1>(
@@ -448,17 +461,35 @@ namespace alesph
     const unsigned int n   = pair_graph.n_owned;
     double *           s   = nv.begin();
     const double       rho = material.rho;
+    const unsigned int nm  = the_scene.ale_n_modes;
+    double             coef[8];
+    if (ALE && !ale_modes.empty())
+      the_scene.ale_time(t, coef);
     for (unsigned int a = 0; a < n; ++a)
       {
         double *Fa = &F[9 * a];
         double  Jp = 1.;
         if constexpr (ALE)
           {
-            const double * chi = &pair_graph.chi[3 * a];
-            const auto     W   = the_scene.ale_velocity(
-              Point<3>(chi[0], chi[1], chi[2]), t);
-            for (unsigned int i = 0; i < 3; ++i)
-              s[stride * a + 18 + i] = W[i];
+            double *W = s + stride * a + 18;
+            if (!ale_modes.empty())
+              {
+                const double *M = &ale_modes[3 * nm * a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    W[i] = 0.;
+                    for (unsigned int m = 0; m < nm; ++m)
+                      W[i] += coef[m] * M[3 * m + i];
+                  }
+              }
+            else
+              {
+                const double *chi = &pair_graph.chi[3 * a];
+                const auto    Wf  = the_scene.ale_velocity(
+                  Point<3>(chi[0], chi[1], chi[2]), t);
+                for (unsigned int i = 0; i < 3; ++i)
+                  W[i] = Wf[i];
+              }
             double *Fpsi = &F_psi[9 * a];
             if (form.variant == Formulation::Variant::without_F_J)
               {

@@ -52,6 +52,62 @@ namespace alesph
     }
 
     /**
+     * The three gradients of an ALE stage in one gather over the full list:
+     * grad v (velocity at offset 0 of the node vector) into @p gv (stride
+     * @p gstride), and grad v_hat, grad W (offsets 15 and 18) into @p vw
+     * (18 per owned node: grad v_hat then grad W), (47b)-(47c).
+     */
+    inline void
+    ale_gradients(const PairGraph &graph,
+                  const double *   nv,
+                  const unsigned   stride,
+                  double *         gv,
+                  const unsigned   gstride,
+                  double *         vw)
+    {
+      const unsigned int  n   = graph.n_owned;
+      const unsigned int *col = graph.full_col.data();
+      const double *      c   = graph.full_c.data();
+      const unsigned int *row = graph.full_row_start.data();
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *na = nv + stride * a;
+          double        fa[9];
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              fa[i]     = na[i];
+              fa[3 + i] = na[15 + i];
+              fa[6 + i] = na[18 + i];
+            }
+          double g[27] = {};
+          for (unsigned int k = row[a]; k < row[a + 1]; ++k)
+            {
+              const double *nb = nv + stride * col[k];
+              const double  c0 = c[3 * k], c1 = c[3 * k + 1], c2 = c[3 * k + 2];
+              double        d[9];
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  d[i]     = nb[i] - fa[i];
+                  d[3 + i] = nb[15 + i] - fa[3 + i];
+                  d[6 + i] = nb[18 + i] - fa[6 + i];
+                }
+#pragma GCC unroll 9
+              for (unsigned int i = 0; i < 9; ++i)
+                {
+                  g[3 * i] += d[i] * c0;
+                  g[3 * i + 1] += d[i] * c1;
+                  g[3 * i + 2] += d[i] * c2;
+                }
+            }
+          const double s = 0.5 / graph.volume[a];
+          for (unsigned int i = 0; i < 9; ++i)
+            gv[gstride * a + i] = s * g[i];
+          for (unsigned int i = 0; i < 18; ++i)
+            vw[18 * a + i] = s * g[9 + i];
+        }
+    }
+
+    /**
      * Transport and heat terms over the half list, added to @p dJ and
      * @p deta (owned nodes; zeroed here):
      *

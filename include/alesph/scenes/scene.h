@@ -65,6 +65,15 @@ namespace alesph
       ale_velocity;
     std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &, double)>
       ale_displacement;
+    /**
+     * Optional separable form of the same W, W(chi, t) = sum_m c_m(t)
+     * M_m(chi), which lets the solver tabulate the spatial modes once:
+     * ale_space(chi, M) fills 3 * ale_n_modes values (mode-major),
+     * ale_time(t, c) fills ale_n_modes coefficients.
+     */
+    unsigned int                                               ale_n_modes = 0;
+    std::function<void(const dealii::Point<3> &, double *)> ale_space;
+    std::function<void(double, double *)>                     ale_time;
 
     /**
      * Exact solution, for verification scenes: v, P and theta at material

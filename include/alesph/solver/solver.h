@@ -252,6 +252,7 @@ namespace alesph
     std::vector<double> v_n, v_1, v_2;                      // stage velocities
     std::vector<double> force, dJ, deta, grad_vw, grad_theta; // rates
     std::vector<double> F, J;                                 // physical F, det F
+    std::vector<double> ale_modes; // tabulated spatial modes of W
 
     dealii::LinearAlgebra::distributed::Vector<double> nv; // ghosted nodes
     dealii::LinearAlgebra::distributed::Vector<double> gv; // ghosted gradients
