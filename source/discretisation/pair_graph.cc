@@ -53,6 +53,17 @@ namespace alesph
           normal[3 * k + i] = norm > 0 ? c[i] / norm : 0.;
       }
 
+    boundary_area.assign(3 * n_owned, 0.);
+    for (unsigned int a = 0; a < n_owned; ++a)
+      for (unsigned int k = row_start[a]; k < row_start[a + 1]; ++k)
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            const double d = 0.5 * (c_ab[3 * k + i] - c_ba[3 * k + i]);
+            boundary_area[3 * a + i] -= d;
+            if (col[k] < n_owned)
+              boundary_area[3 * col[k] + i] += d;
+          }
+
     // full directed list, rows in owned order, columns in increasing order
     std::vector<unsigned int> count(n_owned + 1, 0);
     for (unsigned int a = 0; a < n_owned; ++a)

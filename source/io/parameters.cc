@@ -145,7 +145,9 @@ namespace alesph
                       "twisting_column",
                       Patterns::Anything(),
                       "twisting_column (paper §11.4) | rotating_column "
-                      "(§11.3) | translation_patch (§11.1) | box (generic "
+                      "(§11.3) | translation_patch (§11.1) | manufactured "
+                      "(§11.2, unit cube, lattice from E - Box/Particles per "
+                      "direction) | box (generic "
                       "box, subsection E) | cylinder (generic cylinder, "
                       "subsection F).");
     prm.declare_entry("Resolution",
@@ -382,7 +384,7 @@ namespace alesph
     require_one_of("A - Scene/Scene",
                    scene,
                    {"twisting_column", "rotating_column", "translation_patch",
-                    "box", "cylinder"});
+                    "manufactured", "box", "cylinder"});
     if (scene == "twisting_column" || scene == "rotating_column" ||
         scene == "translation_patch")
       column_particles(resolution); // validates

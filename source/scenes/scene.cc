@@ -1,6 +1,8 @@
 #include <deal.II/base/function_parser.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/physics/mie_gruneisen.h>
+#include <alesph/scenes/manufactured.h>
 #include <alesph/scenes/scene.h>
 
 #include <cmath>
@@ -29,6 +31,27 @@ namespace alesph
 
   namespace
   {
+    /** A vector-valued Function<3> from a callable v(X, t, out[3]). */
+    class LambdaVectorFunction : public Function<3>
+    {
+    public:
+      explicit LambdaVectorFunction(
+        std::function<void(const Point<3> &, double, double *)> f)
+        : Function<3>(3)
+        , f(std::move(f))
+      {}
+      double
+      value(const Point<3> &p, const unsigned int component) const override
+      {
+        double v[3];
+        f(p, this->get_time(), v);
+        return v[component];
+      }
+
+    private:
+      std::function<void(const Point<3> &, double, double *)> f;
+    };
+
     std::shared_ptr<FunctionParser<3>>
     parse_vector_function(const std::string &parameter,
                           const std::string &expressions,
@@ -229,6 +252,83 @@ namespace alesph
         };
         s.probes.push_back(
           probe("tip", Point<3>(0.5, 6., 0.5), Point<3>(0, 0, 0), 1));
+      }
+    else if (prm.scene == "manufactured")
+      {
+        // §11.2, Table 2: unit cube, exact Dirichlet data for v (and theta)
+        // on every face, sources that make the mapping (86) exact for the
+        // nonlinear model (see ManufacturedSolution).
+        s.lattice = Lattice::box(Point<3>(0, 0, 0),
+                                 Point<3>(1, 1, 1),
+                                 prm.box_particles.data());
+        const MieGruneisen material = MieGruneisen::from_parameters(
+          prm.density,
+          prm.young,
+          prm.poisson,
+          prm.specific_heat,
+          prm.is_thermal() ? prm.expansion : 0.,
+          prm.theta_R,
+          prm.conductivity,
+          prm.mg_q);
+        auto ms = std::make_shared<ManufacturedSolution>(material);
+        s.faces.assign(6, FaceCondition());
+        for (auto &f : s.faces)
+          {
+            f.type     = FaceCondition::Type::velocity;
+            f.velocity = std::make_shared<LambdaVectorFunction>(
+              [ms](const Point<3> &X, const double t, double *v) {
+                ms->velocity(X, t, v);
+              });
+            f.prescribed_temperature = true;
+            f.temperature_function   = [ms](const Point<3> &X, const double t) {
+              return ms->temperature(X, t);
+            };
+          }
+        s.initial_velocity = [ms](const Point<3> &X) {
+          double v[3];
+          ms->velocity(X, 0., v);
+          return Tensor<1, 3>({v[0], v[1], v[2]});
+        };
+        s.initial_deformation = [ms](const Point<3> &X, double *F) {
+          ms->deformation_gradient(X, 0., F);
+        };
+        s.initial_temperature = [ms](const Point<3> &X) {
+          return ms->temperature(X, 0.);
+        };
+        s.initial_position = [ms](const Point<3> &X) {
+          return X + ms->displacement(X, 0.);
+        };
+        s.body_force = [ms](const Point<3> &X, const double t, double *f) {
+          ms->body_force(X, t, f);
+        };
+        // exact data on the particles within one support radius of a face
+        const double layer =
+          4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
+        s.dirichlet_region = [layer](const Point<3> &X) {
+          for (unsigned int i = 0; i < 3; ++i)
+            if (X[i] < layer || X[i] > 1. - layer)
+              return true;
+          return false;
+        };
+        s.dirichlet_velocity = [ms](const Point<3> &X, const double t, double *v) {
+          ms->velocity(X, t, v);
+        };
+        if (prm.is_thermal())
+          s.dirichlet_temperature = [ms](const Point<3> &X, const double t) {
+            return ms->temperature(X, t);
+          };
+        if (prm.is_thermal())
+          s.entropy_source = [ms](const Point<3> &X, const double t) {
+            return ms->entropy_source(X, t);
+          };
+        s.exact = [ms](const Point<3> &X, const double t, double *v, double *P,
+                       double &theta) {
+          ms->velocity(X, t, v);
+          ms->stress(X, t, P);
+          theta = ms->temperature(X, t);
+        };
+        s.probes.push_back(
+          probe("corner", Point<3>(1, 1, 1), Point<3>(0, 0, 0), 2));
       }
     else if (prm.scene == "box")
       {

@@ -161,6 +161,14 @@ namespace alesph
         dJ.assign(n, 0.);
         grad_vw.assign(18 * n, 0.);
       }
+    in_dirichlet_layer.assign(n, 0);
+    if (the_scene.dirichlet_region)
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *chi = &pair_graph.chi[3 * a];
+          in_dirichlet_layer[a] =
+            the_scene.dirichlet_region(Point<3>(chi[0], chi[1], chi[2]));
+        }
     if (form.ale && the_scene.ale_space)
       {
         const unsigned int nm = the_scene.ale_n_modes;
@@ -196,7 +204,18 @@ namespace alesph
                 psi[3 * a + i]       = chi[i];
               }
           }
-        // initial temperature theta_R, J = 1: eta = 0
+        if (the_scene.initial_position)
+          {
+            const Point<3> x = the_scene.initial_position(X);
+            for (unsigned int i = 0; i < 3; ++i)
+              s[stride * a + 12 + i] = x[i];
+          }
+        if (the_scene.initial_deformation)
+          the_scene.initial_deformation(X, &F_phi[9 * a]); // F_Psi = I
+        // initial temperature theta_R unless the scene says otherwise
+        if (form.thermal && the_scene.initial_temperature)
+          eta[a] = thermal_material.entropy(tensor::det(&F_phi[9 * a]),
+                                            the_scene.initial_temperature(X));
       }
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int i = 0; i < 3; ++i)
@@ -252,8 +271,9 @@ namespace alesph
         const std::uint32_t mask = pair_graph.faces[a];
         if (mask == 0)
           continue;
-        double *       v   = s + stride * a;
-        const double * chi = &pair_graph.chi[3 * a];
+        double *v = s + stride * a;
+        // prescribed data belong to material points: X = Psi_a with ALE
+        const double * chi = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         bool           clamp = false;
         for (unsigned int f = 0; f < faces.size(); ++f)
@@ -281,6 +301,15 @@ namespace alesph
         if (clamp)
           v[0] = v[1] = v[2] = 0.;
       }
+    if (the_scene.dirichlet_velocity)
+      for (unsigned int a = 0; a < n; ++a)
+        if (in_dirichlet_layer[a])
+          {
+            const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
+            the_scene.dirichlet_velocity(Point<3>(X[0], X[1], X[2]),
+                                         time,
+                                         s + stride * a);
+          }
   }
 
   double
@@ -362,6 +391,18 @@ namespace alesph
     TimerOutput::Scope scope(computing_timer, "pair loop: forces");
     stage_dissipation[stage] = pair_loops::internal_forces(
       pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
+    // sources at the material points of the nodes, at the state's time t:
+    // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e)
+    if (the_scene.body_force)
+      for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+        {
+          const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+          const double  Jp = ALE ? J_psi[a] : 1.;
+          double        f[3];
+          the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
+          for (unsigned int i = 0; i < 3; ++i)
+            force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+        }
     if constexpr (ALE || THERMAL)
       pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
                                                  s,
@@ -373,6 +414,16 @@ namespace alesph
                                                  gstride,
                                                  dJ.data(),
                                                  deta.data());
+    if constexpr (THERMAL)
+      if (the_scene.entropy_source)
+        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+          {
+            const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+            const double  Jp = ALE ? J_psi[a] : 1.;
+            deta[a] += pair_graph.volume[a] * Jp *
+                       the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
+                       s[stride * a + theta_offset];
+          }
   }
 
   void
@@ -528,10 +579,26 @@ namespace alesph
               for (unsigned int f = 0; f < faces.size(); ++f)
                 if ((mask & (1u << f)) && faces[f].prescribed_temperature)
                   {
-                    eta_X  = thermal_material.entropy(tensor::det(&F[9 * a]),
-                                                     faces[f].temperature);
+                    double theta_B = faces[f].temperature;
+                    if (faces[f].temperature_function)
+                      {
+                        const double *X =
+                          ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+                        theta_B = faces[f].temperature_function(
+                          Point<3>(X[0], X[1], X[2]), t);
+                      }
+                    eta_X = thermal_material.entropy(tensor::det(&F[9 * a]),
+                                                     theta_B);
                     eta[a] = Jp * eta_X;
                   }
+            if (the_scene.dirichlet_temperature && in_dirichlet_layer[a])
+              {
+                const double *X = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+                eta_X           = thermal_material.entropy(
+                  tensor::det(&F[9 * a]),
+                  the_scene.dirichlet_temperature(Point<3>(X[0], X[1], X[2]), t));
+                eta[a] = Jp * eta_X;
+              }
             double theta;
             J[a] = thermal_material.stress(&F[9 * a], eta_X, P, theta);
             node[theta_offset] = theta;

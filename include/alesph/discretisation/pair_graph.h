@@ -71,6 +71,13 @@ namespace alesph
      */
     std::vector<double> normal;
     std::vector<double> area;
+    /**
+     * Boundary area vector of each owned node, B_a = -1/2 sum_b (C_ab -
+     * C_ba): the pair forces of a uniform stress P sum to -P B_a, so B_a is
+     * the discrete boundary area (times normal) that a traction t = P N
+     * acts on in the A_a t_B term of (47a). Zero away from the boundary.
+     */
+    std::vector<double> boundary_area;
 
     /**
      * The same pairs as a full directed list over owned rows (each owned

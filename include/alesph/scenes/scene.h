@@ -28,6 +28,8 @@ namespace alesph
     /** Thermal scenes: prescribe the temperature strongly on this face. */
     bool   prescribed_temperature = false;
     double temperature            = 293.15;
+    /** If set, the prescribed temperature theta(X, t) (else the constant). */
+    std::function<double(const dealii::Point<3> &, double)> temperature_function;
   };
 
   /** A point followed in monitors.csv: displacement and accumulated twist. */
@@ -74,6 +76,28 @@ namespace alesph
     unsigned int                                               ale_n_modes = 0;
     std::function<void(const dealii::Point<3> &, double *)> ale_space;
     std::function<void(double, double *)>                     ale_time;
+
+    /** Optional initial state other than the undeformed one: F(X, 0),
+     * temperature theta(X, 0) and spatial position phi(X, 0). */
+    std::function<void(const dealii::Point<3> &, double *)>   initial_deformation;
+    std::function<double(const dealii::Point<3> &)>           initial_temperature;
+    std::function<dealii::Point<3>(const dealii::Point<3> &)> initial_position;
+
+    /** Optional sources (per unit material volume, at material point X):
+     * body force f_X of (9a) and entropy source s_X of (9e). */
+    std::function<void(const dealii::Point<3> &, double, double *)> body_force;
+    std::function<double(const dealii::Point<3> &, double)> entropy_source;
+    /**
+     * Optional Dirichlet layer (dummy particles): nodes whose referential
+     * position satisfies dirichlet_region take v and theta from
+     * dirichlet_velocity / dirichlet_temperature (at their material point)
+     * at every stage. Used where a layer of one kernel support must carry
+     * exact data because the conservative pair forces (48) spread the
+     * discrete boundary area over that layer (see doc/architecture.md).
+     */
+    std::function<bool(const dealii::Point<3> &)>                   dirichlet_region;
+    std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_velocity;
+    std::function<double(const dealii::Point<3> &, double)>         dirichlet_temperature;
 
     /**
      * Exact solution, for verification scenes: v, P and theta at material

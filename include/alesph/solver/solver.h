@@ -253,6 +253,7 @@ namespace alesph
     std::vector<double> force, dJ, deta, grad_vw, grad_theta; // rates
     std::vector<double> F, J;                                 // physical F, det F
     std::vector<double> ale_modes; // tabulated spatial modes of W
+    std::vector<char>   in_dirichlet_layer;
 
     dealii::LinearAlgebra::distributed::Vector<double> nv; // ghosted nodes
     dealii::LinearAlgebra::distributed::Vector<double> gv; // ghosted gradients
