@@ -22,12 +22,17 @@ namespace
   };
 
   Result
-  run(const double cfl, const std::string &reconstruction)
+  run(const double       cfl,
+      const std::string &reconstruction,
+      const std::string &formulation = "total_lagrangian",
+      const std::string &material    = "neo_hookean")
   {
     std::ostream  quiet(nullptr);
     RunParameters prm;
     prm.cfl            = cfl;
     prm.reconstruction = reconstruction;
+    prm.formulation    = formulation;
+    prm.material       = material;
     prm.write_vtu      = false;
     TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
@@ -68,6 +73,18 @@ main(int argc, char **argv)
           << testing::rounded(r1.lost, 2)
           << ", tip twist angle at probe A [rad]: "
           << testing::rounded(r1.twist, 2) << std::endl;
+
+  // the ALE system with the prescribed motion of Table 4 (beta = 0.02 m,
+  // T = 0.1 s), isothermal and thermal
+  const Result a1 = run(0.9, "linear", "ale");
+  const Result a2 = run(0.9, "linear", "ale", "mie_gruneisen");
+  deallog << "ALE (beta = 0.02 m): dissipation rate >= 0 at every step, "
+             "isothermal: "
+          << testing::yes_no(a1.min_rate >= 0.)
+          << ", Mie-Gruneisen: " << testing::yes_no(a2.min_rate >= 0.)
+          << "; energy balance within 5%: "
+          << testing::yes_no(std::abs(a1.gap) < 0.05 && std::abs(a2.gap) < 0.05)
+          << std::endl;
 
   const Result r3 = run(0.9, "linear_limited");
   deallog << "limited linear reconstruction: dissipation rate >= 0 at every "

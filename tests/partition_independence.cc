@@ -1,6 +1,8 @@
 // The same scene on 2 ranks and on 1 rank gives the same monitors to 1e-10
-// relative at every step: twisting column M1 (clamped, upwinding, probes)
-// and rotating column M1 with the angular momentum projection.
+// relative at every step: twisting column M1 (clamped, upwinding, probes),
+// rotating column M1 with the angular momentum projection, and the twisting
+// column with the prescribed ALE motion and Mie-Gruneisen thermo-elasticity
+// (entropy transport and heat conduction across the partition).
 
 #include <alesph/solver/solver.h>
 
@@ -77,12 +79,19 @@ main(int argc, char **argv)
   rotating.end_time   = 0.01;
   rotating.projection = true;
 
-  for (const auto &prm : {twisting, rotating})
+  RunParameters ale_thermal; // twisting column, ALE motion, Mie-Gruneisen
+  ale_thermal.formulation = "ale";
+  ale_thermal.material    = "mie_gruneisen";
+  ale_thermal.ale_period  = 0.1;
+  ale_thermal.end_time    = 0.01;
+
+  for (const auto &prm : {twisting, rotating, ale_thermal})
     {
       const auto   parallel = run(prm, MPI_COMM_WORLD);
       const auto   serial   = run(prm, MPI_COMM_SELF);
       const double d        = difference(parallel, serial);
-      deallog << prm.scene << ": " << serial.size() - 1
+      deallog << prm.scene << " (" << prm.formulation << ", " << prm.material
+              << "): " << serial.size() - 1
               << " steps, monitors on "
               << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << " ranks equal those on 1 rank to 1e-10 relative: "
