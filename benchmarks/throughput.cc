@@ -1,9 +1,11 @@
 // Throughput of the Total Lagrangian SPH time loop: particle-stage updates
 // per second (particles x RK stages / wall time of the stepping only).
 //
-//   mpirun -np R alesph_throughput box N STEPS      # N^3-particle elastic box
-//   mpirun -np R alesph_throughput twisting M3 STEPS
+//   mpirun -np R alesph_throughput box N STEPS [FORMULATION]  # N^3 box
+//   mpirun -np R alesph_throughput twisting M3 STEPS [FORMULATION]
 //
+// FORMULATION: tl (default), ale (prescribed motion (79), beta = 0.02 m),
+// ale-thermal (the same with Mie-Gruneisen thermo-elasticity).
 // Prints one CSV line: scene,ranks,particles,pairs,steps,wall_s,updates_per_s
 
 #include <deal.II/base/mpi.h>
@@ -24,6 +26,7 @@ main(int argc, char **argv)
   const std::string                what  = argc > 1 ? argv[1] : "box";
   const std::string                size  = argc > 2 ? argv[2] : "47";
   const unsigned                   steps = argc > 3 ? std::stoi(argv[3]) : 20;
+  const std::string                form  = argc > 4 ? argv[4] : "tl";
 
   RunParameters prm;
   prm.write_vtu = false;
@@ -42,6 +45,14 @@ main(int argc, char **argv)
       prm.scene      = "twisting_column";
       prm.resolution = size;
     }
+  if (form != "tl")
+    {
+      prm.formulation = "ale";
+      prm.ale_beta    = 0.02;
+      prm.ale_period  = 0.1;
+    }
+  if (form == "ale-thermal")
+    prm.material = "mie_gruneisen";
   std::ostream          quiet(nullptr);
   TotalLagrangianSolver solver(prm, comm, quiet);
   const auto            t0 = std::chrono::steady_clock::now();
@@ -59,7 +70,7 @@ main(int argc, char **argv)
   const auto   np    = solver.graph().n_global;
   const auto   pairs = Utilities::MPI::sum(solver.graph().n_pairs(), comm);
   if (Utilities::MPI::this_mpi_process(comm) == 0)
-    std::cout << what << " " << size << ","
+    std::cout << what << " " << size << " " << form << ","
               << Utilities::MPI::n_mpi_processes(comm) << "," << np << ","
               << pairs << "," << steps << "," << wall << ","
               << 3. * np * steps / wall << ",setup_s=" << setup << std::endl;
