@@ -351,6 +351,10 @@ namespace alesph
   void
   Solver::evaluate_rhs(const unsigned int stage)
   {
+    // the node and gradient strides of this formulation, as constants
+    constexpr unsigned int NS = (ALE ? 24 : 15) + (THERMAL ? 2 : 0);
+    constexpr unsigned int GS = THERMAL ? 12 : 9;
+    Assert(NS == stride && GS == gstride, ExcInternalError());
     const double *s = nv.begin();
     {
       TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
@@ -358,7 +362,7 @@ namespace alesph
         pair_loops::ale_gradients(
           pair_graph, s, stride, gv.begin(), gstride, grad_vw.data());
       else
-        pair_loops::velocity_gradient(
+        pair_loops::velocity_gradient<NS, GS>(
           pair_graph, s, stride, gv.begin(), gstride);
       if constexpr (THERMAL)
         {
@@ -389,7 +393,7 @@ namespace alesph
       gv.update_ghost_values();
     }
     TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-    stage_dissipation[stage] = pair_loops::internal_forces(
+    stage_dissipation[stage] = pair_loops::internal_forces<NS, GS>(
       pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e)

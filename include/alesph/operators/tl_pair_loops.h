@@ -34,16 +34,21 @@ namespace alesph
      * Corrected velocity gradient at owned nodes, (47b) with W = 0:
      * Omega_a grad v_a = sum_b 1/2 (v_b - v_a) (x) C_ab.
      *
-     * @p v: velocity of owned and ghost nodes, @p v_stride doubles per node.
+     * @p v: velocity of owned and ghost nodes, @p v_stride_ doubles per node
+     * (or VS when non-zero; likewise GS for @p grad_stride_).
      * @p grad: 9 doubles per owned node (row-major), overwritten.
      */
+    template <unsigned int VS = 0, unsigned int GS = 0>
     inline void
     velocity_gradient(const PairGraph &graph,
                       const double    *v,
-                      const unsigned   v_stride,
+                      const unsigned   v_stride_,
                       double          *grad,
-                      const unsigned   grad_stride)
+                      const unsigned   grad_stride_)
     {
+      // compile-time strides when given (the solver's layouts), else runtime
+      const unsigned int  v_stride    = VS ? VS : v_stride_;
+      const unsigned int  grad_stride = GS ? GS : grad_stride_;
       const unsigned int  n   = graph.n_owned;
       const unsigned int *col = graph.full_col.data();
       const double       *c   = graph.full_c.data();
@@ -93,16 +98,19 @@ namespace alesph
      * offset 3, stride @p vp_stride; @p grad: grad v per node (ghosts
      * included) at offset 0, stride @p grad_stride.
      */
+    template <unsigned int VS = 0, unsigned int GS = 0>
     inline double
     internal_forces(const PairGraph     &graph,
                     const double        *vp,
-                    const unsigned       vp_stride,
+                    const unsigned       vp_stride_,
                     const double        *grad,
-                    const unsigned       grad_stride,
+                    const unsigned       grad_stride_,
                     const Stabilisation &stab,
                     double              *force)
     {
-      const unsigned int n = graph.n_owned;
+      const unsigned int vp_stride   = VS ? VS : vp_stride_;
+      const unsigned int grad_stride = GS ? GS : grad_stride_;
+      const unsigned int n           = graph.n_owned;
       for (unsigned int i = 0; i < 3 * n; ++i)
         force[i] = 0.;
       const unsigned int *col    = graph.col.data();
