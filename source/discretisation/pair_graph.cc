@@ -53,6 +53,37 @@ namespace alesph
           normal[3 * k + i] = norm > 0 ? c[i] / norm : 0.;
       }
 
+    // split for the force loop
+    sym_row_start.assign(n_owned + 1, 0);
+    asym_row_start.assign(n_owned + 1, 0);
+    sym_col.clear();
+    sym_normal.clear();
+    sym_area.clear();
+    asym_pair.clear();
+    for (unsigned int a = 0; a < n_owned; ++a)
+      {
+        for (unsigned int k = row_start[a]; k < row_start[a + 1]; ++k)
+          {
+            double sum2 = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                const double d = c_ab[3 * k + i] + c_ba[3 * k + i];
+                sum2 += d * d;
+              }
+            if (std::sqrt(sum2) <= 1e-12 * area[k])
+              {
+                sym_col.push_back(col[k]);
+                for (unsigned int i = 0; i < 3; ++i)
+                  sym_normal.push_back(normal[3 * k + i]);
+                sym_area.push_back(area[k]);
+              }
+            else
+              asym_pair.push_back(k);
+          }
+        sym_row_start[a + 1]  = sym_col.size();
+        asym_row_start[a + 1] = asym_pair.size();
+      }
+
     boundary_area.assign(3 * n_owned, 0.);
     for (unsigned int a = 0; a < n_owned; ++a)
       for (unsigned int k = row_start[a]; k < row_start[a + 1]; ++k)

@@ -72,6 +72,17 @@ namespace alesph
     std::vector<double> normal;
     std::vector<double> area;
     /**
+     * The half list split for the force loop: pairs whose C_ba equals
+     * -C_ab to 1e-12 relative (the interior, where the corrections of a and
+     * b agree) need only n and ||C|| (sym_*, 36 B per pair instead of 84 B:
+     * the force loop streams less than half the data); the others keep the
+     * general form and are listed by their index k in the half list.
+     */
+    std::vector<unsigned int> sym_row_start, sym_col;
+    std::vector<double>       sym_normal, sym_area;
+    std::vector<unsigned int> asym_row_start, asym_pair;
+
+    /**
      * Boundary area vector of each owned node, B_a = -1/2 sum_b (C_ab -
      * C_ba): the pair forces of a uniform stress P sum to -P B_a, so B_a is
      * the discrete boundary area (times normal) that a traction t = P N

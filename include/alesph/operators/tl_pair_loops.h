@@ -129,6 +129,64 @@ namespace alesph
         stab.reconstruction == Stabilisation::Reconstruction::linear_limited;
       double dissipation = 0.;
 
+      // The upwind term S_ab [[v]] of one pair, added to f; returns
+      // (v_b - v_a) . D_ab.
+      const auto upwind_term = [&](const double *va,
+                                   const double *vb,
+                                   const double *Ga,
+                                   const double *Gb,
+                                   const double *xa,
+                                   const double *xb,
+                                   const double *nv,
+                                   const double  s,
+                                   double *      f) -> double {
+        const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
+        // S x = s (c_s x + (c_p - c_s) (n . x) n)
+        double j[3] = {dv[0], dv[1], dv[2]};
+        if (recon)
+          {
+            const double d[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+            double       R[3];
+            for (unsigned int i = 0; i < 3; ++i)
+              R[i] = 0.5 * ((Ga[3 * i] + Gb[3 * i]) * d[0] +
+                            (Ga[3 * i + 1] + Gb[3 * i + 1]) * d[1] +
+                            (Ga[3 * i + 2] + Gb[3 * i + 2]) * d[2]);
+            double phi = 1.;
+            if (limited)
+              {
+                // pair-wise entropy condition: (v_b - v_a) . S j >= 0
+                const double ndv = nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
+                const double nR  = nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
+                const double dSd =
+                  cs * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) +
+                  cpcs * ndv * ndv;
+                const double dSR =
+                  cs * (dv[0] * R[0] + dv[1] * R[1] + dv[2] * R[2]) +
+                  cpcs * ndv * nR;
+                if (dSR > dSd)
+                  phi = dSd / dSR;
+              }
+            for (unsigned int i = 0; i < 3; ++i)
+              j[i] -= phi * R[i];
+          }
+        const double nj = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
+        double       d_ab = 0;
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            const double D = s * (cs * j[i] + cpcs * nj * nv[i]);
+            f[i] += D;
+            d_ab += dv[i] * D;
+          }
+        return d_ab;
+      };
+
+      const unsigned int *sym_row  = graph.sym_row_start.data();
+      const unsigned int *sym_col  = graph.sym_col.data();
+      const double       *sym_n    = graph.sym_normal.data();
+      const double       *sym_area = graph.sym_area.data();
+      const unsigned int *asym_row = graph.asym_row_start.data();
+      const unsigned int *asym_k   = graph.asym_pair.data();
+
       for (unsigned int a = 0; a < n; ++a)
         {
           const double *va  = vp + vp_stride * a;
@@ -136,9 +194,49 @@ namespace alesph
           const double *Ga  = grad + grad_stride * a;
           const double *xa  = chi + 3 * a;
           double        fa0 = 0, fa1 = 0, fa2 = 0;
-          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
-               ++k)
+          // pairs with C_ba = -C_ab (to 1e-12 relative): C_ab = ||C|| n,
+          // T_ab = 1/2 (P_a + P_b) C_ab
+          for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
             {
+              const unsigned int b   = sym_col[q];
+              const double      *vb  = vp + vp_stride * b;
+              const double      *Pb  = vb + 3;
+              const double      *nv  = sym_n + 3 * q;
+              const double       h   = 0.5 * sym_area[q];
+              const double       c[3] = {h * nv[0], h * nv[1], h * nv[2]};
+              double             f[3];
+              for (unsigned int i = 0; i < 3; ++i)
+                f[i] = (Pa[3 * i] + Pb[3 * i]) * c[0] +
+                       (Pa[3 * i + 1] + Pb[3 * i + 1]) * c[1] +
+                       (Pa[3 * i + 2] + Pb[3 * i + 2]) * c[2];
+              if (upwind)
+                {
+                  const double d_ab = upwind_term(va,
+                                                  vb,
+                                                  Ga,
+                                                  grad + grad_stride * b,
+                                                  xa,
+                                                  chi + 3 * b,
+                                                  nv,
+                                                  s0 * sym_area[q],
+                                                  f);
+                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
+                }
+              fa0 += f[0];
+              fa1 += f[1];
+              fa2 += f[2];
+              if (b < n)
+                {
+                  double *fb = force + 3 * b;
+                  fb[0] -= f[0];
+                  fb[1] -= f[1];
+                  fb[2] -= f[2];
+                }
+            }
+          // the other pairs (next to the boundary)
+          for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
+            {
+              const unsigned int k   = asym_k[q];
               const unsigned int b   = col[k];
               const double      *vb  = vp + vp_stride * b;
               const double      *Pb  = vb + 3;
@@ -151,55 +249,15 @@ namespace alesph
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
               if (upwind)
                 {
-                  const double *nv    = normal + 3 * k;
-                  const double  s     = s0 * area[k];
-                  const double  dv[3] = {vb[0] - va[0],
-                                         vb[1] - va[1],
-                                         vb[2] - va[2]};
-                  // S x = s (c_s x + (c_p - c_s) (n . x) n)
-                  double j[3] = {dv[0], dv[1], dv[2]};
-                  if (recon)
-                    {
-                      const double *Gb   = grad + grad_stride * b;
-                      const double *xb   = chi + 3 * b;
-                      const double  d[3] = {xb[0] - xa[0],
-                                            xb[1] - xa[1],
-                                            xb[2] - xa[2]};
-                      double        R[3];
-                      for (unsigned int i = 0; i < 3; ++i)
-                        R[i] = 0.5 * ((Ga[3 * i] + Gb[3 * i]) * d[0] +
-                                      (Ga[3 * i + 1] + Gb[3 * i + 1]) * d[1] +
-                                      (Ga[3 * i + 2] + Gb[3 * i + 2]) * d[2]);
-                      double phi = 1.;
-                      if (limited)
-                        {
-                          // pair-wise entropy condition: (v_b - v_a) . S j >= 0
-                          const double ndv =
-                            nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
-                          const double nR =
-                            nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
-                          const double dSd =
-                            cs *
-                              (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) +
-                            cpcs * ndv * ndv;
-                          const double dSR =
-                            cs * (dv[0] * R[0] + dv[1] * R[1] + dv[2] * R[2]) +
-                            cpcs * ndv * nR;
-                          if (dSR > dSd)
-                            phi = dSd / dSR;
-                        }
-                      for (unsigned int i = 0; i < 3; ++i)
-                        j[i] -= phi * R[i];
-                    }
-                  const double nj = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
-                  double       D[3];
-                  for (unsigned int i = 0; i < 3; ++i)
-                    {
-                      D[i] = s * (cs * j[i] + cpcs * nj * nv[i]);
-                      f[i] += D[i];
-                    }
-                  const double d_ab =
-                    dv[0] * D[0] + dv[1] * D[1] + dv[2] * D[2];
+                  const double d_ab = upwind_term(va,
+                                                  vb,
+                                                  Ga,
+                                                  grad + grad_stride * b,
+                                                  xa,
+                                                  chi + 3 * b,
+                                                  normal + 3 * k,
+                                                  s0 * area[k],
+                                                  f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
               fa0 += f[0];
