@@ -12,6 +12,12 @@ get_property(_alesph_tests DIRECTORY PROPERTY TESTS)
 if(_alesph_tests)
   set_tests_properties(${_alesph_tests} PROPERTIES ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # tests that share an executable (NAME and NAME.mpirun=2) each run make on
+  # it; never let two of them do so at once
+  foreach(_t ${_alesph_tests})
+    string(REGEX REPLACE "^tests/([^.]+)\\..*$" "\\1" _base "${_t}")
+    set_tests_properties(${_t} PROPERTIES RESOURCE_LOCK "alesph_exe_${_base}")
+  endforeach()
 endif()
 
 # Build every test executable with the project (make's parallel build), so
