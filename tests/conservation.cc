@@ -1,6 +1,8 @@
-// Rotating column (§11.3), M1, short run: linear momentum stays at
-// round-off; with the angular momentum projection (75)-(78) the angular
-// momentum is constant to 1e-12 relative, without it it drifts measurably.
+// Rotating column (§11.3), M1, short run, total Lagrangian and with the
+// prescribed ALE motion of Table 3: linear momentum stays at round-off; with
+// the angular momentum projection ((75)-(78) on the stage forces; with ALE
+// on the momenta at the end of the step) the angular momentum is constant
+// to 1e-12 relative, without it it drifts measurably.
 
 #include <alesph/solver/solver.h>
 
@@ -16,13 +18,16 @@ main(int argc, char **argv)
   testing::initlog();
   std::ostream quiet(nullptr);
 
+  for (const std::string formulation : {"total_lagrangian", "ale"})
   for (const bool projection : {true, false})
     {
       RunParameters prm;
-      prm.scene      = "rotating_column";
-      prm.resolution = "M1";
-      prm.end_time   = 0.01;
-      prm.projection = projection;
+      prm.scene       = "rotating_column";
+      prm.resolution  = "M1";
+      prm.end_time    = 0.01;
+      prm.projection  = projection;
+      prm.formulation = formulation;
+      prm.ale_period  = 0.5; // Table 3
       prm.write_vtu  = false;
       TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
@@ -51,7 +56,7 @@ main(int argc, char **argv)
                                   std::abs(A0));
             }
         }
-      deallog << (projection ? "with" : "without") << " projection, "
+      deallog << formulation << (projection ? ", with" : ", without") << " projection, "
               << solver.n_steps() << " steps"
               << ": linear momentum at round-off (< 1e-14 sum |p|): "
               << testing::yes_no(max_L < 1e-14);

@@ -262,8 +262,10 @@ namespace alesph
                       Patterns::Bool(),
                       "Project the internal forces of every RK stage so that "
                       "linear and angular momentum are conserved exactly "
-                      "(paper (75)-(78)); only for bodies with no essential "
-                      "boundary condition.");
+                      "(paper (75)-(78)); with an ale formulation the same "
+                      "least-squares projection acts on the momenta at the "
+                      "end of the step (see doc/ale.md). Only for bodies with "
+                      "no essential boundary condition.");
     prm.declare_entry("Maximum steps",
                       "0",
                       Patterns::Integer(0),
@@ -526,11 +528,6 @@ namespace alesph
                        std::to_string(ale_beta),
                        "a number >= 0");
     require_positive("I - ALE motion/Period", ale_period);
-    if (projection && is_ale())
-      throw InputError("D - Time/Angular momentum projection",
-                       "true",
-                       "false with an ale formulation (the projection is "
-                       "implemented for the total Lagrangian form only)");
   }
 
   void

@@ -679,6 +679,16 @@ namespace alesph
           v_n[3 * a + i] = s[stride * a + i];
         }
     dissipation_accumulated0 = dissipation_accumulated;
+    double L_start[3] = {0, 0, 0}, A_start[3] = {0, 0, 0};
+    if (prm.projection && form.ale)
+      {
+        const Monitors m0 = compute_monitors();
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            L_start[i] = m0.linear_momentum[i];
+            A_start[i] = m0.angular_momentum[i];
+          }
+      }
 
     // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
     // and the prescribed W of stage s at t^n + c_s dt.
@@ -691,7 +701,7 @@ namespace alesph
             nv.update_ghost_values();
           }
         dispatch_rhs(stage);
-        if (prm.projection)
+        if (prm.projection && !form.ale)
           project_angular_momentum(stage, dt);
         {
           TimerOutput::Scope scope(computing_timer, "update");
@@ -711,6 +721,8 @@ namespace alesph
     t = t_start + dt;
     ++step_number;
     dt_last = dt;
+    if (prm.projection && form.ale)
+      project_momenta(L_start, A_start);
 
     Utilities::MPI::sum(ArrayView<const double>(stage_dissipation, 3),
                         comm,
@@ -880,6 +892,67 @@ namespace alesph
     e.stress_norm      = std::sqrt(sums[4] / sums[6]);
     e.temperature_norm = std::sqrt(sums[5] / sums[6]);
     return e;
+  }
+
+  void
+  Solver::project_momenta(const double *L_target, const double *A_target)
+  {
+    TimerOutput::Scope scope(computing_timer, "angular momentum projection");
+    // With ALE motion the stage positions that make (75) exact would need
+    // J_Psi of the later stages (v = p / (J_Psi rho)); instead the momenta
+    // after the step get the least-squares correction
+    // p_a += lambda x Phi_a + mu (the structure of (77)) that restores
+    // sum Omega p = L^n and sum Omega Phi x p = A^n, with the 6x6 system of
+    // (78) at the new positions.
+    const unsigned int n      = pair_graph.n_owned;
+    const double *     s      = nv.begin();
+    double             sums[19] = {};
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double  w  = pair_graph.volume[a];
+        const double *x  = s + stride * a + 12;
+        const double *pa = &p[3 * a];
+        const double  xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+        sums[0] += w;
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            sums[1 + i] += w * x[i];
+            for (unsigned int j = 0; j < 3; ++j)
+              sums[4 + 3 * i + j] += w * ((i == j ? xx : 0.) - x[i] * x[j]);
+            sums[13 + i] += w * pa[i];
+          }
+        double c[3];
+        tensor::cross(x, pa, c);
+        for (unsigned int i = 0; i < 3; ++i)
+          sums[16 + i] += w * c[i];
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 19),
+                        comm,
+                        ArrayView<double>(sums, 19));
+    const double *M1    = sums + 1;
+    const double  Mx[9] = {0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
+    double        A[36], b[6];
+    for (unsigned int i = 0; i < 3; ++i)
+      {
+        for (unsigned int j = 0; j < 3; ++j)
+          {
+            A[6 * i + j]           = sums[4 + 3 * i + j];
+            A[6 * i + 3 + j]       = Mx[3 * i + j];
+            A[6 * (3 + i) + j]     = -Mx[3 * i + j];
+            A[6 * (3 + i) + 3 + j] = (i == j) ? sums[0] : 0.;
+          }
+        b[i]     = A_target[i] - sums[16 + i];
+        b[3 + i] = L_target[i] - sums[13 + i];
+      }
+    dense_solve(6, A, b);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double c[3];
+        tensor::cross(b, s + stride * a + 12, c);
+        for (unsigned int i = 0; i < 3; ++i)
+          p[3 * a + i] += c[i] + b[3 + i];
+      }
+    dispatch_derived(); // v, v_hat and P_chi from the corrected momenta
   }
 
   void

@@ -217,6 +217,8 @@ namespace alesph
     void
     project_angular_momentum(const unsigned int stage, const double dt);
     void
+    project_momenta(const double *L_target, const double *A_target);
+    void
     apply_boundary_conditions(const double time);
     double
     compute_time_step();
