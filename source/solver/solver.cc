@@ -250,7 +250,16 @@ namespace alesph
           probe_local[q] = arg;
       }
     track_probes();
-    initial_energy = compute_monitors().total_energy;
+    {
+      const Monitors m0 = compute_monitors();
+      initial_energy    = m0.total_energy;
+      // a free body (the projection is refused otherwise) keeps these
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          initial_linear_momentum[i]  = m0.linear_momentum[i];
+          initial_angular_momentum[i] = m0.angular_momentum[i];
+        }
+    }
 
     pout << "alesph: scene " << the_scene.name << ", " << pair_graph.n_global
          << " particles on " << Utilities::MPI::n_mpi_processes(comm)
@@ -679,16 +688,6 @@ namespace alesph
           v_n[3 * a + i] = s[stride * a + i];
         }
     dissipation_accumulated0 = dissipation_accumulated;
-    double L_start[3] = {0, 0, 0}, A_start[3] = {0, 0, 0};
-    if (prm.projection && form.ale)
-      {
-        const Monitors m0 = compute_monitors();
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            L_start[i] = m0.linear_momentum[i];
-            A_start[i] = m0.angular_momentum[i];
-          }
-      }
 
     // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
     // and the prescribed W of stage s at t^n + c_s dt.
@@ -722,7 +721,7 @@ namespace alesph
     ++step_number;
     dt_last = dt;
     if (prm.projection && form.ale)
-      project_momenta(L_start, A_start);
+      project_momenta(initial_linear_momentum, initial_angular_momentum);
 
     Utilities::MPI::sum(ArrayView<const double>(stage_dissipation, 3),
                         comm,

@@ -268,6 +268,8 @@ namespace alesph
     double       dissipation_accumulated    = 0;
     double       dissipation_accumulated0   = 0;
     double       initial_energy             = 0;
+    double       initial_linear_momentum[3]  = {0, 0, 0};
+    double       initial_angular_momentum[3] = {0, 0, 0};
 
     // probes: owner rank holds local index, else -1
     std::vector<int>    probe_local;
