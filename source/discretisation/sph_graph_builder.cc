@@ -6,6 +6,7 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <alesph/base/tensor_ops.h>
+#include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 
 #include <algorithm>
@@ -405,6 +406,8 @@ namespace alesph
         graph.row_start[a + 1] = graph.col.size();
       }
     graph.finalise_pairs();
+    if (parameters.boundary_consistent)
+      make_pairs_consistent(graph);
     return graph;
   }
 } // namespace alesph

@@ -230,6 +230,15 @@ namespace alesph
                       Patterns::Anything(),
                       "Kernel correction: mixed (kernel + gradient, zero- and "
                       "first-order complete) | gradient | none.");
+    prm.declare_entry("Boundary-consistent pairs",
+                      "false",
+                      Patterns::Bool(),
+                      "Replace the kernel pseudo-area vectors by the closest "
+                      "antisymmetric ones that keep linear exactness and put "
+                      "the whole discrete boundary area on the boundary "
+                      "particles (a least-squares correction at set-up, see "
+                      "doc/ale.md). Needed for second order next to faces "
+                      "that carry tractions (Dirichlet faces).");
     prm.declare_entry(
       "Reconstruction",
       "linear",
@@ -433,6 +442,7 @@ namespace alesph
     h_over_dx      = prm.get_double("h over dx");
     correction     = prm.get("Correction");
     reconstruction = prm.get("Reconstruction");
+    boundary_consistent = prm.get_bool("Boundary-consistent pairs");
     stabilisation  = prm.get_double("Stabilisation factor");
     prm.leave_subsection();
     require_one_of("C - Discretisation/Formulation",

@@ -301,9 +301,12 @@ namespace alesph
         s.body_force = [ms](const Point<3> &X, const double t, double *f) {
           ms->body_force(X, t, f);
         };
-        // exact data on the particles within one support radius of a face
+        // exact data on the faces; with the kernel pseudo-area vectors also
+        // on a layer of two supports, where they spread the boundary area
         const double layer =
-          4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
+          prm.boundary_consistent ?
+            0.25 * s.lattice.dx :
+            4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
         s.dirichlet_region = [layer](const Point<3> &X) {
           for (unsigned int i = 0; i < 3; ++i)
             if (X[i] < layer || X[i] > 1. - layer)

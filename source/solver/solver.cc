@@ -115,6 +115,7 @@ namespace alesph
     SphGraphParameters gp;
     gp.kernel    = Kernel::parse(prm.kernel);
     gp.h_over_dx = prm.h_over_dx;
+    gp.boundary_consistent = prm.boundary_consistent;
     gp.correction =
       prm.correction == "mixed" ?
         SphGraphParameters::Correction::mixed :

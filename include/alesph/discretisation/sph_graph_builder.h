@@ -26,6 +26,12 @@ namespace alesph
       gradient,
       none
     } correction = Correction::mixed;
+    /**
+     * Replace the kernel pseudo-area vectors by the closest antisymmetric
+     * ones that keep linear exactness and close every interior particle
+     * (make_pairs_consistent()).
+     */
+    bool boundary_consistent = false;
   };
 
   /** Optional output of the builder, used by tests. */

@@ -53,6 +53,7 @@ namespace alesph
     double      h_over_dx      = 1.3;
     std::string correction     = "mixed";
     std::string reconstruction = "linear";
+    bool        boundary_consistent = false;
     double      stabilisation  = 1.;
 
     // D - Time
