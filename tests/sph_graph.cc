@@ -138,6 +138,66 @@ main(int argc, char **argv)
               "quarter cylinder",
               MPI_COMM_WORLD);
 
+  // boundary-consistent pair vectors: antisymmetric, linear exactness kept,
+  // interior particles closed (the discrete boundary area on the boundary)
+  for (const bool cylinder : {false, true})
+    {
+      const Lattice lattice =
+        cylinder ? Lattice::cylinder(1., 4., 6, 17, true) :
+                   Lattice::box(Point<3>(0, 0, 0), Point<3>(3, 3, 3), n);
+      SphGraphParameters gp;
+      gp.boundary_consistent = true;
+      const PairGraph g      = build_sph_graph(lattice, gp, MPI_COMM_WORLD);
+      const double    area   = g.dx * g.dx;
+      double          anti = 0, closure = 0, total[3] = {0, 0, 0};
+      for (std::size_t k = 0; k < g.n_pairs(); ++k)
+        for (unsigned int i = 0; i < 3; ++i)
+          anti = std::max(anti, std::abs(g.c_ab[3 * k + i] + g.c_ba[3 * k + i]));
+      for (unsigned int a = 0; a < g.n_owned; ++a)
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            if (g.faces[a] == 0)
+              closure = std::max(closure, std::abs(g.boundary_area[3 * a + i]));
+            total[i] += g.boundary_area[3 * a + i];
+          }
+      anti    = Utilities::MPI::max(anti, MPI_COMM_WORLD);
+      closure = Utilities::MPI::max(closure, MPI_COMM_WORLD);
+      double total_norm = 0;
+      for (auto &x : total)
+        {
+          x = Utilities::MPI::sum(x, MPI_COMM_WORLD);
+          total_norm += x * x;
+        }
+      const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
+      LinearAlgebra::distributed::Vector<double> f;
+      g.reinit_vector(f, 3);
+      for (unsigned int a = 0; a < g.n_owned; ++a)
+        {
+          double y[3];
+          tensor::vmult(A, &g.chi[3 * a], y);
+          for (unsigned int i = 0; i < 3; ++i)
+            f.local_element(3 * a + i) = y[i];
+        }
+      f.update_ghost_values();
+      std::vector<double> grad(9 * g.n_owned);
+      pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
+      double err = 0;
+      for (unsigned int a = 0; a < g.n_owned; ++a)
+        for (unsigned int i = 0; i < 9; ++i)
+          err = std::max(err, std::abs(grad[9 * a + i] - A[i]) / 2.1);
+      err = Utilities::MPI::max(err, MPI_COMM_WORLD);
+      deallog << (cylinder ? "quarter cylinder" : "box 16x13x19")
+              << ", boundary-consistent pairs: C_ba = -C_ab: "
+              << testing::yes_no(anti == 0.)
+              << ", gradient of a linear field exact to 1e-12: "
+              << testing::yes_no(err < 1e-12)
+              << ", interior particles closed to 1e-12 dx^2: "
+              << testing::yes_no(closure < 1e-12 * area)
+              << ", boundary areas sum to zero (closed surface): "
+              << testing::yes_no(std::sqrt(total_norm) < 1e-10 * area)
+              << std::endl;
+    }
+
   // volumes of the lattices sum to the body's volume
   const auto cyl = Lattice::cylinder(1., 2., 6, 9, false);
   double     vol = 0;

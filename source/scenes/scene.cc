@@ -316,6 +316,9 @@ namespace alesph
         s.dirichlet_velocity = [ms](const Point<3> &X, const double t, double *v) {
           ms->velocity(X, t, v);
         };
+        s.dirichlet_deformation = [ms](const Point<3> &X, const double t, double *F) {
+          ms->deformation_gradient(X, t, F);
+        };
         if (prm.is_thermal())
           s.dirichlet_temperature = [ms](const Point<3> &X, const double t) {
             return ms->temperature(X, t);

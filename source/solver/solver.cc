@@ -534,6 +534,18 @@ namespace alesph
       {
         double *Fa = &F[9 * a];
         double  Jp = 1.;
+        if (the_scene.dirichlet_deformation && in_dirichlet_layer[a])
+          {
+            // exact strain on the Dirichlet nodes: F_Phi = F(Psi_a, t) F_Psi
+            const double *X = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+            double        Fex[9];
+            the_scene.dirichlet_deformation(Point<3>(X[0], X[1], X[2]), t, Fex);
+            if constexpr (ALE)
+              tensor::mult(Fex, &F_psi[9 * a], &F_phi[9 * a]);
+            else
+              for (unsigned int i = 0; i < 9; ++i)
+                F_phi[9 * a + i] = Fex[i];
+          }
         if constexpr (ALE)
           {
             double *W = s + stride * a + 18;

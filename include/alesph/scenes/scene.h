@@ -98,6 +98,9 @@ namespace alesph
     std::function<bool(const dealii::Point<3> &)>                   dirichlet_region;
     std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_velocity;
     std::function<double(const dealii::Point<3> &, double)>         dirichlet_temperature;
+    /** Optional exact F(X, t) on the same nodes (Dirichlet data for the
+     * strain: F_Phi = F F_Psi there). */
+    std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_deformation;
 
     /**
      * Exact solution, for verification scenes: v, P and theta at material
