@@ -112,11 +112,42 @@ namespace alesph
           r[NY * a + 9 + j] = -r[NY * a + 9 + j];
       }
 
-    // CG on (A A^T) y = r, y ghosted
+    // preconditioned CG on (A A^T) y = r, y ghosted; Jacobi: the diagonal
+    // of A A^T is 1/4 sum_b d_i^2 for the exactness rows (a, ij) and the
+    // neighbour count for the closure rows
+    std::vector<double> diag(NY * n, 0.);
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+        {
+          const unsigned int b = g.col[k];
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              const double d  = (g.chi[3 * b + i] - g.chi[3 * a + i]) * scale;
+              const double dd = 0.25 * d * d;
+              for (unsigned int j = 0; j < 3; ++j)
+                {
+                  diag[NY * a + 3 * i + j] += dd;
+                  if (b < n)
+                    diag[NY * b + 3 * i + j] += dd;
+                }
+            }
+          for (unsigned int j = 0; j < 3; ++j)
+            {
+              diag[NY * a + 9 + j] += 1.;
+              if (b < n)
+                diag[NY * b + 9 + j] += 1.;
+            }
+        }
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int j = 0; j < NY; ++j)
+        diag[NY * a + j] = (g.faces[a] != 0 && j >= 9) || diag[NY * a + j] == 0. ?
+                             0. :
+                             1. / diag[NY * a + j];
+
     LinearAlgebra::distributed::Vector<double> y, pdir;
     g.reinit_vector(y, NY);
     g.reinit_vector(pdir, NY);
-    std::vector<double> Ap(NY * n), res = r;
+    std::vector<double> Ap(NY * n), res = r, zvec(NY * n);
     const auto dot = [&](const std::vector<double> &u, const double *v) {
       double s = 0;
       for (unsigned int i = 0; i < NY * n; ++i)
@@ -136,7 +167,11 @@ namespace alesph
         out.data());
     };
     for (unsigned int i = 0; i < NY * n; ++i)
-      pdir.local_element(i) = res[i];
+      {
+        zvec[i]               = diag[i] * res[i];
+        pdir.local_element(i) = zvec[i];
+      }
+    double rz = dot(res, zvec.data());
     double rr = dot(res, res.data());
     ConsistencyReport report;
     report.initial_residual = std::sqrt(rr);
@@ -145,22 +180,24 @@ namespace alesph
     for (unsigned int a = 0; a < n; ++a)
       vol_scale += g.volume[a] * g.volume[a] * scale * scale * 3.;
     vol_scale = std::sqrt(Utilities::MPI::sum(vol_scale, g.comm));
-    const unsigned int max_iter = 5000;
+    const unsigned int max_iter = 20000;
     unsigned int       it       = 0;
     for (; it < max_iter && std::sqrt(rr) > tolerance * vol_scale; ++it)
       {
         apply_K(pdir, Ap);
-        const double alpha = rr / dot(Ap, pdir.begin());
+        const double alpha = rz / dot(Ap, pdir.begin());
         for (unsigned int i = 0; i < NY * n; ++i)
           {
             y.local_element(i) += alpha * pdir.local_element(i);
             res[i] -= alpha * Ap[i];
+            zvec[i] = diag[i] * res[i];
           }
-        const double rr_new = dot(res, res.data());
-        const double beta   = rr_new / rr;
-        rr                  = rr_new;
+        const double rz_new = dot(res, zvec.data());
+        rr                  = dot(res, res.data());
+        const double beta   = rz_new / rz;
+        rz                  = rz_new;
         for (unsigned int i = 0; i < NY * n; ++i)
-          pdir.local_element(i) = res[i] + beta * pdir.local_element(i);
+          pdir.local_element(i) = zvec[i] + beta * pdir.local_element(i);
       }
     report.iterations     = it;
     report.final_residual = std::sqrt(rr) / vol_scale;

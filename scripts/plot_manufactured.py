@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""Convergence (Fig. 5) and work-precision charts of the manufactured solution.
+
+    plot_manufactured.py doc/results/manufactured.csv PREFIX
+Writes PREFIX_convergence.png (relative L2 errors against dx, slope-2 guide)
+and PREFIX_work.png (error against wall time); prints the observed orders.
+"""
+import csv
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+rows = list(csv.DictReader(open(sys.argv[1])))
+prefix = sys.argv[2]
+fields = [("error_velocity", "v"), ("error_stress", "P"), ("error_temperature", "theta")]
+forms = sorted({r["formulation"] for r in rows})
+fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+for i, (key, name) in enumerate(fields):
+    for f in forms:
+        rr = sorted((r for r in rows if r["formulation"] == f), key=lambda r: -float(r["dx"]))
+        dx = [float(r["dx"]) for r in rr]
+        e = [float(r[key]) for r in rr]
+        axs[i].loglog(dx, e, "o-", label=f)
+        orders = [math.log(e[k - 1] / e[k]) / math.log(dx[k - 1] / dx[k]) for k in range(1, len(e))]
+        print(f"{f:17s} {name:6s} errors " + " ".join(f"{x:.3e}" for x in e)
+              + "  orders " + " ".join(f"{o:.2f}" for o in orders))
+    x0 = [float(r["dx"]) for r in rows if r["formulation"] == forms[0]]
+    e0 = [float(r[key]) for r in rows if r["formulation"] == forms[0]]
+    axs[i].loglog(x0, [e0[0] * (x / x0[0]) ** 2 for x in x0], "k--", label="slope 2")
+    axs[i].set_xlabel("particle spacing dx [m]")
+    axs[i].set_ylabel(f"relative L2 error of {name}")
+    axs[i].grid(alpha=0.3, which="both")
+    axs[i].legend(fontsize=8)
+fig.suptitle("Manufactured solution, t = 1e-3 s (Mie-Gruneisen, boundary-consistent pairs)")
+fig.tight_layout()
+fig.savefig(prefix + "_convergence.png", dpi=120)
+
+fig, ax = plt.subplots(figsize=(6, 4.5))
+for f in forms:
+    rr = [r for r in rows if r["formulation"] == f]
+    ax.loglog([float(r["wall_s"]) for r in rr], [float(r["error_velocity"]) for r in rr], "o-", label=f"{f}: v")
+    ax.loglog([float(r["wall_s"]) for r in rr], [float(r["error_stress"]) for r in rr], "s--", label=f"{f}: P")
+ax.set_xlabel("wall time, 1 rank [s]")
+ax.set_ylabel("relative L2 error")
+ax.grid(alpha=0.3, which="both")
+ax.legend(fontsize=8)
+ax.set_title("Work-precision, manufactured solution")
+fig.tight_layout()
+fig.savefig(prefix + "_work.png", dpi=120)
