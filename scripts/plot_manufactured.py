@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 rows = list(csv.DictReader(open(sys.argv[1])))
 prefix = sys.argv[2]
 fields = [("error_velocity", "v"), ("error_stress", "P"), ("error_temperature", "theta")]
+interior = "interior_error_velocity" in rows[0]
 forms = sorted({r["formulation"] for r in rows})
 fig, axs = plt.subplots(1, 3, figsize=(13, 4))
 for i, (key, name) in enumerate(fields):
@@ -28,6 +29,12 @@ for i, (key, name) in enumerate(fields):
         orders = [math.log(e[k - 1] / e[k]) / math.log(dx[k - 1] / dx[k]) for k in range(1, len(e))]
         print(f"{f:17s} {name:6s} errors " + " ".join(f"{x:.3e}" for x in e)
               + "  orders " + " ".join(f"{o:.2f}" for o in orders))
+        if interior:
+            ei = [float(r["interior_" + key]) for r in rr]
+            axs[i].loglog(dx, ei, "^:", label=f + ", interior [0.25, 0.75]^3")
+            oi = [math.log(ei[k - 1] / ei[k]) / math.log(dx[k - 1] / dx[k]) for k in range(1, len(ei))]
+            print(f"{f:17s} {name:6s} interior errors " + " ".join(f"{x:.3e}" for x in ei)
+                  + "  orders " + " ".join(f"{o:.2f}" for o in oi))
     x0 = [float(r["dx"]) for r in rows if r["formulation"] == forms[0]]
     e0 = [float(r[key]) for r in rows if r["formulation"] == forms[0]]
     axs[i].loglog(x0, [e0[0] * (x / x0[0]) ** 2 for x in x0], "k--", label="slope 2")

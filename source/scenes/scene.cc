@@ -333,6 +333,12 @@ namespace alesph
           ms->stress(X, t, P);
           theta = ms->temperature(X, t);
         };
+        s.error_region = [](const Point<3> &X) {
+          for (unsigned int i = 0; i < 3; ++i)
+            if (X[i] < 0.25 - 1e-9 || X[i] > 0.75 + 1e-9)
+              return false;
+          return true;
+        };
         s.probes.push_back(
           probe("corner", Point<3>(1, 1, 1), Point<3>(0, 0, 0), 2));
       }

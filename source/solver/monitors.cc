@@ -7,7 +7,8 @@ namespace alesph
   void
   MonitorWriter::open(const std::string              &filename,
                       const std::vector<std::string> &probe_names,
-                      const bool                      with_errors)
+                      const bool                      with_errors,
+                      const bool                      with_region_errors)
   {
     file = std::fopen(filename.c_str(), "w");
     if (!file)
@@ -23,6 +24,10 @@ namespace alesph
     std::fprintf(file, ", accumulated_numerical_dissipation, ballistic_energy");
     if (with_errors)
       std::fprintf(file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
+    if (with_region_errors)
+      std::fprintf(file,
+                   ", l2_region_error_velocity, l2_region_error_stress, "
+                   "l2_region_error_temperature");
     std::fprintf(file, "\n");
     std::fflush(file);
   }

@@ -866,13 +866,20 @@ namespace alesph
   }
 
   Solver::FieldErrors
-  Solver::l2_errors(const ExactSolution &exact) const
+  Solver::l2_errors(const ExactSolution &                     exact,
+                    const std::function<bool(const Point<3> &)> &region) const
   {
     double             sums[7] = {};
     const unsigned int n       = pair_graph.n_owned;
     for (unsigned int a = 0; a < n; ++a)
       {
         const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
+        if (region)
+          {
+            const double *chi = &pair_graph.chi[3 * a];
+            if (!region(Point<3>(chi[0], chi[1], chi[2])))
+              continue;
+          }
         double        v[3], P[9], theta = thermal_material.theta_R, Ph[9];
         exact(Point<3>(X[0], X[1], X[2]), t, v, P, theta);
         first_piola(a, Ph);
@@ -1160,6 +1167,14 @@ namespace alesph
         m.errors            = {e.velocity / std::max(e.velocity_norm, 1e-300),
                     e.stress / std::max(e.stress_norm, material.mu),
                     e.temperature / std::max(e.temperature_norm, 1e-300)};
+        if (the_scene.error_region)
+          {
+            const FieldErrors r = l2_errors(the_scene.exact, the_scene.error_region);
+            m.errors.push_back(r.velocity / std::max(r.velocity_norm, 1e-300));
+            m.errors.push_back(r.stress / std::max(r.stress_norm, material.mu));
+            m.errors.push_back(r.temperature /
+                               std::max(r.temperature_norm, 1e-300));
+          }
       }
     return m;
   }
@@ -1299,7 +1314,8 @@ namespace alesph
           names.push_back(pr.name);
         monitors.open(prm.output_directory + "/monitors.csv",
                       names,
-                      static_cast<bool>(the_scene.exact));
+                      static_cast<bool>(the_scene.exact),
+                      static_cast<bool>(the_scene.error_region));
       }
     monitors.write(compute_monitors());
     if (prm.write_vtu)

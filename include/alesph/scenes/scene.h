@@ -113,6 +113,10 @@ namespace alesph
                        double *                P,
                        double &                theta)>
       exact;
+    /** Optional sub-region (referential) over which monitors.csv also
+     * reports the errors (columns l2_region_error_*), e.g. away from the
+     * faces. */
+    std::function<bool(const dealii::Point<3> &)> error_region;
 
     /** True when some face carries clamped, roller or velocity conditions. */
     bool

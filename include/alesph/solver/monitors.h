@@ -37,7 +37,8 @@ namespace alesph
     void
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
-         const bool                      with_errors = false);
+         const bool                      with_errors = false,
+         const bool                      with_region_errors = false);
     void
     write(const Monitors &m);
     bool

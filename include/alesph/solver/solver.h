@@ -184,7 +184,8 @@ namespace alesph
     /** Errors of the current state, the nodes' material points being Psi_a
      * (ALE) or chi_a (total Lagrangian). Global. */
     FieldErrors
-    l2_errors(const ExactSolution &exact) const;
+    l2_errors(const ExactSolution &                             exact,
+              const std::function<bool(const dealii::Point<3> &)> &region = {}) const;
 
     /** Evaluate the internal forces of the current state (for tests). */
     void
