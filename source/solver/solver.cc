@@ -60,6 +60,65 @@ namespace alesph
         }
     }
 
+    /**
+     * The least-squares projection of (76)-(78): the correction
+     * c_a = lambda x X_a + mu, weighted by w_a, that changes sum_a w_a c_a by
+     * dL and sum_a w_a X_a x c_a by dA, i.e. the 6 x 6 system
+     * [I2, [M1]x; -[M1]x, M0] [lambda; mu] = [dA; dL] with M0 = sum w,
+     * M1 = sum w X, I2 = sum w ((X.X) I - X (x) X), summed over ranks.
+     * X has 3 values per node at stride @p stride.
+     */
+    void
+    projection_multipliers(const unsigned int n,
+                           const double *     X,
+                           const unsigned int stride,
+                           const double *     w,
+                           const double *     dA,
+                           const double *     dL,
+                           MPI_Comm           comm,
+                           double *           lambda,
+                           double *           mu)
+    {
+      double sums[13] = {};
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *x  = X + stride * a;
+          const double  xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+          sums[0] += w[a];
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              sums[1 + i] += w[a] * x[i];
+              for (unsigned int j = 0; j < 3; ++j)
+                sums[4 + 3 * i + j] += w[a] * ((i == j ? xx : 0.) - x[i] * x[j]);
+            }
+        }
+      Utilities::MPI::sum(ArrayView<const double>(sums, 13),
+                          comm,
+                          ArrayView<double>(sums, 13));
+      const double *M1 = sums + 1;
+      // [m]_x such that [m]_x y = m x y
+      const double Mx[9] = {0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
+      double       A[36], b[6];
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          for (unsigned int j = 0; j < 3; ++j)
+            {
+              A[6 * i + j]           = sums[4 + 3 * i + j];
+              A[6 * i + 3 + j]       = Mx[3 * i + j];
+              A[6 * (3 + i) + j]     = -Mx[3 * i + j];
+              A[6 * (3 + i) + 3 + j] = (i == j) ? sums[0] : 0.;
+            }
+          b[i]     = dA[i];
+          b[3 + i] = dL[i];
+        }
+      dense_solve(6, A, b);
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          lambda[i] = b[i];
+          mu[i]     = b[3 + i];
+        }
+    }
+
     std::string
     format_point(const double *x)
     {
@@ -791,48 +850,25 @@ namespace alesph
         else
           X[i] = x0[i] + dt / 6. * (v_n[i] + v_1[i] + 4. * v_2[i]);
       }
-    // sums: M0, M1 (3), I2 (9), sum f (3), sum X x f (3)
-    double sums[19] = {};
+    // required changes: the projected forces sum to zero, and so do their
+    // moments about the stage positions
+    double fm[6] = {0, 0, 0, 0, 0, 0};
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double  w  = pair_graph.volume[a];
-        const double *x  = &X[3 * a];
-        const double *f  = &force[3 * a];
-        const double  xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-        sums[0] += w;
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            sums[1 + i] += w * x[i];
-            for (unsigned int j = 0; j < 3; ++j)
-              sums[4 + 3 * i + j] += w * ((i == j ? xx : 0.) - x[i] * x[j]);
-            sums[13 + i] += f[i];
-          }
         double c[3];
-        tensor::cross(x, f, c);
+        tensor::cross(&X[3 * a], &force[3 * a], c);
         for (unsigned int i = 0; i < 3; ++i)
-          sums[16 + i] += c[i];
-      }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 19),
-                        comm,
-                        ArrayView<double>(sums, 19));
-    const double *M1 = sums + 1;
-    // [m]_x such that [m]_x y = m x y
-    const double Mx[9] = {0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
-    double       A[36], b[6];
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        for (unsigned int j = 0; j < 3; ++j)
           {
-            A[6 * i + j]           = sums[4 + 3 * i + j]; // I2
-            A[6 * i + 3 + j]       = Mx[3 * i + j];
-            A[6 * (3 + i) + j]     = -Mx[3 * i + j];
-            A[6 * (3 + i) + 3 + j] = (i == j) ? sums[0] : 0.;
+            fm[i] -= c[i];
+            fm[3 + i] -= force[3 * a + i];
           }
-        b[i]     = -sums[16 + i];
-        b[3 + i] = -sums[13 + i];
       }
-    dense_solve(6, A, b);
-    const double *lambda = b, *mu = b + 3;
+    Utilities::MPI::sum(ArrayView<const double>(fm, 6),
+                        comm,
+                        ArrayView<double>(fm, 6));
+    double lambda[3], mu[3];
+    projection_multipliers(
+      n, X.data(), 3, pair_graph.volume.data(), fm, fm + 3, comm, lambda, mu);
     for (unsigned int a = 0; a < n; ++a)
       {
         double c[3];
@@ -923,53 +959,37 @@ namespace alesph
     // p_a += lambda x Phi_a + mu (the structure of (77)) that restores
     // sum Omega p = L^n and sum Omega Phi x p = A^n, with the 6x6 system of
     // (78) at the new positions.
-    const unsigned int n      = pair_graph.n_owned;
-    const double *     s      = nv.begin();
-    double             sums[19] = {};
+    const unsigned int n    = pair_graph.n_owned;
+    const double *     s    = nv.begin();
+    double             d[6] = {0, 0, 0, 0, 0, 0}; // dA, dL
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double  w  = pair_graph.volume[a];
-        const double *x  = s + stride * a + 12;
-        const double *pa = &p[3 * a];
-        const double  xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-        sums[0] += w;
+        const double w = pair_graph.volume[a];
+        double       c[3];
+        tensor::cross(s + stride * a + 12, &p[3 * a], c);
         for (unsigned int i = 0; i < 3; ++i)
           {
-            sums[1 + i] += w * x[i];
-            for (unsigned int j = 0; j < 3; ++j)
-              sums[4 + 3 * i + j] += w * ((i == j ? xx : 0.) - x[i] * x[j]);
-            sums[13 + i] += w * pa[i];
+            d[i] -= w * c[i];
+            d[3 + i] -= w * p[3 * a + i];
           }
-        double c[3];
-        tensor::cross(x, pa, c);
-        for (unsigned int i = 0; i < 3; ++i)
-          sums[16 + i] += w * c[i];
       }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 19),
+    Utilities::MPI::sum(ArrayView<const double>(d, 6),
                         comm,
-                        ArrayView<double>(sums, 19));
-    const double *M1    = sums + 1;
-    const double  Mx[9] = {0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
-    double        A[36], b[6];
+                        ArrayView<double>(d, 6));
     for (unsigned int i = 0; i < 3; ++i)
       {
-        for (unsigned int j = 0; j < 3; ++j)
-          {
-            A[6 * i + j]           = sums[4 + 3 * i + j];
-            A[6 * i + 3 + j]       = Mx[3 * i + j];
-            A[6 * (3 + i) + j]     = -Mx[3 * i + j];
-            A[6 * (3 + i) + 3 + j] = (i == j) ? sums[0] : 0.;
-          }
-        b[i]     = A_target[i] - sums[16 + i];
-        b[3 + i] = L_target[i] - sums[13 + i];
+        d[i] += A_target[i];
+        d[3 + i] += L_target[i];
       }
-    dense_solve(6, A, b);
+    double lambda[3], mu[3];
+    projection_multipliers(
+      n, s + 12, stride, pair_graph.volume.data(), d, d + 3, comm, lambda, mu);
     for (unsigned int a = 0; a < n; ++a)
       {
         double c[3];
-        tensor::cross(b, s + stride * a + 12, c);
+        tensor::cross(lambda, s + stride * a + 12, c);
         for (unsigned int i = 0; i < 3; ++i)
-          p[3 * a + i] += c[i] + b[3 + i];
+          p[3 * a + i] += c[i] + mu[i];
       }
     dispatch_derived(); // v, v_hat and P_chi from the corrected momenta
   }
