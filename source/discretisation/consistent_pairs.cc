@@ -182,8 +182,17 @@ namespace alesph
     vol_scale = std::sqrt(Utilities::MPI::sum(vol_scale, g.comm));
     const unsigned int max_iter = 20000;
     unsigned int       it       = 0;
+    // stop at the tolerance, or when 2000 iterations did not halve the
+    // residual (the round-off floor of a large system)
+    double check_rr = rr;
     for (; it < max_iter && std::sqrt(rr) > tolerance * vol_scale; ++it)
       {
+        if (it > 0 && it % 2000 == 0)
+          {
+            if (rr > 0.25 * check_rr)
+              break;
+            check_rr = rr;
+          }
         apply_K(pdir, Ap);
         const double alpha = rz / dot(Ap, pdir.begin());
         for (unsigned int i = 0; i < NY * n; ++i)

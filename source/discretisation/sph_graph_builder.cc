@@ -407,7 +407,11 @@ namespace alesph
       }
     graph.finalise_pairs();
     if (parameters.boundary_consistent)
-      make_pairs_consistent(graph);
+      {
+        const auto report = make_pairs_consistent(graph);
+        if (diagnostics)
+          diagnostics->consistency = report;
+      }
     return graph;
   }
 } // namespace alesph

@@ -180,7 +180,18 @@ namespace alesph
         SphGraphParameters::Correction::mixed :
         (prm.correction == "gradient" ? SphGraphParameters::Correction::gradient :
                                         SphGraphParameters::Correction::none);
-    pair_graph = build_sph_graph(the_scene.lattice, gp, comm);
+    SphGraphDiagnostics diagnostics;
+    pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
+    if (gp.boundary_consistent)
+      pout << "alesph: boundary-consistent pair vectors: "
+           << diagnostics.consistency.iterations
+           << " CG iterations, relative residual "
+           << diagnostics.consistency.final_residual
+           << (diagnostics.consistency.final_residual > 1e-12 ?
+                 " (WARNING: not converged; linear exactness holds only to "
+                 "this level)" :
+                 "")
+           << std::endl;
 
     wave_speed = form.thermal ? thermal_material.pressure_wave_speed() :
                                 material.pressure_wave_speed();

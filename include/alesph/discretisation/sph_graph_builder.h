@@ -1,5 +1,6 @@
 #pragma once
 
+#include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/kernel.h>
 #include <alesph/discretisation/lattice.h>
 #include <alesph/discretisation/pair_graph.h>
@@ -42,6 +43,8 @@ namespace alesph
     std::vector<std::vector<global_dof_index>> neighbours;
     /** Number of background cells per direction. */
     unsigned int background_cells[3] = {0, 0, 0};
+    /** The pair-vector correction, when boundary_consistent. */
+    ConsistencyReport consistency;
   };
 
   /**
