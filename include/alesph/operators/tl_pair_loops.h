@@ -194,6 +194,19 @@ namespace alesph
           const double *Ga  = grad + grad_stride * a;
           const double *xa  = chi + 3 * a;
           double        fa0 = 0, fa1 = 0, fa2 = 0;
+          // T_ab into a, -T_ab into b when b is owned (the half list)
+          const auto add_pair = [&](const double *f, const unsigned int b) {
+            fa0 += f[0];
+            fa1 += f[1];
+            fa2 += f[2];
+            if (b < n)
+              {
+                double *fb = force + 3 * b;
+                fb[0] -= f[0];
+                fb[1] -= f[1];
+                fb[2] -= f[2];
+              }
+          };
           // pairs with C_ba = -C_ab (to 1e-12 relative): C_ab = ||C|| n,
           // T_ab = 1/2 (P_a + P_b) C_ab
           for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
@@ -222,16 +235,7 @@ namespace alesph
                                                   f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
-              fa0 += f[0];
-              fa1 += f[1];
-              fa2 += f[2];
-              if (b < n)
-                {
-                  double *fb = force + 3 * b;
-                  fb[0] -= f[0];
-                  fb[1] -= f[1];
-                  fb[2] -= f[2];
-                }
+              add_pair(f, b);
             }
           // the other pairs (next to the boundary)
           for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
@@ -260,16 +264,7 @@ namespace alesph
                                                   f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
-              fa0 += f[0];
-              fa1 += f[1];
-              fa2 += f[2];
-              if (b < n)
-                {
-                  double *fb = force + 3 * b;
-                  fb[0] -= f[0];
-                  fb[1] -= f[1];
-                  fb[2] -= f[2];
-                }
+              add_pair(f, b);
             }
           force[3 * a] += fa0;
           force[3 * a + 1] += fa1;
