@@ -14,6 +14,31 @@
 using namespace alesph;
 using namespace dealii;
 
+namespace
+{
+  /** Largest |dE/dF_i (central difference) - P_i| / max |P| at F. */
+  template <typename Energy>
+  double
+  stress_fd_error(const Energy &energy, const double *F, const double *P)
+  {
+    double scale = 0, err = 0;
+    for (unsigned int i = 0; i < 9; ++i)
+      scale = std::max(scale, std::abs(P[i]));
+    for (unsigned int i = 0; i < 9; ++i)
+      {
+        double       Fp[9], Fm[9];
+        const double e = 1e-6;
+        for (unsigned int j = 0; j < 9; ++j)
+          Fp[j] = Fm[j] = F[j];
+        Fp[i] += e;
+        Fm[i] -= e;
+        const double fd = (energy(Fp) - energy(Fm)) / (2 * e);
+        err             = std::max(err, std::abs(fd - P[i]) / scale);
+      }
+    return err;
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
@@ -36,17 +61,9 @@ main(int argc, char **argv)
       double scale = 0;
       for (unsigned int i = 0; i < 9; ++i)
         scale = std::max(scale, std::abs(P[i]));
-      for (unsigned int i = 0; i < 9; ++i)
-        {
-          double       Fp[9], Fm[9];
-          const double e = 1e-6;
-          for (unsigned int j = 0; j < 9; ++j)
-            Fp[j] = Fm[j] = F[j];
-          Fp[i] += e;
-          Fm[i] -= e;
-          const double fd = (m.energy(Fp) - m.energy(Fm)) / (2 * e);
-          max_err         = std::max(max_err, std::abs(fd - P[i]) / scale);
-        }
+      max_err = std::max(
+        max_err,
+        stress_fd_error([&](const double *G) { return m.energy(G); }, F, P));
       // objectivity: P(Q F) = Q P(F) for a rotation Q
       const double th = u(gen) * 4, c = std::cos(th), s = std::sin(th);
       const double Q[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
@@ -91,20 +108,11 @@ main(int argc, char **argv)
           const double eta = 500. * u(gen); // entropy per material volume
           double       P[9], theta;
           mg.stress(F, eta, P, theta);
-          double scale = 0;
-          for (unsigned int i = 0; i < 9; ++i)
-            scale = std::max(scale, std::abs(P[i]));
-          for (unsigned int i = 0; i < 9; ++i)
-            {
-              double       Fp[9], Fm[9];
-              const double e = 1e-6;
-              for (unsigned int j = 0; j < 9; ++j)
-                Fp[j] = Fm[j] = F[j];
-              Fp[i] += e;
-              Fm[i] -= e;
-              const double fd = (mg.energy(Fp, eta) - mg.energy(Fm, eta)) / (2 * e);
-              err_P           = std::max(err_P, std::abs(fd - P[i]) / scale);
-            }
+          err_P = std::max(err_P,
+                           stress_fd_error(
+                             [&](const double *G) { return mg.energy(G, eta); },
+                             F,
+                             P));
           const double e  = 1e-2; // entropy scale c_v = 1100 J/(m^3 K)
           const double fd = (mg.energy(F, eta + e) - mg.energy(F, eta - e)) / (2 * e);
           err_theta = std::max(err_theta, std::abs(fd - theta) / mg.theta_R);

@@ -13,6 +13,39 @@ using namespace dealii;
 
 namespace
 {
+  /**
+   * Largest relative error of the corrected gradient of the linear field
+   * f = A chi + c, at interior and at boundary particles (global).
+   */
+  std::pair<double, double>
+  linear_gradient_error(const PairGraph &g, MPI_Comm comm)
+  {
+    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
+    LinearAlgebra::distributed::Vector<double> f;
+    g.reinit_vector(f, 3);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double y[3];
+        tensor::vmult(A, &g.chi[3 * a], y);
+        for (unsigned int i = 0; i < 3; ++i)
+          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
+      }
+    f.update_ghost_values();
+    std::vector<double> grad(9 * g.n_owned);
+    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
+    double err_interior = 0, err_boundary = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double e = 0;
+        for (unsigned int i = 0; i < 9; ++i)
+          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
+        double &target = g.faces[a] ? err_boundary : err_interior;
+        target         = std::max(target, e);
+      }
+    return {Utilities::MPI::max(err_interior, comm),
+            Utilities::MPI::max(err_boundary, comm)};
+  }
+
   void
   check_kernel(const Kernel::Type type, const std::string &name)
   {
@@ -76,30 +109,7 @@ namespace
         mismatches                 = Utilities::MPI::sum(mismatches, comm);
 
         // gradient of a linear field f = A chi + c
-        const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
-        LinearAlgebra::distributed::Vector<double> f;
-        g.reinit_vector(f, 3);
-        for (unsigned int a = 0; a < g.n_owned; ++a)
-          {
-            double y[3];
-            tensor::vmult(A, &g.chi[3 * a], y);
-            for (unsigned int i = 0; i < 3; ++i)
-              f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
-          }
-        f.update_ghost_values();
-        std::vector<double> grad(9 * g.n_owned);
-        pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
-        double err_interior = 0, err_boundary = 0;
-        for (unsigned int a = 0; a < g.n_owned; ++a)
-          {
-            double e = 0;
-            for (unsigned int i = 0; i < 9; ++i)
-              e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
-            (g.faces[a] ? err_boundary : err_interior) =
-              std::max(g.faces[a] ? err_boundary : err_interior, e);
-          }
-        err_interior = Utilities::MPI::max(err_interior, comm);
-        err_boundary = Utilities::MPI::max(err_boundary, comm);
+        const auto [err_interior, err_boundary] = linear_gradient_error(g, comm);
         const char *cname =
           corr == SphGraphParameters::Correction::mixed ?
             "mixed" :
@@ -168,24 +178,8 @@ main(int argc, char **argv)
           x = Utilities::MPI::sum(x, MPI_COMM_WORLD);
           total_norm += x * x;
         }
-      const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
-      LinearAlgebra::distributed::Vector<double> f;
-      g.reinit_vector(f, 3);
-      for (unsigned int a = 0; a < g.n_owned; ++a)
-        {
-          double y[3];
-          tensor::vmult(A, &g.chi[3 * a], y);
-          for (unsigned int i = 0; i < 3; ++i)
-            f.local_element(3 * a + i) = y[i];
-        }
-      f.update_ghost_values();
-      std::vector<double> grad(9 * g.n_owned);
-      pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
-      double err = 0;
-      for (unsigned int a = 0; a < g.n_owned; ++a)
-        for (unsigned int i = 0; i < 9; ++i)
-          err = std::max(err, std::abs(grad[9 * a + i] - A[i]) / 2.1);
-      err = Utilities::MPI::max(err, MPI_COMM_WORLD);
+      const auto   errors = linear_gradient_error(g, MPI_COMM_WORLD);
+      const double err    = std::max(errors.first, errors.second);
       deallog << (cylinder ? "quarter cylinder" : "box 16x13x19")
               << ", boundary-consistent pairs: C_ba = -C_ab: "
               << testing::yes_no(anti == 0.)
