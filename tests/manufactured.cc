@@ -1,9 +1,14 @@
 // Manufactured solution (§11.2) made exact for the nonlinear Mie-Gruneisen
-// model by body force and entropy source, total Lagrangian, on 5^3, 9^3 and
-// 17^3 particles to t = 1e-3 s, with boundary-consistent pair vectors and
-// exact Dirichlet data on the face particles: the velocity converges at
-// second order; stress and temperature are still pre-asymptotic at these
-// sizes (orders 1.3-1.6, rising with refinement, doc/ale.md).
+// model by body force and entropy source, to t = 1e-3 s, on 5^3, 9^3 and
+// 17^3 particles in the cube.
+//
+// With the exact Dirichlet data on a band of dummy particles outside the
+// cube (the default), every field converges at second order, total
+// Lagrangian and ALE. With the data on the face particles instead, their
+// neighbours see one-sided neighbourhoods: the corrected gradient there is
+// first-order accurate only (a diagonal-norm summation-by-parts operator
+// cannot be more), and the stress and temperature orders stay lower at these
+// sizes (doc/ale.md).
 
 #include <alesph/solver/solver.h>
 
@@ -15,23 +20,37 @@ using namespace dealii;
 namespace
 {
   std::vector<double>
-  errors(const unsigned int n, const bool consistent)
+  errors(const unsigned int n, const std::string &formulation, const bool dummies)
   {
     std::ostream  quiet(nullptr);
     RunParameters prm;
-    prm.scene               = "manufactured";
-    prm.material            = "mie_gruneisen";
-    prm.poisson             = 0.3;
-    prm.box_particles       = {{n, n, n}};
-    prm.boundary_consistent = consistent;
-    prm.end_time            = 1e-3;
-    prm.write_vtu           = false;
+    prm.scene                 = "manufactured";
+    prm.material              = "mie_gruneisen";
+    prm.poisson               = 0.3;
+    prm.formulation           = formulation;
+    prm.ale_beta              = 1e-4;
+    prm.ale_period            = 1e-3;
+    prm.box_particles         = {{n, n, n}};
+    prm.manufactured_boundary = dummies ? "dummy_particles" : "face_particles";
+    prm.boundary_consistent   = !dummies;
+    prm.end_time              = 1e-3;
+    prm.write_vtu             = false;
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))
       solver.step();
     return solver.compute_monitors().errors;
   }
+
+  double
+  order(const std::vector<double> &coarse,
+        const std::vector<double> &fine,
+        const unsigned int         field)
+  {
+    return std::log(coarse[field] / fine[field]) / std::log(2.);
+  }
+
+  const char *names[3] = {"velocity", "stress", "temperature"};
 } // namespace
 
 int
@@ -40,19 +59,34 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   testing::initlog();
 
-  const std::vector<unsigned int>  sizes = {5, 9, 17};
-  std::vector<std::vector<double>> e;
-  for (const unsigned int n : sizes)
-    e.push_back(errors(n, true));
-  const char *names[3] = {"velocity", "stress", "temperature"};
-  double      order[3][2];
-  for (unsigned int f = 0; f < 3; ++f)
-    for (unsigned int k = 1; k < 3; ++k)
-      order[f][k - 1] = std::log(e[k - 1][f] / e[k][f]) / std::log(2.);
-  deallog << "velocity: order >= 1.8 between 9^3 and 17^3: "
-          << testing::yes_no(order[0][1] >= 1.8) << std::endl;
-  for (unsigned int f = 1; f < 3; ++f)
-    deallog << names[f] << ": order >= 1.4 between 9^3 and 17^3 and rising: "
-            << testing::yes_no(order[f][1] >= 1.4 && order[f][1] > order[f][0])
-            << std::endl;
+  {
+    const auto e5  = errors(5, "total_lagrangian", true);
+    const auto e9  = errors(9, "total_lagrangian", true);
+    const auto e17 = errors(17, "total_lagrangian", true);
+    for (unsigned int f = 0; f < 3; ++f)
+      deallog << "total Lagrangian, dummy particles: " << names[f]
+              << " order >= 1.8 from 5^3 to 9^3 and from 9^3 to 17^3: "
+              << testing::yes_no(order(e5, e9, f) >= 1.8 &&
+                                 order(e9, e17, f) >= 1.8)
+              << std::endl;
+  }
+  {
+    const auto e9  = errors(9, "ale", true);
+    const auto e17 = errors(17, "ale", true);
+    for (unsigned int f = 0; f < 3; ++f)
+      deallog << "ALE, dummy particles: " << names[f]
+              << " order >= 1.8 from 9^3 to 17^3: "
+              << testing::yes_no(order(e9, e17, f) >= 1.8) << std::endl;
+  }
+  {
+    const auto e9  = errors(9, "total_lagrangian", false);
+    const auto e17 = errors(17, "total_lagrangian", false);
+    deallog << "face particles: velocity order >= 1.8 from 9^3 to 17^3: "
+            << testing::yes_no(order(e9, e17, 0) >= 1.8) << std::endl;
+    for (unsigned int f = 1; f < 3; ++f)
+      deallog << "face particles: " << names[f]
+              << " order >= 1.4 from 9^3 to 17^3: "
+              << testing::yes_no(order(e9, e17, f) >= 1.4)
+              << std::endl;
+  }
 }

@@ -159,6 +159,16 @@ namespace alesph
                       "105",
                       Patterns::Double(),
                       "Omega_0 of the column scenes [rad/s].");
+    prm.declare_entry(
+      "Manufactured boundary",
+      "dummy_particles",
+      Patterns::Anything(),
+      "Where the manufactured scene's exact Dirichlet data live: "
+      "dummy_particles (a band of two kernel supports of exterior particles "
+      "carries them, so the cube's particles have complete neighbourhoods) "
+      "| face_particles (the particles on the faces carry them and their "
+      "neighbours see one-sided neighbourhoods; use with C - "
+      "Discretisation/Boundary-consistent pairs = true).");
     prm.leave_subsection();
 
     prm.enter_subsection("B - Material");
@@ -391,7 +401,11 @@ namespace alesph
     scene      = prm.get("Scene");
     resolution = prm.get("Resolution");
     omega0     = prm.get_double("Angular velocity");
+    manufactured_boundary = prm.get("Manufactured boundary");
     prm.leave_subsection();
+    require_one_of("A - Scene/Manufactured boundary",
+                   manufactured_boundary,
+                   {"dummy_particles", "face_particles"});
     require_one_of("A - Scene/Scene",
                    scene,
                    {"twisting_column", "rotating_column", "translation_patch",

@@ -6,6 +6,7 @@
 #include <alesph/scenes/scene.h>
 
 #include <cmath>
+#include <limits>
 
 namespace alesph
 {
@@ -17,7 +18,7 @@ namespace alesph
     for (const auto &f : faces)
       if (f.type != FaceCondition::Type::free)
         return true;
-    return false;
+    return static_cast<bool>(dirichlet_velocity);
   }
 
   bool
@@ -26,7 +27,7 @@ namespace alesph
     for (const auto &f : faces)
       if (f.type == FaceCondition::Type::velocity)
         return true;
-    return false;
+    return static_cast<bool>(dirichlet_velocity);
   }
 
   namespace
@@ -132,13 +133,21 @@ namespace alesph
     void
     sinusoidal_motion(Scene &s, const double beta, const double T)
     {
-      Point<3> lo = s.lattice.position[0], hi = s.lattice.position[0];
+      // the body's bounding box (dummy particles outside it follow the same
+      // smooth motion)
+      Point<3> lo, hi;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          lo[c] = std::numeric_limits<double>::max();
+          hi[c] = -std::numeric_limits<double>::max();
+        }
       for (const auto &p : s.lattice.position)
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            lo[c] = std::min(lo[c], p[c]);
-            hi[c] = std::max(hi[c], p[c]);
-          }
+        if (!s.dummy_region || !s.dummy_region(p))
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              lo[c] = std::min(lo[c], p[c]);
+              hi[c] = std::max(hi[c], p[c]);
+            }
       const double L = hi[0] - lo[0], H = hi[1] - lo[1];
       const auto   shape = [=](const Point<3> &chi, double &a1, double &a2) {
         const double x = 2. * M_PI * (chi[0] - lo[0]) / L;
@@ -255,12 +264,43 @@ namespace alesph
       }
     else if (prm.scene == "manufactured")
       {
-        // §11.2, Table 2: unit cube, exact Dirichlet data for v (and theta)
-        // on every face, sources that make the mapping (86) exact for the
-        // nonlinear model (see ManufacturedSolution).
-        s.lattice = Lattice::box(Point<3>(0, 0, 0),
+        // §11.2, Table 2: unit cube, exact Dirichlet data for v, F (and
+        // theta), sources that make the mapping (86) exact for the nonlinear
+        // model (see ManufacturedSolution). The data live either on a band
+        // of dummy particles outside the cube, two kernel supports wide (the
+        // cube's particles then have complete neighbourhoods, and so do the
+        // dummies they see, whose gradients enter the reconstruction and the
+        // heat flux), or on the face particles themselves (one-sided
+        // neighbourhoods next to the faces).
+        const bool dummies = prm.manufactured_boundary == "dummy_particles";
+        s.lattice          = Lattice::box(Point<3>(0, 0, 0),
                                  Point<3>(1, 1, 1),
                                  prm.box_particles.data());
+        if (dummies)
+          {
+            const double       dx = s.lattice.dx;
+            const unsigned int k =
+              static_cast<unsigned int>(std::ceil(4. * prm.h_over_dx - 1e-9));
+            unsigned int n[3];
+            for (unsigned int i = 0; i < 3; ++i)
+              n[i] = prm.box_particles[i] + 2 * k;
+            // same spacing per direction as the cube's own lattice
+            Point<3> lo, hi;
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                const double dxi = 1. / (prm.box_particles[i] - 1);
+                lo[i]            = -(k * dxi);
+                hi[i]            = 1. + k * dxi;
+              }
+            s.lattice    = Lattice::box(lo, hi, n);
+            s.lattice.dx = dx;
+            s.dummy_region = [](const Point<3> &X) {
+              for (unsigned int i = 0; i < 3; ++i)
+                if (X[i] < -1e-9 || X[i] > 1. + 1e-9)
+                  return true;
+              return false;
+            };
+          }
         const MieGruneisen material = MieGruneisen::from_parameters(
           prm.density,
           prm.young,
@@ -273,7 +313,8 @@ namespace alesph
         auto ms = std::make_shared<ManufacturedSolution>(material);
         s.faces.assign(6, FaceCondition());
         for (auto &f : s.faces)
-          {
+          if (!dummies)
+            {
             f.type     = FaceCondition::Type::velocity;
             f.velocity = std::make_shared<LambdaVectorFunction>(
               [ms](const Point<3> &X, const double t, double *v) {
@@ -307,12 +348,15 @@ namespace alesph
           prm.boundary_consistent ?
             0.25 * s.lattice.dx :
             4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
-        s.dirichlet_region = [layer](const Point<3> &X) {
-          for (unsigned int i = 0; i < 3; ++i)
-            if (X[i] < layer || X[i] > 1. - layer)
-              return true;
-          return false;
-        };
+        if (dummies)
+          s.dirichlet_region = s.dummy_region;
+        else
+          s.dirichlet_region = [layer](const Point<3> &X) {
+            for (unsigned int i = 0; i < 3; ++i)
+              if (X[i] < layer || X[i] > 1. - layer)
+                return true;
+            return false;
+          };
         s.dirichlet_velocity = [ms](const Point<3> &X, const double t, double *v) {
           ms->velocity(X, t, v);
         };

@@ -166,7 +166,9 @@ namespace alesph
                        "true",
                        "false for a scene with clamped, roller or velocity "
                        "faces (support reactions change the angular momentum)");
-    closed_system = !the_scene.has_prescribed_velocity();
+    // energy enters through prescribed velocities, temperatures and sources
+    closed_system = !the_scene.has_prescribed_velocity() &&
+                    !the_scene.body_force && !the_scene.entropy_source;
     for (const auto &f : the_scene.faces)
       if (f.prescribed_temperature && form.thermal)
         closed_system = false;
@@ -233,13 +235,21 @@ namespace alesph
         grad_vw.assign(18 * n, 0.);
       }
     in_dirichlet_layer.assign(n, 0);
-    if (the_scene.dirichlet_region)
-      for (unsigned int a = 0; a < n; ++a)
-        {
-          const double *chi = &pair_graph.chi[3 * a];
-          in_dirichlet_layer[a] =
-            the_scene.dirichlet_region(Point<3>(chi[0], chi[1], chi[2]));
-        }
+    is_dummy.assign(n, 0);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const Point<3> chi(pair_graph.chi[3 * a],
+                           pair_graph.chi[3 * a + 1],
+                           pair_graph.chi[3 * a + 2]);
+        if (the_scene.dummy_region)
+          is_dummy[a] = the_scene.dummy_region(chi);
+        if (the_scene.dirichlet_region)
+          in_dirichlet_layer[a] = the_scene.dirichlet_region(chi);
+        AssertThrow(!is_dummy[a] || in_dirichlet_layer[a],
+                    ExcMessage("scene '" + the_scene.name +
+                               "': a dummy particle outside the Dirichlet "
+                               "region would carry no data"));
+      }
     if (form.ale && the_scene.ale_space)
       {
         const unsigned int nm = the_scene.ale_n_modes;
@@ -920,6 +930,8 @@ namespace alesph
     const unsigned int n       = pair_graph.n_owned;
     for (unsigned int a = 0; a < n; ++a)
       {
+        if (is_dummy[a])
+          continue;
         const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
         if (region)
           {
@@ -1136,6 +1148,8 @@ namespace alesph
     double             sums[9] = {};
     for (unsigned int a = 0; a < n; ++a)
       {
+        if (is_dummy[a])
+          continue;
         const double  w  = pair_graph.volume[a];
         const double *v  = s + stride * a;
         const double *x  = s + stride * a + 12;
@@ -1231,6 +1245,9 @@ namespace alesph
                                       "particle_id"};
     if (form.thermal)
       names.push_back("temperature");
+    const bool dummies = static_cast<bool>(the_scene.dummy_region);
+    if (dummies)
+      names.push_back("dummy");
     if (form.ale)
       {
         names.push_back("J_Psi");
@@ -1295,6 +1312,8 @@ namespace alesph
         unsigned int row = 10;
         if (form.thermal)
           patch.data(row++, 0) = s[stride * a + theta_offset];
+        if (dummies)
+          patch.data(row++, 0) = is_dummy[a];
         if (form.ale)
           {
             patch.data(row++, 0) = J_psi[a];

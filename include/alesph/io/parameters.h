@@ -35,6 +35,9 @@ namespace alesph
     std::string scene      = "twisting_column";
     std::string resolution = "M1";
     double      omega0     = 105.;
+    /** manufactured scene: where its Dirichlet data live, dummy_particles
+     * (a band of exterior particles) | face_particles (one-sided). */
+    std::string manufactured_boundary = "dummy_particles";
 
     // B - Material
     std::string material = "neo_hookean";

@@ -98,6 +98,16 @@ namespace alesph
     std::function<bool(const dealii::Point<3> &)>                   dirichlet_region;
     std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_velocity;
     std::function<double(const dealii::Point<3> &, double)>         dirichlet_temperature;
+    /**
+     * Optional band of dummy particles outside the body (referential
+     * position inside dummy_region): they carry the Dirichlet data
+     * (dirichlet_velocity, dirichlet_deformation, dirichlet_temperature) at
+     * every stage, so that the body's particles next to a Dirichlet face
+     * have complete, interior-like neighbourhoods instead of one-sided ones.
+     * They are left out of every monitor (energies, momenta, errors) and are
+     * written to the output with dummy = 1.
+     */
+    std::function<bool(const dealii::Point<3> &)> dummy_region;
     /** Optional exact F(X, t) on the same nodes (Dirichlet data for the
      * strain: F_Phi = F F_Psi there). */
     std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_deformation;
@@ -118,10 +128,12 @@ namespace alesph
      * faces. */
     std::function<bool(const dealii::Point<3> &)> error_region;
 
-    /** True when some face carries clamped, roller or velocity conditions. */
+    /** True when some face carries clamped, roller or velocity conditions, or
+     * Dirichlet nodes carry a prescribed velocity. */
     bool
     has_essential_conditions() const;
-    /** True when some face prescribes a velocity (work enters the body). */
+    /** True when some face or the Dirichlet nodes prescribe a velocity (work
+     * enters the body). */
     bool
     has_prescribed_velocity() const;
   };

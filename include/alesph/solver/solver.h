@@ -257,6 +257,8 @@ namespace alesph
     std::vector<double> F, J;                                 // physical F, det F
     std::vector<double> ale_modes; // tabulated spatial modes of W
     std::vector<char>   in_dirichlet_layer;
+    /** 1 for the scene's dummy particles (left out of the monitors). */
+    std::vector<char> is_dummy;
 
     dealii::LinearAlgebra::distributed::Vector<double> nv; // ghosted nodes
     dealii::LinearAlgebra::distributed::Vector<double> gv; // ghosted gradients
