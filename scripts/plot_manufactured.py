@@ -15,6 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
+for r in rows:  # one series per (formulation, boundary treatment)
+    r["formulation"] = r["formulation"] + (", " + r["boundary"] if "boundary" in r else "")
 prefix = sys.argv[2]
 fields = [("error_velocity", "v"), ("error_stress", "P"), ("error_temperature", "theta")]
 interior = "interior_error_velocity" in rows[0]
@@ -27,13 +29,14 @@ for i, (key, name) in enumerate(fields):
         e = [float(r[key]) for r in rr]
         axs[i].loglog(dx, e, "o-", label=f)
         orders = [math.log(e[k - 1] / e[k]) / math.log(dx[k - 1] / dx[k]) for k in range(1, len(e))]
-        print(f"{f:17s} {name:6s} errors " + " ".join(f"{x:.3e}" for x in e)
+        print(f"{f:34s} {name:6s} errors " + " ".join(f"{x:.3e}" for x in e)
               + "  orders " + " ".join(f"{o:.2f}" for o in orders))
         if interior:
             ei = [float(r["interior_" + key]) for r in rr]
-            axs[i].loglog(dx, ei, "^:", label=f + ", interior [0.25, 0.75]^3")
+            if "dummy" not in f:
+                axs[i].loglog(dx, ei, "^:", label=f + ", interior [0.25, 0.75]^3")
             oi = [math.log(ei[k - 1] / ei[k]) / math.log(dx[k - 1] / dx[k]) for k in range(1, len(ei))]
-            print(f"{f:17s} {name:6s} interior errors " + " ".join(f"{x:.3e}" for x in ei)
+            print(f"{f:34s} {name:6s} interior errors " + " ".join(f"{x:.3e}" for x in ei)
                   + "  orders " + " ".join(f"{o:.2f}" for o in oi))
     x0 = [float(r["dx"]) for r in rows if r["formulation"] == forms[0]]
     e0 = [float(r[key]) for r in rows if r["formulation"] == forms[0]]
@@ -42,7 +45,7 @@ for i, (key, name) in enumerate(fields):
     axs[i].set_ylabel(f"relative L2 error of {name}")
     axs[i].grid(alpha=0.3, which="both")
     axs[i].legend(fontsize=8)
-fig.suptitle("Manufactured solution, t = 1e-3 s (Mie-Gruneisen, boundary-consistent pairs)")
+fig.suptitle("Manufactured solution, t = 1e-3 s (Mie-Gruneisen): Dirichlet data on dummy particles or on the face particles")
 fig.tight_layout()
 fig.savefig(prefix + "_convergence.png", dpi=120)
 

@@ -120,11 +120,14 @@ namespace alesph
   void
   ManufacturedSolution::heat_flux(const Point<3> &X, const double t, double *Q) const
   {
-    const double h = 1e-3;
-    double       grad[3];
-    for (unsigned int d = 0; d < 3; ++d)
-      grad[d] = d4([&](const Point<3> &Y) { return temperature(Y, t); }, X, d, h);
-    double F[9], H[9];
+    // GRAD theta in closed form: theta = theta_R (1 - k c1 c2 c3)
+    const Trig   g(X);
+    const double k = m.theta_R * m.gamma0 * U0 * std::cos(w * t) * 0.5 * M_PI *
+                     (A + B + C);
+    const double grad[3] = {k * 0.5 * M_PI * g.s[0] * g.c[1] * g.c[2],
+                            k * 0.5 * M_PI * g.c[0] * g.s[1] * g.c[2],
+                            k * 0.5 * M_PI * g.c[0] * g.c[1] * g.s[2]};
+    double       F[9], H[9];
     deformation_gradient(X, t, F);
     tensor::cofactor(F, H);
     const double J = tensor::det(F);

@@ -1,5 +1,6 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/utilities.h>
 
 #include <alesph/base/exceptions.h>
@@ -197,6 +198,22 @@ namespace alesph
 
     wave_speed = form.thermal ? thermal_material.pressure_wave_speed() :
                                 material.pressure_wave_speed();
+    {
+      double h2 = std::numeric_limits<double>::max();
+      for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+        for (unsigned int k = pair_graph.row_start[a];
+             k < pair_graph.row_start[a + 1];
+             ++k)
+          {
+            const double *xa = &pair_graph.chi[3 * a];
+            const double *xb = &pair_graph.chi[3 * pair_graph.col[k]];
+            double        d2 = 0;
+            for (unsigned int i = 0; i < 3; ++i)
+              d2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
+            h2 = std::min(h2, d2);
+          }
+      h_min_referential = std::sqrt(Utilities::MPI::min(h2, comm));
+    }
     stabilisation.rho    = material.rho;
     stabilisation.c_p    = wave_speed;
     stabilisation.c_s    = material.shear_wave_speed();
@@ -402,6 +419,23 @@ namespace alesph
           }
   }
 
+  /**
+   * Time step of (70), dt = alpha_CFL min(h / c_p^X), taken as the smaller
+   * of two bounds:
+   * - referential: the smallest referential pair distance over the largest
+   *   referential pressure wave speed. By (18), a wave front with
+   *   referential normal N moves at U_chi = |H_Psi N| / J_Psi (U_X - W . N_X)
+   *   through the referential domain (the extracted (18) prints the same
+   *   symbol for both normals; this reading follows from phi(chi) =
+   *   f(Psi(chi)), grad_chi phi = F_Psi^T grad_X f). Over all directions
+   *   |H_Psi N| / J_Psi = |F_Psi^-T N| <= 1 / sigma_min(F_Psi), and
+   *   |U_X - W . N_X| <= c_p + |W|, so c_p^chi <= (c_p + |W|) /
+   *   sigma_min(F_Psi) per node (c_p in the total Lagrangian form);
+   * - spatial: the smallest current distance between neighbours over c_p
+   *   plus the largest |v_hat - v| = |F W|. It binds where the body is
+   *   compressed, where the small-strain material speed c_p used here
+   *   underestimates the finite-strain one.
+   */
   double
   Solver::compute_time_step()
   {
@@ -410,6 +444,25 @@ namespace alesph
     const unsigned int n  = pair_graph.n_owned;
     double             h2 = std::numeric_limits<double>::max();
     double             c2 = 0; // largest |F W|^2: waves move relative to nodes
+    double             c_ref = wave_speed; // largest c_p^chi of (18)
+    if (form.ale)
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *Fp = &F_psi[9 * a];
+          const double *W  = s + stride * a + 18;
+          SymmetricTensor<2, 3> C;
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = i; j < 3; ++j)
+              for (unsigned int k = 0; k < 3; ++k)
+                C[i][j] += Fp[3 * k + i] * Fp[3 * k + j];
+          const double lambda_min = eigenvalues(C)[2]; // descending order
+          const double w =
+            std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
+          c_ref = std::max(c_ref,
+                           (wave_speed + w) /
+                             std::sqrt(std::max(lambda_min, 1e-300)));
+        }
+    c_ref = Utilities::MPI::max(c_ref, comm);
     for (unsigned int a = 0; a < n; ++a)
       {
         const double *xa = s + stride * a + 12;
@@ -434,7 +487,8 @@ namespace alesph
       }
     const double h_min = std::sqrt(Utilities::MPI::min(h2, comm));
     const double c_rel = form.ale ? std::sqrt(Utilities::MPI::max(c2, comm)) : 0.;
-    return prm.cfl * h_min / (wave_speed + c_rel);
+    return prm.cfl * std::min(h_min_referential / c_ref,
+                              h_min / (wave_speed + c_rel));
   }
 
   template <bool ALE, bool THERMAL>
@@ -482,42 +536,57 @@ namespace alesph
       TimerOutput::Scope scope(computing_timer, "ghost exchange");
       gv.update_ghost_values();
     }
-    TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-    stage_dissipation[stage] = pair_loops::internal_forces<NS, GS>(
-      pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
+    {
+      TimerOutput::Scope scope(computing_timer, "pair loop: forces");
+      stage_dissipation[stage] = pair_loops::internal_forces<NS, GS>(
+        pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
+    }
     // sources at the material points of the nodes, at the state's time t:
-    // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e)
+    // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
+    // particles, whose state is prescribed
     if (the_scene.body_force)
-      for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-        {
-          const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
-          const double  Jp = ALE ? J_psi[a] : 1.;
-          double        f[3];
-          the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
-          for (unsigned int i = 0; i < 3; ++i)
-            force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
-        }
+      {
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+          if (!is_dummy[a])
+            {
+              const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+              const double  Jp = ALE ? J_psi[a] : 1.;
+              double        f[3];
+              the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
+              for (unsigned int i = 0; i < 3; ++i)
+                force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+            }
+      }
     if constexpr (ALE || THERMAL)
-      pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
-                                                 s,
-                                                 stride,
-                                                 21,
-                                                 eta_offset,
-                                                 theta_offset,
-                                                 gv.begin(),
-                                                 gstride,
-                                                 dJ.data(),
-                                                 deta.data());
+      {
+        TimerOutput::Scope scope(computing_timer, "pair loop: transport");
+        pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
+                                                   s,
+                                                   stride,
+                                                   21,
+                                                   eta_offset,
+                                                   theta_offset,
+                                                   gv.begin(),
+                                                   gstride,
+                                                   dJ.data(),
+                                                   deta.data());
+      }
     if constexpr (THERMAL)
       if (the_scene.entropy_source)
-        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-          {
-            const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
-            const double  Jp = ALE ? J_psi[a] : 1.;
-            deta[a] += pair_graph.volume[a] * Jp *
-                       the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
-                       s[stride * a + theta_offset];
-          }
+        {
+          TimerOutput::Scope scope(computing_timer, "scene sources");
+          for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+            if (!is_dummy[a])
+              {
+                const double *X  = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
+                const double  Jp = ALE ? J_psi[a] : 1.;
+                deta[a] +=
+                  pair_graph.volume[a] * Jp *
+                  the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
+                  s[stride * a + theta_offset];
+              }
+        }
   }
 
   void

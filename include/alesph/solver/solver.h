@@ -243,6 +243,8 @@ namespace alesph
     Stabilisation stabilisation;
     bool          closed_system = true;
     double        wave_speed    = 0;
+    /** Smallest referential pair distance (fixed neighbours), for (70). */
+    double h_min_referential = 0;
 
     unsigned int stride       = 15;
     unsigned int gstride      = 9;
