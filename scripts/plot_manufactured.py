@@ -13,6 +13,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 for r in rows:  # one series per (formulation, boundary treatment)
@@ -21,7 +22,7 @@ prefix = sys.argv[2]
 fields = [("error_velocity", "v"), ("error_stress", "P"), ("error_temperature", "theta")]
 interior = "interior_error_velocity" in rows[0]
 forms = sorted({r["formulation"] for r in rows})
-fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+fig, axs = plt.subplots(1, 3, figsize=(13, 5))
 for i, (key, name) in enumerate(fields):
     for f in forms:
         rr = sorted((r for r in rows if r["formulation"] == f), key=lambda r: -float(r["dx"]))
@@ -44,9 +45,11 @@ for i, (key, name) in enumerate(fields):
     axs[i].set_xlabel("particle spacing dx [m]")
     axs[i].set_ylabel(f"relative L2 error of {name}")
     axs[i].grid(alpha=0.3, which="both")
-    axs[i].legend(fontsize=8)
+    axs[i].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+handles, labels = axs[0].get_legend_handles_labels()
+fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9)
 fig.suptitle("Manufactured solution, t = 1e-3 s (Mie-Gruneisen): Dirichlet data on dummy particles or on the face particles")
-fig.tight_layout()
+fig.tight_layout(rect=(0, 0.12, 1, 0.95))
 fig.savefig(prefix + "_convergence.png", dpi=120)
 
 fig, ax = plt.subplots(figsize=(6, 4.5))
