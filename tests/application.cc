@@ -98,6 +98,9 @@ main(int argc, char **argv)
   bad_input("unknown resolution",
             {"--set", "A - Scene/Resolution=M7"},
             {"Resolution", "M7", "M1 | M2 | M3"});
+  bad_input("unknown manufactured boundary",
+            {"--set", "A - Scene/Manufactured boundary=mirror"},
+            {"Manufactured boundary", "mirror", "dummy_particles"});
   bad_input("negative Young's modulus",
             {"--set", "B - Material/Young's modulus=-1"},
             {"Young's modulus", "-1", "> 0"});
