@@ -98,6 +98,9 @@ main(int argc, char **argv)
   bad_input("unknown resolution",
             {"--set", "A - Scene/Resolution=M7"},
             {"Resolution", "M7", "M1 | M2 | M3"});
+  bad_input("non-integer monitor interval",
+            {"--set", "G - Output/Monitor interval=1e-5"},
+            {"Monitor interval", "1e-5", "Integer range 1..."});
   bad_input("unknown manufactured boundary",
             {"--set", "A - Scene/Manufactured boundary=mirror"},
             {"Manufactured boundary", "mirror", "dummy_particles"});

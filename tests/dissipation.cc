@@ -2,7 +2,12 @@
 // the numerical dissipation (64) is >= 0 at every step, and it is what the
 // body loses: E(t) + accumulated dissipation = E(0) up to the time
 // discretisation error, which falls at third order with the CFL number.
+// A block driven by a prescribed face velocity: E(t) + D(t) = E(0) + W_ext(t)
+// with W_ext the work of the support reactions (monitor external_work), to
+// the same third-order error; an unstable driven run is stopped by the
+// energy check, which accounts for that work.
 
+#include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
 
 #include "tests.h"
@@ -50,6 +55,53 @@ namespace
     r.steps = solver.n_steps();
     return r;
   }
+
+  // unit block at rest, clamped at y = 0, its face y = 1 pulled and sheared
+  // by a prescribed velocity, to t = 0.02 s
+  RunParameters
+  driven_block(const double cfl)
+  {
+    RunParameters prm;
+    prm.scene         = "box";
+    prm.box_lower     = Point<3>(0, 0, 0);
+    prm.box_upper     = Point<3>(1, 1, 1);
+    prm.box_particles = {{7, 7, 7}};
+    prm.box_faces[2].type     = "clamped";
+    prm.box_faces[3].type     = "velocity";
+    prm.box_faces[3].velocity = "2*sin(pi*t/0.01); 5*sin(pi*t/0.02); 0";
+    prm.end_time              = 0.02;
+    prm.cfl                   = cfl;
+    prm.write_vtu             = false;
+    return prm;
+  }
+
+  struct DrivenResult
+  {
+    double gap = 0, work = 0, energy = 0;
+  };
+
+  DrivenResult
+  run_driven(const double cfl)
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm = driven_block(cfl);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    DrivenResult r;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        const Monitors m = solver.compute_monitors();
+        r.work           = std::max(r.work, std::abs(m.external_work));
+        r.gap            = std::max(r.gap,
+                         std::abs(m.total_energy +
+                                  m.accumulated_numerical_dissipation -
+                                  m.external_work));
+        r.energy         = m.total_energy;
+      }
+    r.gap /= r.work;
+    return r;
+  }
 } // namespace
 
 int
@@ -85,6 +137,39 @@ main(int argc, char **argv)
           << "; energy balance within 5%: "
           << testing::yes_no(std::abs(a1.gap) < 0.05 && std::abs(a2.gap) < 0.05)
           << std::endl;
+
+  {
+    const DrivenResult d1 = run_driven(0.9), d2 = run_driven(0.45);
+    deallog << "driven block: E + D - W_ext = E(0) = 0 within 0.1% of the work "
+               "at CFL 0.9: "
+            << testing::yes_no(d1.gap < 1e-3)
+            << ", error ratio >= 6 at CFL 0.45: "
+            << testing::yes_no(d1.gap / d2.gap >= 6.)
+            << ", work put in > 0 and the body holds most of it: "
+            << testing::yes_no(d1.work > 0. && d1.energy > 0.5 * d1.work)
+            << std::endl;
+
+    RunParameters prm = driven_block(1.5);
+    prm.stabilisation = 0.;
+    std::ostream quiet(nullptr);
+    Solver       solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    std::string message;
+    try
+      {
+        while (solver.time() < prm.end_time * (1 - 1e-12))
+          solver.step();
+      }
+    catch (const InstabilityError &e)
+      {
+        message = e.what();
+      }
+    deallog << "driven block without upwinding at CFL 1.5: stopped by the "
+               "energy check, net of the external work: "
+            << testing::yes_no(message.find("minus the external work") !=
+                               std::string::npos)
+            << std::endl;
+  }
 
   const Result r3 = run(0.9, "linear_limited");
   deallog << "limited linear reconstruction: dissipation rate >= 0 at every "

@@ -4,6 +4,7 @@
 #include <alesph/base/exceptions.h>
 #include <alesph/io/parameters.h>
 
+#include <cctype>
 #include <sstream>
 
 namespace alesph
@@ -365,8 +366,10 @@ namespace alesph
     prm.declare_entry("Energy growth tolerance",
                       "0.05",
                       Patterns::Double(),
-                      "Stop when the total energy of a closed system exceeds "
-                      "its initial value by this fraction [-], > 0.");
+                      "Stop when the total energy, net of the external work "
+                      "where that is tracked (monitor external_work), exceeds "
+                      "its initial value by this fraction of the largest of "
+                      "E(0), the work put in and E [-], > 0.");
     prm.leave_subsection();
 
     prm.enter_subsection("I - ALE motion");
@@ -591,10 +594,25 @@ namespace alesph
       {
         for (unsigned int i = 0; i + 1 < parts.size(); ++i)
           prm.leave_subsection();
-        throw InputError(
-          path,
-          value,
-          "a value matching the parameter's pattern (see --print-parameters)");
+        // deal.II's message ends "... does not match the given pattern
+        // <[description]>": name what is allowed from it
+        const std::string text  = e.what();
+        const auto        begin = text.find("pattern <");
+        const auto        end =
+          begin == std::string::npos ? begin : text.find('>', begin);
+        std::string allowed =
+          "a value matching the parameter's pattern (see --print-parameters)";
+        if (end != std::string::npos && end > begin + 9)
+          {
+            // one line, single spaces
+            allowed.clear();
+            for (const char c : text.substr(begin + 9, end - begin - 9))
+              if (!std::isspace(static_cast<unsigned char>(c)))
+                allowed += c;
+              else if (!allowed.empty() && allowed.back() != ' ')
+                allowed += ' ';
+          }
+        throw InputError(path, value, allowed);
       }
     for (unsigned int i = 0; i + 1 < parts.size(); ++i)
       prm.leave_subsection();

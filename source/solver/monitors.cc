@@ -21,7 +21,9 @@ namespace alesph
     for (const auto &n : probe_names)
       for (const auto &q : probe_quantities())
         std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
-    std::fprintf(file, ", accumulated_numerical_dissipation, ballistic_energy");
+    std::fprintf(file,
+                 ", accumulated_numerical_dissipation, ballistic_energy, "
+                 "external_work");
     if (with_errors)
       std::fprintf(file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
     if (with_region_errors)
@@ -56,9 +58,10 @@ namespace alesph
     for (const double p : m.probes)
       std::fprintf(file, ", %.16e", p);
     std::fprintf(file,
-                 ", %.16e, %.16e",
+                 ", %.16e, %.16e, %.16e",
                  m.accumulated_numerical_dissipation,
-                 m.ballistic_energy);
+                 m.ballistic_energy,
+                 m.external_work);
     for (const double e : m.errors)
       std::fprintf(file, ", %.16e", e);
     std::fprintf(file, "\n");

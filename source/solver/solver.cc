@@ -167,12 +167,25 @@ namespace alesph
                        "true",
                        "false for a scene with clamped, roller or velocity "
                        "faces (support reactions change the angular momentum)");
-    // energy enters through prescribed velocities, temperatures and sources
-    closed_system = !the_scene.has_prescribed_velocity() &&
-                    !the_scene.body_force && !the_scene.entropy_source;
-    for (const auto &f : the_scene.faces)
-      if (f.prescribed_temperature && form.thermal)
-        closed_system = false;
+    // energy enters through prescribed velocities, body forces,
+    // temperatures and sources: the growth check then compares E - W_ext
+    // with E(0) where the work W_ext is tracked (total Lagrangian,
+    // mechanical inputs only), and is off otherwise
+    {
+      bool thermal_input = static_cast<bool>(the_scene.entropy_source);
+      for (const auto &f : the_scene.faces)
+        if (f.prescribed_temperature && form.thermal)
+          thermal_input = true;
+      if (the_scene.dirichlet_temperature && form.thermal)
+        thermal_input = true;
+      if (!the_scene.has_prescribed_velocity() && !the_scene.body_force &&
+          !thermal_input)
+        energy_accounting = EnergyAccounting::closed;
+      else if (!form.ale && !thermal_input && !the_scene.dummy_region)
+        energy_accounting = EnergyAccounting::work_tracked;
+      else
+        energy_accounting = EnergyAccounting::unchecked;
+    }
 
     SphGraphParameters gp;
     gp.kernel    = Kernel::parse(prm.kernel);
@@ -266,6 +279,17 @@ namespace alesph
                     ExcMessage("scene '" + the_scene.name +
                                "': a dummy particle outside the Dirichlet "
                                "region would carry no data"));
+      }
+    driven_nodes.clear();
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        bool driven = the_scene.dirichlet_velocity && in_dirichlet_layer[a];
+        for (unsigned int f = 0; f < the_scene.faces.size(); ++f)
+          if ((pair_graph.faces[a] & (1u << f)) &&
+              the_scene.faces[f].type == FaceCondition::Type::velocity)
+            driven = true;
+        if (driven)
+          driven_nodes.push_back(a);
       }
     if (form.ale && the_scene.ale_space)
       {
@@ -367,56 +391,80 @@ namespace alesph
          << std::endl;
   }
 
+  bool
+  Solver::prescribed_velocity(const unsigned int a,
+                              const double       time,
+                              double *           v) const
+  {
+    // prescribed data belong to material points: X = Psi_a with ALE
+    const double * chi = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
+    const Point<3> X(chi[0], chi[1], chi[2]);
+    if (the_scene.dirichlet_velocity && in_dirichlet_layer[a])
+      {
+        the_scene.dirichlet_velocity(X, time, v);
+        return true;
+      }
+    const std::uint32_t mask = pair_graph.faces[a];
+    if (mask == 0)
+      return false;
+    const auto &faces = the_scene.faces;
+    bool        clamp = false, full = false;
+    for (unsigned int f = 0; f < faces.size(); ++f)
+      if ((mask & (1u << f)) && faces[f].type == FaceCondition::Type::velocity)
+        {
+          faces[f].velocity->set_time(time);
+          for (unsigned int i = 0; i < 3; ++i)
+            v[i] = faces[f].velocity->value(X, i);
+          full = true;
+        }
+    for (unsigned int f = 0; f < faces.size(); ++f)
+      if (mask & (1u << f))
+        {
+          if (faces[f].type == FaceCondition::Type::roller)
+            {
+              const auto   nrm = the_scene.lattice.normal(f, X);
+              const double vn  = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+              for (unsigned int i = 0; i < 3; ++i)
+                v[i] -= vn * nrm[i];
+            }
+          else if (faces[f].type == FaceCondition::Type::clamped)
+            clamp = true;
+        }
+    if (clamp)
+      v[0] = v[1] = v[2] = 0.;
+    return full || clamp;
+  }
+
   void
   Solver::apply_boundary_conditions(const double time)
   {
-    const unsigned int n     = pair_graph.n_owned;
-    double *           s     = nv.begin();
-    const auto &       faces = the_scene.faces;
+    const unsigned int n = pair_graph.n_owned;
+    double *           s = nv.begin();
     for (unsigned int a = 0; a < n; ++a)
+      if (pair_graph.faces[a] != 0 || in_dirichlet_layer[a])
+        prescribed_velocity(a, time, s + stride * a);
+  }
+
+  double
+  Solver::external_power() const
+  {
+    // v . (m dv_D/dt - F) at the driven nodes, F = T + Omega f the force of
+    // this stage, m = rho Omega (total Lagrangian); dv_D/dt by a central
+    // difference of the prescribed data
+    const double *s   = nv.begin();
+    const double  eps = 1e-7 * std::max(prm.end_time, 1e-300);
+    double        power = stage_body_power;
+    for (const unsigned int a : driven_nodes)
       {
-        const std::uint32_t mask = pair_graph.faces[a];
-        if (mask == 0)
-          continue;
-        double *v = s + stride * a;
-        // prescribed data belong to material points: X = Psi_a with ALE
-        const double * chi = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
-        const Point<3> X(chi[0], chi[1], chi[2]);
-        bool           clamp = false;
-        for (unsigned int f = 0; f < faces.size(); ++f)
-          if ((mask & (1u << f)) &&
-              faces[f].type == FaceCondition::Type::velocity)
-            {
-              faces[f].velocity->set_time(time);
-              for (unsigned int i = 0; i < 3; ++i)
-                v[i] = faces[f].velocity->value(X, i);
-            }
-        for (unsigned int f = 0; f < faces.size(); ++f)
-          if (mask & (1u << f))
-            {
-              if (faces[f].type == FaceCondition::Type::roller)
-                {
-                  const auto   nrm = the_scene.lattice.normal(f, X);
-                  const double vn =
-                    v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
-                  for (unsigned int i = 0; i < 3; ++i)
-                    v[i] -= vn * nrm[i];
-                }
-              else if (faces[f].type == FaceCondition::Type::clamped)
-                clamp = true;
-            }
-        if (clamp)
-          v[0] = v[1] = v[2] = 0.;
+        const double *v = s + stride * a;
+        double        vp[3] = {v[0], v[1], v[2]}, vm[3] = {v[0], v[1], v[2]};
+        prescribed_velocity(a, t + eps, vp);
+        prescribed_velocity(a, t - eps, vm);
+        const double m = material.rho * pair_graph.volume[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          power += v[i] * (m * (vp[i] - vm[i]) / (2. * eps) - force[3 * a + i]);
       }
-    if (the_scene.dirichlet_velocity)
-      for (unsigned int a = 0; a < n; ++a)
-        if (in_dirichlet_layer[a])
-          {
-            const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
-            the_scene.dirichlet_velocity(Point<3>(X[0], X[1], X[2]),
-                                         time,
-                                         s + stride * a);
-          }
+    return power;
   }
 
   /**
@@ -544,6 +592,7 @@ namespace alesph
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
     // particles, whose state is prescribed
+    stage_body_power = 0.;
     if (the_scene.body_force)
       {
         TimerOutput::Scope scope(computing_timer, "scene sources");
@@ -555,7 +604,11 @@ namespace alesph
               double        f[3];
               the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
               for (unsigned int i = 0; i < 3; ++i)
-                force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+                {
+                  force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+                  stage_body_power +=
+                    pair_graph.volume[a] * Jp * f[i] * s[stride * a + i];
+                }
             }
       }
     if constexpr (ALE || THERMAL)
@@ -850,6 +903,8 @@ namespace alesph
           v_n[3 * a + i] = s[stride * a + i];
         }
     dissipation_accumulated0 = dissipation_accumulated;
+    external_work0           = external_work;
+    max_external_work0       = max_external_work;
 
     // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
     // and the prescribed W of stage s at t^n + c_s dt.
@@ -862,6 +917,8 @@ namespace alesph
             nv.update_ghost_values();
           }
         dispatch_rhs(stage);
+        if (energy_accounting == EnergyAccounting::work_tracked)
+          stage_power[stage] = external_power();
         if (prm.projection && !form.ale)
           project_angular_momentum(stage, dt);
         {
@@ -892,6 +949,15 @@ namespace alesph
     for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
       dissipation_rate += SspRk3::weight[k] * stage_dissipation[k];
     dissipation_accumulated += dt * dissipation_rate;
+    if (energy_accounting == EnergyAccounting::work_tracked)
+      {
+        Utilities::MPI::sum(ArrayView<const double>(stage_power, 3),
+                            comm,
+                            ArrayView<double>(stage_power, 3));
+        for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
+          external_work += dt * SspRk3::weight[k] * stage_power[k];
+        max_external_work = std::max(max_external_work, std::abs(external_work));
+      }
 
     check_state();
     track_probes();
@@ -920,6 +986,8 @@ namespace alesph
     dispatch_derived();
     --step_number;
     dissipation_accumulated = dissipation_accumulated0;
+    external_work           = external_work0;
+    max_external_work       = max_external_work0;
   }
 
   void
@@ -1122,10 +1190,17 @@ namespace alesph
     std::string message;
     if (first != (1u << 30))
       message = Utilities::MPI::broadcast(comm, local, first);
-    else if (closed_system && initial_energy > 0.)
+    else if (energy_accounting != EnergyAccounting::unchecked)
       {
-        const Monitors m = compute_monitors();
-        if (!(m.total_energy <= (1. + prm.energy_tolerance) * initial_energy))
+        // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
+        // the time discretisation error; the tolerance is relative to the
+        // largest of E(0), the work put in so far and E itself
+        const Monitors m     = compute_monitors();
+        const double   work  = external_work;
+        const double   scale = std::max(
+          {initial_energy, max_external_work, std::abs(m.total_energy)});
+        if (scale > 0. && !(m.total_energy - work - initial_energy <=
+                            prm.energy_tolerance * scale))
           {
             // where: the fastest particle
             double       vmax = -1;
@@ -1154,11 +1229,14 @@ namespace alesph
               Utilities::MPI::broadcast(comm, where.str(), owner);
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
-                << ": total energy " << m.total_energy
-                << " J exceeds the initial " << initial_energy
+                << ": total energy " << m.total_energy << " J";
+            if (energy_accounting == EnergyAccounting::work_tracked)
+              msg << " minus the external work " << work << " J";
+            msg << " exceeds the initial " << initial_energy
                 << " J by more "
                 << "than the tolerance H - Stability/Energy growth tolerance = "
-                << prm.energy_tolerance << where_text << ".";
+                << prm.energy_tolerance << " (relative to " << scale << " J)"
+                << where_text << ".";
             message = msg.str();
           }
       }
@@ -1269,6 +1347,10 @@ namespace alesph
                          (form.thermal ? thermal_material.theta_R * sums[8] : 0.);
     m.numerical_dissipation             = dissipation_rate;
     m.accumulated_numerical_dissipation = dissipation_accumulated;
+    m.external_work =
+      energy_accounting == EnergyAccounting::unchecked ?
+        std::numeric_limits<double>::quiet_NaN() :
+        external_work;
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

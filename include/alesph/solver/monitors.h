@@ -22,6 +22,10 @@ namespace alesph
     double ballistic_energy = 0;
     /** Time integral of the above since t = 0 [J]. */
     double accumulated_numerical_dissipation = 0;
+    /** Work done on the body since t = 0 by the prescribed velocities
+     * (support reactions) and body forces [J]; NaN where it is not tracked
+     * (ALE, prescribed temperatures, entropy sources, dummy particles). */
+    double external_work = 0;
     double linear_momentum[3]                = {0, 0, 0};
     double angular_momentum[3]               = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */

@@ -221,6 +221,16 @@ namespace alesph
     project_momenta(const double *L_target, const double *A_target);
     void
     apply_boundary_conditions(const double time);
+    /** The strong velocity of node a at @p time (faces and Dirichlet
+     * nodes, in the order apply_boundary_conditions imposes them); returns
+     * false if some component is free. */
+    bool
+    prescribed_velocity(const unsigned int a, const double time, double *v) const;
+    /** Power of the support reactions and body forces at the stage state
+     * (total Lagrangian): sum over driven nodes of v . (m dv_D/dt - T - f)
+     * plus sum over nodes of v . f; needs the forces of that stage. */
+    double
+    external_power() const;
     double
     compute_time_step();
     void
@@ -241,7 +251,24 @@ namespace alesph
     NeoHookean    material;
     MieGruneisen  thermal_material;
     Stabilisation stabilisation;
-    bool          closed_system = true;
+    /** How the energy-growth check sees the body: closed (E <= E(0)),
+     * work_tracked (E - W_ext <= E(0), W_ext the external work of the
+     * prescribed velocities and body forces), or unchecked. */
+    enum class EnergyAccounting
+    {
+      closed,
+      work_tracked,
+      unchecked
+    } energy_accounting = EnergyAccounting::closed;
+    /** Owned nodes whose velocity is fully prescribed (velocity faces,
+     * Dirichlet nodes): their support reactions do work. */
+    std::vector<unsigned int> driven_nodes;
+    double                    stage_power[3]     = {0, 0, 0};
+    double                    stage_body_power   = 0;
+    double                    external_work      = 0;
+    double                    external_work0     = 0;
+    double                    max_external_work  = 0;
+    double                    max_external_work0 = 0;
     double        wave_speed    = 0;
     /** Smallest referential pair distance (fixed neighbours), for (70). */
     double h_min_referential = 0;
