@@ -38,12 +38,13 @@ namespace
       {
         for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
           {
-            const unsigned int b = g.col[k];
+            const unsigned int b  = g.col[k];
             double             d2 = 0, e2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
               {
                 d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
-                e2 += std::pow(solver.position(b)[i] - solver.position(a)[i], 2);
+                e2 +=
+                  std::pow(solver.position(b)[i] - solver.position(a)[i], 2);
               }
             h_chi = std::min(h_chi, std::sqrt(d2));
             h_x   = std::min(h_x, std::sqrt(e2));
@@ -55,8 +56,8 @@ namespace
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
             Fpsi[i][j] = solver.material_deformation_gradient(a)[3 * i + j];
-        const double sigma_min =
-          std::sqrt(eigenvalues(SymmetricTensor<2, 3>(transpose(Fpsi) * Fpsi))[2]);
+        const double sigma_min = std::sqrt(
+          eigenvalues(SymmetricTensor<2, 3>(transpose(Fpsi) * Fpsi))[2]);
         factor = std::min(factor, sigma_min / (c_p + W.norm()));
         Tensor<1, 3> FW;
         for (unsigned int i = 0; i < 3; ++i)
@@ -88,7 +89,7 @@ namespace
         double c_p = 0;
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
-            double       ratio = 1;
+            double ratio = 1;
             // at t = 0 (F_Psi = I, W = 0) the bound with c_p = 1 is alpha h,
             // and dt = alpha h / c_p gives the solver's wave speed
             const double bound = cfl_bound(solver, c_p > 0 ? c_p : 1., ratio);
@@ -97,8 +98,8 @@ namespace
               c_p = bound / dt;
             else if (solver.time() < prm.end_time * (1 - 1e-12))
               {
-                r.dt_deviation = std::max(r.dt_deviation,
-                                          std::abs(dt - bound) / bound);
+                r.dt_deviation =
+                  std::max(r.dt_deviation, std::abs(dt - bound) / bound);
                 r.min_referential_ratio =
                   std::min(r.min_referential_ratio, ratio);
               }

@@ -185,7 +185,8 @@ main(int argc, char **argv)
             << testing::yes_no(h.code == 0 && contains(h.out, "Usage: alesph"))
             << "; --print-parameters documents units and defaults: "
             << testing::yes_no(
-                 p.code == 0 && line_with(p.out, "set Young's modulus", "= 17e6") &&
+                 p.code == 0 &&
+                 line_with(p.out, "set Young's modulus", "= 17e6") &&
                  contains(p.out, "Young's modulus E [Pa]") &&
                  contains(p.out, "every value\n# shown is the default"))
             << std::endl;

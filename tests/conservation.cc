@@ -19,52 +19,53 @@ main(int argc, char **argv)
   std::ostream quiet(nullptr);
 
   for (const std::string formulation : {"total_lagrangian", "ale"})
-  for (const bool projection : {true, false})
-    {
-      RunParameters prm;
-      prm.scene       = "rotating_column";
-      prm.resolution  = "M1";
-      prm.end_time    = 0.01;
-      prm.projection  = projection;
-      prm.formulation = formulation;
-      prm.ale_period  = 0.5; // Table 3
-      prm.write_vtu  = false;
-      TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
-      solver.setup();
-      const Monitors m0 = solver.compute_monitors();
-      // momentum scale: sum_a Omega_a |p_a|
-      double p_scale = 0;
-      for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-        {
-          const double *v = solver.velocity(a);
-          p_scale += solver.graph().volume[a] * prm.density *
-                     std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        }
-      p_scale            = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
-      const double A0    = m0.angular_momentum[2];
-      double       max_L = 0, max_dA = 0;
-      while (solver.time() < prm.end_time * (1 - 1e-12))
-        {
-          solver.step();
-          const Monitors m = solver.compute_monitors();
-          for (unsigned int i = 0; i < 3; ++i)
-            {
-              max_L = std::max(max_L, std::abs(m.linear_momentum[i]) / p_scale);
-              max_dA = std::max(max_dA,
-                                std::abs(m.angular_momentum[i] -
-                                         m0.angular_momentum[i]) /
-                                  std::abs(A0));
-            }
-        }
-      deallog << formulation << (projection ? ", with" : ", without") << " projection, "
-              << solver.n_steps() << " steps"
-              << ": linear momentum at round-off (< 1e-14 sum |p|): "
-              << testing::yes_no(max_L < 1e-14);
-      if (projection)
-        deallog << ", angular momentum constant to 1e-12 relative: "
-                << testing::yes_no(max_dA < 1e-12) << std::endl;
-      else
-        deallog << ", angular momentum drifts by more than 1e-8 relative: "
-                << testing::yes_no(max_dA > 1e-8) << std::endl;
-    }
+    for (const bool projection : {true, false})
+      {
+        RunParameters prm;
+        prm.scene       = "rotating_column";
+        prm.resolution  = "M1";
+        prm.end_time    = 0.01;
+        prm.projection  = projection;
+        prm.formulation = formulation;
+        prm.ale_period  = 0.5; // Table 3
+        prm.write_vtu   = false;
+        TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
+        solver.setup();
+        const Monitors m0 = solver.compute_monitors();
+        // momentum scale: sum_a Omega_a |p_a|
+        double p_scale = 0;
+        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+          {
+            const double *v = solver.velocity(a);
+            p_scale += solver.graph().volume[a] * prm.density *
+                       std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+          }
+        p_scale            = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
+        const double A0    = m0.angular_momentum[2];
+        double       max_L = 0, max_dA = 0;
+        while (solver.time() < prm.end_time * (1 - 1e-12))
+          {
+            solver.step();
+            const Monitors m = solver.compute_monitors();
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                max_L =
+                  std::max(max_L, std::abs(m.linear_momentum[i]) / p_scale);
+                max_dA = std::max(max_dA,
+                                  std::abs(m.angular_momentum[i] -
+                                           m0.angular_momentum[i]) /
+                                    std::abs(A0));
+              }
+          }
+        deallog << formulation << (projection ? ", with" : ", without")
+                << " projection, " << solver.n_steps() << " steps"
+                << ": linear momentum at round-off (< 1e-14 sum |p|): "
+                << testing::yes_no(max_L < 1e-14);
+        if (projection)
+          deallog << ", angular momentum constant to 1e-12 relative: "
+                  << testing::yes_no(max_dA < 1e-12) << std::endl;
+        else
+          deallog << ", angular momentum drifts by more than 1e-8 relative: "
+                  << testing::yes_no(max_dA > 1e-8) << std::endl;
+      }
 }

@@ -62,10 +62,10 @@ namespace
   driven_block(const double cfl)
   {
     RunParameters prm;
-    prm.scene         = "box";
-    prm.box_lower     = Point<3>(0, 0, 0);
-    prm.box_upper     = Point<3>(1, 1, 1);
-    prm.box_particles = {{7, 7, 7}};
+    prm.scene                 = "box";
+    prm.box_lower             = Point<3>(0, 0, 0);
+    prm.box_upper             = Point<3>(1, 1, 1);
+    prm.box_particles         = {{7, 7, 7}};
     prm.box_faces[2].type     = "clamped";
     prm.box_faces[3].type     = "velocity";
     prm.box_faces[3].velocity = "2*sin(pi*t/0.01); 5*sin(pi*t/0.02); 0";

@@ -20,7 +20,9 @@ using namespace dealii;
 namespace
 {
   std::vector<double>
-  errors(const unsigned int n, const std::string &formulation, const bool dummies)
+  errors(const unsigned int n,
+         const std::string &formulation,
+         const bool         dummies)
   {
     std::ostream  quiet(nullptr);
     RunParameters prm;
@@ -86,7 +88,6 @@ main(int argc, char **argv)
     for (unsigned int f = 1; f < 3; ++f)
       deallog << "face particles: " << names[f]
               << " order >= 1.4 from 9^3 to 17^3: "
-              << testing::yes_no(order(e9, e17, f) >= 1.4)
-              << std::endl;
+              << testing::yes_no(order(e9, e17, f) >= 1.4) << std::endl;
   }
 }

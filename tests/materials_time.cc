@@ -108,22 +108,25 @@ main(int argc, char **argv)
           const double eta = 500. * u(gen); // entropy per material volume
           double       P[9], theta;
           mg.stress(F, eta, P, theta);
-          err_P = std::max(err_P,
-                           stress_fd_error(
-                             [&](const double *G) { return mg.energy(G, eta); },
-                             F,
-                             P));
-          const double e  = 1e-2; // entropy scale c_v = 1100 J/(m^3 K)
-          const double fd = (mg.energy(F, eta + e) - mg.energy(F, eta - e)) / (2 * e);
+          err_P = std::max(
+            err_P,
+            stress_fd_error([&](const double *G) { return mg.energy(G, eta); },
+                            F,
+                            P));
+          const double e = 1e-2; // entropy scale c_v = 1100 J/(m^3 K)
+          const double fd =
+            (mg.energy(F, eta + e) - mg.energy(F, eta - e)) / (2 * e);
           err_theta = std::max(err_theta, std::abs(fd - theta) / mg.theta_R);
-          const double J  = tensor::det(F);
-          err_trip = std::max(err_trip,
-                              std::abs(mg.entropy(J, mg.temperature(J, eta)) - eta) /
-                                (std::abs(eta) + mg.c_v));
+          const double J = tensor::det(F);
+          err_trip =
+            std::max(err_trip,
+                     std::abs(mg.entropy(J, mg.temperature(J, eta)) - eta) /
+                       (std::abs(eta) + mg.c_v));
         }
       deallog << "Mie-Gruneisen q = " << q
               << ": P = dE/dF to 1e-6: " << testing::yes_no(err_P < 1e-6)
-              << ", theta = dE/deta to 1e-8 theta_R: " << testing::yes_no(err_theta < 1e-8)
+              << ", theta = dE/deta to 1e-8 theta_R: "
+              << testing::yes_no(err_theta < 1e-8)
               << ", temperature-entropy round trip to 1e-13: "
               << testing::yes_no(err_trip < 1e-13) << std::endl;
     }
@@ -134,20 +137,19 @@ main(int argc, char **argv)
     const MieGruneisen mg = MieGruneisen::from_parameters(
       1100., 17e6, 0.3, 1., 2.223e-4, 293.15, 10.);
     const double lambda = mg.kappa - 2. / 3. * mg.mu;
-    const double c_d    = std::sqrt((2 * mg.mu + lambda) / mg.rho +
-                                 mg.theta_R * mg.gamma0 * mg.gamma0 * mg.c_v /
-                                   mg.rho);
-    const double Ii[9]  = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const double c_d =
+      std::sqrt((2 * mg.mu + lambda) / mg.rho +
+                mg.theta_R * mg.gamma0 * mg.gamma0 * mg.c_v / mg.rho);
+    const double Ii[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     double       P[9], theta;
     mg.stress(Ii, 0., P, theta);
     double p_max = 0;
     for (const double x : P)
       p_max = std::max(p_max, std::abs(x));
-    MieGruneisen cold = mg;
-    cold.gamma0       = 0;
+    MieGruneisen cold   = mg;
+    cold.gamma0         = 0;
     const NeoHookean nh = NeoHookean::from_young_poisson(1100., 17e6, 0.3);
-    double           F[9] = {1.1, 0.2, 0, -0.1, 0.9, 0.05, 0, 0.1, 1.05}, Pc[9],
-           Pn[9];
+    double F[9] = {1.1, 0.2, 0, -0.1, 0.9, 0.05, 0, 0.1, 1.05}, Pc[9], Pn[9];
     cold.stress(F, 0., Pc, theta);
     nh.stress(F, Pn);
     double d = 0;
@@ -155,8 +157,10 @@ main(int argc, char **argv)
       d = std::max(d, std::abs(Pc[i] - Pn[i]) / std::abs(Pn[0]));
     deallog << "Mie-Gruneisen: Gamma_0 = " << testing::rounded(mg.gamma0, 4)
             << ", adiabatic wave speed equals c_d of (86): "
-            << testing::yes_no(std::abs(mg.pressure_wave_speed() - c_d) < 1e-12 * c_d)
-            << ", stress free at (I, theta_R): " << testing::yes_no(p_max < 1e-6)
+            << testing::yes_no(std::abs(mg.pressure_wave_speed() - c_d) <
+                               1e-12 * c_d)
+            << ", stress free at (I, theta_R): "
+            << testing::yes_no(p_max < 1e-6)
             << ", Gamma_0 = 0 gives the neo-Hookean stress: "
             << testing::yes_no(d < 1e-14) << std::endl;
   }

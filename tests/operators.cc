@@ -13,9 +13,9 @@
 
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/ale_pair_loops.h>
-#include <alesph/time/ssp_rk3.h>
 #include <alesph/operators/tl_pair_loops.h>
 #include <alesph/physics/neo_hookean.h>
+#include <alesph/time/ssp_rk3.h>
 
 #include <random>
 
@@ -29,11 +29,12 @@ namespace
   void
   check_gcl(MPI_Comm comm)
   {
-    const unsigned int n[3]    = {16, 16, 16};
-    const Lattice      lattice = Lattice::box(Point<3>(0, 0, 0), Point<3>(1, 1, 1), n);
-    const PairGraph    g = build_sph_graph(lattice, SphGraphParameters(), comm);
-    const double A[9] = {0.3, -0.2, 0.1, 0.25, -0.15, 0.05, -0.1, 0.2, 0.35};
-    const double b[3] = {0.1, -0.2, 0.3};
+    const unsigned int n[3] = {16, 16, 16};
+    const Lattice      lattice =
+      Lattice::box(Point<3>(0, 0, 0), Point<3>(1, 1, 1), n);
+    const PairGraph g    = build_sph_graph(lattice, SphGraphParameters(), comm);
+    const double    A[9] = {0.3, -0.2, 0.1, 0.25, -0.15, 0.05, -0.1, 0.2, 0.35};
+    const double    b[3] = {0.1, -0.2, 0.3};
     const unsigned int stride = 24; // W at 18, g = H^T W at 21 (solver layout)
     LinearAlgebra::distributed::Vector<double> nv;
     g.reinit_vector(nv, stride);
@@ -62,7 +63,7 @@ namespace
       nv.update_ghost_values();
     };
     set_g();
-    const double dt = 0.05;
+    const double       dt      = 0.05;
     const unsigned int n_steps = 20;
     for (unsigned int step = 0; step < n_steps; ++step)
       {
@@ -70,12 +71,22 @@ namespace
         J0 = J;
         for (unsigned int s = 0; s < SspRk3::n_stages; ++s)
           {
-            pair_loops::component_gradient<3>(g, nv.begin(), stride, 18, grad.data(), 9);
-            pair_loops::transport_fluxes<true, false>(
-              g, nv.begin(), stride, 21, 0, 0, nullptr, 0, dJ.data(), dummy.data());
+            pair_loops::component_gradient<3>(
+              g, nv.begin(), stride, 18, grad.data(), 9);
+            pair_loops::transport_fluxes<true, false>(g,
+                                                      nv.begin(),
+                                                      stride,
+                                                      21,
+                                                      0,
+                                                      0,
+                                                      nullptr,
+                                                      0,
+                                                      dJ.data(),
+                                                      dummy.data());
             for (unsigned int a = 0; a < m; ++a)
               {
-                SspRk3::update(s, dt, 9, &F0[9 * a], &grad[9 * a], &Fpsi[9 * a]);
+                SspRk3::update(
+                  s, dt, 9, &F0[9 * a], &grad[9 * a], &Fpsi[9 * a]);
                 const double r = dJ[a] / g.volume[a];
                 SspRk3::update(s, dt, 1, &J0[a], &r, &J[a]);
               }
@@ -86,7 +97,7 @@ namespace
     double       Fex[9];
     for (unsigned int i = 0; i < 9; ++i)
       Fex[i] = (i % 4 == 0 ? 1. : 0.) + A[i] * t;
-    const double Jex = tensor::det(Fex);
+    const double Jex   = tensor::det(Fex);
     double       err_F = 0, err_J = 0, err_J_boundary = 0;
     const double margin = 2. * 2. * g.h; // two support radii
     for (unsigned int a = 0; a < m; ++a)

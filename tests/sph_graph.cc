@@ -109,7 +109,8 @@ namespace
         mismatches                 = Utilities::MPI::sum(mismatches, comm);
 
         // gradient of a linear field f = A chi + c
-        const auto [err_interior, err_boundary] = linear_gradient_error(g, comm);
+        const auto [err_interior, err_boundary] =
+          linear_gradient_error(g, comm);
         const char *cname =
           corr == SphGraphParameters::Correction::mixed ?
             "mixed" :
@@ -162,7 +163,8 @@ main(int argc, char **argv)
       double          anti = 0, closure = 0, total[3] = {0, 0, 0};
       for (std::size_t k = 0; k < g.n_pairs(); ++k)
         for (unsigned int i = 0; i < 3; ++i)
-          anti = std::max(anti, std::abs(g.c_ab[3 * k + i] + g.c_ba[3 * k + i]));
+          anti =
+            std::max(anti, std::abs(g.c_ab[3 * k + i] + g.c_ba[3 * k + i]));
       for (unsigned int a = 0; a < g.n_owned; ++a)
         for (unsigned int i = 0; i < 3; ++i)
           {
@@ -170,8 +172,8 @@ main(int argc, char **argv)
               closure = std::max(closure, std::abs(g.boundary_area[3 * a + i]));
             total[i] += g.boundary_area[3 * a + i];
           }
-      anti    = Utilities::MPI::max(anti, MPI_COMM_WORLD);
-      closure = Utilities::MPI::max(closure, MPI_COMM_WORLD);
+      anti              = Utilities::MPI::max(anti, MPI_COMM_WORLD);
+      closure           = Utilities::MPI::max(closure, MPI_COMM_WORLD);
       double total_norm = 0;
       for (auto &x : total)
         {

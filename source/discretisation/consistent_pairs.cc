@@ -15,14 +15,14 @@ namespace alesph
     /** delta of pair k from the multipliers (ghosted, stride NY). */
     inline void
     pair_delta(const PairGraph &g,
-               const double *   y,
+               const double    *y,
                const double     scale,
                const unsigned   a,
                const unsigned   k,
-               double *         delta)
+               double          *delta)
     {
       const unsigned int b  = g.col[k];
-      const double *     ya = y + NY * a, *yb = y + NY * b;
+      const double      *ya = y + NY * a, *yb = y + NY * b;
       double             d[3];
       for (unsigned int i = 0; i < 3; ++i)
         d[i] = (g.chi[3 * b + i] - g.chi[3 * a + i]) * scale;
@@ -41,8 +41,8 @@ namespace alesph
     void
     apply_constraints(const PairGraph &g,
                       const double     scale,
-                      const Delta &    delta_of,
-                      double *         out)
+                      const Delta     &delta_of,
+                      double          *out)
     {
       const unsigned int n = g.n_owned;
       for (unsigned int i = 0; i < NY * n; ++i)
@@ -140,9 +140,10 @@ namespace alesph
         }
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int j = 0; j < NY; ++j)
-        diag[NY * a + j] = (g.faces[a] != 0 && j >= 9) || diag[NY * a + j] == 0. ?
-                             0. :
-                             1. / diag[NY * a + j];
+        diag[NY * a + j] =
+          (g.faces[a] != 0 && j >= 9) || diag[NY * a + j] == 0. ?
+            0. :
+            1. / diag[NY * a + j];
 
     LinearAlgebra::distributed::Vector<double> y, pdir;
     g.reinit_vector(y, NY);
@@ -155,7 +156,7 @@ namespace alesph
       return Utilities::MPI::sum(s, g.comm);
     };
     const auto apply_K = [&](LinearAlgebra::distributed::Vector<double> &x,
-                             std::vector<double> &                       out) {
+                             std::vector<double>                        &out) {
       x.update_ghost_values();
       const double *xv = x.begin();
       apply_constraints(
@@ -171,8 +172,8 @@ namespace alesph
         zvec[i]               = diag[i] * res[i];
         pdir.local_element(i) = zvec[i];
       }
-    double rz = dot(res, zvec.data());
-    double rr = dot(res, res.data());
+    double            rz = dot(res, zvec.data());
+    double            rr = dot(res, res.data());
     ConsistencyReport report;
     report.initial_residual = std::sqrt(rr);
     // the target's scale: Omega * scale per particle

@@ -192,10 +192,11 @@ namespace alesph
                       "0.45",
                       Patterns::Double(),
                       "Poisson's ratio nu [-], in (-1, 0.5).");
-    prm.declare_entry("Thermal conductivity",
-                      "10",
-                      Patterns::Double(),
-                      "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen).");
+    prm.declare_entry(
+      "Thermal conductivity",
+      "10",
+      Patterns::Double(),
+      "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen).");
     prm.declare_entry("Specific heat",
                       "1",
                       Patterns::Double(),
@@ -401,9 +402,9 @@ namespace alesph
   RunParameters::parse(ParameterHandler &prm)
   {
     prm.enter_subsection("A - Scene");
-    scene      = prm.get("Scene");
-    resolution = prm.get("Resolution");
-    omega0     = prm.get_double("Angular velocity");
+    scene                 = prm.get("Scene");
+    resolution            = prm.get("Resolution");
+    omega0                = prm.get_double("Angular velocity");
     manufactured_boundary = prm.get("Manufactured boundary");
     prm.leave_subsection();
     require_one_of("A - Scene/Manufactured boundary",
@@ -411,24 +412,30 @@ namespace alesph
                    {"dummy_particles", "face_particles"});
     require_one_of("A - Scene/Scene",
                    scene,
-                   {"twisting_column", "rotating_column", "translation_patch",
-                    "manufactured", "box", "cylinder"});
+                   {"twisting_column",
+                    "rotating_column",
+                    "translation_patch",
+                    "manufactured",
+                    "box",
+                    "cylinder"});
     if (scene == "twisting_column" || scene == "rotating_column" ||
         scene == "translation_patch")
       column_particles(resolution); // validates
 
     prm.enter_subsection("B - Material");
-    material = prm.get("Model");
-    density  = prm.get_double("Density");
-    young    = prm.get_double("Young's modulus");
-    poisson  = prm.get_double("Poisson's ratio");
+    material      = prm.get("Model");
+    density       = prm.get_double("Density");
+    young         = prm.get_double("Young's modulus");
+    poisson       = prm.get_double("Poisson's ratio");
     conductivity  = prm.get_double("Thermal conductivity");
     specific_heat = prm.get_double("Specific heat");
     expansion     = prm.get_double("Thermal expansion");
     theta_R       = prm.get_double("Reference temperature");
     mg_q          = prm.get_double("Mie-Gruneisen q");
     prm.leave_subsection();
-    require_one_of("B - Material/Model", material, {"neo_hookean", "mie_gruneisen"});
+    require_one_of("B - Material/Model",
+                   material,
+                   {"neo_hookean", "mie_gruneisen"});
     if (material == "mie_gruneisen")
       {
         if (!(conductivity >= 0.))
@@ -454,18 +461,18 @@ namespace alesph
       }
 
     prm.enter_subsection("C - Discretisation");
-    formulation    = prm.get("Formulation");
-    kernel         = prm.get("Kernel");
-    h_over_dx      = prm.get_double("h over dx");
-    correction     = prm.get("Correction");
-    reconstruction = prm.get("Reconstruction");
+    formulation         = prm.get("Formulation");
+    kernel              = prm.get("Kernel");
+    h_over_dx           = prm.get_double("h over dx");
+    correction          = prm.get("Correction");
+    reconstruction      = prm.get("Reconstruction");
     boundary_consistent = prm.get_bool("Boundary-consistent pairs");
-    stabilisation  = prm.get_double("Stabilisation factor");
+    stabilisation       = prm.get_double("Stabilisation factor");
     prm.leave_subsection();
-    require_one_of("C - Discretisation/Formulation",
-                   formulation,
-                   {"total_lagrangian", "ale", "ale_without_J",
-                    "ale_without_F_J"});
+    require_one_of(
+      "C - Discretisation/Formulation",
+      formulation,
+      {"total_lagrangian", "ale", "ale_without_J", "ale_without_F_J"});
     require_one_of("C - Discretisation/Kernel",
                    kernel,
                    {"wendland_c2", "cubic_spline"});
@@ -549,7 +556,9 @@ namespace alesph
     ale_period   = prm.get_double("Period");
     ale_velocity = prm.get("Velocity");
     prm.leave_subsection();
-    require_one_of("I - ALE motion/Motion", ale_motion, {"sinusoidal", "expression"});
+    require_one_of("I - ALE motion/Motion",
+                   ale_motion,
+                   {"sinusoidal", "expression"});
     if (!(ale_beta >= 0.))
       throw InputError("I - ALE motion/Amplitude",
                        std::to_string(ale_beta),

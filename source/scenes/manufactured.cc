@@ -12,13 +12,14 @@ namespace alesph
                                              const double        A,
                                              const double        B,
                                              const double        C)
-    : m(material)
-    , U0(U0)
-    , A(A)
-    , B(B)
-    , C(C)
-    , w(0.5 * std::sqrt(3.) * material.pressure_wave_speed() * M_PI)
-  {}
+      : m(material)
+      , U0(U0)
+      , A(A)
+      , B(B)
+      , C(C)
+      , w(0.5 * std::sqrt(3.) * material.pressure_wave_speed() * M_PI)
+  {
+  }
 
   namespace
   {
@@ -38,7 +39,10 @@ namespace alesph
     // fourth-order central difference of f along direction d at X
     template <typename Function>
     double
-    d4(const Function &f, const Point<3> &X, const unsigned int d, const double h)
+    d4(const Function    &f,
+       const Point<3>    &X,
+       const unsigned int d,
+       const double       h)
     {
       Point<3> p1 = X, p2 = X, m1 = X, m2 = X;
       p1[d] += h;
@@ -60,7 +64,9 @@ namespace alesph
   }
 
   void
-  ManufacturedSolution::velocity(const Point<3> &X, const double t, double *v) const
+  ManufacturedSolution::velocity(const Point<3> &X,
+                                 const double    t,
+                                 double         *v) const
   {
     const Trig   g(X);
     const double a = -U0 * w * std::sin(w * t);
@@ -72,10 +78,10 @@ namespace alesph
   void
   ManufacturedSolution::deformation_gradient(const Point<3> &X,
                                              const double    t,
-                                             double *        F) const
+                                             double         *F) const
   {
     const Trig   g(X);
-    const double a = U0 * std::cos(w * t) * 0.5 * M_PI;
+    const double a    = U0 * std::cos(w * t) * 0.5 * M_PI;
     const double K[3] = {A, B, C};
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int j = 0; j < 3; ++j)
@@ -110,7 +116,9 @@ namespace alesph
   }
 
   void
-  ManufacturedSolution::stress(const Point<3> &X, const double t, double *P) const
+  ManufacturedSolution::stress(const Point<3> &X,
+                               const double    t,
+                               double         *P) const
   {
     double F[9], theta;
     deformation_gradient(X, t, F);
@@ -118,12 +126,14 @@ namespace alesph
   }
 
   void
-  ManufacturedSolution::heat_flux(const Point<3> &X, const double t, double *Q) const
+  ManufacturedSolution::heat_flux(const Point<3> &X,
+                                  const double    t,
+                                  double         *Q) const
   {
     // GRAD theta in closed form: theta = theta_R (1 - k c1 c2 c3)
     const Trig   g(X);
-    const double k = m.theta_R * m.gamma0 * U0 * std::cos(w * t) * 0.5 * M_PI *
-                     (A + B + C);
+    const double k =
+      m.theta_R * m.gamma0 * U0 * std::cos(w * t) * 0.5 * M_PI * (A + B + C);
     const double grad[3] = {k * 0.5 * M_PI * g.s[0] * g.c[1] * g.c[2],
                             k * 0.5 * M_PI * g.c[0] * g.s[1] * g.c[2],
                             k * 0.5 * M_PI * g.c[0] * g.c[1] * g.s[2]};
@@ -143,11 +153,13 @@ namespace alesph
   }
 
   void
-  ManufacturedSolution::body_force(const Point<3> &X, const double t, double *f) const
+  ManufacturedSolution::body_force(const Point<3> &X,
+                                   const double    t,
+                                   double         *f) const
   {
     // rho dv/dt = -rho U0 omega^2 cos(omega t) u(X)
     const Trig   g(X);
-    const double a = -m.rho * U0 * w * w * std::cos(w * t);
+    const double a    = -m.rho * U0 * w * w * std::cos(w * t);
     const double u[3] = {A * g.s[0] * g.c[1] * g.c[2],
                          B * g.c[0] * g.s[1] * g.c[2],
                          C * g.c[0] * g.c[1] * g.s[2]};
@@ -186,11 +198,10 @@ namespace alesph
         X,
         J,
         h);
-    const double dt = 1e-3 / w;
-    const double deta_dt =
-      (-entropy(X, t + 2 * dt) + 8. * entropy(X, t + dt) -
-       8. * entropy(X, t - dt) + entropy(X, t - 2 * dt)) /
-      (12. * dt);
+    const double dt      = 1e-3 / w;
+    const double deta_dt = (-entropy(X, t + 2 * dt) + 8. * entropy(X, t + dt) -
+                            8. * entropy(X, t - dt) + entropy(X, t - 2 * dt)) /
+                           (12. * dt);
     return temperature(X, t) * deta_dt + div;
   }
 } // namespace alesph

@@ -38,9 +38,10 @@ namespace alesph
     public:
       explicit LambdaVectorFunction(
         std::function<void(const Point<3> &, double, double *)> f)
-        : Function<3>(3)
-        , f(std::move(f))
-      {}
+          : Function<3>(3)
+          , f(std::move(f))
+      {
+      }
       double
       value(const Point<3> &p, const unsigned int component) const override
       {
@@ -153,12 +154,13 @@ namespace alesph
         const double x = 2. * M_PI * (chi[0] - lo[0]) / L;
         const double y = 2. * M_PI * (chi[1] - lo[1]) / H;
         a1             = beta * std::sin(x) * (std::cos(y) + std::sin(y));
-        a2             = beta * H / L * std::sin(y) * (std::cos(x) + std::sin(x));
+        a2 = beta * H / L * std::sin(y) * (std::cos(x) + std::sin(x));
       };
       s.ale_displacement = [=](const Point<3> &chi, const double t) {
         double a1, a2;
         shape(chi, a1, a2);
-        const double s1 = std::sin(M_PI * t / T), s2 = std::sin(2. * M_PI * t / T);
+        const double s1 = std::sin(M_PI * t / T),
+                     s2 = std::sin(2. * M_PI * t / T);
         return Tensor<1, 3>({a1 * s1 * s1, a2 * s2 * s2, 0.});
       };
       s.ale_velocity = [=](const Point<3> &chi, const double t) {
@@ -250,7 +252,10 @@ namespace alesph
           return Tensor<1, 3>({3., 4., 0.});
         };
         const double theta_R = prm.theta_R;
-        s.exact = [theta_R](const Point<3> &, double, double *v, double *P,
+        s.exact              = [theta_R](const Point<3> &,
+                            double,
+                            double *v,
+                            double *P,
                             double &theta) {
           v[0] = 3.;
           v[1] = 4.;
@@ -292,8 +297,8 @@ namespace alesph
                 lo[i]            = -(k * dxi);
                 hi[i]            = 1. + k * dxi;
               }
-            s.lattice    = Lattice::box(lo, hi, n);
-            s.lattice.dx = dx;
+            s.lattice      = Lattice::box(lo, hi, n);
+            s.lattice.dx   = dx;
             s.dummy_region = [](const Point<3> &X) {
               for (unsigned int i = 0; i < 3; ++i)
                 if (X[i] < -1e-9 || X[i] > 1. + 1e-9)
@@ -301,30 +306,30 @@ namespace alesph
               return false;
             };
           }
-        const MieGruneisen material = MieGruneisen::from_parameters(
-          prm.density,
-          prm.young,
-          prm.poisson,
-          prm.specific_heat,
-          prm.is_thermal() ? prm.expansion : 0.,
-          prm.theta_R,
-          prm.conductivity,
-          prm.mg_q);
+        const MieGruneisen material =
+          MieGruneisen::from_parameters(prm.density,
+                                        prm.young,
+                                        prm.poisson,
+                                        prm.specific_heat,
+                                        prm.is_thermal() ? prm.expansion : 0.,
+                                        prm.theta_R,
+                                        prm.conductivity,
+                                        prm.mg_q);
         auto ms = std::make_shared<ManufacturedSolution>(material);
         s.faces.assign(6, FaceCondition());
         for (auto &f : s.faces)
           if (!dummies)
             {
-            f.type     = FaceCondition::Type::velocity;
-            f.velocity = std::make_shared<LambdaVectorFunction>(
-              [ms](const Point<3> &X, const double t, double *v) {
-                ms->velocity(X, t, v);
-              });
-            f.prescribed_temperature = true;
-            f.temperature_function   = [ms](const Point<3> &X, const double t) {
-              return ms->temperature(X, t);
-            };
-          }
+              f.type     = FaceCondition::Type::velocity;
+              f.velocity = std::make_shared<LambdaVectorFunction>(
+                [ms](const Point<3> &X, const double t, double *v) {
+                  ms->velocity(X, t, v);
+                });
+              f.prescribed_temperature = true;
+              f.temperature_function = [ms](const Point<3> &X, const double t) {
+                return ms->temperature(X, t);
+              };
+            }
         s.initial_velocity = [ms](const Point<3> &X) {
           double v[3];
           ms->velocity(X, 0., v);
@@ -344,10 +349,9 @@ namespace alesph
         };
         // exact data on the faces; with the kernel pseudo-area vectors also
         // on a layer of two supports, where they spread the boundary area
-        const double layer =
-          prm.boundary_consistent ?
-            0.25 * s.lattice.dx :
-            4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
+        const double layer = prm.boundary_consistent ?
+                               0.25 * s.lattice.dx :
+                               4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
         if (dummies)
           s.dirichlet_region = s.dummy_region;
         else
@@ -357,12 +361,13 @@ namespace alesph
                 return true;
             return false;
           };
-        s.dirichlet_velocity = [ms](const Point<3> &X, const double t, double *v) {
-          ms->velocity(X, t, v);
-        };
-        s.dirichlet_deformation = [ms](const Point<3> &X, const double t, double *F) {
-          ms->deformation_gradient(X, t, F);
-        };
+        s.dirichlet_velocity = [ms](const Point<3> &X,
+                                    const double    t,
+                                    double *v) { ms->velocity(X, t, v); };
+        s.dirichlet_deformation =
+          [ms](const Point<3> &X, const double t, double *F) {
+            ms->deformation_gradient(X, t, F);
+          };
         if (prm.is_thermal())
           s.dirichlet_temperature = [ms](const Point<3> &X, const double t) {
             return ms->temperature(X, t);
@@ -371,8 +376,11 @@ namespace alesph
           s.entropy_source = [ms](const Point<3> &X, const double t) {
             return ms->entropy_source(X, t);
           };
-        s.exact = [ms](const Point<3> &X, const double t, double *v, double *P,
-                       double &theta) {
+        s.exact = [ms](const Point<3> &X,
+                       const double    t,
+                       double         *v,
+                       double         *P,
+                       double         &theta) {
           ms->velocity(X, t, v);
           ms->stress(X, t, P);
           theta = ms->temperature(X, t);
@@ -434,7 +442,7 @@ namespace alesph
       sinusoidal_motion(s, prm.ale_beta, prm.ale_period);
     else
       {
-        auto w = parse_vector_function("I - ALE motion/Velocity",
+        auto w         = parse_vector_function("I - ALE motion/Velocity",
                                        prm.ale_velocity,
                                        true);
         s.ale_velocity = [w](const Point<3> &chi, const double t) {

@@ -25,7 +25,8 @@ namespace alesph
                  ", accumulated_numerical_dissipation, ballistic_energy, "
                  "external_work");
     if (with_errors)
-      std::fprintf(file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
+      std::fprintf(
+        file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
     if (with_region_errors)
       std::fprintf(file,
                    ", l2_region_error_velocity, l2_region_error_stress, "

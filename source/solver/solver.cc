@@ -71,14 +71,14 @@ namespace alesph
      */
     void
     projection_multipliers(const unsigned int n,
-                           const double *     X,
+                           const double      *X,
                            const unsigned int stride,
-                           const double *     w,
-                           const double *     dA,
-                           const double *     dL,
+                           const double      *w,
+                           const double      *dA,
+                           const double      *dL,
                            MPI_Comm           comm,
-                           double *           lambda,
-                           double *           mu)
+                           double            *lambda,
+                           double            *mu)
     {
       double sums[13] = {};
       for (unsigned int a = 0; a < n; ++a)
@@ -90,7 +90,8 @@ namespace alesph
             {
               sums[1 + i] += w[a] * x[i];
               for (unsigned int j = 0; j < 3; ++j)
-                sums[4 + 3 * i + j] += w[a] * ((i == j ? xx : 0.) - x[i] * x[j]);
+                sums[4 + 3 * i + j] +=
+                  w[a] * ((i == j ? xx : 0.) - x[i] * x[j]);
             }
         }
       Utilities::MPI::sum(ArrayView<const double>(sums, 13),
@@ -98,8 +99,9 @@ namespace alesph
                           ArrayView<double>(sums, 13));
       const double *M1 = sums + 1;
       // [m]_x such that [m]_x y = m x y
-      const double Mx[9] = {0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
-      double       A[36], b[6];
+      const double Mx[9] = {
+        0, -M1[2], M1[1], M1[2], 0, -M1[0], -M1[1], M1[0], 0};
+      double A[36], b[6];
       for (unsigned int i = 0; i < 3; ++i)
         {
           for (unsigned int j = 0; j < 3; ++j)
@@ -132,12 +134,13 @@ namespace alesph
 
   Solver::Solver(const RunParameters &parameters,
                  MPI_Comm             comm,
-                 std::ostream &       log)
-    : prm(parameters)
-    , comm(comm)
-    , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
-    , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
-  {}
+                 std::ostream        &log)
+      : prm(parameters)
+      , comm(comm)
+      , pout(log, Utilities::MPI::this_mpi_process(comm) == 0)
+      , computing_timer(comm, pout, TimerOutput::never, TimerOutput::wall_times)
+  {
+  }
 
   void
   Solver::setup()
@@ -153,13 +156,13 @@ namespace alesph
                                                      prm.theta_R,
                                                      prm.conductivity,
                                                      prm.mg_q);
-    form.ale     = prm.is_ale();
-    form.thermal = prm.is_thermal();
-    form.variant = prm.formulation == "ale_without_J" ?
-                     Formulation::Variant::without_J :
-                     (prm.formulation == "ale_without_F_J" ?
-                        Formulation::Variant::without_F_J :
-                        Formulation::Variant::complete);
+    form.ale         = prm.is_ale();
+    form.thermal     = prm.is_thermal();
+    form.variant     = prm.formulation == "ale_without_J" ?
+                         Formulation::Variant::without_J :
+                         (prm.formulation == "ale_without_F_J" ?
+                            Formulation::Variant::without_F_J :
+                            Formulation::Variant::complete);
 
     the_scene = make_scene(prm);
     if (prm.projection && the_scene.has_essential_conditions())
@@ -188,14 +191,14 @@ namespace alesph
     }
 
     SphGraphParameters gp;
-    gp.kernel    = Kernel::parse(prm.kernel);
-    gp.h_over_dx = prm.h_over_dx;
+    gp.kernel              = Kernel::parse(prm.kernel);
+    gp.h_over_dx           = prm.h_over_dx;
     gp.boundary_consistent = prm.boundary_consistent;
-    gp.correction =
-      prm.correction == "mixed" ?
-        SphGraphParameters::Correction::mixed :
-        (prm.correction == "gradient" ? SphGraphParameters::Correction::gradient :
-                                        SphGraphParameters::Correction::none);
+    gp.correction          = prm.correction == "mixed" ?
+                               SphGraphParameters::Correction::mixed :
+                               (prm.correction == "gradient" ?
+                                  SphGraphParameters::Correction::gradient :
+                                  SphGraphParameters::Correction::none);
     SphGraphDiagnostics diagnostics;
     pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
     if (gp.boundary_consistent)
@@ -234,8 +237,9 @@ namespace alesph
     stabilisation.reconstruction =
       prm.reconstruction == "linear_limited" ?
         Stabilisation::Reconstruction::linear_limited :
-        (prm.reconstruction == "linear" ? Stabilisation::Reconstruction::linear :
-                                          Stabilisation::Reconstruction::constant);
+        (prm.reconstruction == "linear" ?
+           Stabilisation::Reconstruction::linear :
+           Stabilisation::Reconstruction::constant);
 
     // layout of the ghosted node vector: only what the formulation needs
     stride       = form.ale ? 24 : 15;
@@ -312,7 +316,7 @@ namespace alesph
     double *s = nv.begin();
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double * chi = &pair_graph.chi[3 * a];
+        const double  *chi = &pair_graph.chi[3 * a];
         const Point<3> X(chi[0], chi[1], chi[2]);
         const auto     v0 = the_scene.initial_velocity(X);
         for (unsigned int i = 0; i < 3; ++i)
@@ -394,10 +398,10 @@ namespace alesph
   bool
   Solver::prescribed_velocity(const unsigned int a,
                               const double       time,
-                              double *           v) const
+                              double            *v) const
   {
     // prescribed data belong to material points: X = Psi_a with ALE
-    const double * chi = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
+    const double  *chi = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];
     const Point<3> X(chi[0], chi[1], chi[2]);
     if (the_scene.dirichlet_velocity && in_dirichlet_layer[a])
       {
@@ -439,7 +443,7 @@ namespace alesph
   Solver::apply_boundary_conditions(const double time)
   {
     const unsigned int n = pair_graph.n_owned;
-    double *           s = nv.begin();
+    double            *s = nv.begin();
     for (unsigned int a = 0; a < n; ++a)
       if (pair_graph.faces[a] != 0 || in_dirichlet_layer[a])
         prescribed_velocity(a, time, s + stride * a);
@@ -451,12 +455,12 @@ namespace alesph
     // v . (m dv_D/dt - F) at the driven nodes, F = T + Omega f the force of
     // this stage, m = rho Omega (total Lagrangian); dv_D/dt by a central
     // difference of the prescribed data
-    const double *s   = nv.begin();
-    const double  eps = 1e-7 * std::max(prm.end_time, 1e-300);
+    const double *s     = nv.begin();
+    const double  eps   = 1e-7 * std::max(prm.end_time, 1e-300);
     double        power = stage_body_power;
     for (const unsigned int a : driven_nodes)
       {
-        const double *v = s + stride * a;
+        const double *v     = s + stride * a;
         double        vp[3] = {v[0], v[1], v[2]}, vm[3] = {v[0], v[1], v[2]};
         prescribed_velocity(a, t + eps, vp);
         prescribed_velocity(a, t - eps, vm);
@@ -488,7 +492,7 @@ namespace alesph
   Solver::compute_time_step()
   {
     nv.update_ghost_values();
-    const double *     s  = nv.begin();
+    const double      *s  = nv.begin();
     const unsigned int n  = pair_graph.n_owned;
     double             h2 = std::numeric_limits<double>::max();
     double             c2 = 0; // largest |F W|^2: waves move relative to nodes
@@ -496,17 +500,16 @@ namespace alesph
     if (form.ale)
       for (unsigned int a = 0; a < n; ++a)
         {
-          const double *Fp = &F_psi[9 * a];
-          const double *W  = s + stride * a + 18;
+          const double         *Fp = &F_psi[9 * a];
+          const double         *W  = s + stride * a + 18;
           SymmetricTensor<2, 3> C;
           for (unsigned int i = 0; i < 3; ++i)
             for (unsigned int j = i; j < 3; ++j)
               for (unsigned int k = 0; k < 3; ++k)
                 C[i][j] += Fp[3 * k + i] * Fp[3 * k + j];
           const double lambda_min = eigenvalues(C)[2]; // descending order
-          const double w =
-            std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
-          c_ref = std::max(c_ref,
+          const double w = std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
+          c_ref          = std::max(c_ref,
                            (wave_speed + w) /
                              std::sqrt(std::max(lambda_min, 1e-300)));
         }
@@ -521,7 +524,7 @@ namespace alesph
             const double *xb = s + stride * pair_graph.col[k] + 12;
             const double  d0 = xb[0] - xa[0], d1 = xb[1] - xa[1],
                          d2 = xb[2] - xa[2];
-            h2 = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
+            h2              = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
           }
         if (form.ale)
           {
@@ -534,9 +537,10 @@ namespace alesph
           }
       }
     const double h_min = std::sqrt(Utilities::MPI::min(h2, comm));
-    const double c_rel = form.ale ? std::sqrt(Utilities::MPI::max(c2, comm)) : 0.;
-    return prm.cfl * std::min(h_min_referential / c_ref,
-                              h_min / (wave_speed + c_rel));
+    const double c_rel =
+      form.ale ? std::sqrt(Utilities::MPI::max(c2, comm)) : 0.;
+    return prm.cfl *
+           std::min(h_min_referential / c_ref, h_min / (wave_speed + c_rel));
   }
 
   template <bool ALE, bool THERMAL>
@@ -586,8 +590,14 @@ namespace alesph
     }
     {
       TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-      stage_dissipation[stage] = pair_loops::internal_forces<NS, GS>(
-        pair_graph, s, stride, gv.begin(), gstride, stabilisation, force.data());
+      stage_dissipation[stage] =
+        pair_loops::internal_forces<NS, GS>(pair_graph,
+                                            s,
+                                            stride,
+                                            gv.begin(),
+                                            gstride,
+                                            stabilisation,
+                                            force.data());
     }
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
@@ -666,9 +676,9 @@ namespace alesph
   Solver::rk_update(const unsigned int stage, const double dt)
   {
     const unsigned int n  = pair_graph.n_owned;
-    double *           s  = nv.begin();
+    double            *s  = nv.begin();
     const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
-    const double *     g  = gv.begin();
+    const double      *g    = gv.begin();
     const bool evolve_F_psi = form.variant != Formulation::Variant::without_F_J;
     const bool evolve_J_psi = form.variant == Formulation::Variant::complete;
     for (unsigned int a = 0; a < n; ++a)
@@ -679,9 +689,10 @@ namespace alesph
             p[3 * a + i] = ac * p0[3 * a + i] +
                            bc * (p[3 * a + i] + inv_vol * force[3 * a + i]);
             // Phi moves with v_hat (ALE) or v (total Lagrangian), (53a)
-            const double rate = ALE ? s[stride * a + 15 + i] : s[stride * a + i];
-            double &     x    = s[stride * a + 12 + i];
-            x = ac * x0[3 * a + i] + bc * (x + dt * rate);
+            const double rate =
+              ALE ? s[stride * a + 15 + i] : s[stride * a + i];
+            double &x = s[stride * a + 12 + i];
+            x         = ac * x0[3 * a + i] + bc * (x + dt * rate);
           }
         // (47b): F_Phi from grad v_hat (ALE) or grad v
         const double *gphi = ALE ? &grad_vw[18 * a] : g + gstride * a;
@@ -726,7 +737,7 @@ namespace alesph
     // v = p / (J_Psi rho), strong conditions, v_hat = v + F W, theta, P and
     // the ALE flux P_chi = (P + p_X (x) W) H_Psi, g = H_Psi^T W.
     const unsigned int n   = pair_graph.n_owned;
-    double *           s   = nv.begin();
+    double            *s   = nv.begin();
     const double       rho = material.rho;
     const unsigned int nm  = the_scene.ale_n_modes;
     double             coef[8];
@@ -764,8 +775,8 @@ namespace alesph
             else
               {
                 const double *chi = &pair_graph.chi[3 * a];
-                const auto    Wf  = the_scene.ale_velocity(
-                  Point<3>(chi[0], chi[1], chi[2]), t);
+                const auto    Wf =
+                  the_scene.ale_velocity(Point<3>(chi[0], chi[1], chi[2]), t);
                 for (unsigned int i = 0; i < 3; ++i)
                   W[i] = Wf[i];
               }
@@ -793,7 +804,7 @@ namespace alesph
     const auto &faces = the_scene.faces;
     for (unsigned int a = 0; a < n; ++a)
       {
-        double *     node = s + stride * a;
+        double      *node = s + stride * a;
         const double Jp   = ALE ? J_psi[a] : 1.;
         for (unsigned int i = 0; i < 3; ++i)
           p[3 * a + i] = Jp * rho * node[i];
@@ -815,16 +826,17 @@ namespace alesph
                         theta_B = faces[f].temperature_function(
                           Point<3>(X[0], X[1], X[2]), t);
                       }
-                    eta_X = thermal_material.entropy(tensor::det(&F[9 * a]),
-                                                     theta_B);
+                    eta_X =
+                      thermal_material.entropy(tensor::det(&F[9 * a]), theta_B);
                     eta[a] = Jp * eta_X;
                   }
             if (the_scene.dirichlet_temperature && in_dirichlet_layer[a])
               {
                 const double *X = ALE ? &psi[3 * a] : &pair_graph.chi[3 * a];
-                eta_X           = thermal_material.entropy(
-                  tensor::det(&F[9 * a]),
-                  the_scene.dirichlet_temperature(Point<3>(X[0], X[1], X[2]), t));
+                eta_X =
+                  thermal_material.entropy(tensor::det(&F[9 * a]),
+                                           the_scene.dirichlet_temperature(
+                                             Point<3>(X[0], X[1], X[2]), t));
                 eta[a] = Jp * eta_X;
               }
             double theta;
@@ -885,7 +897,7 @@ namespace alesph
     if (t + dt > prm.end_time)
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     const unsigned int n = pair_graph.n_owned;
-    double *           s = nv.begin();
+    double            *s = nv.begin();
     p0                   = p;
     F0                   = F_phi;
     if (form.ale)
@@ -956,7 +968,8 @@ namespace alesph
                             ArrayView<double>(stage_power, 3));
         for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
           external_work += dt * SspRk3::weight[k] * stage_power[k];
-        max_external_work = std::max(max_external_work, std::abs(external_work));
+        max_external_work =
+          std::max(max_external_work, std::abs(external_work));
       }
 
     check_state();
@@ -968,7 +981,7 @@ namespace alesph
   Solver::restore_base_state()
   {
     const unsigned int n = pair_graph.n_owned;
-    double *           s = nv.begin();
+    double            *s = nv.begin();
     p                    = p0;
     F_phi                = F0;
     if (form.ale)
@@ -1060,7 +1073,7 @@ namespace alesph
   }
 
   Solver::FieldErrors
-  Solver::l2_errors(const ExactSolution &                     exact,
+  Solver::l2_errors(const ExactSolution                         &exact,
                     const std::function<bool(const Point<3> &)> &region) const
   {
     double             sums[7] = {};
@@ -1076,7 +1089,7 @@ namespace alesph
             if (!region(Point<3>(chi[0], chi[1], chi[2])))
               continue;
           }
-        double        v[3], P[9], theta = thermal_material.theta_R, Ph[9];
+        double v[3], P[9], theta = thermal_material.theta_R, Ph[9];
         exact(Point<3>(X[0], X[1], X[2]), t, v, P, theta);
         first_piola(a, Ph);
         const double  w  = pair_graph.volume[a];
@@ -1091,7 +1104,8 @@ namespace alesph
             sums[1] += w * (Ph[i] - P[i]) * (Ph[i] - P[i]);
             sums[4] += w * P[i] * P[i];
           }
-        const double th = form.thermal ? temperature(a) : thermal_material.theta_R;
+        const double th =
+          form.thermal ? temperature(a) : thermal_material.theta_R;
         sums[2] += w * (th - theta) * (th - theta);
         sums[5] += w * theta * theta;
         sums[6] += w;
@@ -1120,7 +1134,7 @@ namespace alesph
     // sum Omega p = L^n and sum Omega Phi x p = A^n, with the 6x6 system of
     // (78) at the new positions.
     const unsigned int n    = pair_graph.n_owned;
-    const double *     s    = nv.begin();
+    const double      *s    = nv.begin();
     double             d[6] = {0, 0, 0, 0, 0, 0}; // dA, dL
     for (unsigned int a = 0; a < n; ++a)
       {
@@ -1158,7 +1172,7 @@ namespace alesph
   Solver::check_state()
   {
     const unsigned int n = pair_graph.n_owned;
-    const double *     s = nv.begin();
+    const double      *s = nv.begin();
     std::string        local;
     for (unsigned int a = 0; a < n && local.empty(); ++a)
       {
@@ -1215,9 +1229,10 @@ namespace alesph
                     amax = a;
                   }
               }
-            const double       gmax  = Utilities::MPI::max(vmax, comm);
-            const unsigned int owner = Utilities::MPI::min(
-              vmax == gmax && n > 0 ? rank : (1u << 30), comm);
+            const double       gmax = Utilities::MPI::max(vmax, comm);
+            const unsigned int owner =
+              Utilities::MPI::min(vmax == gmax && n > 0 ? rank : (1u << 30),
+                                  comm);
             std::ostringstream where;
             if (owner == rank)
               where << "; the fastest particle is "
@@ -1232,8 +1247,7 @@ namespace alesph
                 << ": total energy " << m.total_energy << " J";
             if (energy_accounting == EnergyAccounting::work_tracked)
               msg << " minus the external work " << work << " J";
-            msg << " exceeds the initial " << initial_energy
-                << " J by more "
+            msg << " exceeds the initial " << initial_energy << " J by more "
                 << "than the tolerance H - Stability/Energy growth tolerance = "
                 << prm.energy_tolerance << " (relative to " << scale << " J)"
                 << where_text << ".";
@@ -1247,9 +1261,9 @@ namespace alesph
     restore_base_state();
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
-    throw InstabilityError(message + " The last good state (t = " +
-                           std::to_string(t) + " s) was written to " +
-                           prm.output_directory + ".");
+    throw InstabilityError(message +
+                           " The last good state (t = " + std::to_string(t) +
+                           " s) was written to " + prm.output_directory + ".");
   }
 
   void
@@ -1260,7 +1274,7 @@ namespace alesph
       {
         if (probe_local[q] < 0)
           continue;
-        const auto &  pr = the_scene.probes[q];
+        const auto   &pr = the_scene.probes[q];
         const double *x  = s + stride * probe_local[q] + 12;
         double        r[3];
         for (unsigned int i = 0; i < 3; ++i)
@@ -1291,7 +1305,7 @@ namespace alesph
   {
     Monitors           m;
     const unsigned int n       = pair_graph.n_owned;
-    const double *     s       = nv.begin();
+    const double      *s       = nv.begin();
     double             sums[9] = {};
     for (unsigned int a = 0; a < n; ++a)
       {
@@ -1337,20 +1351,20 @@ namespace alesph
       Utilities::MPI::sum(ArrayView<const double>(pr.data(), pr.size()),
                           comm,
                           ArrayView<double>(pr.data(), pr.size()));
-    m.time                              = t;
-    m.step                              = step_number;
-    m.dt                                = dt_last;
-    m.kinetic_energy                    = sums[0];
-    m.internal_energy                   = sums[1];
-    m.total_energy                      = sums[0] + sums[1];
-    m.ballistic_energy                  = sums[0] + sums[1] -
-                         (form.thermal ? thermal_material.theta_R * sums[8] : 0.);
+    m.time            = t;
+    m.step            = step_number;
+    m.dt              = dt_last;
+    m.kinetic_energy  = sums[0];
+    m.internal_energy = sums[1];
+    m.total_energy    = sums[0] + sums[1];
+    m.ballistic_energy =
+      sums[0] + sums[1] -
+      (form.thermal ? thermal_material.theta_R * sums[8] : 0.);
     m.numerical_dissipation             = dissipation_rate;
     m.accumulated_numerical_dissipation = dissipation_accumulated;
-    m.external_work =
-      energy_accounting == EnergyAccounting::unchecked ?
-        std::numeric_limits<double>::quiet_NaN() :
-        external_work;
+    m.external_work = energy_accounting == EnergyAccounting::unchecked ?
+                        std::numeric_limits<double>::quiet_NaN() :
+                        external_work;
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];
@@ -1361,11 +1375,12 @@ namespace alesph
       {
         const FieldErrors e = l2_errors(the_scene.exact);
         m.errors            = {e.velocity / std::max(e.velocity_norm, 1e-300),
-                    e.stress / std::max(e.stress_norm, material.mu),
-                    e.temperature / std::max(e.temperature_norm, 1e-300)};
+                               e.stress / std::max(e.stress_norm, material.mu),
+                               e.temperature / std::max(e.temperature_norm, 1e-300)};
         if (the_scene.error_region)
           {
-            const FieldErrors r = l2_errors(the_scene.exact, the_scene.error_region);
+            const FieldErrors r =
+              l2_errors(the_scene.exact, the_scene.error_region);
             m.errors.push_back(r.velocity / std::max(r.velocity_norm, 1e-300));
             m.errors.push_back(r.stress / std::max(r.stress_norm, material.mu));
             m.errors.push_back(r.temperature /
@@ -1427,9 +1442,9 @@ namespace alesph
         const double *v     = s + stride * a;
         double        P[9];
         first_piola(a, P);
-        const double *Fa    = &F[9 * a];
-        patch.vertices[0]   = Point<3>(x[0], x[1], x[2]);
-        patch.patch_index   = a;
+        const double *Fa  = &F[9 * a];
+        patch.vertices[0] = Point<3>(x[0], x[1], x[2]);
+        patch.patch_index = a;
         patch.data.reinit(names.size(), 1);
         // displacement of the material point at the node, Phi - Psi
         const double *X = form.ale ? &psi[3 * a] : &pair_graph.chi[3 * a];

@@ -7,9 +7,9 @@ namespace alesph
   /** Outcome of make_pairs_consistent(). */
   struct ConsistencyReport
   {
-    unsigned int iterations        = 0;
-    double       initial_residual  = 0;
-    double       final_residual    = 0;
+    unsigned int iterations       = 0;
+    double       initial_residual = 0;
+    double       final_residual   = 0;
   };
 
   /**

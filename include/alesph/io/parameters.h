@@ -40,10 +40,10 @@ namespace alesph
     std::string manufactured_boundary = "dummy_particles";
 
     // B - Material
-    std::string material = "neo_hookean";
-    double      density  = 1100.;
-    double      young    = 17.e6;
-    double      poisson  = 0.45;
+    std::string material      = "neo_hookean";
+    double      density       = 1100.;
+    double      young         = 17.e6;
+    double      poisson       = 0.45;
     double      conductivity  = 10.;
     double      specific_heat = 1.;
     double      expansion     = 2.223e-4;
@@ -51,13 +51,13 @@ namespace alesph
     double      mg_q          = 1.;
 
     // C - Discretisation
-    std::string formulation    = "total_lagrangian";
-    std::string kernel         = "wendland_c2";
-    double      h_over_dx      = 1.3;
-    std::string correction     = "mixed";
-    std::string reconstruction = "linear";
+    std::string formulation         = "total_lagrangian";
+    std::string kernel              = "wendland_c2";
+    double      h_over_dx           = 1.3;
+    std::string correction          = "mixed";
+    std::string reconstruction      = "linear";
     bool        boundary_consistent = false;
-    double      stabilisation  = 1.;
+    double      stabilisation       = 1.;
 
     // D - Time
     double       end_time   = 0.1;

@@ -17,15 +17,15 @@ namespace alesph
     template <unsigned int NC>
     inline void
     component_gradient(const PairGraph &graph,
-                       const double *   nv,
+                       const double    *nv,
                        const unsigned   stride,
                        const unsigned   offset,
-                       double *         out,
+                       double          *out,
                        const unsigned   out_stride)
     {
       const unsigned int  n   = graph.n_owned;
       const unsigned int *col = graph.full_col.data();
-      const double *      c   = graph.full_c.data();
+      const double       *c   = graph.full_c.data();
       const unsigned int *row = graph.full_row_start.data();
       for (unsigned int a = 0; a < n; ++a)
         {
@@ -59,15 +59,15 @@ namespace alesph
      */
     inline void
     ale_gradients(const PairGraph &graph,
-                  const double *   nv,
+                  const double    *nv,
                   const unsigned   stride,
-                  double *         gv,
+                  double          *gv,
                   const unsigned   gstride,
-                  double *         vw)
+                  double          *vw)
     {
       const unsigned int  n   = graph.n_owned;
       const unsigned int *col = graph.full_col.data();
-      const double *      c   = graph.full_c.data();
+      const double       *c   = graph.full_c.data();
       const unsigned int *row = graph.full_row_start.data();
       for (unsigned int a = 0; a < n; ++a)
         {
@@ -126,15 +126,15 @@ namespace alesph
     template <bool ALE, bool THERMAL>
     inline void
     transport_fluxes(const PairGraph &graph,
-                     const double *   nv,
+                     const double    *nv,
                      const unsigned   stride,
                      const unsigned   g_off,
                      const unsigned   eta_off,
                      const unsigned   theta_off,
-                     const double *   gv,
+                     const double    *gv,
                      const unsigned   gstride,
-                     double *         dJ,
-                     double *         deta)
+                     double          *dJ,
+                     double          *deta)
     {
       const unsigned int n = graph.n_owned;
       for (unsigned int a = 0; a < n; ++a)
@@ -145,8 +145,8 @@ namespace alesph
             deta[a] = 0.;
         }
       const unsigned int *col = graph.col.data();
-      const double *      cab = graph.c_ab.data();
-      const double *      cba = graph.c_ba.data();
+      const double       *cab = graph.c_ab.data();
+      const double       *cba = graph.c_ba.data();
       for (unsigned int a = 0; a < n; ++a)
         {
           const double *na = nv + stride * a;
@@ -154,15 +154,17 @@ namespace alesph
                ++k)
             {
               const unsigned int b  = col[k];
-              const double *     nb = nv + stride * b;
-              const double *     c1 = cab + 3 * k;
-              const double *     c2 = cba + 3 * k;
+              const double      *nb = nv + stride * b;
+              const double      *c1 = cab + 3 * k;
+              const double      *c2 = cba + 3 * k;
               if constexpr (ALE)
                 {
                   const double *ga = na + g_off, *gb = nb + g_off;
-                  const double  fa = ga[0] * c1[0] + ga[1] * c1[1] + ga[2] * c1[2];
-                  const double  fb = gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2];
-                  const double  fj = 0.5 * (fa - fb);
+                  const double  fa =
+                    ga[0] * c1[0] + ga[1] * c1[1] + ga[2] * c1[2];
+                  const double fb =
+                    gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2];
+                  const double fj = 0.5 * (fa - fb);
                   dJ[a] += fj;
                   if (b < n)
                     dJ[b] -= fj;

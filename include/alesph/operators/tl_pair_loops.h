@@ -49,10 +49,10 @@ namespace alesph
       // compile-time strides when given (the solver's layouts), else runtime
       const unsigned int  v_stride    = VS ? VS : v_stride_;
       const unsigned int  grad_stride = GS ? GS : grad_stride_;
-      const unsigned int  n   = graph.n_owned;
-      const unsigned int *col = graph.full_col.data();
-      const double       *c   = graph.full_c.data();
-      const unsigned int *row = graph.full_row_start.data();
+      const unsigned int  n           = graph.n_owned;
+      const unsigned int *col         = graph.full_col.data();
+      const double       *c           = graph.full_c.data();
+      const unsigned int *row         = graph.full_row_start.data();
       for (unsigned int a = 0; a < n; ++a)
         {
           const double va0 = v[v_stride * a], va1 = v[v_stride * a + 1],
@@ -139,7 +139,7 @@ namespace alesph
                                    const double *xb,
                                    const double *nv,
                                    const double  s,
-                                   double *      f) -> double {
+                                   double       *f) -> double {
         const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
         // S x = s (c_s x + (c_p - c_s) (n . x) n)
         double j[3] = {dv[0], dv[1], dv[2]};
@@ -155,8 +155,9 @@ namespace alesph
             if (limited)
               {
                 // pair-wise entropy condition: (v_b - v_a) . S j >= 0
-                const double ndv = nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
-                const double nR  = nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
+                const double ndv =
+                  nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
+                const double nR = nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
                 const double dSd =
                   cs * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) +
                   cpcs * ndv * ndv;
@@ -169,7 +170,7 @@ namespace alesph
             for (unsigned int i = 0; i < 3; ++i)
               j[i] -= phi * R[i];
           }
-        const double nj = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
+        const double nj   = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
         double       d_ab = 0;
         for (unsigned int i = 0; i < 3; ++i)
           {
@@ -211,11 +212,11 @@ namespace alesph
           // T_ab = 1/2 (P_a + P_b) C_ab
           for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
             {
-              const unsigned int b   = sym_col[q];
-              const double      *vb  = vp + vp_stride * b;
-              const double      *Pb  = vb + 3;
-              const double      *nv  = sym_n + 3 * q;
-              const double       h   = 0.5 * sym_area[q];
+              const unsigned int b    = sym_col[q];
+              const double      *vb   = vp + vp_stride * b;
+              const double      *Pb   = vb + 3;
+              const double      *nv   = sym_n + 3 * q;
+              const double       h    = 0.5 * sym_area[q];
               const double       c[3] = {h * nv[0], h * nv[1], h * nv[2]};
               double             f[3];
               for (unsigned int i = 0; i < 3; ++i)

@@ -76,7 +76,8 @@ namespace alesph
       return theta_R * std::exp((eta - entropy_reference(J)) / c_v);
     }
 
-    /** Entropy per material volume from J and the temperature (inverse of (17)). */
+    /** Entropy per material volume from J and the temperature (inverse of
+     * (17)). */
     double
     entropy(const double J, const double theta) const
     {
@@ -87,8 +88,8 @@ namespace alesph
     double
     pressure_wave_speed() const
     {
-      return std::sqrt((kappa + 4. / 3. * mu + c_v * gamma0 * gamma0 * theta_R) /
-                       rho);
+      return std::sqrt(
+        (kappa + 4. / 3. * mu + c_v * gamma0 * gamma0 * theta_R) / rho);
     }
 
     double
@@ -106,7 +107,8 @@ namespace alesph
       return 0.5 * mu * (std::pow(J, -2. / 3.) * FF - 3.) +
              0.5 * kappa * (J - 1.) * (J - 1.) +
              c_v * gamma0 * theta_R * (J - 1.) +
-             c_v * theta_R * (std::exp((eta - entropy_reference(J)) / c_v) - 1.);
+             c_v * theta_R *
+               (std::exp((eta - entropy_reference(J)) / c_v) - 1.);
     }
 
     /**

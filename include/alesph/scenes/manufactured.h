@@ -54,7 +54,9 @@ namespace alesph
     void
     velocity(const dealii::Point<3> &X, const double t, double *v) const;
     void
-    deformation_gradient(const dealii::Point<3> &X, const double t, double *F) const;
+    deformation_gradient(const dealii::Point<3> &X,
+                         const double            t,
+                         double                 *F) const;
     double
     temperature(const dealii::Point<3> &X, const double t) const;
     double

@@ -29,7 +29,8 @@ namespace alesph
     bool   prescribed_temperature = false;
     double temperature            = 293.15;
     /** If set, the prescribed temperature theta(X, t) (else the constant). */
-    std::function<double(const dealii::Point<3> &, double)> temperature_function;
+    std::function<double(const dealii::Point<3> &, double)>
+      temperature_function;
   };
 
   /** A point followed in monitors.csv: displacement and accumulated twist. */
@@ -73,14 +74,14 @@ namespace alesph
      * ale_space(chi, M) fills 3 * ale_n_modes values (mode-major),
      * ale_time(t, c) fills ale_n_modes coefficients.
      */
-    unsigned int                                               ale_n_modes = 0;
+    unsigned int                                            ale_n_modes = 0;
     std::function<void(const dealii::Point<3> &, double *)> ale_space;
-    std::function<void(double, double *)>                     ale_time;
+    std::function<void(double, double *)>                   ale_time;
 
     /** Optional initial state other than the undeformed one: F(X, 0),
      * temperature theta(X, 0) and spatial position phi(X, 0). */
-    std::function<void(const dealii::Point<3> &, double *)>   initial_deformation;
-    std::function<double(const dealii::Point<3> &)>           initial_temperature;
+    std::function<void(const dealii::Point<3> &, double *)> initial_deformation;
+    std::function<double(const dealii::Point<3> &)>         initial_temperature;
     std::function<dealii::Point<3>(const dealii::Point<3> &)> initial_position;
 
     /** Optional sources (per unit material volume, at material point X):
@@ -95,9 +96,11 @@ namespace alesph
      * exact data because the conservative pair forces (48) spread the
      * discrete boundary area over that layer (see doc/architecture.md).
      */
-    std::function<bool(const dealii::Point<3> &)>                   dirichlet_region;
-    std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_velocity;
-    std::function<double(const dealii::Point<3> &, double)>         dirichlet_temperature;
+    std::function<bool(const dealii::Point<3> &)> dirichlet_region;
+    std::function<void(const dealii::Point<3> &, double, double *)>
+      dirichlet_velocity;
+    std::function<double(const dealii::Point<3> &, double)>
+      dirichlet_temperature;
     /**
      * Optional band of dummy particles outside the body (referential
      * position inside dummy_region): they carry the Dirichlet data
@@ -110,7 +113,8 @@ namespace alesph
     std::function<bool(const dealii::Point<3> &)> dummy_region;
     /** Optional exact F(X, t) on the same nodes (Dirichlet data for the
      * strain: F_Phi = F F_Psi there). */
-    std::function<void(const dealii::Point<3> &, double, double *)> dirichlet_deformation;
+    std::function<void(const dealii::Point<3> &, double, double *)>
+      dirichlet_deformation;
 
     /**
      * Exact solution, for verification scenes: v, P and theta at material
@@ -119,9 +123,9 @@ namespace alesph
      */
     std::function<void(const dealii::Point<3> &X,
                        double                  t,
-                       double *                v,
-                       double *                P,
-                       double &                theta)>
+                       double                 *v,
+                       double                 *P,
+                       double                 &theta)>
       exact;
     /** Optional sub-region (referential) over which monitors.csv also
      * reports the errors (columns l2_region_error_*), e.g. away from the

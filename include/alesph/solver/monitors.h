@@ -25,9 +25,9 @@ namespace alesph
     /** Work done on the body since t = 0 by the prescribed velocities
      * (support reactions) and body forces [J]; NaN where it is not tracked
      * (ALE, prescribed temperatures, entropy sources, dummy particles). */
-    double external_work = 0;
-    double linear_momentum[3]                = {0, 0, 0};
-    double angular_momentum[3]               = {0, 0, 0};
+    double external_work       = 0;
+    double linear_momentum[3]  = {0, 0, 0};
+    double angular_momentum[3] = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */
     std::vector<double> probes;
     /** Scenes with an exact solution: relative L2 errors of v, P, theta. */
@@ -41,7 +41,7 @@ namespace alesph
     void
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
-         const bool                      with_errors = false,
+         const bool                      with_errors        = false,
          const bool                      with_region_errors = false);
     void
     write(const Monitors &m);

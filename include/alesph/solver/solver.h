@@ -179,13 +179,17 @@ namespace alesph
       double velocity_norm = 0, stress_norm = 0, temperature_norm = 0;
     };
     /** Exact v(X, t), P(X, t), theta(X, t) at material point X. */
-    using ExactSolution = std::function<
-      void(const dealii::Point<3> &X, double t, double *v, double *P, double &theta)>;
+    using ExactSolution = std::function<void(const dealii::Point<3> &X,
+                                             double                  t,
+                                             double                 *v,
+                                             double                 *P,
+                                             double                 &theta)>;
     /** Errors of the current state, the nodes' material points being Psi_a
      * (ALE) or chi_a (total Lagrangian). Global. */
     FieldErrors
-    l2_errors(const ExactSolution &                             exact,
-              const std::function<bool(const dealii::Point<3> &)> &region = {}) const;
+    l2_errors(
+      const ExactSolution                                 &exact,
+      const std::function<bool(const dealii::Point<3> &)> &region = {}) const;
 
     /** Evaluate the internal forces of the current state (for tests). */
     void
@@ -225,7 +229,9 @@ namespace alesph
      * nodes, in the order apply_boundary_conditions imposes them); returns
      * false if some component is free. */
     bool
-    prescribed_velocity(const unsigned int a, const double time, double *v) const;
+    prescribed_velocity(const unsigned int a,
+                        const double       time,
+                        double            *v) const;
     /** Power of the support reactions and body forces at the stage state
      * (total Lagrangian): sum over driven nodes of v . (m dv_D/dt - T - f)
      * plus sum over nodes of v . f; needs the forces of that stage. */
@@ -269,7 +275,7 @@ namespace alesph
     double                    external_work0     = 0;
     double                    max_external_work  = 0;
     double                    max_external_work0 = 0;
-    double        wave_speed    = 0;
+    double                    wave_speed         = 0;
     /** Smallest referential pair distance (fixed neighbours), for (70). */
     double h_min_referential = 0;
 
@@ -283,7 +289,7 @@ namespace alesph
     std::vector<double> p0, F0, F_psi0, J0, eta0, x0, psi0; // RK base state
     std::vector<double> v_n, v_1, v_2;                      // stage velocities
     std::vector<double> force, dJ, deta, grad_vw, grad_theta; // rates
-    std::vector<double> F, J;                                 // physical F, det F
+    std::vector<double> F, J;      // physical F, det F
     std::vector<double> ale_modes; // tabulated spatial modes of W
     std::vector<char>   in_dirichlet_layer;
     /** 1 for the scene's dummy particles (left out of the monitors). */
@@ -292,14 +298,14 @@ namespace alesph
     dealii::LinearAlgebra::distributed::Vector<double> nv; // ghosted nodes
     dealii::LinearAlgebra::distributed::Vector<double> gv; // ghosted gradients
 
-    double       t                          = 0;
-    unsigned int step_number                = 0;
-    double       dt_last                    = 0;
-    double       stage_dissipation[3]       = {0, 0, 0};
-    double       dissipation_rate           = 0;
-    double       dissipation_accumulated    = 0;
-    double       dissipation_accumulated0   = 0;
-    double       initial_energy             = 0;
+    double       t                           = 0;
+    unsigned int step_number                 = 0;
+    double       dt_last                     = 0;
+    double       stage_dissipation[3]        = {0, 0, 0};
+    double       dissipation_rate            = 0;
+    double       dissipation_accumulated     = 0;
+    double       dissipation_accumulated0    = 0;
+    double       initial_energy              = 0;
     double       initial_linear_momentum[3]  = {0, 0, 0};
     double       initial_angular_momentum[3] = {0, 0, 0};
 
