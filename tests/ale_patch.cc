@@ -6,6 +6,9 @@
 // The time step of every step of the complete run is the CFL bound (70)
 // with the referential wave speeds of (18), recomputed here from the state:
 // alpha min(h_chi sigma_min(F_Psi) / (c_p + |W|), h_x / (c_p + |F W|)).
+// A muParser motion that is not tangential on the faces is made tangential
+// on the boundary particles (Algorithm 1 step 9): their material points stay
+// on the faces.
 
 #include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
@@ -116,6 +119,42 @@ namespace
       }
     return r;
   }
+  // largest normal distance of a boundary node's material point from its
+  // faces after 0.05 s of the uniform motion W = (0.5, 1, 0.3) m/s, and the
+  // largest material displacement of an interior node (which does move)
+  std::pair<double, double>
+  non_tangential_motion()
+  {
+    std::ostream  quiet(nullptr);
+    RunParameters prm;
+    prm.scene        = "translation_patch";
+    prm.formulation  = "ale";
+    prm.ale_motion   = "expression";
+    prm.ale_velocity = "0.5; 1; 0.3";
+    prm.end_time     = 0.05;
+    prm.write_vtu    = false;
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    const PairGraph &g      = solver.graph();
+    const Lattice &  l      = solver.scene().lattice;
+    double           off    = 0;
+    double           moved  = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const Point<3> chi(g.chi[3 * a], g.chi[3 * a + 1], g.chi[3 * a + 2]);
+        Tensor<1, 3>   d;
+        for (unsigned int i = 0; i < 3; ++i)
+          d[i] = solver.material_position(a)[i] - chi[i];
+        if (g.faces[a] == 0)
+          moved = std::max(moved, d.norm());
+        for (unsigned int f = 0; f < l.n_faces; ++f)
+          if (g.faces[a] & (1u << f))
+            off = std::max(off, std::abs(d * l.normal(f, chi)));
+      }
+    return {off, moved};
+  }
 } // namespace
 
 int
@@ -144,6 +183,13 @@ main(int argc, char **argv)
           << testing::yes_no(no_J.error_v > 1e-4)
           << ", temperature error above 1e-5: "
           << testing::yes_no(no_J.error_theta > 1e-5) << std::endl;
+
+  const auto [off, moved] = non_tangential_motion();
+  deallog << "non-tangential muParser motion: boundary material points stay "
+             "on their faces to 1e-14 m: "
+          << testing::yes_no(off < 1e-14)
+          << ", interior ones move by more than 0.05 m: "
+          << testing::yes_no(moved > 0.05) << std::endl;
 
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "

@@ -393,8 +393,10 @@ namespace alesph
                       "0; 0; 0",
                       Patterns::Anything(),
                       "W [m/s] for Motion = expression: three muParser "
-                      "expressions in x, y, z (referential position) and t; "
-                      "it must be tangential on the boundary.");
+                      "expressions in x, y, z (referential position) and t. "
+                      "Its normal component is removed on the boundary "
+                      "particles (W tangential, Algorithm 1 step 9), so give "
+                      "a W that is tangential there for a smooth motion.");
     prm.leave_subsection();
   }
 

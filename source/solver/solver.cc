@@ -780,6 +780,24 @@ namespace alesph
                 for (unsigned int i = 0; i < 3; ++i)
                   W[i] = Wf[i];
               }
+            // Algorithm 1 step 9: W tangential on the boundary, so that the
+            // nodes' material points stay on the material boundary (a no-op
+            // for the motion (79), tangential by construction; it matters
+            // for muParser motions)
+            if (const std::uint32_t mask = pair_graph.faces[a])
+              {
+                const double * chi = &pair_graph.chi[3 * a];
+                const Point<3> X(chi[0], chi[1], chi[2]);
+                for (unsigned int f = 0; f < the_scene.lattice.n_faces; ++f)
+                  if (mask & (1u << f))
+                    {
+                      const auto   nrm = the_scene.lattice.normal(f, X);
+                      const double wn =
+                        W[0] * nrm[0] + W[1] * nrm[1] + W[2] * nrm[2];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        W[i] -= wn * nrm[i];
+                    }
+              }
             double *Fpsi = &F_psi[9 * a];
             if (form.variant == Formulation::Variant::without_F_J)
               {
