@@ -1,0 +1,252 @@
+// Hencky-based von Mises plasticity (§5, (23)-(30)) with the return mapping
+// of (73a)-(73b), copper of Table 5 (linear hardening) and a Johnson-Cook
+// variant:
+// - below yield, P is the derivative of the Hencky energy and the state is
+//   untouched; P is objective, C_p^{-1} invariant under rotation;
+// - a plastic step ends on the yield surface, keeps det C_p^{-1} = 1
+//   (plastic incompressibility) and dissipates >= 0;
+// - isochoric uniaxial stretching with linear hardening: the return is exact
+//   for proportional loading, so one increment and fifty give the same
+//   stress and plastic strain, equal to the closed form;
+// - Johnson-Cook: faster straining raises the flow stress, heating lowers
+//   it, and above the melting temperature the deviatoric stress vanishes.
+
+#include <deal.II/base/mpi.h>
+
+#include <alesph/base/tensor_ops.h>
+#include <alesph/physics/hencky_plasticity.h>
+
+#include <random>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+namespace
+{
+  // Kirchhoff stress tau = P F^T
+  void
+  kirchhoff(const double *P, const double *F, double *tau)
+  {
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        {
+          tau[3 * i + j] = 0;
+          for (unsigned int k = 0; k < 3; ++k)
+            tau[3 * i + j] += P[3 * i + k] * F[3 * j + k];
+        }
+  }
+
+  double
+  von_mises(const double *tau)
+  {
+    const double p  = (tau[0] + tau[4] + tau[8]) / 3.;
+    double       d2 = 0;
+    for (unsigned int i = 0; i < 9; ++i)
+      {
+        const double d = tau[i] - (i % 4 == 0 ? p : 0.);
+        d2 += d * d;
+      }
+    return std::sqrt(1.5 * d2);
+  }
+
+  // F = diag(l, l^-1/2, l^-1/2) rotated by a fixed rotation
+  void
+  uniaxial(const double l, double *F)
+  {
+    for (unsigned int i = 0; i < 9; ++i)
+      F[i] = 0.;
+    F[0] = l;
+    F[4] = F[8] = 1. / std::sqrt(l);
+  }
+
+  void
+  rotation(const double a, const double b, double *Q)
+  {
+    const double R1[9] = {
+      std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1};
+    const double R2[9] = {
+      1, 0, 0, 0, std::cos(b), -std::sin(b), 0, std::sin(b), std::cos(b)};
+    tensor::mult(R1, R2, Q);
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+
+  // Table 5: copper, E 117 GPa, nu 0.35, rho 8930, yield 0.4 GPa, H 0.1 GPa
+  JohnsonCook linear;
+  linear.tau_y0 = 0.4e9;
+  linear.H      = 0.1e9;
+  const HenckyPlasticity m =
+    HenckyPlasticity::from_young_poisson(8930., 117e9, 0.35, linear);
+  const double dt = 1e-7, theta = 293.15;
+
+  // elastic: P = d psi / dF, state unchanged; objectivity
+  {
+    std::mt19937                           gen(3);
+    std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+    double                                 err = 0, obj = 0;
+    bool                                   untouched = true;
+    for (unsigned int trial = 0; trial < 20; ++trial)
+      {
+        double F[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          F[i] = (i % 4 == 0 ? 1. : 0.) + u(gen);
+        HenckyPlasticity::State  s0, s1;
+        HenckyPlasticity::Update info;
+        double                   P[9];
+        m.stress(F, s0, dt, theta, s1, P, &info);
+        untouched    = untouched && info.delta_gamma == 0. && s1.eps_p == 0.;
+        double scale = 0;
+        for (unsigned int i = 0; i < 9; ++i)
+          scale = std::max(scale, std::abs(P[i]));
+        for (unsigned int i = 0; i < 9; ++i)
+          {
+            double       Fp[9], Fm[9];
+            const double h = 1e-7;
+            for (unsigned int j = 0; j < 9; ++j)
+              Fp[j] = Fm[j] = F[j];
+            Fp[i] += h;
+            Fm[i] -= h;
+            const double fd = (m.energy(Fp, s0) - m.energy(Fm, s0)) / (2 * h);
+            err             = std::max(err, std::abs(fd - P[i]) / scale);
+          }
+        double Q[9], QF[9], QP[9], PQ[9];
+        rotation(0.3 + trial, 1.1 * trial, Q);
+        tensor::mult(Q, F, QF);
+        HenckyPlasticity::State s2;
+        m.stress(QF, s0, dt, theta, s2, PQ);
+        tensor::mult(Q, P, QP);
+        for (unsigned int i = 0; i < 9; ++i)
+          obj = std::max(obj, std::abs(PQ[i] - QP[i]) / scale);
+      }
+    deallog << "elastic steps: state untouched: " << testing::yes_no(untouched)
+            << ", P = d psi / dF to 1e-5: " << testing::yes_no(err < 1e-5)
+            << ", P(QF) = Q P(F) to 1e-12: " << testing::yes_no(obj < 1e-12)
+            << std::endl;
+  }
+
+  // plastic steps from random large deformations
+  {
+    std::mt19937                           gen(7);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    double yield_err = 0, det_err = 0, min_diss = 1e300, obj = 0, cp_obj = 0;
+    unsigned int plastic = 0;
+    for (unsigned int trial = 0; trial < 20; ++trial)
+      {
+        double F[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          F[i] = (i % 4 == 0 ? 1. : 0.) + u(gen);
+        if (tensor::det(F) < 0.5)
+          continue;
+        HenckyPlasticity::State  s0, s1, s2;
+        HenckyPlasticity::Update info;
+        double                   P[9], tau[9];
+        m.stress(F, s0, dt, theta, s1, P, &info);
+        if (info.delta_gamma > 0.)
+          ++plastic;
+        kirchhoff(P, F, tau);
+        yield_err = std::max(yield_err,
+                             std::abs(von_mises(tau) - info.yield_stress) /
+                               info.yield_stress);
+        det_err   = std::max(det_err, std::abs(tensor::det(s1.Cp_inv) - 1.));
+        min_diss  = std::min(min_diss, info.dissipation);
+        // objectivity of the plastic step: P(QF) = Q P(F), same C_p^{-1}
+        double Q[9], QF[9], QP[9], PQ[9];
+        rotation(0.7 * trial, 0.2 + trial, Q);
+        tensor::mult(Q, F, QF);
+        m.stress(QF, s0, dt, theta, s2, PQ);
+        tensor::mult(Q, P, QP);
+        for (unsigned int i = 0; i < 9; ++i)
+          {
+            obj    = std::max(obj, std::abs(PQ[i] - QP[i]) / m.mu);
+            cp_obj = std::max(cp_obj, std::abs(s2.Cp_inv[i] - s1.Cp_inv[i]));
+          }
+      }
+    deallog << "plastic steps (" << (plastic >= 10 ? "at least 10" : "too few")
+            << "): on the yield surface to 1e-10: "
+            << testing::yes_no(yield_err < 1e-10)
+            << ", det C_p^-1 = 1 to 1e-12: " << testing::yes_no(det_err < 1e-12)
+            << ", dissipation >= 0: " << testing::yes_no(min_diss >= 0.)
+            << ", P(QF) = Q P(F) and C_p^-1 unchanged to 1e-12: "
+            << testing::yes_no(obj < 1e-12 && cp_obj < 1e-12) << std::endl;
+  }
+
+  // isochoric uniaxial stretch to lambda = 1.2 in 1 and in 50 increments
+  {
+    const double lambda = 1.2;
+    double       result[2][2];
+    for (const unsigned int n : {1u, 50u})
+      {
+        HenckyPlasticity::State  s;
+        HenckyPlasticity::Update info;
+        double                   P[9], F[9], tau[9];
+        for (unsigned int k = 1; k <= n; ++k)
+          {
+            uniaxial(std::pow(lambda, double(k) / n), F);
+            HenckyPlasticity::State next;
+            m.stress(F, s, dt, theta, next, P, &info);
+            s = next;
+          }
+        kirchhoff(P, F, tau);
+        result[n == 1 ? 0 : 1][0] = von_mises(tau);
+        result[n == 1 ? 0 : 1][1] = s.eps_p;
+      }
+    // closed form: tau_bar_trial = 3 mu ln(lambda), eps_p = (3 mu ln lambda -
+    // tau_y0) / (3 mu + H), tau_bar = tau_y0 + H eps_p
+    const double eps_p =
+      (3. * m.mu * std::log(lambda) - linear.tau_y0) / (3. * m.mu + linear.H);
+    const double tau_bar = linear.tau_y0 + linear.H * eps_p;
+    deallog << "uniaxial stretch 1.2: 1 and 50 increments agree to 1e-12: "
+            << testing::yes_no(
+                 std::abs(result[0][0] - result[1][0]) < 1e-12 * tau_bar &&
+                 std::abs(result[0][1] - result[1][1]) < 1e-12 * eps_p)
+            << ", equal the closed form to 1e-12: "
+            << testing::yes_no(std::abs(result[1][0] - tau_bar) <
+                                 1e-12 * tau_bar &&
+                               std::abs(result[1][1] - eps_p) < 1e-12 * eps_p)
+            << ", eps_p = " << testing::rounded(eps_p, 3) << std::endl;
+  }
+
+  // Johnson-Cook: rate and temperature
+  {
+    JohnsonCook jc;
+    jc.tau_y0           = 0.4e9;
+    jc.H                = 0.177e9;
+    jc.N                = 0.12;
+    jc.C                = 0.016;
+    jc.rate0            = 1.;
+    jc.M                = 1.;
+    jc.theta_transition = 293.15;
+    jc.theta_melting    = 1356.;
+    const HenckyPlasticity mj =
+      HenckyPlasticity::from_young_poisson(8930., 117e9, 0.35, jc);
+    double F[9];
+    uniaxial(1.02, F);
+    const auto flow =
+      [&](const double step, const double temperature, double &residual) {
+        HenckyPlasticity::State  s0, s1;
+        HenckyPlasticity::Update info;
+        double                   P[9], tau[9];
+        mj.stress(F, s0, step, temperature, s1, P, &info);
+        kirchhoff(P, F, tau);
+        residual = std::abs(von_mises(tau) - info.yield_stress) / mj.mu;
+        return von_mises(tau);
+      };
+    double       r1, r2, r3, r4;
+    const double slow = flow(1e-2, 293.15, r1), fast = flow(1e-7, 293.15, r2);
+    const double hot = flow(1e-7, 900., r3), molten = flow(1e-7, 1400., r4);
+    deallog << "Johnson-Cook: yield condition to 1e-12 mu: "
+            << testing::yes_no(std::max({r1, r2, r3}) < 1e-12)
+            << ", faster straining flows higher: "
+            << testing::yes_no(fast > 1.05 * slow)
+            << ", heating softens: " << testing::yes_no(hot < 0.7 * fast)
+            << ", molten: no deviatoric stress (< 1e-9 of the cold one): "
+            << testing::yes_no(molten < 1e-9 * fast) << std::endl;
+  }
+}
