@@ -27,12 +27,17 @@ namespace
     // largest relative deviation of dt from the recomputed CFL bound, and
     // the smallest ratio of the referential bound to alpha h_chi / c_p
     double dt_deviation = 0, min_referential_ratio = 1;
+    // steps checked, and those in which the referential bound binds
+    unsigned int checked = 0, referential_binds = 0;
   };
 
   // alpha min(...) of (70), (18) from the solver's state; also returns the
   // referential bound over alpha h_chi / c_p in @p ratio
   double
-  cfl_bound(const Solver &solver, const double c_p, double &ratio)
+  cfl_bound(const Solver &solver,
+            const double  c_p,
+            double       &ratio,
+            bool         &referential_binds)
   {
     const PairGraph &g     = solver.graph();
     const double     alpha = solver.parameters().cfl;
@@ -68,7 +73,8 @@ namespace
             FW[i] += F[3 * i + j] * W[j];
         c_rel = std::max(c_rel, FW.norm());
       }
-    ratio = factor * c_p;
+    ratio             = factor * c_p;
+    referential_binds = h_chi * factor < h_x / (c_p + c_rel);
     return alpha * std::min(h_chi * factor, h_x / (c_p + c_rel));
   }
 
@@ -93,10 +99,12 @@ namespace
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
             double ratio = 1;
+            bool   binds = false;
             // at t = 0 (F_Psi = I, W = 0) the bound with c_p = 1 is alpha h,
             // and dt = alpha h / c_p gives the solver's wave speed
-            const double bound = cfl_bound(solver, c_p > 0 ? c_p : 1., ratio);
-            const double dt    = solver.step();
+            const double bound =
+              cfl_bound(solver, c_p > 0 ? c_p : 1., ratio, binds);
+            const double dt = solver.step();
             if (c_p == 0)
               c_p = bound / dt;
             else if (solver.time() < prm.end_time * (1 - 1e-12))
@@ -105,6 +113,8 @@ namespace
                   std::max(r.dt_deviation, std::abs(dt - bound) / bound);
                 r.min_referential_ratio =
                   std::min(r.min_referential_ratio, ratio);
+                ++r.checked;
+                r.referential_binds += binds;
               }
             const Monitors m = solver.compute_monitors();
             r.error_v        = std::max(r.error_v, m.errors[0]);
@@ -137,10 +147,10 @@ namespace
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))
       solver.step();
-    const PairGraph &g      = solver.graph();
-    const Lattice &  l      = solver.scene().lattice;
-    double           off    = 0;
-    double           moved  = 0;
+    const PairGraph &g     = solver.graph();
+    const Lattice   &l     = solver.scene().lattice;
+    double           off   = 0;
+    double           moved = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
         const Point<3> chi(g.chi[3 * a], g.chi[3 * a + 1], g.chi[3 * a + 2]);
@@ -174,6 +184,8 @@ main(int argc, char **argv)
   deallog << "complete ALE system: dt = the CFL bound of (70) with (18) at "
              "every step to 1e-12: "
           << testing::yes_no(complete.dt_deviation < 1e-12)
+          << ", the referential bound sets dt in more than half of the steps: "
+          << testing::yes_no(2 * complete.referential_binds > complete.checked)
           << ", the referential speeds of (18) lower it by more than 5%: "
           << testing::yes_no(complete.min_referential_ratio < 0.95)
           << std::endl;

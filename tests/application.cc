@@ -101,6 +101,18 @@ main(int argc, char **argv)
   bad_input("non-integer monitor interval",
             {"--set", "G - Output/Monitor interval=1e-5"},
             {"Monitor interval", "1e-5", "Integer range 1..."});
+  bad_input("plasticity with the ALE formulation",
+            {"--set",
+             "B - Material/Model=hencky_plasticity",
+             "--set",
+             "C - Discretisation/Formulation=ale"},
+            {"C - Discretisation/Formulation", "ale", "total_lagrangian"});
+  bad_input("melting below the transition temperature",
+            {"--set",
+             "B - Material/Model=hencky_plasticity",
+             "--set",
+             "B - Material/Melting temperature=200"},
+            {"Melting temperature", "200", "Transition temperature"});
   bad_input("unknown manufactured boundary",
             {"--set", "A - Scene/Manufactured boundary=mirror"},
             {"Manufactured boundary", "mirror", "dummy_particles"});

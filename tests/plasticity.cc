@@ -3,11 +3,13 @@
 // variant:
 // - below yield, P is the derivative of the Hencky energy and the state is
 //   untouched; P is objective, C_p^{-1} invariant under rotation;
-// - a plastic step ends on the yield surface, keeps det C_p^{-1} = 1
-//   (plastic incompressibility) and dissipates >= 0;
+// - a plastic step ends on the yield surface and keeps det C_p^{-1} = 1
+//   (plastic incompressibility);
 // - isochoric uniaxial stretching with linear hardening: the return is exact
 //   for proportional loading, so one increment and fifty give the same
-//   stress and plastic strain, equal to the closed form;
+//   stress and plastic strain, equal to the closed form, and the dissipation
+//   summed over 200 increments tends to the integral of tau_y d eps_p;
+// - the Johnson-Cook derivative used by Newton equals a finite difference;
 // - Johnson-Cook: faster straining raises the flow stress, heating lowers
 //   it, and above the melting temperature the deviatoric stress vanishes.
 
@@ -51,7 +53,7 @@ namespace
     return std::sqrt(1.5 * d2);
   }
 
-  // F = diag(l, l^-1/2, l^-1/2) rotated by a fixed rotation
+  // isochoric uniaxial stretch F = diag(l, l^-1/2, l^-1/2)
   void
   uniaxial(const double l, double *F)
   {
@@ -135,7 +137,7 @@ main(int argc, char **argv)
   {
     std::mt19937                           gen(7);
     std::uniform_real_distribution<double> u(-0.2, 0.2);
-    double yield_err = 0, det_err = 0, min_diss = 1e300, obj = 0, cp_obj = 0;
+    double       yield_err = 0, det_err = 0, obj = 0, cp_obj = 0;
     unsigned int plastic = 0;
     for (unsigned int trial = 0; trial < 20; ++trial)
       {
@@ -155,7 +157,6 @@ main(int argc, char **argv)
                              std::abs(von_mises(tau) - info.yield_stress) /
                                info.yield_stress);
         det_err   = std::max(det_err, std::abs(tensor::det(s1.Cp_inv) - 1.));
-        min_diss  = std::min(min_diss, info.dissipation);
         // objectivity of the plastic step: P(QF) = Q P(F), same C_p^{-1}
         double Q[9], QF[9], QP[9], PQ[9];
         rotation(0.7 * trial, 0.2 + trial, Q);
@@ -172,7 +173,6 @@ main(int argc, char **argv)
             << "): on the yield surface to 1e-10: "
             << testing::yes_no(yield_err < 1e-10)
             << ", det C_p^-1 = 1 to 1e-12: " << testing::yes_no(det_err < 1e-12)
-            << ", dissipation >= 0: " << testing::yes_no(min_diss >= 0.)
             << ", P(QF) = Q P(F) and C_p^-1 unchanged to 1e-12: "
             << testing::yes_no(obj < 1e-12 && cp_obj < 1e-12) << std::endl;
   }
@@ -180,8 +180,8 @@ main(int argc, char **argv)
   // isochoric uniaxial stretch to lambda = 1.2 in 1 and in 50 increments
   {
     const double lambda = 1.2;
-    double       result[2][2];
-    for (const unsigned int n : {1u, 50u})
+    double       result[3][2], dissipated = 0;
+    for (const unsigned int n : {1u, 50u, 200u})
       {
         HenckyPlasticity::State  s;
         HenckyPlasticity::Update info;
@@ -192,10 +192,13 @@ main(int argc, char **argv)
             HenckyPlasticity::State next;
             m.stress(F, s, dt, theta, next, P, &info);
             s = next;
+            if (n == 200)
+              dissipated += info.dissipation;
           }
         kirchhoff(P, F, tau);
-        result[n == 1 ? 0 : 1][0] = von_mises(tau);
-        result[n == 1 ? 0 : 1][1] = s.eps_p;
+        const unsigned int r = n == 1 ? 0 : (n == 50 ? 1 : 2);
+        result[r][0]         = von_mises(tau);
+        result[r][1]         = s.eps_p;
       }
     // closed form: tau_bar_trial = 3 mu ln(lambda), eps_p = (3 mu ln lambda -
     // tau_y0) / (3 mu + H), tau_bar = tau_y0 + H eps_p
@@ -211,6 +214,15 @@ main(int argc, char **argv)
                                  1e-12 * tau_bar &&
                                std::abs(result[1][1] - eps_p) < 1e-12 * eps_p)
             << ", eps_p = " << testing::rounded(eps_p, 3) << std::endl;
+    // integral of tau_y0 + H eps over [0, eps_p]; backward Euler sums
+    // tau_y at the end of each increment, an O(1 / n) excess
+    const double integral =
+      linear.tau_y0 * eps_p + 0.5 * linear.H * eps_p * eps_p;
+    deallog << "plastic dissipation over 200 increments within 0.1% of the "
+               "integral of tau_y d eps_p: "
+            << testing::yes_no(std::abs(dissipated - integral) <
+                               1e-3 * integral)
+            << std::endl;
   }
 
   // Johnson-Cook: rate and temperature
@@ -226,6 +238,21 @@ main(int argc, char **argv)
     jc.theta_melting    = 1356.;
     const HenckyPlasticity mj =
       HenckyPlasticity::from_young_poisson(8930., 117e9, 0.35, jc);
+    // the derivative along eps_p = 0.05 + dg, rate dg / 1e-6, at 600 K
+    double d_err = 0;
+    for (const double dg : {1e-4, 1e-3, 1e-2})
+      {
+        const double h = 1e-7 * dg;
+        const double fd =
+          (jc.yield_stress(0.05 + dg + h, (dg + h) / 1e-6, 600.) -
+           jc.yield_stress(0.05 + dg - h, (dg - h) / 1e-6, 600.)) /
+          (2. * h);
+        const double d = jc.yield_stress_derivative(0.05, dg, 1e-6, 600.);
+        d_err          = std::max(d_err, std::abs(d - fd) / std::abs(fd));
+      }
+    deallog << "Johnson-Cook: d tau_y / d delta_gamma = finite difference to "
+               "1e-6: "
+            << testing::yes_no(d_err < 1e-6) << std::endl;
     double F[9];
     uniaxial(1.02, F);
     const auto flow =

@@ -123,6 +123,20 @@ namespace alesph
     }
   } // namespace
 
+  std::array<unsigned int, 2>
+  RunParameters::taylor_bar_particles(const std::string &resolution)
+  {
+    // about equal radial and axial spacing, R / n_r = L / (n_a - 1) with
+    // L / R = 10.125
+    if (resolution == "M1")
+      return {{5, 51}};
+    if (resolution == "M2")
+      return {{7, 71}};
+    if (resolution == "M3")
+      return {{9, 91}};
+    throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+  }
+
   std::array<unsigned int, 3>
   RunParameters::column_particles(const std::string &resolution)
   {
@@ -146,7 +160,9 @@ namespace alesph
                       "twisting_column",
                       Patterns::Anything(),
                       "twisting_column (paper §11.4) | rotating_column "
-                      "(§11.3) | translation_patch (§11.1) | manufactured "
+                      "(§11.3) | translation_patch (§11.1) | taylor_bar "
+                      "(§11.5, quarter copper bar hitting a rigid wall; "
+                      "Resolution M1-M3, Impact velocity) | manufactured "
                       "(§11.2, unit cube, lattice from E - Box/Particles per "
                       "direction) | box (generic "
                       "box, subsection E) | cylinder (generic cylinder, "
@@ -160,6 +176,10 @@ namespace alesph
                       "105",
                       Patterns::Double(),
                       "Omega_0 of the column scenes [rad/s].");
+    prm.declare_entry("Impact velocity",
+                      "227",
+                      Patterns::Double(),
+                      "V_0 of the Taylor bar [m/s], > 0.");
     prm.declare_entry(
       "Manufactured boundary",
       "dummy_particles",
@@ -179,7 +199,10 @@ namespace alesph
                       "Constitutive model: neo_hookean (paper (85), "
                       "isothermal) | mie_gruneisen (thermo-elastic (81)-(84): "
                       "entropy, temperature and heat conduction are "
-                      "modelled).");
+                      "modelled) | hencky_plasticity (Hencky von Mises "
+                      "elasto-plasticity of §5 with the Johnson-Cook yield "
+                      "stress (24), isothermal at the reference temperature; "
+                      "total Lagrangian only).");
     prm.declare_entry("Density",
                       "1100",
                       Patterns::Double(),
@@ -215,6 +238,42 @@ namespace alesph
                       "1",
                       Patterns::Double(),
                       "Exponent q of (84) [-], in [0, 1].");
+    prm.declare_entry("Yield stress",
+                      "0.4e9",
+                      Patterns::Double(),
+                      "Initial yield stress tau_y^0 of (24) [Pa], > 0 "
+                      "(hencky_plasticity).");
+    prm.declare_entry("Hardening modulus",
+                      "0.1e9",
+                      Patterns::Double(),
+                      "H of (24) [Pa], >= 0 (hencky_plasticity).");
+    prm.declare_entry("Hardening exponent",
+                      "1",
+                      Patterns::Double(),
+                      "N of (24) [-], > 0; N = 1 with C = 0 is the linear "
+                      "hardening law (26).");
+    prm.declare_entry("Strain rate coefficient",
+                      "0",
+                      Patterns::Double(),
+                      "C of (24) [-], >= 0.");
+    prm.declare_entry("Reference strain rate",
+                      "1",
+                      Patterns::Double(),
+                      "epsilon_0 rate of (24) [1/s], > 0.");
+    prm.declare_entry("Softening exponent",
+                      "1",
+                      Patterns::Double(),
+                      "M of (24) [-], > 0.");
+    prm.declare_entry("Transition temperature",
+                      "293.15",
+                      Patterns::Double(),
+                      "theta_transition of (25) [K]: no thermal softening at "
+                      "or below it.");
+    prm.declare_entry("Melting temperature",
+                      "1356",
+                      Patterns::Double(),
+                      "theta_melting of (25) [K], > the transition "
+                      "temperature.");
     prm.leave_subsection();
 
     prm.enter_subsection("C - Discretisation");
@@ -369,8 +428,8 @@ namespace alesph
                       Patterns::Double(),
                       "Stop when the total energy, net of the external work "
                       "where that is tracked (monitor external_work), exceeds "
-                      "its initial value by this fraction of the largest of "
-                      "E(0), the work put in and E [-], > 0.");
+                      "its initial value by this fraction of the larger of "
+                      "E(0) and the work put in [-], > 0.");
     prm.leave_subsection();
 
     prm.enter_subsection("I - ALE motion");
@@ -407,6 +466,7 @@ namespace alesph
     scene                 = prm.get("Scene");
     resolution            = prm.get("Resolution");
     omega0                = prm.get_double("Angular velocity");
+    impact_velocity       = prm.get_double("Impact velocity");
     manufactured_boundary = prm.get("Manufactured boundary");
     prm.leave_subsection();
     require_one_of("A - Scene/Manufactured boundary",
@@ -417,27 +477,62 @@ namespace alesph
                    {"twisting_column",
                     "rotating_column",
                     "translation_patch",
+                    "taylor_bar",
                     "manufactured",
                     "box",
                     "cylinder"});
+    if (scene == "taylor_bar")
+      {
+        taylor_bar_particles(resolution); // validates
+        require_positive("A - Scene/Impact velocity", impact_velocity);
+      }
     if (scene == "twisting_column" || scene == "rotating_column" ||
         scene == "translation_patch")
       column_particles(resolution); // validates
 
     prm.enter_subsection("B - Material");
-    material      = prm.get("Model");
-    density       = prm.get_double("Density");
-    young         = prm.get_double("Young's modulus");
-    poisson       = prm.get_double("Poisson's ratio");
-    conductivity  = prm.get_double("Thermal conductivity");
-    specific_heat = prm.get_double("Specific heat");
-    expansion     = prm.get_double("Thermal expansion");
-    theta_R       = prm.get_double("Reference temperature");
-    mg_q          = prm.get_double("Mie-Gruneisen q");
+    material               = prm.get("Model");
+    density                = prm.get_double("Density");
+    young                  = prm.get_double("Young's modulus");
+    poisson                = prm.get_double("Poisson's ratio");
+    conductivity           = prm.get_double("Thermal conductivity");
+    specific_heat          = prm.get_double("Specific heat");
+    expansion              = prm.get_double("Thermal expansion");
+    theta_R                = prm.get_double("Reference temperature");
+    mg_q                   = prm.get_double("Mie-Gruneisen q");
+    yield_stress           = prm.get_double("Yield stress");
+    hardening_modulus      = prm.get_double("Hardening modulus");
+    hardening_exponent     = prm.get_double("Hardening exponent");
+    rate_coefficient       = prm.get_double("Strain rate coefficient");
+    reference_rate         = prm.get_double("Reference strain rate");
+    softening_exponent     = prm.get_double("Softening exponent");
+    transition_temperature = prm.get_double("Transition temperature");
+    melting_temperature    = prm.get_double("Melting temperature");
     prm.leave_subsection();
     require_one_of("B - Material/Model",
                    material,
-                   {"neo_hookean", "mie_gruneisen"});
+                   {"neo_hookean", "mie_gruneisen", "hencky_plasticity"});
+    if (material == "hencky_plasticity")
+      {
+        require_positive("B - Material/Yield stress", yield_stress);
+        if (!(hardening_modulus >= 0.))
+          throw InputError("B - Material/Hardening modulus",
+                           std::to_string(hardening_modulus),
+                           "a number >= 0");
+        require_positive("B - Material/Hardening exponent", hardening_exponent);
+        if (!(rate_coefficient >= 0.))
+          throw InputError("B - Material/Strain rate coefficient",
+                           std::to_string(rate_coefficient),
+                           "a number >= 0");
+        require_positive("B - Material/Reference strain rate", reference_rate);
+        require_positive("B - Material/Softening exponent", softening_exponent);
+        if (!(melting_temperature > transition_temperature))
+          throw InputError("B - Material/Melting temperature",
+                           std::to_string(melting_temperature),
+                           "a temperature above B - Material/Transition "
+                           "temperature (" +
+                             std::to_string(transition_temperature) + " K)");
+      }
     if (material == "mie_gruneisen")
       {
         if (!(conductivity >= 0.))
@@ -475,6 +570,12 @@ namespace alesph
       "C - Discretisation/Formulation",
       formulation,
       {"total_lagrangian", "ale", "ale_without_J", "ale_without_F_J"});
+    if (is_plastic() && is_ale())
+      throw InputError("C - Discretisation/Formulation",
+                       formulation,
+                       "total_lagrangian with B - Material/Model = "
+                       "hencky_plasticity (the ALE convection (74) of the "
+                       "plastic variables is not built yet)");
     require_one_of("C - Discretisation/Kernel",
                    kernel,
                    {"wendland_c2", "cubic_spline"});
@@ -607,10 +708,24 @@ namespace alesph
           prm.leave_subsection();
         // deal.II's message ends "... does not match the given pattern
         // <[description]>": name what is allowed from it
-        const std::string text  = e.what();
-        const auto        begin = text.find("pattern <");
-        const auto        end =
-          begin == std::string::npos ? begin : text.find('>', begin);
+        const std::string text = e.what();
+        // the description may nest <...> (List of <[Integer ...]> ...):
+        // its end is the '>' that closes the '<' after "pattern"
+        const auto  begin = text.find("pattern <");
+        std::size_t end   = std::string::npos;
+        if (begin != std::string::npos)
+          {
+            for (std::size_t i = begin + 9, depth = 1; i < text.size(); ++i)
+              {
+                if (text[i] == '<')
+                  ++depth;
+                else if (text[i] == '>' && --depth == 0)
+                  {
+                    end = i;
+                    break;
+                  }
+              }
+          }
         std::string allowed =
           "a value matching the parameter's pattern (see --print-parameters)";
         if (end != std::string::npos && end > begin + 9)

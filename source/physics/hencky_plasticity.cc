@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace alesph
 {
@@ -142,6 +143,8 @@ namespace alesph
         updated = old;
         return J;
       }
+    // a step of zero length (the set-up's evaluation at t = 0) has no rate
+    const double step = dt > 0. ? dt : std::numeric_limits<double>::infinity();
     // trial state: principal logarithmic elastic stretches of b_e
     const auto pairs =
       dealii::eigenvectors(elastic_left_cauchy_green(F, old.Cp_inv),
@@ -178,20 +181,20 @@ namespace alesph
               {
                 const double r =
                   tau_bar_trial - 3. * mu * dg -
-                  hd.yield_stress(old.eps_p + dg, dg / dt, theta);
+                  hd.yield_stress(old.eps_p + dg, dg / step, theta);
                 if (std::abs(r) <= 1e-13 * tau_bar_trial)
                   break;
                 (r > 0. ? lo : hi) = dg;
                 const double drdg =
                   -3. * mu -
-                  hd.yield_stress_derivative(old.eps_p, dg, dt, theta);
+                  hd.yield_stress_derivative(old.eps_p, dg, step, theta);
                 double next = dg - r / drdg;
                 if (!(next > lo && next <= hi)) // safeguard: bisect
                   next = 0.5 * (lo + hi);
                 dg = next;
               }
           }
-        ty = hd.yield_stress(old.eps_p + dg, dg / dt, theta);
+        ty = hd.yield_stress(old.eps_p + dg, dg / step, theta);
         // radial return: tau' scales by (1 - 3 mu dg / tau_bar_trial), the
         // principal logarithmic strains by the same flow direction
         const double scale = 1. - 3. * mu * dg / tau_bar_trial;

@@ -267,6 +267,29 @@ namespace alesph
         s.probes.push_back(
           probe("tip", Point<3>(0.5, 6., 0.5), Point<3>(0, 0, 0), 1));
       }
+    else if (prm.scene == "taylor_bar")
+      {
+        // §11.5, Table 5: copper bar, L = 32.4 mm, r = 3.2 mm, hitting a
+        // rigid frictionless wall at z = 0 with V_0 = 227 m/s; a quarter
+        // (x, y >= 0) with rollers on the symmetry planes and on the wall
+        // face (v_z = 0 there from t = 0: the impact).
+        const double R = 3.2e-3, L = 32.4e-3;
+        const auto   n = RunParameters::taylor_bar_particles(prm.resolution);
+        s.lattice      = Lattice::cylinder(R, L, n[0], n[1], true);
+        s.faces.assign(5, FaceCondition());
+        s.faces[1].type    = FaceCondition::Type::roller; // the wall
+        s.faces[3].type    = FaceCondition::Type::roller; // symmetry x = 0
+        s.faces[4].type    = FaceCondition::Type::roller; // symmetry y = 0
+        const double V0    = prm.impact_velocity;
+        s.initial_velocity = [V0](const Point<3> &) {
+          return Tensor<1, 3>({0., 0., -V0});
+        };
+        // the foot's radius is R + u_x(foot), the length L + u_z(top)
+        s.probes.push_back(
+          probe("top", Point<3>(0, 0, L), Point<3>(0, 0, 0), 2));
+        s.probes.push_back(
+          probe("foot", Point<3>(R, 0, 0), Point<3>(0, 0, 0), 2));
+      }
     else if (prm.scene == "manufactured")
       {
         // §11.2, Table 2: unit cube, exact Dirichlet data for v, F (and
@@ -283,19 +306,19 @@ namespace alesph
                                  prm.box_particles.data());
         if (dummies)
           {
-            const double       dx = s.lattice.dx;
-            const unsigned int k =
-              static_cast<unsigned int>(std::ceil(4. * prm.h_over_dx - 1e-9));
+            const double dx = s.lattice.dx;
+            // two supports (4 h, h = h/dx times the largest spacing dx)
+            // in every direction, at that direction's own spacing
             unsigned int n[3];
-            for (unsigned int i = 0; i < 3; ++i)
-              n[i] = prm.box_particles[i] + 2 * k;
-            // same spacing per direction as the cube's own lattice
-            Point<3> lo, hi;
+            Point<3>     lo, hi;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                const double dxi = 1. / (prm.box_particles[i] - 1);
-                lo[i]            = -(k * dxi);
-                hi[i]            = 1. + k * dxi;
+                const double       dxi = 1. / (prm.box_particles[i] - 1);
+                const unsigned int k   = static_cast<unsigned int>(
+                  std::ceil(4. * prm.h_over_dx * dx / dxi - 1e-9));
+                n[i]  = prm.box_particles[i] + 2 * k;
+                lo[i] = -(k * dxi);
+                hi[i] = 1. + k * dxi;
               }
             s.lattice      = Lattice::box(lo, hi, n);
             s.lattice.dx   = dx;

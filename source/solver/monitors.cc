@@ -23,7 +23,7 @@ namespace alesph
         std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
     std::fprintf(file,
                  ", accumulated_numerical_dissipation, ballistic_energy, "
-                 "external_work");
+                 "external_work, plastic_dissipation");
     if (with_errors)
       std::fprintf(
         file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
@@ -59,10 +59,11 @@ namespace alesph
     for (const double p : m.probes)
       std::fprintf(file, ", %.16e", p);
     std::fprintf(file,
-                 ", %.16e, %.16e, %.16e",
+                 ", %.16e, %.16e, %.16e, %.16e",
                  m.accumulated_numerical_dissipation,
                  m.ballistic_energy,
-                 m.external_work);
+                 m.external_work,
+                 m.plastic_dissipation);
     for (const double e : m.errors)
       std::fprintf(file, ", %.16e", e);
     std::fprintf(file, "\n");

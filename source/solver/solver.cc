@@ -158,11 +158,28 @@ namespace alesph
                                                      prm.mg_q);
     form.ale         = prm.is_ale();
     form.thermal     = prm.is_thermal();
-    form.variant     = prm.formulation == "ale_without_J" ?
-                         Formulation::Variant::without_J :
-                         (prm.formulation == "ale_without_F_J" ?
-                            Formulation::Variant::without_F_J :
-                            Formulation::Variant::complete);
+    form.plastic     = prm.is_plastic();
+    if (form.plastic)
+      {
+        JohnsonCook jc;
+        jc.tau_y0           = prm.yield_stress;
+        jc.H                = prm.hardening_modulus;
+        jc.N                = prm.hardening_exponent;
+        jc.C                = prm.rate_coefficient;
+        jc.rate0            = prm.reference_rate;
+        jc.M                = prm.softening_exponent;
+        jc.theta_transition = prm.transition_temperature;
+        jc.theta_melting    = prm.melting_temperature;
+        plastic_material    = HenckyPlasticity::from_young_poisson(prm.density,
+                                                                prm.young,
+                                                                prm.poisson,
+                                                                jc);
+      }
+    form.variant = prm.formulation == "ale_without_J" ?
+                     Formulation::Variant::without_J :
+                     (prm.formulation == "ale_without_F_J" ?
+                        Formulation::Variant::without_F_J :
+                        Formulation::Variant::complete);
 
     the_scene = make_scene(prm);
     if (prm.projection && the_scene.has_essential_conditions())
@@ -180,6 +197,10 @@ namespace alesph
         if (f.prescribed_temperature && form.thermal)
           thermal_input = true;
       if (the_scene.dirichlet_temperature && form.thermal)
+        thermal_input = true;
+      // prescribed strains (dirichlet_deformation) change the stored energy
+      // by what W_ext does not count
+      if (the_scene.dirichlet_deformation)
         thermal_input = true;
       if (!the_scene.has_prescribed_velocity() && !the_scene.body_force &&
           !thermal_input)
@@ -312,6 +333,12 @@ namespace alesph
         deta.assign(n, 0.);
         grad_theta.assign(3 * n, 0.);
       }
+    if (form.plastic)
+      {
+        plastic_state.assign(n, HenckyPlasticity::State());
+        plastic_state0 = plastic_trial = plastic_state;
+        plastic_step_dissipation.assign(n, 0.);
+      }
 
     double *s = nv.begin();
     for (unsigned int a = 0; a < n; ++a)
@@ -349,7 +376,7 @@ namespace alesph
     t = 0;
     dispatch_derived();
 
-    // probes: the particle nearest to each probe point
+    // probes: the body's particle nearest to each probe point
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     probe_local.assign(the_scene.probes.size(), -1);
     probe_twist.assign(the_scene.probes.size(), 0.);
@@ -363,7 +390,7 @@ namespace alesph
           {
             const double *chi = &pair_graph.chi[3 * a];
             const double  d   = Point<3>(chi[0], chi[1], chi[2]).distance(pt);
-            if (d < best)
+            if (d < best && !is_dummy[a])
               {
                 best = d;
                 arg  = a;
@@ -455,18 +482,34 @@ namespace alesph
     // v . (m dv_D/dt - F) at the driven nodes, F = T + Omega f the force of
     // this stage, m = rho Omega (total Lagrangian); dv_D/dt by a central
     // difference of the prescribed data
-    const double *s     = nv.begin();
-    const double  eps   = 1e-7 * std::max(prm.end_time, 1e-300);
-    double        power = stage_body_power;
+    // (one-sided, second order, before t = eps: the data need not exist
+    // for t < 0)
+    const double *s       = nv.begin();
+    const double  eps     = 1e-7 * std::max(prm.end_time, 1e-300);
+    const bool    central = t >= eps;
+    double        power   = stage_body_power;
     for (const unsigned int a : driven_nodes)
       {
         const double *v     = s + stride * a;
-        double        vp[3] = {v[0], v[1], v[2]}, vm[3] = {v[0], v[1], v[2]};
-        prescribed_velocity(a, t + eps, vp);
-        prescribed_velocity(a, t - eps, vm);
+        double        v1[3] = {v[0], v[1], v[2]}, v2[3] = {v[0], v[1], v[2]};
+        double        dvdt[3];
+        if (central)
+          {
+            prescribed_velocity(a, t + eps, v1);
+            prescribed_velocity(a, t - eps, v2);
+            for (unsigned int i = 0; i < 3; ++i)
+              dvdt[i] = (v1[i] - v2[i]) / (2. * eps);
+          }
+        else
+          {
+            prescribed_velocity(a, t + eps, v1);
+            prescribed_velocity(a, t + 2. * eps, v2);
+            for (unsigned int i = 0; i < 3; ++i)
+              dvdt[i] = (-3. * v[i] + 4. * v1[i] - v2[i]) / (2. * eps);
+          }
         const double m = material.rho * pair_graph.volume[a];
         for (unsigned int i = 0; i < 3; ++i)
-          power += v[i] * (m * (vp[i] - vm[i]) / (2. * eps) - force[3 * a + i]);
+          power += v[i] * (m * dvdt[i] - force[3 * a + i]);
       }
     return power;
   }
@@ -786,7 +829,7 @@ namespace alesph
             // for muParser motions)
             if (const std::uint32_t mask = pair_graph.faces[a])
               {
-                const double * chi = &pair_graph.chi[3 * a];
+                const double  *chi = &pair_graph.chi[3 * a];
                 const Point<3> X(chi[0], chi[1], chi[2]);
                 for (unsigned int f = 0; f < the_scene.lattice.n_faces; ++f)
                   if (mask & (1u << f))
@@ -862,6 +905,20 @@ namespace alesph
             node[theta_offset] = theta;
             node[eta_offset]   = eta_X;
           }
+        else if (form.plastic)
+          {
+            // return mapping (73) from the state at t^n over the stage's
+            // time since t^n, at the reference temperature (isothermal)
+            HenckyPlasticity::Update info;
+            J[a]                        = plastic_material.stress(&F[9 * a],
+                                           plastic_state[a],
+                                           plastic_stage_dt,
+                                           prm.theta_R,
+                                           plastic_trial[a],
+                                           P,
+                                           &info);
+            plastic_step_dissipation[a] = info.dissipation;
+          }
         else
           J[a] = material.stress(&F[9 * a], P);
         if constexpr (ALE)
@@ -933,8 +990,13 @@ namespace alesph
           v_n[3 * a + i] = s[stride * a + i];
         }
     dissipation_accumulated0 = dissipation_accumulated;
-    external_work0           = external_work;
-    max_external_work0       = max_external_work;
+    if (form.plastic)
+      {
+        plastic_state0                   = plastic_state;
+        plastic_dissipation_accumulated0 = plastic_dissipation_accumulated;
+      }
+    external_work0     = external_work;
+    max_external_work0 = max_external_work;
 
     // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
     // and the prescribed W of stage s at t^n + c_s dt.
@@ -954,7 +1016,8 @@ namespace alesph
         {
           TimerOutput::Scope scope(computing_timer, "update");
           dispatch_update(stage, dt);
-          t = t_start + SspRk3::c[stage] * dt;
+          t                = t_start + SspRk3::c[stage] * dt;
+          plastic_stage_dt = SspRk3::c[stage] * dt;
           dispatch_derived();
         }
         if (stage == 0)
@@ -969,6 +1032,16 @@ namespace alesph
     t = t_start + dt;
     ++step_number;
     dt_last = dt;
+    if (form.plastic)
+      {
+        // the last stage's return mapping (at t^n + dt) is the step's (73)
+        plastic_state = plastic_trial;
+        double d      = 0.;
+        for (unsigned int a = 0; a < n; ++a)
+          if (!is_dummy[a])
+            d += pair_graph.volume[a] * plastic_step_dissipation[a];
+        plastic_dissipation_accumulated += Utilities::MPI::sum(d, comm);
+      }
     if (prm.projection && form.ale)
       project_momenta(initial_linear_momentum, initial_angular_momentum);
 
@@ -1017,8 +1090,14 @@ namespace alesph
     dispatch_derived();
     --step_number;
     dissipation_accumulated = dissipation_accumulated0;
-    external_work           = external_work0;
-    max_external_work       = max_external_work0;
+    if (form.plastic)
+      {
+        plastic_state                   = plastic_state0;
+        plastic_dissipation_accumulated = plastic_dissipation_accumulated0;
+        plastic_stage_dt                = 0.;
+      }
+    external_work     = external_work0;
+    max_external_work = max_external_work0;
   }
 
   void
@@ -1226,11 +1305,10 @@ namespace alesph
       {
         // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
         // the time discretisation error; the tolerance is relative to the
-        // largest of E(0), the work put in so far and E itself
+        // larger of E(0) and the work put in so far
         const Monitors m     = compute_monitors();
         const double   work  = external_work;
-        const double   scale = std::max(
-          {initial_energy, max_external_work, std::abs(m.total_energy)});
+        const double   scale = std::max(initial_energy, max_external_work);
         if (scale > 0. && !(m.total_energy - work - initial_energy <=
                             prm.energy_tolerance * scale))
           {
@@ -1341,7 +1419,10 @@ namespace alesph
             sums[8] += w * eta[a];
           }
         else
-          sums[1] += w * Jp * material.energy(&F[9 * a]);
+          sums[1] += w * Jp *
+                     (form.plastic ?
+                        plastic_material.energy(&F[9 * a], plastic_state[a]) :
+                        material.energy(&F[9 * a]));
         double c[3];
         tensor::cross(x, pa, c);
         for (unsigned int i = 0; i < 3; ++i)
@@ -1380,6 +1461,7 @@ namespace alesph
       (form.thermal ? thermal_material.theta_R * sums[8] : 0.);
     m.numerical_dissipation             = dissipation_rate;
     m.accumulated_numerical_dissipation = dissipation_accumulated;
+    m.plastic_dissipation               = plastic_dissipation_accumulated;
     m.external_work = energy_accounting == EnergyAccounting::unchecked ?
                         std::numeric_limits<double>::quiet_NaN() :
                         external_work;
@@ -1429,6 +1511,8 @@ namespace alesph
                                       "particle_id"};
     if (form.thermal)
       names.push_back("temperature");
+    if (form.plastic)
+      names.push_back("plastic_strain");
     const bool dummies = static_cast<bool>(the_scene.dummy_region);
     if (dummies)
       names.push_back("dummy");
@@ -1496,6 +1580,8 @@ namespace alesph
         unsigned int row = 10;
         if (form.thermal)
           patch.data(row++, 0) = s[stride * a + theta_offset];
+        if (form.plastic)
+          patch.data(row++, 0) = plastic_state[a].eps_p;
         if (dummies)
           patch.data(row++, 0) = is_dummy[a];
         if (form.ale)

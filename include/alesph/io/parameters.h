@@ -35,6 +35,8 @@ namespace alesph
     std::string scene      = "twisting_column";
     std::string resolution = "M1";
     double      omega0     = 105.;
+    /** Taylor bar: speed at which the bar hits the wall [m/s]. */
+    double impact_velocity = 227.;
     /** manufactured scene: where its Dirichlet data live, dummy_particles
      * (a band of exterior particles) | face_particles (one-sided). */
     std::string manufactured_boundary = "dummy_particles";
@@ -49,6 +51,15 @@ namespace alesph
     double      expansion     = 2.223e-4;
     double      theta_R       = 293.15;
     double      mg_q          = 1.;
+    // Hencky von Mises plasticity, Johnson-Cook hardening (24)-(26)
+    double yield_stress           = 0.4e9;
+    double hardening_modulus      = 0.1e9;
+    double hardening_exponent     = 1.;
+    double rate_coefficient       = 0.;
+    double reference_rate         = 1.;
+    double softening_exponent     = 1.;
+    double transition_temperature = 293.15;
+    double melting_temperature    = 1356.;
 
     // C - Discretisation
     std::string formulation         = "total_lagrangian";
@@ -102,6 +113,12 @@ namespace alesph
     {
       return formulation != "total_lagrangian";
     }
+    /** Hencky von Mises elasto-plasticity (isothermal). */
+    bool
+    is_plastic() const
+    {
+      return material == "hencky_plasticity";
+    }
     /** Thermal effects (entropy, temperature, conduction) are modelled. */
     bool
     is_thermal() const
@@ -119,6 +136,10 @@ namespace alesph
     /** The column resolutions M1/M2/M3 of §11.3-11.4 as particles per axis. */
     static std::array<unsigned int, 3>
     column_particles(const std::string &resolution);
+    /** Radial rings and axial layers of the quarter Taylor bar (§11.5) at
+     * M1 | M2 | M3 (close to the paper's 1560 / 3744 / 7280 particles). */
+    static std::array<unsigned int, 2>
+    taylor_bar_particles(const std::string &resolution);
   };
 
   /**

@@ -107,7 +107,8 @@ namespace alesph
      * (dirichlet_velocity, dirichlet_deformation, dirichlet_temperature) at
      * every stage, so that the body's particles next to a Dirichlet face
      * have complete, interior-like neighbourhoods instead of one-sided ones.
-     * They are left out of every monitor (energies, momenta, errors) and are
+     * They are left out of the energies, momenta, errors and probes (the
+     * numerical dissipation includes the pairs they take part in) and are
      * written to the output with dummy = 1.
      */
     std::function<bool(const dealii::Point<3> &)> dummy_region;

@@ -25,7 +25,10 @@ namespace alesph
     /** Work done on the body since t = 0 by the prescribed velocities
      * (support reactions) and body forces [J]; NaN where it is not tracked
      * (ALE, prescribed temperatures, entropy sources, dummy particles). */
-    double external_work       = 0;
+    double external_work = 0;
+    /** Accumulated plastic dissipation sum_a Omega_a tau_bar Delta gamma
+     * [J] (0 for elastic models). */
+    double plastic_dissipation = 0;
     double linear_momentum[3]  = {0, 0, 0};
     double angular_momentum[3] = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */

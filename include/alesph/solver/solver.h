@@ -7,6 +7,7 @@
 #include <alesph/discretisation/pair_graph.h>
 #include <alesph/io/parameters.h>
 #include <alesph/operators/tl_pair_loops.h>
+#include <alesph/physics/hencky_plasticity.h>
 #include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/scenes/scene.h>
@@ -37,6 +38,8 @@ namespace alesph
     } variant = Variant::complete;
     /** Entropy, temperature and heat conduction (Mie-Gruneisen). */
     bool thermal = false;
+    /** Hencky von Mises plasticity: C_p^{-1} and eps_p per particle. */
+    bool plastic = false;
   };
 
   /**
@@ -251,12 +254,22 @@ namespace alesph
     dealii::ConditionalOStream pout;
     dealii::TimerOutput        computing_timer;
 
-    Scene         the_scene;
-    PairGraph     pair_graph;
-    Formulation   form;
-    NeoHookean    material;
-    MieGruneisen  thermal_material;
-    Stabilisation stabilisation;
+    Scene            the_scene;
+    PairGraph        pair_graph;
+    Formulation      form;
+    NeoHookean       material;
+    MieGruneisen     thermal_material;
+    HenckyPlasticity plastic_material;
+    Stabilisation    stabilisation;
+    /** Plastic state at t^n (and at the start of the step, for restores),
+     * the state a stage's return mapping produced, its dissipation per unit
+     * volume, and the stage's time since t^n (the return mapping's step). */
+    std::vector<HenckyPlasticity::State> plastic_state, plastic_state0,
+      plastic_trial;
+    std::vector<double> plastic_step_dissipation;
+    double              plastic_stage_dt                 = 0;
+    double              plastic_dissipation_accumulated  = 0;
+    double              plastic_dissipation_accumulated0 = 0;
     /** How the energy-growth check sees the body: closed (E <= E(0)),
      * work_tracked (E - W_ext <= E(0), W_ext the external work of the
      * prescribed velocities and body forces), or unchecked. */
