@@ -56,3 +56,18 @@ ax.legend(fontsize=8)
 ax.set_title(f"Taylor bar {name}: energy transfer (Fig. 19a)")
 fig.tight_layout()
 fig.savefig(os.path.join(out, "taylor_bar_energy.png"), dpi=120)
+
+# the time step: the spatial CFL bound follows the particles that clump at
+# the wall in the total Lagrangian form (the paper's motivation for ALE)
+fig, ax = plt.subplots(figsize=(6.5, 4.5))
+for path in runs:
+    name = os.path.basename(path)[len("taylor_bar_"):-4]
+    r = list(csv.DictReader(open(path), skipinitialspace=True))[1:]
+    ax.semilogy([float(x["time"]) * 1e6 for x in r], [float(x["dt"]) for x in r], label=f"TL {name}")
+ax.set_xlabel("time [us]")
+ax.set_ylabel("time step [s]")
+ax.grid(alpha=0.3, which="both")
+ax.legend(fontsize=8)
+ax.set_title("Taylor bar: time step (70), total Lagrangian")
+fig.tight_layout()
+fig.savefig(os.path.join(out, "taylor_bar_dt.png"), dpi=120)

@@ -5,7 +5,7 @@
 // discretisation-sized, without F_Psi and J_Psi the run breaks down.
 // The time step of every step of the complete run is the CFL bound (70)
 // with the referential wave speeds of (18), recomputed here from the state:
-// alpha min(h_chi sigma_min(F_Psi) / (c_p + |W|), h_x / (c_p + |F W|)).
+// alpha h_chi min_a sigma_min(F_Psi) / (c_p / sigma_min(F) + |W|).
 // A muParser motion that is not tangential on the faces is made tangential
 // on the boundary particles (Algorithm 1 step 9): their material points stay
 // on the faces.
@@ -25,57 +25,46 @@ namespace
     double error_v = 0, error_theta = 0, error_P = 0, min_rate = 1e300;
     bool   broke = false;
     // largest relative deviation of dt from the recomputed CFL bound, and
-    // the smallest ratio of the referential bound to alpha h_chi / c_p
+    // the smallest ratio of the solver's dt to alpha h_chi / c_p
     double dt_deviation = 0, min_referential_ratio = 1;
-    // steps checked, and those in which the referential bound binds
-    unsigned int checked = 0, referential_binds = 0;
   };
 
-  // alpha min(...) of (70), (18) from the solver's state; also returns the
-  // referential bound over alpha h_chi / c_p in @p ratio
+  // alpha h_chi / max_a c_a of (70) with (18), c_a = (c_p / sigma_min(F_a)
+  // + |W_a|) / sigma_min(F_Psi,a), from the solver's state; @p h_chi gets
+  // the smallest referential distance between neighbours
   double
-  cfl_bound(const Solver &solver,
-            const double  c_p,
-            double       &ratio,
-            bool         &referential_binds)
+  cfl_bound(const Solver &solver, const double c_p, double &h_chi)
   {
     const PairGraph &g     = solver.graph();
     const double     alpha = solver.parameters().cfl;
-    double           h_chi = 1e300, h_x = 1e300, c_rel = 0, factor = 1e300;
+    const auto       sigma_min = [](const double *A) {
+      Tensor<2, 3> T;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          T[i][j] = A[3 * i + j];
+      return std::sqrt(
+        eigenvalues(SymmetricTensor<2, 3>(transpose(T) * T))[2]);
+    };
+    double c_max = c_p;
+    h_chi        = 1e300;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
         for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
           {
             const unsigned int b  = g.col[k];
-            double             d2 = 0, e2 = 0;
+            double             d2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
-              {
-                d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
-                e2 +=
-                  std::pow(solver.position(b)[i] - solver.position(a)[i], 2);
-              }
+              d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
             h_chi = std::min(h_chi, std::sqrt(d2));
-            h_x   = std::min(h_x, std::sqrt(e2));
           }
         const Point<3> chi(g.chi[3 * a], g.chi[3 * a + 1], g.chi[3 * a + 2]);
         const Tensor<1, 3> W = solver.scene().ale_velocity(chi, solver.time());
-        const double      *F = solver.deformation_gradient(a);
-        Tensor<2, 3>       Fpsi;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            Fpsi[i][j] = solver.material_deformation_gradient(a)[3 * i + j];
-        const double sigma_min = std::sqrt(
-          eigenvalues(SymmetricTensor<2, 3>(transpose(Fpsi) * Fpsi))[2]);
-        factor = std::min(factor, sigma_min / (c_p + W.norm()));
-        Tensor<1, 3> FW;
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            FW[i] += F[3 * i + j] * W[j];
-        c_rel = std::max(c_rel, FW.norm());
+        const double c = (c_p / sigma_min(solver.deformation_gradient(a)) +
+                          W.norm()) /
+                         sigma_min(solver.material_deformation_gradient(a));
+        c_max = std::max(c_max, c);
       }
-    ratio             = factor * c_p;
-    referential_binds = h_chi * factor < h_x / (c_p + c_rel);
-    return alpha * std::min(h_chi * factor, h_x / (c_p + c_rel));
+    return alpha * h_chi / c_max;
   }
 
   Result
@@ -98,12 +87,10 @@ namespace
         double c_p = 0;
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
-            double ratio = 1;
-            bool   binds = false;
-            // at t = 0 (F_Psi = I, W = 0) the bound with c_p = 1 is alpha h,
-            // and dt = alpha h / c_p gives the solver's wave speed
-            const double bound =
-              cfl_bound(solver, c_p > 0 ? c_p : 1., ratio, binds);
+            // at t = 0 (F = F_Psi = I, W = 0) the bound with c_p = 1 is
+            // alpha h, and dt = alpha h / c_p gives the solver's wave speed
+            double       h_chi = 0;
+            const double bound = cfl_bound(solver, c_p > 0 ? c_p : 1., h_chi);
             const double dt = solver.step();
             if (c_p == 0)
               c_p = bound / dt;
@@ -112,9 +99,8 @@ namespace
                 r.dt_deviation =
                   std::max(r.dt_deviation, std::abs(dt - bound) / bound);
                 r.min_referential_ratio =
-                  std::min(r.min_referential_ratio, ratio);
-                ++r.checked;
-                r.referential_binds += binds;
+                  std::min(r.min_referential_ratio,
+                           dt * c_p / (solver.parameters().cfl * h_chi));
               }
             const Monitors m = solver.compute_monitors();
             r.error_v        = std::max(r.error_v, m.errors[0]);
@@ -184,9 +170,8 @@ main(int argc, char **argv)
   deallog << "complete ALE system: dt = the CFL bound of (70) with (18) at "
              "every step to 1e-12: "
           << testing::yes_no(complete.dt_deviation < 1e-12)
-          << ", the referential bound sets dt in more than half of the steps: "
-          << testing::yes_no(2 * complete.referential_binds > complete.checked)
-          << ", the referential speeds of (18) lower it by more than 5%: "
+          << ", the referential speeds of (18) make it more than 5% shorter "
+             "than alpha h / c_p: "
           << testing::yes_no(complete.min_referential_ratio < 0.95)
           << std::endl;
 

@@ -152,18 +152,39 @@ main(int argc, char **argv)
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
 
-  // instability: no upwinding and a time step above the stability limit
+  // instability, two ways: the reduced ALE system without F_Psi and J_Psi
+  // gains energy (the energy check stops it), and a column twisted at
+  // 600 rad/s without upwinding inverts particles (with the energy check
+  // switched off)
   for (const std::string tol : {"0.05", "1e30"})
     {
       fs::remove_all("unstable");
-      const Outcome r = run({"--set",
-                             "C - Discretisation/Stabilisation factor=0",
-                             "--set",
-                             "D - Time/CFL=1.5",
-                             "--set",
-                             "H - Stability/Energy growth tolerance=" + tol,
-                             "--set",
-                             "G - Output/Directory=unstable"});
+      const std::vector<std::string> energy_case = {
+        "--set",
+        "A - Scene/Scene=translation_patch",
+        "--set",
+        "B - Material/Model=mie_gruneisen",
+        "--set",
+        "B - Material/Poisson's ratio=0.3",
+        "--set",
+        "C - Discretisation/Formulation=ale_without_F_J",
+        "--set",
+        "I - ALE motion/Period=0.5"};
+      const std::vector<std::string> inversion_case = {
+        "--set",
+        "A - Scene/Angular velocity=600",
+        "--set",
+        "C - Discretisation/Stabilisation factor=0",
+        "--set",
+        "D - Time/CFL=1.5"};
+      std::vector<std::string> args =
+        tol == "0.05" ? energy_case : inversion_case;
+      args.insert(args.end(),
+                  {std::string("--set"),
+                   "H - Stability/Energy growth tolerance=" + tol,
+                   std::string("--set"),
+                   std::string("G - Output/Directory=unstable")});
+      const Outcome r = run(args);
       std::ifstream pvd("unstable/solution.pvd");
       std::string   line, text;
       unsigned int  datasets = 0;

@@ -514,76 +514,62 @@ namespace alesph
     return power;
   }
 
+  namespace
+  {
+    /** Smallest singular value of a 3x3 matrix (row-major). */
+    double
+    smallest_singular_value(const double *A)
+    {
+      SymmetricTensor<2, 3> C; // A^T A
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = i; j < 3; ++j)
+          for (unsigned int k = 0; k < 3; ++k)
+            C[i][j] += A[3 * k + i] * A[3 * k + j];
+      return std::sqrt(std::max(eigenvalues(C)[2], 0.)); // descending order
+    }
+  } // namespace
+
   /**
-   * Time step of (70), dt = alpha_CFL min(h / c_p^X), taken as the smaller
-   * of two bounds:
-   * - referential: the smallest referential pair distance over the largest
-   *   referential pressure wave speed. By (18), a wave front with
-   *   referential normal N moves at U_chi = |H_Psi N| / J_Psi (U_X - W . N_X)
-   *   through the referential domain (the extracted (18) prints the same
-   *   symbol for both normals; this reading follows from phi(chi) =
-   *   f(Psi(chi)), grad_chi phi = F_Psi^T grad_X f). Over all directions
-   *   |H_Psi N| / J_Psi = |F_Psi^-T N| <= 1 / sigma_min(F_Psi), and
-   *   |U_X - W . N_X| <= c_p + |W|, so c_p^chi <= (c_p + |W|) /
-   *   sigma_min(F_Psi) per node (c_p in the total Lagrangian form);
-   * - spatial: the smallest current distance between neighbours over c_p
-   *   plus the largest |v_hat - v| = |F W|. It binds where the body is
-   *   compressed, where the small-strain material speed c_p used here
-   *   underestimates the finite-strain one.
+   * Time step of (70), dt = alpha_CFL h_min / max_a c_p^chi,a, with h_min
+   * the smallest referential distance between neighbours (fixed) and the
+   * referential pressure wave speed bounded per node in two steps:
+   * - material speed at finite strain: a front with material normal N_X
+   *   that moves at U_x through the spatial configuration moves at
+   *   U_X = U_x |F^-T N_X| through the material one (phi(x) = f(X(x)),
+   *   grad_x = F^-T grad_X), so U_X <= c_p / sigma_min(F), c_p the
+   *   small-strain speed standing in for the spatial one;
+   * - referential speed, (18): U_chi = |H_Psi N| / J_Psi (U_X - W . N_X)
+   *   (the extracted (18) prints the same symbol for both normals; the
+   *   reading follows in the same way from grad_chi = F_Psi^T grad_X), and
+   *   |H_Psi N| / J_Psi = |F_Psi^-T N| <= 1 / sigma_min(F_Psi), so
+   *   c_p^chi <= (c_p / sigma_min(F) + |W|) / sigma_min(F_Psi).
+   * In the total Lagrangian form F_Psi = I and W = 0. The current distances
+   * between particles do not enter: the discrete operators live on the
+   * referential configuration, and particles that clump in the current one
+   * (at the Taylor bar's wall) do not limit the step.
    */
   double
   Solver::compute_time_step()
   {
     nv.update_ghost_values();
-    const double      *s  = nv.begin();
-    const unsigned int n  = pair_graph.n_owned;
-    double             h2 = std::numeric_limits<double>::max();
-    double             c2 = 0; // largest |F W|^2: waves move relative to nodes
-    double             c_ref = wave_speed; // largest c_p^chi of (18)
-    if (form.ale)
-      for (unsigned int a = 0; a < n; ++a)
-        {
-          const double         *Fp = &F_psi[9 * a];
-          const double         *W  = s + stride * a + 18;
-          SymmetricTensor<2, 3> C;
-          for (unsigned int i = 0; i < 3; ++i)
-            for (unsigned int j = i; j < 3; ++j)
-              for (unsigned int k = 0; k < 3; ++k)
-                C[i][j] += Fp[3 * k + i] * Fp[3 * k + j];
-          const double lambda_min = eigenvalues(C)[2]; // descending order
-          const double w = std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]);
-          c_ref          = std::max(c_ref,
-                           (wave_speed + w) /
-                             std::sqrt(std::max(lambda_min, 1e-300)));
-        }
-    c_ref = Utilities::MPI::max(c_ref, comm);
+    const double      *s     = nv.begin();
+    const unsigned int n     = pair_graph.n_owned;
+    double             c_ref = wave_speed; // largest c_p^chi
     for (unsigned int a = 0; a < n; ++a)
       {
-        const double *xa = s + stride * a + 12;
-        for (unsigned int k = pair_graph.row_start[a];
-             k < pair_graph.row_start[a + 1];
-             ++k)
-          {
-            const double *xb = s + stride * pair_graph.col[k] + 12;
-            const double  d0 = xb[0] - xa[0], d1 = xb[1] - xa[1],
-                         d2 = xb[2] - xa[2];
-            h2              = std::min(h2, d0 * d0 + d1 * d1 + d2 * d2);
-          }
+        double c = wave_speed / std::max(smallest_singular_value(&F[9 * a]),
+                                         1e-300);
         if (form.ale)
           {
-            const double *v  = s + stride * a;
-            const double *vh = s + stride * a + 15;
-            double        r2 = 0;
-            for (unsigned int i = 0; i < 3; ++i)
-              r2 += (vh[i] - v[i]) * (vh[i] - v[i]);
-            c2 = std::max(c2, r2);
+            const double *W = s + stride * a + 18;
+            c               = (c + std::sqrt(W[0] * W[0] + W[1] * W[1] +
+                                             W[2] * W[2])) /
+                std::max(smallest_singular_value(&F_psi[9 * a]), 1e-300);
           }
+        c_ref = std::max(c_ref, c);
       }
-    const double h_min = std::sqrt(Utilities::MPI::min(h2, comm));
-    const double c_rel =
-      form.ale ? std::sqrt(Utilities::MPI::max(c2, comm)) : 0.;
-    return prm.cfl *
-           std::min(h_min_referential / c_ref, h_min / (wave_speed + c_rel));
+    c_ref = Utilities::MPI::max(c_ref, comm);
+    return prm.cfl * h_min_referential / c_ref;
   }
 
   template <bool ALE, bool THERMAL>
