@@ -2,7 +2,8 @@
 // relative at every step: twisting column M1 (clamped, upwinding, probes),
 // rotating column M1 with the angular momentum projection, and the twisting
 // column with the prescribed ALE motion and Mie-Gruneisen thermo-elasticity
-// (entropy transport and heat conduction across the partition).
+// (entropy transport and heat conduction across the partition), and the
+// Taylor bar M1 with Hencky plasticity (plastic dissipation monitored).
 
 #include <alesph/solver/solver.h>
 
@@ -45,6 +46,7 @@ namespace
         rel(x.time, y.time, x.time + 1e-300);
         rel(x.kinetic_energy, y.kinetic_energy, e);
         rel(x.internal_energy, y.internal_energy, e);
+        rel(x.plastic_dissipation, y.plastic_dissipation, e);
         rel(x.numerical_dissipation,
             y.numerical_dissipation,
             std::abs(x.numerical_dissipation) + 1e-300);
@@ -85,7 +87,17 @@ main(int argc, char **argv)
   ale_thermal.ale_period  = 0.1;
   ale_thermal.end_time    = 0.01;
 
-  for (const auto &prm : {twisting, rotating, ale_thermal})
+  RunParameters taylor; // Table 5, 3 us of the impact
+  taylor.scene             = "taylor_bar";
+  taylor.material          = "hencky_plasticity";
+  taylor.density           = 8930.;
+  taylor.young             = 117e9;
+  taylor.poisson           = 0.35;
+  taylor.yield_stress      = 0.4e9;
+  taylor.hardening_modulus = 0.1e9;
+  taylor.end_time          = 3e-6;
+
+  for (const auto &prm : {twisting, rotating, ale_thermal, taylor})
     {
       const auto   parallel = run(prm, MPI_COMM_WORLD);
       const auto   serial   = run(prm, MPI_COMM_SELF);

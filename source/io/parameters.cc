@@ -161,7 +161,8 @@ namespace alesph
                       Patterns::Anything(),
                       "twisting_column (paper §11.4) | rotating_column "
                       "(§11.3) | translation_patch (§11.1) | taylor_bar "
-                      "(§11.5, quarter copper bar hitting a rigid wall; "
+                      "(§11.5, quarter bar hitting a rigid wall, material from "
+                      "B - Material, prm/taylor_bar.prm sets Table 5; "
                       "Resolution M1-M3, Impact velocity) | manufactured "
                       "(§11.2, unit cube, lattice from E - Box/Particles per "
                       "direction) | box (generic "

@@ -375,6 +375,8 @@ namespace alesph
         p[3 * a + i] = material.rho * s[stride * a + i];
     t = 0;
     dispatch_derived();
+    if (form.plastic) // an initial deformation beyond yield returns at once
+      plastic_state = plastic_trial;
 
     // probes: the body's particle nearest to each probe point
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
@@ -537,7 +539,10 @@ namespace alesph
    *   that moves at U_x through the spatial configuration moves at
    *   U_X = U_x |F^-T N_X| through the material one (phi(x) = f(X(x)),
    *   grad_x = F^-T grad_X), so U_X <= c_p / sigma_min(F), c_p the
-   *   small-strain speed standing in for the spatial one;
+   *   small-strain speed standing in for the spatial one (an estimate, not
+   *   a bound for every model: the Hencky volumetric tangent
+   *   kappa (1 - ln J) is a few percent stiffer under impact pressures, and
+   *   alpha_CFL = 0.9 is the margin);
    * - referential speed, (18): U_chi = |H_Psi N| / J_Psi (U_X - W . N_X)
    *   (the extracted (18) prints the same symbol for both normals; the
    *   reading follows in the same way from grad_chi = F_Psi^T grad_X), and
@@ -955,6 +960,45 @@ namespace alesph
       TimerOutput::Scope scope(computing_timer, "time step (CFL)");
       dt = compute_time_step(); // also brings ghosts up to date for stage 1
     }
+    if (dt_first == 0.)
+      dt_first = dt;
+    else if (!(dt >= 1e-9 * dt_first))
+      {
+        // the step (70) collapsed: some particle's F has nearly lost rank
+        const unsigned int n    = pair_graph.n_owned;
+        double             smin = std::numeric_limits<double>::max();
+        unsigned int       amin = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double sa = smallest_singular_value(&F[9 * a]);
+            if (sa < smin)
+              {
+                smin = sa;
+                amin = a;
+              }
+          }
+        const double       gmin  = Utilities::MPI::min(smin, comm);
+        const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+        const unsigned int owner = Utilities::MPI::min(
+          smin == gmin && n > 0 ? rank : (1u << 30), comm);
+        std::ostringstream where;
+        if (owner == rank)
+          where << "particle " << pair_graph.lattice_id[amin]
+                << " (referential " << format_point(&pair_graph.chi[3 * amin])
+                << ") has sigma_min(F) = " << smin;
+        std::ostringstream msg;
+        msg << "Instability at t = " << t << " s, step " << step_number
+            << ": the time step (70) fell to " << dt << " s, below 1e-9 of the "
+            << "first one (" << dt_first << " s): "
+            << Utilities::MPI::broadcast(comm, where.str(), owner)
+            << ", so its finite-strain wave speed c_p / sigma_min(F) "
+               "diverges.";
+        if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
+          write_output();
+        throw InstabilityError(msg.str() +
+                               " The last good state was written to " +
+                               prm.output_directory + ".");
+      }
     if (t + dt > prm.end_time)
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     const unsigned int n = pair_graph.n_owned;
@@ -1073,15 +1117,15 @@ namespace alesph
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int i = 0; i < 3; ++i)
         s[stride * a + 12 + i] = x0[3 * a + i];
-    dispatch_derived();
-    --step_number;
-    dissipation_accumulated = dissipation_accumulated0;
-    if (form.plastic)
+    if (form.plastic) // before P is evaluated again from it
       {
         plastic_state                   = plastic_state0;
         plastic_dissipation_accumulated = plastic_dissipation_accumulated0;
         plastic_stage_dt                = 0.;
       }
+    dispatch_derived();
+    --step_number;
+    dissipation_accumulated = dissipation_accumulated0;
     external_work     = external_work0;
     max_external_work = max_external_work0;
   }

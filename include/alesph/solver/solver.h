@@ -291,6 +291,8 @@ namespace alesph
     double                    wave_speed         = 0;
     /** Smallest referential pair distance (fixed neighbours), for (70). */
     double h_min_referential = 0;
+    /** The first time step, against which a collapse of (70) is judged. */
+    double dt_first = 0;
 
     unsigned int stride       = 15;
     unsigned int gstride      = 9;
