@@ -14,30 +14,7 @@
 using namespace alesph;
 using namespace dealii;
 
-namespace
-{
-  /** Largest |dE/dF_i (central difference) - P_i| / max |P| at F. */
-  template <typename Energy>
-  double
-  stress_fd_error(const Energy &energy, const double *F, const double *P)
-  {
-    double scale = 0, err = 0;
-    for (unsigned int i = 0; i < 9; ++i)
-      scale = std::max(scale, std::abs(P[i]));
-    for (unsigned int i = 0; i < 9; ++i)
-      {
-        double       Fp[9], Fm[9];
-        const double e = 1e-6;
-        for (unsigned int j = 0; j < 9; ++j)
-          Fp[j] = Fm[j] = F[j];
-        Fp[i] += e;
-        Fm[i] -= e;
-        const double fd = (energy(Fp) - energy(Fm)) / (2 * e);
-        err             = std::max(err, std::abs(fd - P[i]) / scale);
-      }
-    return err;
-  }
-} // namespace
+using testing::stress_fd_error;
 
 int
 main(int argc, char **argv)

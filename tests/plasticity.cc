@@ -107,17 +107,10 @@ main(int argc, char **argv)
         double scale = 0;
         for (unsigned int i = 0; i < 9; ++i)
           scale = std::max(scale, std::abs(P[i]));
-        for (unsigned int i = 0; i < 9; ++i)
-          {
-            double       Fp[9], Fm[9];
-            const double h = 1e-7;
-            for (unsigned int j = 0; j < 9; ++j)
-              Fp[j] = Fm[j] = F[j];
-            Fp[i] += h;
-            Fm[i] -= h;
-            const double fd = (m.energy(Fp, s0) - m.energy(Fm, s0)) / (2 * h);
-            err             = std::max(err, std::abs(fd - P[i]) / scale);
-          }
+        err = std::max(
+          err,
+          testing::stress_fd_error(
+            [&](const double *G) { return m.energy(G, s0); }, F, P, 1e-7));
         double Q[9], QF[9], QP[9], PQ[9];
         rotation(0.3 + trial, 1.1 * trial, Q);
         tensor::mult(Q, F, QF);

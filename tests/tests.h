@@ -6,6 +6,7 @@
 #include <deal.II/base/logstream.h>
 #include <deal.II/base/mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -30,6 +31,33 @@ namespace testing
   yes_no(const bool b)
   {
     return b ? "yes" : "no";
+  }
+
+  /**
+   * Largest |dE/dF_i (central difference, step @p h) - P_i| / max |P| at F:
+   * how far a stress is from the derivative of its energy.
+   */
+  template <typename Energy>
+  double
+  stress_fd_error(const Energy &energy,
+                  const double *F,
+                  const double *P,
+                  const double  h = 1e-6)
+  {
+    double scale = 0, err = 0;
+    for (unsigned int i = 0; i < 9; ++i)
+      scale = std::max(scale, std::abs(P[i]));
+    for (unsigned int i = 0; i < 9; ++i)
+      {
+        double Fp[9], Fm[9];
+        for (unsigned int j = 0; j < 9; ++j)
+          Fp[j] = Fm[j] = F[j];
+        Fp[i] += h;
+        Fm[i] -= h;
+        const double fd = (energy(Fp) - energy(Fm)) / (2 * h);
+        err             = std::max(err, std::abs(fd - P[i]) / scale);
+      }
+    return err;
   }
 
   /** A number rounded to @p digits significant digits, as text. */
