@@ -113,6 +113,17 @@ main(int argc, char **argv)
              "--set",
              "B - Material/Melting temperature=200"},
             {"Melting temperature", "200", "Transition temperature"});
+  bad_input("gravity with two components",
+            {"--set", "A - Scene/Gravity=0, -9.81"},
+            {"A - Scene/Gravity", "0, -9.81", "three comma-separated"});
+  bad_input("gravity with the angular momentum projection",
+            {"--set",
+             "A - Scene/Scene=rotating_column",
+             "--set",
+             "A - Scene/Gravity=0, 0, -9.81",
+             "--set",
+             "D - Time/Angular momentum projection=true"},
+            {"Angular momentum projection", "body force"});
   bad_input("unknown manufactured boundary",
             {"--set", "A - Scene/Manufactured boundary=mirror"},
             {"Manufactured boundary", "mirror", "dummy_particles"});

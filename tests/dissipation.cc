@@ -5,7 +5,8 @@
 // A block driven by a prescribed face velocity: E(t) + D(t) = E(0) + W_ext(t)
 // with W_ext the work of the support reactions (monitor external_work), to
 // the same third-order error; an unstable driven run is stopped by the
-// energy check, which accounts for that work.
+// energy check, which accounts for that work. A cantilever under gravity:
+// the same balance with the work of the body force.
 
 #include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
@@ -75,17 +76,33 @@ namespace
     return prm;
   }
 
+  // a 1 x 4 x 1 m cantilever clamped at y = 0, pulled down by gravity
+  RunParameters
+  hanging_cantilever(const double cfl)
+  {
+    RunParameters prm;
+    prm.scene             = "box";
+    prm.box_lower         = Point<3>(0, 0, 0);
+    prm.box_upper         = Point<3>(1, 4, 1);
+    prm.box_particles     = {{5, 17, 5}};
+    prm.box_faces[2].type = "clamped";
+    prm.gravity           = Point<3>(0, 0, -500.);
+    prm.end_time          = 0.05;
+    prm.cfl               = cfl;
+    prm.write_vtu         = false;
+    return prm;
+  }
+
   struct DrivenResult
   {
     double gap = 0, work = 0, energy = 0;
   };
 
   DrivenResult
-  run_driven(const double cfl)
+  run_driven(const RunParameters &prm)
   {
-    std::ostream        quiet(nullptr);
-    const RunParameters prm = driven_block(cfl);
-    Solver              solver(prm, MPI_COMM_WORLD, quiet);
+    std::ostream quiet(nullptr);
+    Solver       solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     DrivenResult r;
     while (solver.time() < prm.end_time * (1 - 1e-12))
@@ -139,7 +156,8 @@ main(int argc, char **argv)
           << std::endl;
 
   {
-    const DrivenResult d1 = run_driven(0.9), d2 = run_driven(0.45);
+    const DrivenResult d1 = run_driven(driven_block(0.9)),
+                       d2 = run_driven(driven_block(0.45));
     deallog << "driven block: E + D - W_ext = E(0) = 0 within 0.1% of the work "
                "at CFL 0.9: "
             << testing::yes_no(d1.gap < 1e-3)
@@ -147,6 +165,16 @@ main(int argc, char **argv)
             << testing::yes_no(d1.gap / d2.gap >= 6.)
             << ", work put in > 0 and the body holds most of it: "
             << testing::yes_no(d1.work > 0. && d1.energy > 0.5 * d1.work)
+            << std::endl;
+
+    const DrivenResult g1 = run_driven(hanging_cantilever(0.9)),
+                       g2 = run_driven(hanging_cantilever(0.45));
+    deallog << "cantilever under gravity: E + D - W_ext = E(0) within 1e-4 "
+               "of the work at CFL 0.9: "
+            << testing::yes_no(g1.gap < 1e-4)
+            << ", error ratio >= 6 at CFL 0.45: "
+            << testing::yes_no(g1.gap / g2.gap >= 6.)
+            << ", gravity did work: " << testing::yes_no(g1.work > 0.)
             << std::endl;
 
     RunParameters prm = driven_block(1.5);

@@ -177,6 +177,12 @@ namespace alesph
                       "105",
                       Patterns::Double(),
                       "Omega_0 of the column scenes [rad/s].");
+    prm.declare_entry("Gravity",
+                      "0, 0, 0",
+                      Patterns::Anything(),
+                      "Gravitational acceleration g [m/s^2], three "
+                      "comma-separated numbers: a body force rho_X g on every "
+                      "scene (the manufactured scene has its own).");
     prm.declare_entry("Impact velocity",
                       "227",
                       Patterns::Double(),
@@ -468,6 +474,7 @@ namespace alesph
     resolution            = prm.get("Resolution");
     omega0                = prm.get_double("Angular velocity");
     impact_velocity       = prm.get_double("Impact velocity");
+    gravity = parse_point("A - Scene/Gravity", prm.get("Gravity"));
     manufactured_boundary = prm.get("Manufactured boundary");
     prm.leave_subsection();
     require_one_of("A - Scene/Manufactured boundary",

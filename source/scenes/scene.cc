@@ -460,6 +460,22 @@ namespace alesph
           probe("foot", Point<3>(prm.cyl_radius, 0, 0), Point<3>(0, 0, 0), 2));
       }
 
+    // gravity: f_X = rho_X g per unit material volume
+    if (prm.gravity.norm() > 0.)
+      {
+        if (s.body_force)
+          throw InputError("A - Scene/Gravity",
+                           "nonzero",
+                           "0, 0, 0 for the manufactured scene, whose body "
+                           "force is part of its exact solution");
+        const double   rho = prm.density;
+        const Point<3> g   = prm.gravity;
+        s.body_force       = [rho, g](const Point<3> &, double, double *f) {
+          for (unsigned int i = 0; i < 3; ++i)
+            f[i] = rho * g[i];
+        };
+      }
+
     // the prescribed ALE motion (used by the ale formulations only)
     if (prm.ale_motion == "sinusoidal")
       sinusoidal_motion(s, prm.ale_beta, prm.ale_period);

@@ -187,6 +187,11 @@ namespace alesph
                        "true",
                        "false for a scene with clamped, roller or velocity "
                        "faces (support reactions change the angular momentum)");
+    if (prm.projection && the_scene.body_force)
+      throw InputError("D - Time/Angular momentum projection",
+                       "true",
+                       "false for a scene with a body force (it changes the "
+                       "momenta)");
     // energy enters through prescribed velocities, body forces,
     // temperatures and sources: the growth check then compares E - W_ext
     // with E(0) where the work W_ext is tracked (total Lagrangian,

@@ -35,6 +35,9 @@ namespace alesph
     std::string scene      = "twisting_column";
     std::string resolution = "M1";
     double      omega0     = 105.;
+    /** Gravitational acceleration g: body force rho_X g per unit material
+     * volume, any scene [m/s^2]. */
+    dealii::Point<3> gravity{0., 0., 0.};
     /** Taylor bar: speed at which the bar hits the wall [m/s]. */
     double impact_velocity = 227.;
     /** manufactured scene: where its Dirichlet data live, dummy_particles
