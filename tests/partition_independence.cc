@@ -7,6 +7,7 @@
 
 #include <alesph/solver/solver.h>
 
+#include "taylor_bar_parameters.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -87,15 +88,7 @@ main(int argc, char **argv)
   ale_thermal.ale_period  = 0.1;
   ale_thermal.end_time    = 0.01;
 
-  RunParameters taylor; // Table 5, 3 us of the impact
-  taylor.scene             = "taylor_bar";
-  taylor.material          = "hencky_plasticity";
-  taylor.density           = 8930.;
-  taylor.young             = 117e9;
-  taylor.poisson           = 0.35;
-  taylor.yield_stress      = 0.4e9;
-  taylor.hardening_modulus = 0.1e9;
-  taylor.end_time          = 3e-6;
+  const RunParameters taylor = testing::taylor_bar_table5(3e-6);
 
   for (const auto &prm : {twisting, rotating, ale_thermal, taylor})
     {

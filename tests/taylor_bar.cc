@@ -7,6 +7,7 @@
 
 #include <alesph/solver/solver.h>
 
+#include "taylor_bar_parameters.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -18,19 +19,9 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   testing::initlog();
 
-  std::ostream  quiet(nullptr);
-  RunParameters prm;
-  prm.scene             = "taylor_bar";
-  prm.resolution        = "M1";
-  prm.material          = "hencky_plasticity";
-  prm.density           = 8930.;
-  prm.young             = 117e9;
-  prm.poisson           = 0.35;
-  prm.yield_stress      = 0.4e9;
-  prm.hardening_modulus = 0.1e9;
-  prm.end_time          = 15e-6;
-  prm.write_vtu         = false;
-  Solver solver(prm, MPI_COMM_WORLD, quiet);
+  std::ostream        quiet(nullptr);
+  const RunParameters prm = testing::taylor_bar_table5(15e-6);
+  Solver              solver(prm, MPI_COMM_WORLD, quiet);
   solver.setup();
   const double E0       = solver.compute_monitors().total_energy;
   double       min_rate = 1e300;
