@@ -54,7 +54,7 @@ main(int argc, char **argv)
   if (form == "ale-thermal")
     prm.material = "mie_gruneisen";
   std::ostream          quiet(nullptr);
-  TotalLagrangianSolver solver(prm, comm, quiet);
+  Solver solver(prm, comm, quiet);
   const auto            t0 = std::chrono::steady_clock::now();
   solver.setup();
   const auto t1 = std::chrono::steady_clock::now();

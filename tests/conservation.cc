@@ -29,7 +29,7 @@ main(int argc, char **argv)
         prm.formulation = formulation;
         prm.ale_period  = 0.5; // Table 3
         prm.write_vtu   = false;
-        TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
+        Solver solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
         const Monitors m0 = solver.compute_monitors();
         // momentum scale: sum_a Omega_a |p_a|

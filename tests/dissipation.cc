@@ -40,7 +40,7 @@ namespace
     prm.formulation    = formulation;
     prm.material       = material;
     prm.write_vtu      = false;
-    TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     const double E0 = solver.compute_monitors().total_energy;
     Result       r;

@@ -20,7 +20,7 @@ namespace
   {
     std::ostream quiet(nullptr);
     prm.write_vtu = false;
-    TotalLagrangianSolver solver(prm, comm, quiet);
+    Solver solver(prm, comm, quiet);
     solver.setup();
     std::vector<Monitors> history{solver.compute_monitors()};
     while (solver.time() < prm.end_time * (1 - 1e-12))

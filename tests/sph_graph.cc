@@ -4,7 +4,8 @@
 
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/sph_graph_builder.h>
-#include <alesph/operators/tl_pair_loops.h>
+#include <alesph/operators/gradient.h>
+#include <alesph/operators/internal_forces.h>
 
 #include "tests.h"
 

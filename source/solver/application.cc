@@ -180,7 +180,7 @@ namespace alesph
 
     try
       {
-        TotalLagrangianSolver solver(parameters, comm, out);
+        Solver solver(parameters, comm, out);
         solver.setup(); // validates what depends on the scene
         if (root)
           {

@@ -2,16 +2,19 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/lac/la_parallel_vector.h>
 
 #include <alesph/discretisation/pair_graph.h>
 #include <alesph/io/parameters.h>
-#include <alesph/operators/tl_pair_loops.h>
-#include <alesph/physics/hencky_plasticity.h>
-#include <alesph/physics/mie_gruneisen.h>
-#include <alesph/physics/neo_hookean.h>
+#include <alesph/io/probes.h>
+#include <alesph/operators/boundary_conditions.h>
+#include <alesph/operators/momentum_projection.h>
+#include <alesph/operators/upwinding.h>
+#include <alesph/physics/material.h>
 #include <alesph/scenes/scene.h>
+#include <alesph/solver/energy_budget.h>
 #include <alesph/solver/monitors.h>
+#include <alesph/state/state.h>
+#include <alesph/time/cfl.h>
 
 #include <functional>
 #include <ostream>
@@ -22,9 +25,9 @@ namespace alesph
 {
   /**
    * Which laws a run carries (DESIGN §2, "model no more than a scene
-   * needs"). Fields a formulation does not use are not allocated, and the
-   * stage loops are instantiated per (ale, thermal) pair, so the total
-   * Lagrangian isothermal path contains no ALE or thermal code.
+   * needs"). Fields a formulation does not use are not allocated
+   * (FieldLayout), and the stage loops are instantiated per formulation, so
+   * the total Lagrangian isothermal path contains no ALE or thermal code.
    */
   struct Formulation
   {
@@ -45,18 +48,14 @@ namespace alesph
   /**
    * Godunov SPH for the first-order system (13) on the fixed referential
    * configuration: the ALE system (47a)-(47e) with a prescribed material
-   * motion, and its total Lagrangian form (W = 0, the paper's TLF).
-   *
-   * Unknowns per particle: p_chi, F_Phi (= F when W = 0), and with ALE
-   * F_Psi, J_Psi, with thermal effects the entropy eta_chi; geometries Phi
-   * (spatial position of the node) and, with ALE, Psi (its material
-   * position). SSP-RK3 (69) with the CFL condition (70); strong boundary
-   * conditions on v (and v_hat = v + F W, temperature); optional angular
-   * momentum projection (75)-(78) (total Lagrangian only).
-   *
-   * Node vector (ghosted, node-major), offsets: v 0, P_chi 3, Phi 12; ALE:
-   * v_hat 15, W 18, g = H_Psi^T W 21; thermal: theta, eta_X after those.
-   * Gradient vector (ghosted): grad v (9); thermal: Q_chi (3).
+   * motion, and its total Lagrangian form (W = 0, the paper's TLF). The
+   * parts (doc/architecture.md): the State laid out by a FieldLayout, the
+   * Material, the pair operators (gradient, internal forces, transport,
+   * heat flux), the BoundaryConditions, the MomentumProjection, the
+   * CflCondition and SSP-RK3 (69), the EnergyBudget, Probes and output.
+   * This class holds them and runs one step (solver.cc), the stage
+   * right-hand side and update (stage.cc), the diagnostics
+   * (diagnostics.cc) and the instability guard (instability_guard.cc).
    */
   class Solver
   {
@@ -101,6 +100,16 @@ namespace alesph
     {
       return form;
     }
+    const State &
+    state() const
+    {
+      return fields;
+    }
+    const Material &
+    material() const
+    {
+      return model;
+    }
     double
     time() const
     {
@@ -115,13 +124,13 @@ namespace alesph
     double
     last_dissipation_rate() const
     {
-      return dissipation_rate;
+      return budget.dissipation_rate();
     }
     /** Energy removed by the upwinding since t = 0 (global) [J]. */
     double
     accumulated_dissipation() const
     {
-      return dissipation_accumulated;
+      return budget.accumulated_dissipation();
     }
     dealii::TimerOutput &
     timer()
@@ -132,42 +141,67 @@ namespace alesph
     const double *
     position(const unsigned int a) const
     {
-      return nv.begin() + stride * a + 12;
+      return fields.node(a) + fields.layout().position;
     }
     /** Physical velocity v of owned node a. */
     const double *
     velocity(const unsigned int a) const
     {
-      return nv.begin() + stride * a;
+      return fields.node(a) + fields.layout().velocity;
     }
     /** Physical deformation gradient F = F_Phi F_Psi^{-1} of owned node a. */
     const double *
     deformation_gradient(const unsigned int a) const
     {
-      return &F[9 * a];
+      return &fields.F[9 * a];
+    }
+    /** J = det F of owned node a. */
+    double
+    jacobian(const unsigned int a) const
+    {
+      return fields.J[a];
     }
     /** F_Psi and J_Psi of owned node a (ALE only). */
     const double *
     material_deformation_gradient(const unsigned int a) const
     {
-      return &F_psi[9 * a];
+      return &fields.F_psi[9 * a];
     }
     double
     material_jacobian(const unsigned int a) const
     {
-      return J_psi[a];
+      return fields.J_psi[a];
     }
     /** Material position Psi of owned node a (ALE only). */
     const double *
     material_position(const unsigned int a) const
     {
-      return &psi[3 * a];
+      return &fields.material_position[3 * a];
+    }
+    /** The material point of owned node a: Psi_a (ALE) or chi_a. */
+    const double *
+    material_point(const unsigned int a) const
+    {
+      return form.ale ? &fields.material_position[3 * a] :
+                        &pair_graph.chi[3 * a];
     }
     /** Temperature of owned node a (thermal only). */
     double
     temperature(const unsigned int a) const
     {
-      return nv.begin()[stride * a + theta_offset];
+      return fields.node(a)[fields.layout().temperature];
+    }
+    /** Equivalent plastic strain of owned node a (plastic only). */
+    double
+    plastic_strain(const unsigned int a) const
+    {
+      return fields.plastic[a].eps_p;
+    }
+    /** True for the scene's dummy particles. */
+    bool
+    is_dummy(const unsigned int a) const
+    {
+      return boundary.is_dummy(a);
     }
     /** First Piola-Kirchhoff stress P of owned node a (recovered from
      * P_chi with ALE). */
@@ -206,46 +240,37 @@ namespace alesph
     }
 
   private:
+    // the stage (stage.cc), instantiated per formulation
     template <bool ALE, bool THERMAL>
     void
     evaluate_rhs(const unsigned int stage);
     template <bool ALE, bool THERMAL>
     void
     rk_update(const unsigned int stage, const double dt);
-    template <bool ALE, bool THERMAL>
+    template <bool ALE, bool THERMAL, typename Model>
     void
-    update_derived();
+    update_derived(const Model &m);
     void
     dispatch_rhs(const unsigned int stage);
     void
     dispatch_update(const unsigned int stage, const double dt);
+    /** Algorithm 1 steps 8-10 at time t: the derived fields, the strong
+     * conditions, the stress. */
     void
     dispatch_derived();
+    /** Strong velocities at time @p time on the constrained nodes. */
+    void
+    apply_velocity_conditions(const double time);
 
+    // the instability guard (instability_guard.cc)
+    /** Stop if the time step (70) collapsed below 1e-9 of the first. */
     void
-    project_angular_momentum(const unsigned int stage, const double dt);
-    void
-    project_momenta(const double *L_target, const double *A_target);
-    void
-    apply_boundary_conditions(const double time);
-    /** The strong velocity of node a at @p time (faces and Dirichlet
-     * nodes, in the order apply_boundary_conditions imposes them); returns
-     * false if some component is free. */
-    bool
-    prescribed_velocity(const unsigned int a,
-                        const double       time,
-                        double            *v) const;
-    /** Power of the support reactions and body forces at the stage state
-     * (total Lagrangian): sum over driven nodes of v . (m dv_D/dt - T - f)
-     * plus sum over nodes of v . f; needs the forces of that stage. */
-    double
-    external_power() const;
-    double
-    compute_time_step();
+    check_time_step(const double dt);
+    /** Stop on NaN, J <= 0, J_Psi <= 0 or energy growth: the state at the
+     * start of the step is restored and written, and InstabilityError says
+     * when, where and what. */
     void
     check_state();
-    void
-    track_probes();
     void
     restore_base_state();
 
@@ -254,87 +279,39 @@ namespace alesph
     dealii::ConditionalOStream pout;
     dealii::TimerOutput        computing_timer;
 
-    Scene            the_scene;
-    PairGraph        pair_graph;
-    Formulation      form;
-    NeoHookean       material;
-    MieGruneisen     thermal_material;
-    HenckyPlasticity plastic_material;
-    Stabilisation    stabilisation;
-    /** Plastic state at t^n (and at the start of the step, for restores),
-     * the state a stage's return mapping produced, its dissipation per unit
-     * volume, and the stage's time since t^n (the return mapping's step). */
-    std::vector<HenckyPlasticity::State> plastic_state, plastic_state0,
-      plastic_trial;
-    std::vector<double> plastic_step_dissipation;
-    double              plastic_stage_dt                 = 0;
-    double              plastic_dissipation_accumulated  = 0;
-    double              plastic_dissipation_accumulated0 = 0;
-    /** How the energy-growth check sees the body: closed (E <= E(0)),
-     * work_tracked (E - W_ext <= E(0), W_ext the external work of the
-     * prescribed velocities and body forces), or unchecked. */
-    enum class EnergyAccounting
-    {
-      closed,
-      work_tracked,
-      unchecked
-    } energy_accounting = EnergyAccounting::closed;
-    /** Owned nodes whose velocity is fully prescribed (velocity faces,
-     * Dirichlet nodes): their support reactions do work. */
-    std::vector<unsigned int> driven_nodes;
-    double                    stage_power[3]     = {0, 0, 0};
-    double                    stage_body_power   = 0;
-    double                    external_work      = 0;
-    double                    external_work0     = 0;
-    double                    max_external_work  = 0;
-    double                    max_external_work0 = 0;
-    double                    wave_speed         = 0;
-    /** Smallest referential pair distance (fixed neighbours), for (70). */
-    double h_min_referential = 0;
+    Scene              the_scene;
+    PairGraph          pair_graph;
+    Formulation        form;
+    Material           model;
+    State              fields;
+    Stabilisation      stabilisation;
+    BoundaryConditions boundary;
+    MomentumProjection projection;
+    CflCondition       cfl;
+    EnergyBudget       budget;
+    Probes             probes;
+    /** The referential pressure speed of the model (the CFL's c_p). */
+    double wave_speed = 0;
     /** The first time step, against which a collapse of (70) is judged. */
     double dt_first = 0;
-
-    unsigned int stride       = 15;
-    unsigned int gstride      = 9;
-    unsigned int theta_offset = 0;
-    unsigned int eta_offset   = 0;
-
-    // state of owned particles
-    std::vector<double> p, F_phi, F_psi, J_psi, eta, psi;   // conserved + Psi
-    std::vector<double> p0, F0, F_psi0, J0, eta0, x0, psi0; // RK base state
-    std::vector<double> v_n, v_1, v_2;                      // stage velocities
-    std::vector<double> force, dJ, deta, grad_vw, grad_theta; // rates
-    std::vector<double> F, J;      // physical F, det F
-    std::vector<double> ale_modes; // tabulated spatial modes of W
-    std::vector<char>   in_dirichlet_layer;
-    /** 1 for the scene's dummy particles (left out of the monitors). */
-    std::vector<char> is_dummy;
-
-    dealii::LinearAlgebra::distributed::Vector<double> nv; // ghosted nodes
-    dealii::LinearAlgebra::distributed::Vector<double> gv; // ghosted gradients
+    /** The return mapping's step: the stage's time since t^n. */
+    double plastic_stage_dt = 0;
+    /** What the last evaluate_rhs() found on this rank: the dissipation
+     * rate (64) and the power of the body forces. */
+    double rhs_dissipation = 0;
+    double rhs_body_power  = 0;
+    /** Tabulated spatial modes of a separable prescribed W. */
+    std::vector<double> ale_modes;
 
     double       t                           = 0;
     unsigned int step_number                 = 0;
     double       dt_last                     = 0;
-    double       stage_dissipation[3]        = {0, 0, 0};
-    double       dissipation_rate            = 0;
-    double       dissipation_accumulated     = 0;
-    double       dissipation_accumulated0    = 0;
-    double       initial_energy              = 0;
     double       initial_linear_momentum[3]  = {0, 0, 0};
     double       initial_angular_momentum[3] = {0, 0, 0};
-
-    // probes: owner rank holds local index, else -1
-    std::vector<int>    probe_local;
-    std::vector<double> probe_twist;
-    std::vector<double> probe_last_angle;
 
     // output bookkeeping
     unsigned int                                output_number    = 0;
     double                                      last_output_time = -1;
     std::vector<std::pair<double, std::string>> pvd_records;
   };
-
-  /** The name the foundation's tests and benchmarks use. */
-  using TotalLagrangianSolver = Solver;
 } // namespace alesph

@@ -19,6 +19,30 @@ namespace alesph
     static constexpr double       c[3]      = {1., 0.5, 1.};
     static constexpr double       weight[3] = {1. / 6., 1. / 6., 2. / 3.};
 
+    /**
+     * The stage positions of (75) for the angular momentum projection,
+     * component @p i: with v* and v** the velocities after stages 1 and 2,
+     * X^n = x^n - dt v^n, X* = x^n + dt/6 (v* - v^n) and
+     * X** = x^n + dt/6 (v^n + v* + 4 v**) make the angular momentum of a
+     * free body after the whole step equal to that before it when each
+     * stage's forces have zero moment about them (derivation in
+     * doc/architecture.md, "Angular momentum projection").
+     */
+    static double
+    projection_position(const unsigned int stage,
+                        const double       dt,
+                        const double       x0,
+                        const double       v_n,
+                        const double       v_1,
+                        const double       v_2)
+    {
+      if (stage == 0)
+        return x0 - dt * v_n;
+      else if (stage == 1)
+        return x0 + dt / 6. * (v_1 - v_n);
+      return x0 + dt / 6. * (v_n + v_1 + 4. * v_2);
+    }
+
     /** One stage update of n values: u = a u0 + b (u + dt r). */
     static void
     update(const unsigned int stage,

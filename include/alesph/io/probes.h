@@ -1,0 +1,53 @@
+#pragma once
+
+#include <alesph/discretisation/pair_graph.h>
+#include <alesph/scenes/scene.h>
+
+#include <vector>
+
+namespace alesph
+{
+  /**
+   * The scene's probes (monitors.csv, `probe_<name>_*`): each follows the
+   * body's particle nearest to its referential point (dummy particles
+   * excluded), its displacement Phi - X and its accumulated (unwrapped)
+   * rotation about the probe's axis. The owner rank of that particle
+   * holds its local index.
+   */
+  class Probes
+  {
+  public:
+    /** Find each probe's particle. @p is_dummy flags owned nodes. */
+    void
+    reinit(const std::vector<Probe> &probes,
+           const PairGraph          &graph,
+           const std::vector<char>  &is_dummy);
+
+    /** Accumulate the twist from the current positions (@p x: 3 values
+     * per owned node, @p stride apart); @p first for the initial state. */
+    void
+    track(const double *x, const unsigned int stride, const bool first);
+
+    /** Per probe ux, uy, uz, twist (global: summed over ranks), the
+     * displacement being x - X with X the material point of the node
+     * (@p X: 3 values per owned node). */
+    std::vector<double>
+    values(const double      *x,
+           const unsigned int stride,
+           const double      *X,
+           MPI_Comm           comm) const;
+
+    std::size_t
+    size() const
+    {
+      return local.size();
+    }
+
+  private:
+    const std::vector<Probe> *probes = nullptr;
+    /** Local index on the owner rank, else -1. */
+    std::vector<int>    local;
+    std::vector<double> twist;
+    std::vector<double> last_direction;
+  };
+} // namespace alesph

@@ -1,0 +1,107 @@
+#pragma once
+
+#include <alesph/discretisation/pair_graph.h>
+
+#include <array>
+
+namespace alesph
+{
+  namespace pair_loops
+  {
+    /** Where one gradient of a gather goes: 3 NC values per owned node
+     * (component-major, d f_c / d chi_J at 3 c + J), @p stride apart. */
+    struct GradientTarget
+    {
+      double      *data;
+      unsigned int stride;
+    };
+
+    /**
+     * The corrected difference-form gradient of (47b)-(47c) and (72),
+     * Omega_a grad f_a = sum_b 1/2 (f_b - f_a) (x) C_ab, gathered over the
+     * full directed list (no scattered writes) for NG fields of NC
+     * consecutive node values each, at @p offsets in the node vector of
+     * @p stride_ doubles per node (STRIDE when non-zero: the solver's
+     * layouts, known at compile time). One pass over the pairs serves all
+     * NG fields: grad v (NG = 1, NC = 3), grad theta (NC = 1), and the ALE
+     * stage's grad v, grad v_hat, grad W (NG = 3). Exact for linear f
+     * (test `sph_graph`).
+     */
+    template <unsigned int NG, unsigned int NC, unsigned int STRIDE = 0>
+    inline void
+    gradient_gather(const PairGraph                      &graph,
+                    const double                         *nodes,
+                    const unsigned int                    stride_,
+                    const std::array<unsigned int, NG>   &offsets,
+                    const std::array<GradientTarget, NG> &targets)
+    {
+      const unsigned int     stride = STRIDE ? STRIDE : stride_;
+      const unsigned int     n      = graph.n_owned;
+      const unsigned int    *col    = graph.full_col.data();
+      const double          *c      = graph.full_c.data();
+      const unsigned int    *row    = graph.full_row_start.data();
+      constexpr unsigned int NV     = NG * NC;
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *na = nodes + stride * a;
+          double        fa[NV];
+          for (unsigned int g = 0; g < NG; ++g)
+            for (unsigned int i = 0; i < NC; ++i)
+              fa[NC * g + i] = na[offsets[g] + i];
+          double sum[3 * NV] = {};
+          for (unsigned int k = row[a]; k < row[a + 1]; ++k)
+            {
+              const double *nb = nodes + stride * col[k];
+              const double  c0 = c[3 * k], c1 = c[3 * k + 1], c2 = c[3 * k + 2];
+              double        d[NV];
+              for (unsigned int g = 0; g < NG; ++g)
+                for (unsigned int i = 0; i < NC; ++i)
+                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
+#pragma GCC unroll 9
+              for (unsigned int i = 0; i < NV; ++i)
+                {
+                  sum[3 * i] += d[i] * c0;
+                  sum[3 * i + 1] += d[i] * c1;
+                  sum[3 * i + 2] += d[i] * c2;
+                }
+            }
+          const double s = 0.5 / graph.volume[a];
+          for (unsigned int g = 0; g < NG; ++g)
+            {
+              double *out = targets[g].data + targets[g].stride * a;
+              for (unsigned int i = 0; i < 3 * NC; ++i)
+                out[i] = s * sum[3 * NC * g + i];
+            }
+        }
+    }
+
+    /** grad v of (47b) with W = 0: the velocity (3 values at offset 0,
+     * node stride @p v_stride) into 9 values per node, @p grad_stride
+     * apart. */
+    template <unsigned int VS = 0>
+    inline void
+    velocity_gradient(const PairGraph   &graph,
+                      const double      *v,
+                      const unsigned int v_stride,
+                      double            *grad,
+                      const unsigned int grad_stride)
+    {
+      gradient_gather<1, 3, VS>(
+        graph, v, v_stride, {{0u}}, {{{grad, grad_stride}}});
+    }
+
+    /** The gradient of NC consecutive node values at @p offset. */
+    template <unsigned int NC>
+    inline void
+    component_gradient(const PairGraph   &graph,
+                       const double      *nodes,
+                       const unsigned int stride,
+                       const unsigned int offset,
+                       double            *out,
+                       const unsigned int out_stride)
+    {
+      gradient_gather<1, NC>(
+        graph, nodes, stride, {{offset}}, {{{out, out_stride}}});
+    }
+  } // namespace pair_loops
+} // namespace alesph

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <alesph/discretisation/pair_graph.h>
+#include <alesph/state/state.h>
+
+#include <vector>
+
+namespace alesph
+{
+  /**
+   * The angular momentum projection (75)-(78): the least-squares
+   * correction f_a += Omega_a (lambda x X_a + mu) (77) with the 6 x 6
+   * system (78) summed over ranks.
+   * - Total Lagrangian: of the stage forces, about the stage positions of
+   *   (75) (SspRk3::projection_positions), so that a free body's linear and
+   *   angular momenta after the whole step equal those before it.
+   * - ALE: of the momenta after the step, about the new positions (the
+   *   stage positions of (75) would need J_Psi of later stages;
+   *   doc/ale.md).
+   */
+  class MomentumProjection
+  {
+  public:
+    /** Allocate the stage velocities for @p n owned nodes. */
+    void
+    reinit(const unsigned int n);
+
+    /** Keep the velocity of the state for the stage positions: @p k = 0
+     * at t^n, 1 and 2 after the first and second stages. */
+    void
+    record_velocity(const unsigned int k, const State &state);
+
+    /** Project the stage forces of @p state (total Lagrangian). */
+    void
+    project_stage_forces(const unsigned int stage,
+                         const double       dt,
+                         const PairGraph   &graph,
+                         State             &state) const;
+
+    /** Correct the momenta of @p state so that sum Omega p = L_target and
+     * sum Omega Phi x p = A_target (ALE); derived fields are left to the
+     * caller. */
+    void
+    project_momenta(const double    *L_target,
+                    const double    *A_target,
+                    const PairGraph &graph,
+                    State           &state) const;
+
+  private:
+    std::vector<double> stage_velocity[3];
+    /** The stage positions (no allocation in a stage). */
+    mutable std::vector<double> scratch;
+  };
+} // namespace alesph

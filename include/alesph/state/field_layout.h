@@ -1,0 +1,139 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace alesph
+{
+  /**
+   * What a field is to the time step (doc/architecture.md, "State"):
+   * - evolved: integrated by the Runge-Kutta scheme (part of the RK base
+   *   state that a step saves and an unstable step restores);
+   * - derived: recomputed from the evolved fields after every stage;
+   * - history: carried from step to step at particles but not integrated
+   *   (the plastic state), saved and restored with the base state;
+   * - rate: a right-hand side, overwritten by every stage.
+   */
+  enum class FieldKind
+  {
+    evolved,
+    derived,
+    history,
+    rate
+  };
+
+  /** Which block of the State a field lives in. */
+  enum class FieldBlock
+  {
+    /** The ghosted node vector: what the pair loops read at neighbours. */
+    nodes,
+    /** The ghosted gradient vector (second ghost update of a stage). */
+    gradients,
+    /** Owned particles only. */
+    owned
+  };
+
+  /** One named field of a formulation's state. */
+  struct FieldInfo
+  {
+    std::string  name;
+    unsigned int n_components;
+    FieldKind    kind;
+    FieldBlock   block;
+    /** Offset in its ghosted block (nodes or gradients), else 0. */
+    unsigned int offset;
+    /** ALE convects it (the plastic state, (74)). */
+    bool convected;
+    /** A checkpoint stores it (the evolved and history fields). */
+    bool checkpointed;
+
+    bool
+    ghosted() const
+    {
+      return block != FieldBlock::owned;
+    }
+  };
+
+  /**
+   * Offsets in the ghosted node vector (node-major, NodeLayout::size doubles
+   * per node) for a formulation, as compile-time constants for the pair
+   * loops. Total Lagrangian: v, P, Phi. ALE adds v_hat = v + F W, W and
+   * g = H_Psi^T W (the J_Psi flux of (47d)); thermal adds theta and eta_X.
+   * In the ALE form the flux slot holds P_chi = P H_Psi + p_X (x) g.
+   */
+  template <bool ALE, bool THERMAL>
+  struct NodeLayout
+  {
+    static constexpr unsigned int velocity          = 0;
+    static constexpr unsigned int flux              = 3;
+    static constexpr unsigned int position          = 12;
+    static constexpr unsigned int v_hat             = 15;
+    static constexpr unsigned int material_velocity = 18;
+    static constexpr unsigned int transport         = 21;
+    static constexpr unsigned int temperature       = ALE ? 24 : 15;
+    static constexpr unsigned int entropy           = temperature + 1;
+    static constexpr unsigned int size = (ALE ? 24 : 15) + (THERMAL ? 2 : 0);
+  };
+
+  /** Offsets in the ghosted gradient vector: grad v (9, row-major) and,
+   * thermal, the referential heat flux Q_chi (3). */
+  template <bool THERMAL>
+  struct GradientLayout
+  {
+    static constexpr unsigned int velocity_gradient = 0;
+    static constexpr unsigned int heat_flux         = 9;
+    static constexpr unsigned int size              = THERMAL ? 12 : 9;
+  };
+
+  /**
+   * The fields of one formulation, by name, with their kind, block, offset
+   * and flags: the run-time view of NodeLayout and GradientLayout plus the
+   * owned-only fields. Only the fields the formulation needs exist ("model
+   * no more than a scene needs"). Offsets come from here, never as
+   * literals.
+   */
+  class FieldLayout
+  {
+  public:
+    FieldLayout() = default;
+    FieldLayout(const bool ale, const bool thermal, const bool plastic);
+
+    bool ale     = false;
+    bool thermal = false;
+    bool plastic = false;
+
+    /** Doubles per node in the node and gradient vectors. */
+    unsigned int node_size     = 0;
+    unsigned int gradient_size = 0;
+
+    /** Node-vector offsets (invalid_offset where the field does not
+     * exist). */
+    static constexpr unsigned int invalid_offset    = ~0u;
+    unsigned int                  velocity          = 0;
+    unsigned int                  flux              = 0;
+    unsigned int                  position          = 0;
+    unsigned int                  v_hat             = invalid_offset;
+    unsigned int                  material_velocity = invalid_offset;
+    unsigned int                  transport         = invalid_offset;
+    unsigned int                  temperature       = invalid_offset;
+    unsigned int                  entropy           = invalid_offset;
+    /** Gradient-vector offsets. */
+    unsigned int velocity_gradient = 0;
+    unsigned int heat_flux         = invalid_offset;
+
+    /** Every field of the formulation. */
+    const std::vector<FieldInfo> &
+    fields() const
+    {
+      return field_list;
+    }
+    /** The field called @p name (throws if the formulation has none). */
+    const FieldInfo &
+    field(const std::string &name) const;
+    bool
+    has_field(const std::string &name) const;
+
+  private:
+    std::vector<FieldInfo> field_list;
+  };
+} // namespace alesph

@@ -1,0 +1,150 @@
+#include <deal.II/base/mpi.h>
+
+#include <alesph/base/tensor_ops.h>
+#include <alesph/solver/solver.h>
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+// The global quantities of monitors.csv (README, "Output") and the error
+// norms of scenes with an exact solution.
+
+namespace alesph
+{
+  using namespace dealii;
+
+  Solver::FieldErrors
+  Solver::l2_errors(const ExactSolution                         &exact,
+                    const std::function<bool(const Point<3> &)> &region) const
+  {
+    double             sums[7] = {};
+    const unsigned int n       = pair_graph.n_owned;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        if (boundary.is_dummy(a))
+          continue;
+        const double *X = material_point(a);
+        if (region)
+          {
+            const double *chi = &pair_graph.chi[3 * a];
+            if (!region(Point<3>(chi[0], chi[1], chi[2])))
+              continue;
+          }
+        double v[3], P[9], theta = prm.theta_R, Ph[9];
+        exact(Point<3>(X[0], X[1], X[2]), t, v, P, theta);
+        first_piola(a, Ph);
+        const double  w  = pair_graph.volume[a];
+        const double *vh = velocity(a);
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            sums[0] += w * (vh[i] - v[i]) * (vh[i] - v[i]);
+            sums[3] += w * v[i] * v[i];
+          }
+        for (unsigned int i = 0; i < 9; ++i)
+          {
+            sums[1] += w * (Ph[i] - P[i]) * (Ph[i] - P[i]);
+            sums[4] += w * P[i] * P[i];
+          }
+        const double th = form.thermal ? temperature(a) : prm.theta_R;
+        sums[2] += w * (th - theta) * (th - theta);
+        sums[5] += w * theta * theta;
+        sums[6] += w;
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 7),
+                        comm,
+                        ArrayView<double>(sums, 7));
+    FieldErrors e;
+    e.velocity         = std::sqrt(sums[0] / sums[6]);
+    e.stress           = std::sqrt(sums[1] / sums[6]);
+    e.temperature      = std::sqrt(sums[2] / sums[6]);
+    e.velocity_norm    = std::sqrt(sums[3] / sums[6]);
+    e.stress_norm      = std::sqrt(sums[4] / sums[6]);
+    e.temperature_norm = std::sqrt(sums[5] / sums[6]);
+    return e;
+  }
+
+  Monitors
+  Solver::compute_monitors() const
+  {
+    Monitors           m;
+    const unsigned int n       = pair_graph.n_owned;
+    const FieldLayout &layout  = fields.layout();
+    double             sums[9] = {};
+    model.visit([&](const auto &mat) {
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          if (boundary.is_dummy(a))
+            continue;
+          const double  w  = pair_graph.volume[a];
+          const double *v  = velocity(a);
+          const double *x  = position(a);
+          const double *pa = &fields.momentum[3 * a];
+          const double  Jp = form.ale ? fields.J_psi[a] : 1.;
+          sums[0] += 0.5 * w * (pa[0] * v[0] + pa[1] * v[1] + pa[2] * v[2]);
+          const double eta_X = form.thermal ? fields.entropy[a] / Jp : 0.;
+          sums[1] += w * Jp *
+                     stored_energy(mat,
+                                   &fields.F[9 * a],
+                                   eta_X,
+                                   form.plastic ? &fields.plastic[a] : nullptr);
+          if (form.thermal)
+            sums[8] += w * fields.entropy[a];
+          double c[3];
+          tensor::cross(x, pa, c);
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              sums[2 + i] += w * pa[i];
+              sums[5 + i] += w * c[i];
+            }
+        }
+    });
+    Utilities::MPI::sum(ArrayView<const double>(sums, 9),
+                        comm,
+                        ArrayView<double>(sums, 9));
+    m.time            = t;
+    m.step            = step_number;
+    m.dt              = dt_last;
+    m.kinetic_energy  = sums[0];
+    m.internal_energy = sums[1];
+    m.total_energy    = sums[0] + sums[1];
+    m.ballistic_energy =
+      sums[0] + sums[1] - (form.thermal ? prm.theta_R * sums[8] : 0.);
+    m.numerical_dissipation             = budget.dissipation_rate();
+    m.accumulated_numerical_dissipation = budget.accumulated_dissipation();
+    m.plastic_dissipation               = budget.plastic_dissipation();
+    m.external_work =
+      budget.accounting() == EnergyBudget::Accounting::unchecked ?
+        std::numeric_limits<double>::quiet_NaN() :
+        budget.external_work();
+    for (unsigned int i = 0; i < 3; ++i)
+      {
+        m.linear_momentum[i]  = sums[2 + i];
+        m.angular_momentum[i] = sums[5 + i];
+      }
+    // displacement of the material point at the node: Phi - Psi
+    m.probes = probes.values(fields.nodes.begin() + layout.position,
+                             layout.node_size,
+                             form.ale ? fields.material_position.data() :
+                                        pair_graph.chi.data(),
+                             comm);
+    if (the_scene.exact)
+      {
+        const double      mu = model.shear_modulus();
+        const FieldErrors e  = l2_errors(the_scene.exact);
+        m.errors             = {e.velocity / std::max(e.velocity_norm, 1e-300),
+                                e.stress / std::max(e.stress_norm, mu),
+                                e.temperature / std::max(e.temperature_norm, 1e-300)};
+        if (the_scene.error_region)
+          {
+            const FieldErrors r =
+              l2_errors(the_scene.exact, the_scene.error_region);
+            m.errors.push_back(r.velocity / std::max(r.velocity_norm, 1e-300));
+            m.errors.push_back(r.stress / std::max(r.stress_norm, mu));
+            m.errors.push_back(r.temperature /
+                               std::max(r.temperature_norm, 1e-300));
+          }
+      }
+    return m;
+  }
+} // namespace alesph

@@ -1,0 +1,186 @@
+#include <deal.II/base/mpi.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/solver/solver.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+// The instability guard (README, exit code 3): a run that goes unstable
+// stops with a message saying when, where and what, after writing the last
+// good state.
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    std::string
+    format_point(const double *x)
+    {
+      std::ostringstream s;
+      s << std::setprecision(6) << "[" << x[0] << ", " << x[1] << ", " << x[2]
+        << "]";
+      return s.str();
+    }
+
+    /** The text @p local of the rank that holds the extreme value
+     * @p value (@p is_extreme tells whether this rank's is it), on every
+     * rank. */
+    std::string
+    from_owner(const std::string &local,
+               const bool         is_extreme,
+               MPI_Comm           comm,
+               unsigned int      &owner)
+    {
+      const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+      owner = Utilities::MPI::min(is_extreme ? rank : (1u << 30), comm);
+      return Utilities::MPI::broadcast(comm, local, owner);
+    }
+  } // namespace
+
+  void
+  Solver::check_time_step(const double dt)
+  {
+    if (dt_first == 0.)
+      {
+        dt_first = dt;
+        return;
+      }
+    if (dt >= 1e-9 * dt_first)
+      return;
+    // the step (70) collapsed: some particle's F has nearly lost rank
+    const unsigned int n    = pair_graph.n_owned;
+    double             smin = std::numeric_limits<double>::max();
+    unsigned int       amin = 0;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double sa = smallest_singular_value(&fields.F[9 * a]);
+        if (sa < smin)
+          {
+            smin = sa;
+            amin = a;
+          }
+      }
+    const double       gmin = Utilities::MPI::min(smin, comm);
+    std::ostringstream where;
+    if (smin == gmin && n > 0)
+      where << "particle " << pair_graph.lattice_id[amin] << " (referential "
+            << format_point(&pair_graph.chi[3 * amin])
+            << ") has sigma_min(F) = " << smin;
+    unsigned int      owner;
+    const std::string where_text =
+      from_owner(where.str(), smin == gmin && n > 0, comm, owner);
+    std::ostringstream msg;
+    msg << "Instability at t = " << t << " s, step " << step_number
+        << ": the time step (70) fell to " << dt << " s, below 1e-9 of the "
+        << "first one (" << dt_first << " s): " << where_text
+        << ", so its finite-strain wave speed c_p / sigma_min(F) "
+           "diverges.";
+    if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
+      write_output();
+    throw InstabilityError(msg.str() + " The last good state was written to " +
+                           prm.output_directory + ".");
+  }
+
+  void
+  Solver::check_state()
+  {
+    const unsigned int n      = pair_graph.n_owned;
+    const FieldLayout &layout = fields.layout();
+    std::string        local;
+    for (unsigned int a = 0; a < n && local.empty(); ++a)
+      {
+        const double *node   = fields.node(a);
+        bool          finite = std::isfinite(fields.J[a]);
+        for (unsigned int i = 0; i < layout.node_size; ++i)
+          finite = finite && std::isfinite(node[i]);
+        std::string what;
+        if (!finite)
+          what = "a value that is not a number (NaN or inf) in v, P or x";
+        else if (!(fields.J[a] > 0.))
+          what = "J = det F = " + std::to_string(fields.J[a]) +
+                 " <= 0 (inverted particle)";
+        else if (form.ale && !(fields.J_psi[a] > 0.))
+          what = "J_Psi = " + std::to_string(fields.J_psi[a]) +
+                 " <= 0 (the ALE motion inverted the material map)";
+        if (!what.empty())
+          {
+            std::ostringstream m;
+            m << "Instability at t = " << t << " s, step " << step_number
+              << ": particle " << pair_graph.lattice_id[a] << " (referential "
+              << format_point(&pair_graph.chi[3 * a]) << ", current "
+              << format_point(position(a)) << ") has " << what << ".";
+            local = m.str();
+          }
+      }
+    const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int first =
+      Utilities::MPI::min(local.empty() ? (1u << 30) : rank, comm);
+    std::string message;
+    if (first != (1u << 30))
+      message = Utilities::MPI::broadcast(comm, local, first);
+    else if (budget.accounting() != EnergyBudget::Accounting::unchecked)
+      {
+        // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
+        // the time discretisation error; the tolerance is relative to the
+        // larger of E(0) and the work put in so far
+        const Monitors m     = compute_monitors();
+        const double   work  = budget.external_work();
+        const double   E0    = budget.initial_energy;
+        const double   scale = std::max(E0, budget.max_external_work());
+        if (scale > 0. &&
+            !(m.total_energy - work - E0 <= prm.energy_tolerance * scale))
+          {
+            // where: the fastest particle
+            double       vmax = -1;
+            unsigned int amax = 0;
+            for (unsigned int a = 0; a < n; ++a)
+              {
+                const double *v  = velocity(a);
+                const double  vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                if (vv > vmax)
+                  {
+                    vmax = vv;
+                    amax = a;
+                  }
+              }
+            const double       gmax = Utilities::MPI::max(vmax, comm);
+            const bool         mine = vmax == gmax && n > 0;
+            std::ostringstream where;
+            if (mine)
+              where << "; the fastest particle is "
+                    << pair_graph.lattice_id[amax] << " (referential "
+                    << format_point(&pair_graph.chi[3 * amax]) << ", current "
+                    << format_point(position(amax))
+                    << ") with |v| = " << std::sqrt(vmax) << " m/s";
+            unsigned int      owner;
+            const std::string where_text =
+              from_owner(where.str(), mine, comm, owner);
+            std::ostringstream msg;
+            msg << "Instability at t = " << t << " s, step " << step_number
+                << ": total energy " << m.total_energy << " J";
+            if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
+              msg << " minus the external work " << work << " J";
+            msg << " exceeds the initial " << E0 << " J by more "
+                << "than the tolerance H - Stability/Energy growth tolerance = "
+                << prm.energy_tolerance << " (relative to " << scale << " J)"
+                << where_text << ".";
+            message = msg.str();
+          }
+      }
+    if (message.empty())
+      return;
+
+    // restore the last good state (the start of this step) and write it
+    restore_base_state();
+    if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
+      write_output();
+    throw InstabilityError(message +
+                           " The last good state (t = " + std::to_string(t) +
+                           " s) was written to " + prm.output_directory + ".");
+  }
+} // namespace alesph

@@ -1,0 +1,393 @@
+#include <alesph/base/tensor_ops.h>
+#include <alesph/operators/gradient.h>
+#include <alesph/operators/heat_flux.h>
+#include <alesph/operators/internal_forces.h>
+#include <alesph/operators/transport.h>
+#include <alesph/solver/solver.h>
+#include <alesph/time/ssp_rk3.h>
+
+#include <type_traits>
+
+// One stage of Algorithm 1 (doc/architecture.md, "One time step"): the
+// right-hand sides of (47a)-(47e), the SSP-RK3 update (69) and the derived
+// fields with the strong conditions and the stress. Instantiated per
+// formulation (ALE, THERMAL) and, for the stress, per material model.
+
+namespace alesph
+{
+  using namespace dealii;
+
+  template <bool ALE, bool THERMAL>
+  void
+  Solver::evaluate_rhs(const unsigned int stage)
+  {
+    (void)stage;
+    using N = NodeLayout<ALE, THERMAL>;
+    using G = GradientLayout<THERMAL>;
+    Assert(N::size == fields.layout().node_size &&
+             G::size == fields.layout().gradient_size,
+           ExcInternalError());
+    const unsigned int n = pair_graph.n_owned;
+    const double      *s = fields.nodes.begin();
+    double            *g = fields.gradients.begin();
+    {
+      TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
+      if constexpr (ALE)
+        // grad v, grad v_hat and grad W of (47b)-(47c) in one gather
+        pair_loops::gradient_gather<3, 3, N::size>(
+          pair_graph,
+          s,
+          N::size,
+          {{N::velocity, N::v_hat, N::material_velocity}},
+          {{{g + G::velocity_gradient, G::size},
+            {fields.ale_gradients.data(), 18},
+            {fields.ale_gradients.data() + 9, 18}}});
+      else
+        pair_loops::gradient_gather<1, 3, N::size>(
+          pair_graph, s, N::size, {{N::velocity}}, {{{g, G::size}}});
+      if constexpr (THERMAL)
+        {
+          pair_loops::gradient_gather<1, 1>(
+            pair_graph,
+            s,
+            N::size,
+            {{N::temperature}},
+            {{{fields.temperature_gradient.data(), 3}}});
+          pair_loops::heat_flux(n,
+                                model.get<MieGruneisen>().conductivity,
+                                fields.F_phi.data(),
+                                fields.temperature_gradient.data(),
+                                g + G::heat_flux,
+                                G::size);
+        }
+    }
+    {
+      TimerOutput::Scope scope(computing_timer, "ghost exchange");
+      fields.gradients.update_ghost_values();
+    }
+    {
+      TimerOutput::Scope scope(computing_timer, "pair loop: forces");
+      rhs_dissipation = pair_loops::internal_forces<N::size, G::size>(
+        pair_graph, s, N::size, g, G::size, stabilisation, fields.force.data());
+    }
+    // sources at the material points of the nodes, at the state's time t:
+    // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
+    // particles, whose state is prescribed
+    rhs_body_power = 0.;
+    if (the_scene.body_force)
+      {
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a))
+            {
+              const double *X  = material_point(a);
+              const double  Jp = ALE ? fields.J_psi[a] : 1.;
+              double        f[3];
+              the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  fields.force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+                  rhs_body_power += pair_graph.volume[a] * Jp * f[i] *
+                                    s[N::size * a + N::velocity + i];
+                }
+            }
+      }
+    if constexpr (ALE || THERMAL)
+      {
+        TimerOutput::Scope scope(computing_timer, "pair loop: transport");
+        pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
+                                                   s,
+                                                   N::size,
+                                                   N::transport,
+                                                   N::entropy,
+                                                   N::temperature,
+                                                   g,
+                                                   G::size,
+                                                   fields.rate_J_psi.data(),
+                                                   fields.rate_entropy.data());
+      }
+    if constexpr (THERMAL)
+      if (the_scene.entropy_source)
+        {
+          TimerOutput::Scope scope(computing_timer, "scene sources");
+          for (unsigned int a = 0; a < n; ++a)
+            if (!boundary.is_dummy(a))
+              {
+                const double *X  = material_point(a);
+                const double  Jp = ALE ? fields.J_psi[a] : 1.;
+                fields.rate_entropy[a] +=
+                  pair_graph.volume[a] * Jp *
+                  the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
+                  s[N::size * a + N::temperature];
+              }
+        }
+  }
+
+  void
+  Solver::dispatch_rhs(const unsigned int stage)
+  {
+    if (form.ale)
+      form.thermal ? evaluate_rhs<true, true>(stage) :
+                     evaluate_rhs<true, false>(stage);
+    else
+      form.thermal ? evaluate_rhs<false, true>(stage) :
+                     evaluate_rhs<false, false>(stage);
+  }
+
+  template <bool ALE, bool THERMAL>
+  void
+  Solver::rk_update(const unsigned int stage, const double dt)
+  {
+    using N               = NodeLayout<ALE, THERMAL>;
+    using G               = GradientLayout<THERMAL>;
+    const unsigned int n  = pair_graph.n_owned;
+    double            *s  = fields.nodes.begin();
+    const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
+    const double      *g    = fields.gradients.begin();
+    const bool evolve_F_psi = form.variant != Formulation::Variant::without_F_J;
+    const bool evolve_J_psi = form.variant == Formulation::Variant::complete;
+    double    *p            = fields.momentum.data();
+    double    *F_phi        = fields.F_phi.data();
+    const double *p0        = fields.base("momentum").data();
+    const double *F0        = fields.base("F_phi").data();
+    const double *x0        = fields.base("position").data();
+    const double *vw        = ALE ? fields.ale_gradients.data() : nullptr;
+    double       *psi       = ALE ? fields.material_position.data() : nullptr;
+    const double *psi0 =
+      ALE ? fields.base("material_position").data() : nullptr;
+    double       *F_psi  = ALE ? fields.F_psi.data() : nullptr;
+    const double *F_psi0 = ALE ? fields.base("F_psi").data() : nullptr;
+    const double *J0     = ALE ? fields.base("J_psi").data() : nullptr;
+    const double *eta0   = THERMAL ? fields.base("entropy").data() : nullptr;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double inv_vol = dt / pair_graph.volume[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            p[3 * a + i] =
+              ac * p0[3 * a + i] +
+              bc * (p[3 * a + i] + inv_vol * fields.force[3 * a + i]);
+            // Phi moves with v_hat (ALE) or v (total Lagrangian), (53a)
+            const double rate =
+              ALE ? s[N::size * a + N::v_hat + i] : s[N::size * a + i];
+            double &x = s[N::size * a + N::position + i];
+            x         = ac * x0[3 * a + i] + bc * (x + dt * rate);
+          }
+        // (47b): F_Phi from grad v_hat (ALE) or grad v
+        const double *gphi = ALE ? vw + 18 * a : g + G::size * a;
+        for (unsigned int i = 0; i < 9; ++i)
+          F_phi[9 * a + i] =
+            ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
+        if constexpr (ALE)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              psi[3 * a + i] =
+                ac * psi0[3 * a + i] +
+                bc * (psi[3 * a + i] +
+                      dt * s[N::size * a + N::material_velocity + i]);
+            if (evolve_F_psi) // (47c)
+              for (unsigned int i = 0; i < 9; ++i)
+                F_psi[9 * a + i] =
+                  ac * F_psi0[9 * a + i] +
+                  bc * (F_psi[9 * a + i] + dt * vw[18 * a + 9 + i]);
+            if (evolve_J_psi) // (47d)
+              fields.J_psi[a] =
+                ac * J0[a] +
+                bc * (fields.J_psi[a] + inv_vol * fields.rate_J_psi[a]);
+          }
+        if constexpr (THERMAL) // (47e)
+          fields.entropy[a] =
+            ac * eta0[a] +
+            bc * (fields.entropy[a] + inv_vol * fields.rate_entropy[a]);
+      }
+  }
+
+  void
+  Solver::dispatch_update(const unsigned int stage, const double dt)
+  {
+    if (form.ale)
+      form.thermal ? rk_update<true, true>(stage, dt) :
+                     rk_update<true, false>(stage, dt);
+    else
+      form.thermal ? rk_update<false, true>(stage, dt) :
+                     rk_update<false, false>(stage, dt);
+  }
+
+  void
+  Solver::apply_velocity_conditions(const double time)
+  {
+    const unsigned int n = pair_graph.n_owned;
+    const unsigned int o = fields.layout().velocity;
+    for (unsigned int a = 0; a < n; ++a)
+      if (boundary.is_constrained(a))
+        boundary.prescribed_velocity(a,
+                                     material_point(a),
+                                     time,
+                                     fields.node(a) + o);
+  }
+
+  template <bool ALE, bool THERMAL, typename Model>
+  void
+  Solver::update_derived(const Model &m)
+  {
+    // Algorithm 1 steps 8-10 at time t: W, F = F_Phi F_Psi^{-1},
+    // v = p / (J_Psi rho), strong conditions, v_hat = v + F W, theta, P and
+    // the ALE flux P_chi = (P + p_X (x) W) H_Psi, g = H_Psi^T W.
+    using N                  = NodeLayout<ALE, THERMAL>;
+    const unsigned int n     = pair_graph.n_owned;
+    double            *s     = fields.nodes.begin();
+    const double       rho   = model.density();
+    const unsigned int nm    = the_scene.ale_n_modes;
+    double            *p     = fields.momentum.data();
+    double            *F_phi = fields.F_phi.data();
+    double             coef[8];
+    if (ALE && !ale_modes.empty())
+      the_scene.ale_time(t, coef);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double *Fa = &fields.F[9 * a];
+        double  Jp = 1.;
+        if (the_scene.dirichlet_deformation && boundary.in_dirichlet(a))
+          {
+            // exact strain on the Dirichlet nodes: F_Phi = F(Psi_a, t) F_Psi
+            const double *X = material_point(a);
+            double        Fex[9];
+            the_scene.dirichlet_deformation(Point<3>(X[0], X[1], X[2]), t, Fex);
+            if constexpr (ALE)
+              tensor::mult(Fex, &fields.F_psi[9 * a], &F_phi[9 * a]);
+            else
+              for (unsigned int i = 0; i < 9; ++i)
+                F_phi[9 * a + i] = Fex[i];
+          }
+        if constexpr (ALE)
+          {
+            double *W = s + N::size * a + N::material_velocity;
+            if (!ale_modes.empty())
+              {
+                const double *M = &ale_modes[3 * nm * a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    W[i] = 0.;
+                    for (unsigned int k = 0; k < nm; ++k)
+                      W[i] += coef[k] * M[3 * k + i];
+                  }
+              }
+            else
+              {
+                const double *chi = &pair_graph.chi[3 * a];
+                const auto    Wf =
+                  the_scene.ale_velocity(Point<3>(chi[0], chi[1], chi[2]), t);
+                for (unsigned int i = 0; i < 3; ++i)
+                  W[i] = Wf[i];
+              }
+            // Algorithm 1 step 9: W tangential on the boundary (a no-op for
+            // the motion (79), tangential by construction)
+            boundary.make_tangential(a, W);
+            double *Fpsi = &fields.F_psi[9 * a];
+            if (form.variant == Formulation::Variant::without_F_J)
+              {
+                for (unsigned int i = 0; i < 9; ++i)
+                  Fpsi[i] = (i % 4 == 0) ? 1. : 0.;
+                fields.J_psi[a] = 1.;
+              }
+            else if (form.variant == Formulation::Variant::without_J)
+              fields.J_psi[a] = tensor::det(Fpsi);
+            double Fpsi_inv[9];
+            tensor::invert(Fpsi, Fpsi_inv);
+            tensor::mult(&F_phi[9 * a], Fpsi_inv, Fa);
+            Jp = fields.J_psi[a];
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            Fa[i] = F_phi[9 * a + i];
+        for (unsigned int i = 0; i < 3; ++i)
+          s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
+      }
+    apply_velocity_conditions(t);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double      *node = s + N::size * a;
+        const double Jp   = ALE ? fields.J_psi[a] : 1.;
+        for (unsigned int i = 0; i < 3; ++i)
+          p[3 * a + i] = Jp * rho * node[N::velocity + i];
+        double P[9];
+        double eta_X = 0.;
+        if constexpr (THERMAL)
+          {
+            eta_X = fields.entropy[a] / Jp;
+            // strong temperature conditions (Algorithm 1 step 9)
+            double theta_B;
+            if ((pair_graph.faces[a] || boundary.in_dirichlet(a)) &&
+                boundary.prescribed_temperature(
+                  a, material_point(a), t, theta_B))
+              {
+                eta_X = m.entropy(tensor::det(&fields.F[9 * a]), theta_B);
+                fields.entropy[a] = Jp * eta_X;
+              }
+          }
+        // the return mapping (73) runs from the state at t^n over the
+        // stage's time since t^n, at the reference temperature (isothermal)
+        const MaterialResponse r =
+          response(m,
+                   &fields.F[9 * a],
+                   eta_X,
+                   fields.plastic.empty() ? nullptr : &fields.plastic[a],
+                   plastic_stage_dt,
+                   prm.theta_R,
+                   fields.plastic_trial.empty() ? nullptr :
+                                                  &fields.plastic_trial[a],
+                   P);
+        fields.J[a] = r.J;
+        if constexpr (THERMAL)
+          {
+            node[N::temperature] = r.theta;
+            node[N::entropy]     = eta_X;
+          }
+        if constexpr (std::is_same_v<Model, HenckyPlasticity>)
+          fields.plastic_step_dissipation[a] = r.dissipation;
+        if constexpr (ALE)
+          {
+            const double *W = node + N::material_velocity;
+            double        FW[3];
+            tensor::vmult(&fields.F[9 * a], W, FW);
+            for (unsigned int i = 0; i < 3; ++i)
+              node[N::v_hat + i] = node[N::velocity + i] + FW[i];
+            double H[9];
+            tensor::cofactor(&fields.F_psi[9 * a], H);
+            double g[3] = {0, 0, 0}; // H^T W
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                g[i] += H[3 * j + i] * W[j];
+            // P_chi = P H_Psi + p_X (x) g, p_X = rho v
+            double PH[9];
+            tensor::mult(P, H, PH);
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                node[N::transport + i] = g[i];
+                for (unsigned int j = 0; j < 3; ++j)
+                  node[N::flux + 3 * i + j] =
+                    PH[3 * i + j] + rho * node[N::velocity + i] * g[j];
+              }
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            node[N::flux + i] = P[i];
+      }
+  }
+
+  void
+  Solver::dispatch_derived()
+  {
+    // one dispatch on the formulation and the model per loop; the thermal
+    // loops exist for the thermal model only
+    model.visit([&](const auto &m) {
+      using Model = std::decay_t<decltype(m)>;
+      if constexpr (std::is_same_v<Model, MieGruneisen>)
+        form.ale ? update_derived<true, true>(m) :
+                   update_derived<false, true>(m);
+      else
+        form.ale ? update_derived<true, false>(m) :
+                   update_derived<false, false>(m);
+    });
+  }
+} // namespace alesph

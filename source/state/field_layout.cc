@@ -1,0 +1,140 @@
+#include <alesph/state/field_layout.h>
+
+#include <stdexcept>
+
+namespace alesph
+{
+  namespace
+  {
+    template <bool ALE, bool THERMAL>
+    void
+    set_offsets(FieldLayout &l)
+    {
+      using N             = NodeLayout<ALE, THERMAL>;
+      using G             = GradientLayout<THERMAL>;
+      l.node_size         = N::size;
+      l.gradient_size     = G::size;
+      l.velocity          = N::velocity;
+      l.flux              = N::flux;
+      l.position          = N::position;
+      l.velocity_gradient = G::velocity_gradient;
+      constexpr auto no   = FieldLayout::invalid_offset;
+      l.v_hat             = ALE ? N::v_hat : no;
+      l.material_velocity = ALE ? N::material_velocity : no;
+      l.transport         = ALE ? N::transport : no;
+      l.temperature       = THERMAL ? N::temperature : no;
+      l.entropy           = THERMAL ? N::entropy : no;
+      l.heat_flux         = THERMAL ? G::heat_flux : no;
+    }
+  } // namespace
+
+  FieldLayout::FieldLayout(const bool ale,
+                           const bool thermal,
+                           const bool plastic)
+      : ale(ale)
+      , thermal(thermal)
+      , plastic(plastic)
+  {
+    if (ale)
+      thermal ? set_offsets<true, true>(*this) :
+                set_offsets<true, false>(*this);
+    else
+      thermal ? set_offsets<false, true>(*this) :
+                set_offsets<false, false>(*this);
+
+    using K         = FieldKind;
+    using B         = FieldBlock;
+    const auto node = [&](const char        *name,
+                          const unsigned int n,
+                          const K            kind,
+                          const unsigned int offset) {
+      field_list.push_back(
+        {name, n, kind, B::nodes, offset, false, kind == K::evolved});
+    };
+    const auto owned = [&](const char        *name,
+                           const unsigned int n,
+                           const K            kind,
+                           const bool         convected = false) {
+      field_list.push_back({name,
+                            n,
+                            kind,
+                            B::owned,
+                            0,
+                            convected,
+                            kind == K::evolved || kind == K::history});
+    };
+    // the unknowns of (47), then what the stages derive from them
+    owned("momentum", 3, K::evolved);
+    owned("F_phi", 9, K::evolved);
+    node("position", 3, K::evolved, position);
+    if (ale)
+      {
+        owned("F_psi", 9, K::evolved);
+        owned("J_psi", 1, K::evolved);
+        owned("material_position", 3, K::evolved);
+      }
+    if (thermal)
+      owned("entropy", 1, K::evolved);
+    if (plastic)
+      {
+        owned("plastic_state", 10, K::history, ale);
+        owned("plastic_trial", 10, K::derived);
+        owned("plastic_step_dissipation", 1, K::derived);
+      }
+    node("velocity", 3, K::derived, velocity);
+    node(ale ? "flux_P_chi" : "first_piola", 9, K::derived, flux);
+    if (ale)
+      {
+        node("v_hat", 3, K::derived, v_hat);
+        node("material_velocity", 3, K::derived, material_velocity);
+        node("transport", 3, K::derived, transport);
+      }
+    if (thermal)
+      {
+        node("temperature", 1, K::derived, temperature);
+        node("entropy_X", 1, K::derived, entropy);
+      }
+    owned("F", 9, K::derived);
+    owned("J", 1, K::derived);
+    field_list.push_back({"velocity_gradient",
+                          9,
+                          K::rate,
+                          B::gradients,
+                          velocity_gradient,
+                          false,
+                          false});
+    if (thermal)
+      field_list.push_back(
+        {"heat_flux", 3, K::rate, B::gradients, heat_flux, false, false});
+    owned("force", 3, K::rate);
+    if (ale)
+      {
+        owned("rate_J_psi", 1, K::rate);
+        owned("ale_gradients", 18, K::rate);
+      }
+    if (thermal)
+      {
+        owned("rate_entropy", 1, K::rate);
+        owned("temperature_gradient", 3, K::rate);
+      }
+  }
+
+  const FieldInfo &
+  FieldLayout::field(const std::string &name) const
+  {
+    for (const auto &f : field_list)
+      if (f.name == name)
+        return f;
+    throw std::logic_error("alesph: this formulation has no field '" + name +
+                           "'");
+  }
+
+  bool
+  FieldLayout::has_field(const std::string &name) const
+  {
+    for (const auto &f : field_list)
+      if (f.name == name)
+        return true;
+    return false;
+  }
+} // namespace alesph
