@@ -2,8 +2,15 @@
 // the internal forces (48), (54a) sum to zero (linear momentum), the central
 // part conserves energy exactly in the semi-discrete sense,
 //   sum_a v_a . T_a + sum_a Omega_a P_a : grad v_a = 0,
-// and the upwind part removes exactly the dissipation (64), which is >= 0
-// pair by pair for the first-order and the limited linear jump.
+// and the upwind part removes exactly the dissipation (64).
+// Pair by pair, (v_b - v_a) . D_ab = dv . S_ab [[v]] is >= 0 by construction
+// for the first-order jump [[v]] = dv (S_ab is positive definite) and for the
+// limited linear jump (phi of doc/architecture.md, "Reconstruction
+// options"); both are checked on every pair of several random states, with
+// each pair's contribution evaluated by the loop itself (internal_forces on
+// a copy of the graph whose lists hold only that pair). The unlimited linear
+// jump has no such guarantee: the same states have pairs with a negative
+// contribution, and only the global rate is claimed (>= 0 on each state).
 // Discrete GCL: under a linear material motion W = A chi + b, F_Psi updated
 // by (47c) with SSP-RK3 equals the exact gradient I + A t at every particle,
 // and J_Psi updated by (47d) equals det(I + A t) at particles whose
@@ -123,6 +130,81 @@ namespace
                "missing: error > 1e-3: "
             << testing::yes_no(err_J_boundary > 1e-3) << ")" << std::endl;
   }
+
+  /**
+   * A random state on @p g: a smooth deformation plus noise (neo-Hookean
+   * stress from it) and a smooth plus random velocity, into @p vp (v at 0,
+   * P at 3, stride 12), and its velocity gradient into @p grad (ghosted).
+   */
+  void
+  random_state(const PairGraph                            &g,
+               const NeoHookean                           &m,
+               const unsigned int                          seed,
+               LinearAlgebra::distributed::Vector<double> &vp,
+               LinearAlgebra::distributed::Vector<double> &grad)
+  {
+    std::mt19937 gen(seed + 1000 * Utilities::MPI::this_mpi_process(g.comm));
+    std::uniform_real_distribution<double> u(-1., 1.);
+    g.reinit_vector(vp, 12);
+    g.reinit_vector(grad, 9);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double *X = &g.chi[3 * a];
+        double        F[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          F[i] = (i % 4 == 0 ? 1. : 0.) + 0.1 * std::sin(X[i % 3] + i) +
+                 0.02 * u(gen);
+        for (unsigned int i = 0; i < 3; ++i)
+          vp.local_element(12 * a + i) = std::cos(2 * X[i]) + 0.3 * u(gen);
+        m.stress(F, vp.begin() + 12 * a + 3);
+      }
+    vp.update_ghost_values();
+    pair_loops::velocity_gradient(g, vp.begin(), 12, grad.begin(), 9);
+    grad.update_ghost_values();
+  }
+
+  /**
+   * The contribution (v_b - v_a) . D_ab of every pair of this rank's half
+   * list to the dissipation rate (64), each by internal_forces itself on a
+   * copy of the graph whose row starts select that single pair (so the
+   * test uses the loop's arithmetic, not a copy of it). A pair with a
+   * ghost node is returned whole (the loop counts half of it per rank).
+   */
+  std::vector<double>
+  pair_dissipations(const PairGraph     &g,
+                    const double        *vp,
+                    const double        *grad,
+                    const Stabilisation &stab)
+  {
+    PairGraph           one = g;
+    const unsigned int  n   = g.n_owned;
+    std::vector<double> force(3 * n), result;
+    // row starts that make row a hold entry q and every other row empty
+    const auto select = [n](std::vector<unsigned int> &row_start,
+                            const unsigned int         a,
+                            const unsigned int         q) {
+      for (unsigned int i = 0; i <= n; ++i)
+        row_start[i] = i <= a ? q : q + 1;
+    };
+    const auto none = [](std::vector<unsigned int> &row_start) {
+      std::fill(row_start.begin(), row_start.end(), 0u);
+    };
+    for (const bool sym : {true, false})
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const auto &rows = sym ? g.sym_row_start : g.asym_row_start;
+          for (unsigned int q = rows[a]; q < rows[a + 1]; ++q)
+            {
+              none(sym ? one.asym_row_start : one.sym_row_start);
+              select(sym ? one.sym_row_start : one.asym_row_start, a, q);
+              const unsigned int b = sym ? g.sym_col[q] : g.col[g.asym_pair[q]];
+              const double       d = pair_loops::internal_forces(
+                one, vp, 12, grad, 9, stab, force.data());
+              result.push_back(b < n ? d : 2. * d);
+            }
+        }
+    return result;
+  }
 } // namespace
 
 int
@@ -220,4 +302,82 @@ main(int argc, char **argv)
             << std::endl;
         }
     }
+
+  // pair by pair, on several random states
+  {
+    Stabilisation stab;
+    stab.rho                    = m.rho;
+    stab.c_p                    = m.pressure_wave_speed();
+    stab.c_s                    = m.shear_wave_speed();
+    stab.factor                 = 1.;
+    const unsigned int n_states = 3;
+    for (const auto rec : {Stabilisation::Reconstruction::constant,
+                           Stabilisation::Reconstruction::linear_limited,
+                           Stabilisation::Reconstruction::linear})
+      {
+        stab.reconstruction = rec;
+        // smallest pair contribution relative to the largest one, the
+        // largest mismatch between the pairs' sum and the loop's rate, the
+        // smallest global rate relative to the sum of |pair contributions|
+        double min_pair = 1e300, sum_mismatch = 0, min_global = 1e300;
+        for (unsigned int state = 0; state < n_states; ++state)
+          {
+            LinearAlgebra::distributed::Vector<double> vp, grad;
+            random_state(g, m, 11 + state, vp, grad);
+            std::vector<double> force(3 * g.n_owned);
+            const double        rate = Utilities::MPI::sum(
+              pair_loops::internal_forces(
+                g, vp.begin(), 12, grad.begin(), 9, stab, force.data()),
+              comm);
+            const std::vector<double> d =
+              pair_dissipations(g, vp.begin(), grad.begin(), stab);
+            double lo = 1e300, hi = 0, sum = 0, abs_sum = 0;
+            for (unsigned int k = 0; k < d.size(); ++k)
+              {
+                lo = std::min(lo, d[k]);
+                hi = std::max(hi, std::abs(d[k]));
+                abs_sum += std::abs(d[k]);
+              }
+            // the loop counts a pair with a ghost half on each rank
+            unsigned int k = 0;
+            for (const bool sym : {true, false})
+              for (unsigned int a = 0; a < g.n_owned; ++a)
+                {
+                  const auto &rows = sym ? g.sym_row_start : g.asym_row_start;
+                  for (unsigned int q = rows[a]; q < rows[a + 1]; ++q, ++k)
+                    {
+                      const unsigned int b =
+                        sym ? g.sym_col[q] : g.col[g.asym_pair[q]];
+                      sum += b < g.n_owned ? d[k] : 0.5 * d[k];
+                    }
+                }
+            lo       = Utilities::MPI::min(lo, comm);
+            hi       = Utilities::MPI::max(hi, comm);
+            sum      = Utilities::MPI::sum(sum, comm);
+            abs_sum  = Utilities::MPI::sum(abs_sum, comm);
+            min_pair = std::min(min_pair, lo / hi);
+            sum_mismatch =
+              std::max(sum_mismatch, std::abs(sum - rate) / abs_sum);
+            min_global = std::min(min_global, rate / abs_sum);
+          }
+        const char *name =
+          rec == Stabilisation::Reconstruction::constant ?
+            "constant" :
+            (rec == Stabilisation::Reconstruction::linear ? "linear" :
+                                                            "linear_limited");
+        deallog << "reconstruction " << name << ", " << n_states
+                << " random states: the pairs' contributions sum to the "
+                   "loop's rate (64) to 1e-12: "
+                << testing::yes_no(sum_mismatch < 1e-12);
+        if (rec == Stabilisation::Reconstruction::linear)
+          deallog << ", some pair contributes < 0 (no pair-wise guarantee): "
+                  << testing::yes_no(min_pair < -1e-3)
+                  << ", the global rate is > 0 on every state: "
+                  << testing::yes_no(min_global > 0.) << std::endl;
+        else
+          deallog << ", every pair's (v_b - v_a) . D_ab >= 0 (to -1e-13 of "
+                     "the largest): "
+                  << testing::yes_no(min_pair >= -1e-13) << std::endl;
+      }
+  }
 }
