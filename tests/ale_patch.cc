@@ -3,14 +3,30 @@
 // errors stay at round-off (the discrete geometric conservation laws); the
 // reduced systems of Fig. 3 do not: without J_Psi the errors are
 // discretisation-sized, without F_Psi and J_Psi the run breaks down.
-// The time step of every step of the complete run is the CFL bound (70)
-// with the referential wave speeds of (18), recomputed here from the state:
-// alpha h_chi min_a sigma_min(F_Psi) / (c_p / sigma_min(F) + |W|).
+// The time step of the complete run is checked against a wave speed the
+// test computes itself: per node, the largest referential speed of a plane
+// wave, max over referential normals N of
+//   |F_Psi^-T N| (U_X(N_X) + |W . N_X|),  N_X = F_Psi^-T N / |F_Psi^-T N|,
+// ((18): a front moving at U_X relative to the material, seen from the
+// referential frame that moves at W through it), with the material speed
+// U_X(N_X)^2 = lambda_max(Q(N_X)) / rho_X from the acoustic tensor
+// Q_ik = A_iJkL N_J N_L of the Mie-Gruneisen energy, A = dP/dF at fixed
+// entropy by finite differences of the material's stress at the node's F
+// and entropy. Solver::compute_time_step promises an upper bound of that
+// speed here (at F = I, theta = theta_R its c_p is the exact adiabatic
+// speed, and |F_Psi^-T N| <= 1 / sigma_min(F_Psi), |W . N_X| <= |W|), so
+// its dt must not exceed alpha_CFL h_min / c_max with that c_max, and, W
+// being small next to c_p, not be much below it either.
 // A muParser motion that is not tangential on the faces is made tangential
 // on the boundary particles (Algorithm 1 step 9): their material points stay
 // on the faces.
 
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+
 #include <alesph/base/exceptions.h>
+#include <alesph/physics/mie_gruneisen.h>
+#include <alesph/physics/neo_hookean.h>
 #include <alesph/solver/solver.h>
 
 #include "tests.h"
@@ -22,49 +38,148 @@ namespace
 {
   struct Result
   {
-    double error_v = 0, error_theta = 0, error_P = 0, min_rate = 1e300;
+    double error_v = 0, error_theta = 0, error_P = 0;
     bool   broke = false;
-    // largest relative deviation of dt from the recomputed CFL bound, and
-    // the smallest ratio of the solver's dt to alpha h_chi / c_p
-    double dt_deviation = 0, min_referential_ratio = 1;
+    // largest and smallest ratio of the solver's dt to alpha h_min / c_max
+    // (c_max from the acoustic tensor, at the checked steps), and the
+    // largest ratio of the referential speed c_max to the largest material
+    // speed max U_X
+    double max_dt_ratio = 0, min_dt_ratio = 1e300, max_referential = 0;
+    // energy removed by the upwinding over the run, relative to E(0)
+    double dissipated = 0;
   };
 
-  // alpha h_chi / max_a c_a of (70) with (18), c_a = (c_p / sigma_min(F_a)
-  // + |W_a|) / sigma_min(F_Psi,a), from the solver's state; @p h_chi gets
-  // the smallest referential distance between neighbours
+  /**
+   * The largest referential wave speed over the nodes, from the acoustic
+   * tensor (see the head of this file), and in @p material_speed the
+   * largest material speed max U_X; @p h_min gets the smallest referential
+   * distance between neighbours.
+   */
   double
-  cfl_bound(const Solver &solver, const double c_p, double &h_chi)
+  acoustic_speed(const Solver &solver, double &material_speed, double &h_min)
   {
-    const PairGraph &g     = solver.graph();
-    const double     alpha = solver.parameters().cfl;
-    const auto       sigma_min = [](const double *A) {
-      Tensor<2, 3> T;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = 0; j < 3; ++j)
-          T[i][j] = A[3 * i + j];
-      return std::sqrt(
-        eigenvalues(SymmetricTensor<2, 3>(transpose(T) * T))[2]);
-    };
-    double c_max = c_p;
-    h_chi        = 1e300;
+    const RunParameters &prm     = solver.parameters();
+    const bool           ale     = solver.formulation().ale;
+    const bool           thermal = solver.formulation().thermal;
+    const NeoHookean     nh =
+      NeoHookean::from_young_poisson(prm.density, prm.young, prm.poisson);
+    const MieGruneisen mg = MieGruneisen::from_parameters(prm.density,
+                                                          prm.young,
+                                                          prm.poisson,
+                                                          prm.specific_heat,
+                                                          prm.expansion,
+                                                          prm.theta_R,
+                                                          prm.conductivity,
+                                                          prm.mg_q);
+    const PairGraph   &g  = solver.graph();
+    // referential normals: a spiral over the half sphere (the speed is even
+    // in N), refined below around the best one
+    static std::vector<Tensor<1, 3>> directions;
+    if (directions.empty())
+      {
+        const unsigned int m = 120;
+        for (unsigned int k = 0; k < m; ++k)
+          {
+            const double z   = (k + 0.5) / m;
+            const double r   = std::sqrt(1. - z * z);
+            const double phi = k * M_PI * (3. - std::sqrt(5.));
+            directions.push_back(
+              Tensor<1, 3>({r * std::cos(phi), r * std::sin(phi), z}));
+          }
+      }
+    double c_max   = 0;
+    material_speed = 0;
+    h_min          = 1e300;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
         for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
           {
-            const unsigned int b  = g.col[k];
-            double             d2 = 0;
+            double d2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
-              d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
-            h_chi = std::min(h_chi, std::sqrt(d2));
+              d2 += std::pow(g.chi[3 * g.col[k] + i] - g.chi[3 * a + i], 2);
+            h_min = std::min(h_min, std::sqrt(d2));
           }
-        const Point<3> chi(g.chi[3 * a], g.chi[3 * a + 1], g.chi[3 * a + 2]);
-        const Tensor<1, 3> W = solver.scene().ale_velocity(chi, solver.time());
-        const double c = (c_p / sigma_min(solver.deformation_gradient(a)) +
-                          W.norm()) /
-                         sigma_min(solver.material_deformation_gradient(a));
+        // A = dP/dF at the node's F and entropy eta_X, central differences
+        const double *F = solver.deformation_gradient(a);
+        const double  eta =
+          thermal ? mg.entropy(tensor::det(F), solver.temperature(a)) : 0.;
+        double       A[81]; // A[9 (3 i + J) + 3 k + L] = d P_iJ / d F_kL
+        const double h = 1e-6;
+        for (unsigned int kl = 0; kl < 9; ++kl)
+          {
+            double Fp[9], Fm[9], Pp[9], Pm[9], theta;
+            for (unsigned int j = 0; j < 9; ++j)
+              Fp[j] = Fm[j] = F[j];
+            Fp[kl] += h;
+            Fm[kl] -= h;
+            if (thermal)
+              {
+                mg.stress(Fp, eta, Pp, theta);
+                mg.stress(Fm, eta, Pm, theta);
+              }
+            else
+              {
+                nh.stress(Fp, Pp);
+                nh.stress(Fm, Pm);
+              }
+            for (unsigned int iJ = 0; iJ < 9; ++iJ)
+              A[9 * iJ + kl] = (Pp[iJ] - Pm[iJ]) / (2 * h);
+          }
+        // F_Psi^-T and W (identity and zero in the total Lagrangian form)
+        Tensor<2, 3> G = unit_symmetric_tensor<3>();
+        Tensor<1, 3> W;
+        if (ale)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int j = 0; j < 3; ++j)
+                G[i][j] = solver.material_deformation_gradient(a)[3 * i + j];
+            G = transpose(invert(G));
+            const Point<3> chi(g.chi[3 * a],
+                               g.chi[3 * a + 1],
+                               g.chi[3 * a + 2]);
+            W = solver.scene().ale_velocity(chi, solver.time());
+          }
+        const auto speed = [&](const Tensor<1, 3> &N) {
+          const Tensor<1, 3>    y   = G * N;
+          const double          gN  = y.norm();
+          const Tensor<1, 3>    N_X = y / gN;
+          SymmetricTensor<2, 3> Q;
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int k = i; k < 3; ++k)
+              for (unsigned int J = 0; J < 3; ++J)
+                for (unsigned int L = 0; L < 3; ++L)
+                  Q[i][k] += A[9 * (3 * i + J) + 3 * k + L] * N_X[J] * N_X[L];
+          const double U = std::sqrt(eigenvalues(Q)[0] / prm.density);
+          material_speed = std::max(material_speed, U);
+          return gN * (U + std::abs(W * N_X));
+        };
+        Tensor<1, 3> best;
+        double       c = 0;
+        for (const auto &N : directions)
+          if (const double s = speed(N); s > c)
+            {
+              c    = s;
+              best = N;
+            }
+        // pattern search around the best sampled normal
+        for (double step = 0.1; step > 1e-4; step *= 0.5)
+          for (unsigned int i = 0; i < 3; ++i)
+            for (const double sign : {-1., 1.})
+              {
+                Tensor<1, 3> N = best;
+                N[i] += sign * step;
+                N /= N.norm();
+                if (const double s = speed(N); s > c)
+                  {
+                    c    = s;
+                    best = N;
+                  }
+              }
         c_max = std::max(c_max, c);
       }
-    return alpha * h_chi / c_max;
+    material_speed = Utilities::MPI::max(material_speed, MPI_COMM_WORLD);
+    h_min          = Utilities::MPI::min(h_min, MPI_COMM_WORLD);
+    return Utilities::MPI::max(c_max, MPI_COMM_WORLD);
   }
 
   Result
@@ -84,29 +199,31 @@ namespace
     Result r;
     try
       {
-        double c_p = 0;
+        const double E0 = solver.compute_monitors().total_energy;
+        // the acoustic-tensor check at every 20th step (it costs a few
+        // hundred eigenvalue solves per node)
+        const bool check_dt = formulation == "ale";
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
-            // at t = 0 (F = F_Psi = I, W = 0) the bound with c_p = 1 is
-            // alpha h, and dt = alpha h / c_p gives the solver's wave speed
-            double       h_chi = 0;
-            const double bound = cfl_bound(solver, c_p > 0 ? c_p : 1., h_chi);
+            const bool check      = check_dt && solver.n_steps() % 20 == 0;
+            double     c_material = 0, h_min = 0, c_max = 0;
+            if (check)
+              c_max = acoustic_speed(solver, c_material, h_min);
             const double dt = solver.step();
-            if (c_p == 0)
-              c_p = bound / dt;
-            else if (solver.time() < prm.end_time * (1 - 1e-12))
+            if (check && solver.time() < prm.end_time * (1 - 1e-12))
               {
-                r.dt_deviation =
-                  std::max(r.dt_deviation, std::abs(dt - bound) / bound);
-                r.min_referential_ratio =
-                  std::min(r.min_referential_ratio,
-                           dt * c_p / (solver.parameters().cfl * h_chi));
+                const double ratio =
+                  dt / (solver.parameters().cfl * h_min / c_max);
+                r.max_dt_ratio = std::max(r.max_dt_ratio, ratio);
+                r.min_dt_ratio = std::min(r.min_dt_ratio, ratio);
+                r.max_referential =
+                  std::max(r.max_referential, c_max / c_material);
               }
             const Monitors m = solver.compute_monitors();
             r.error_v        = std::max(r.error_v, m.errors[0]);
             r.error_P        = std::max(r.error_P, m.errors[1]);
             r.error_theta    = std::max(r.error_theta, m.errors[2]);
-            r.min_rate = std::min(r.min_rate, solver.last_dissipation_rate());
+            r.dissipated     = solver.accumulated_dissipation() / E0;
           }
       }
     catch (const InstabilityError &)
@@ -151,6 +268,60 @@ namespace
       }
     return {off, moved};
   }
+
+  /**
+   * Total Lagrangian, neo-Hookean (85): a unit block in uniaxial strain,
+   * v = (2 x, 0, 0) m/s prescribed on every face and initially inside, to
+   * F_11 = 1.05 (J = 1.05; next to the faces a little more). Returns the
+   * largest ratio of the solver's dt to alpha h_min / c_max over the
+   * checked steps, c_max from the acoustic tensor at the nodes' F, and in
+   * @p ratio_at_I that ratio at t = 0 (F = I, where c_p is exact).
+   *
+   * Here the solver's estimate c_p / sigma_min(F) is below the true speed:
+   * the tangent stiffness across the stretch grows with J (the volumetric
+   * term kappa (J - 1) H of (85) contributes kappa H (x) H). The comment of
+   * Solver::compute_time_step calls it an estimate whose shortfall
+   * alpha_CFL = 0.9 covers, so what is asserted is dt <= h_min / c_max
+   * (ratio < 1 / 0.9; measured 1.046); a dt 20% too large fails it.
+   */
+  double
+  stretched_block(double &ratio_at_I)
+  {
+    std::ostream  quiet(nullptr);
+    RunParameters prm;
+    prm.scene            = "box";
+    prm.box_lower        = Point<3>(0, 0, 0);
+    prm.box_upper        = Point<3>(1, 1, 1);
+    prm.box_particles    = {{6, 6, 6}};
+    prm.initial_velocity = "2*x; 0; 0";
+    for (unsigned int f = 0; f < 6; ++f)
+      {
+        prm.box_faces[f].type     = "velocity";
+        prm.box_faces[f].velocity = "2*x; 0; 0";
+      }
+    prm.end_time  = 0.025;
+    prm.write_vtu = false;
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    double max_ratio = 0;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        const bool check      = solver.n_steps() % 5 == 0;
+        double     c_material = 0, h_min = 0, c_max = 0;
+        if (check)
+          c_max = acoustic_speed(solver, c_material, h_min);
+        const unsigned int step = solver.n_steps();
+        const double       dt   = solver.step();
+        if (check && solver.time() < prm.end_time * (1 - 1e-12))
+          {
+            const double ratio = dt / (prm.cfl * h_min / c_max);
+            max_ratio          = std::max(max_ratio, ratio);
+            if (step == 0)
+              ratio_at_I = ratio;
+          }
+      }
+    return max_ratio;
+  }
 } // namespace
 
 int
@@ -160,20 +331,41 @@ main(int argc, char **argv)
   testing::initlog();
 
   const Result complete = run("ale");
+  // the upwinding acts on the jump of the physical velocity, uniform here:
+  // it removes no energy (a jump of v_hat = v + F W, or of a velocity the
+  // ALE fluxes had disturbed, would dissipate at O(rho c_p |grad W dx|^2))
   deallog << "complete ALE system: velocity, stress and temperature errors "
              "below 1e-10 at every step: "
           << testing::yes_no(!complete.broke && complete.error_v < 1e-10 &&
                              complete.error_P < 1e-10 &&
                              complete.error_theta < 1e-10)
-          << ", numerical dissipation >= 0: "
-          << testing::yes_no(complete.min_rate >= 0.) << std::endl;
-  deallog << "complete ALE system: dt = the CFL bound of (70) with (18) at "
-             "every step to 1e-12: "
-          << testing::yes_no(complete.dt_deviation < 1e-12)
-          << ", the referential speeds of (18) make it more than 5% shorter "
-             "than alpha h / c_p: "
-          << testing::yes_no(complete.min_referential_ratio < 0.95)
+          << ", energy removed by the upwinding below 1e-12 E(0): "
+          << testing::yes_no(std::abs(complete.dissipated) < 1e-12)
           << std::endl;
+  // fails if dt exceeded alpha h_min / c_max by 1e-6 (a dt 20% too large, a
+  // step without the referential factor of (18), which the line after
+  // shows to be more than 5%, or with c_p evaluated isothermally, ~30%
+  // slower here); and if the estimate were more than 2% conservative
+  deallog << "complete ALE system: dt <= alpha h_min / c_max (c_max the "
+             "largest referential speed from the acoustic tensor) to 1e-6: "
+          << testing::yes_no(complete.max_dt_ratio > 0. &&
+                             complete.max_dt_ratio < 1. + 1e-6)
+          << ", and > 0.98 of it: "
+          << testing::yes_no(complete.min_dt_ratio > 0.98)
+          << ", the referential speed exceeds the material one by more than "
+             "5% at some step: "
+          << testing::yes_no(complete.max_referential > 1.05) << std::endl;
+  {
+    double       at_I      = 0;
+    const double stretched = stretched_block(at_I);
+    deallog << "total Lagrangian block, uniaxial strain to F_11 = 1.05: "
+               "at F = I dt = alpha h_min / c_max to 1e-6: "
+            << testing::yes_no(std::abs(at_I - 1.) < 1e-6)
+            << ", dt <= h_min / c_max at every step (the alpha_CFL = 0.9 "
+               "margin Solver::compute_time_step names for its estimate): "
+            << testing::yes_no(stretched > 0. && stretched < 1. / 0.9)
+            << std::endl;
+  }
 
   const Result no_J = run("ale_without_J");
   deallog << "without J_Psi: velocity error above 1e-4: "
