@@ -20,21 +20,22 @@ namespace
 {
   struct Result
   {
-    double       min_rate = 1e300;
-    double       gap      = 0;
-    double       lost     = 0;
-    double       twist    = 0;
-    unsigned int steps    = 0;
+    double min_rate = 1e300;
+    double gap      = 0;
+    double lost     = 0;
+    double twist    = 0;
   };
 
   Result
   run(const double       cfl,
       const std::string &reconstruction,
       const std::string &formulation = "total_lagrangian",
-      const std::string &material    = "neo_hookean")
+      const std::string &material    = "neo_hookean",
+      const std::string &resolution  = "M1")
   {
     std::ostream  quiet(nullptr);
     RunParameters prm;
+    prm.resolution     = resolution;
     prm.cfl            = cfl;
     prm.reconstruction = reconstruction;
     prm.formulation    = formulation;
@@ -53,7 +54,6 @@ namespace
     r.gap   = (m.total_energy + m.accumulated_numerical_dissipation - E0) / E0;
     r.lost  = m.accumulated_numerical_dissipation / E0;
     r.twist = m.probes[3];
-    r.steps = solver.n_steps();
     return r;
   }
 
@@ -129,8 +129,8 @@ main(int argc, char **argv)
 
   const Result r1 = run(0.9, "linear");
   const Result r2 = run(0.45, "linear");
-  deallog << "linear reconstruction, CFL 0.9, " << r1.steps
-          << " steps: dissipation rate >= 0 at every step: "
+  deallog << "linear reconstruction, CFL 0.9: dissipation rate >= 0 at "
+             "every step: "
           << testing::yes_no(r1.min_rate >= 0.) << std::endl;
   deallog << "energy balance E + D = E(0) within 5% at CFL 0.9: "
           << testing::yes_no(std::abs(r1.gap) < 0.05)
@@ -138,10 +138,26 @@ main(int argc, char **argv)
           << testing::yes_no(std::abs(r2.gap) < 0.01)
           << ", error ratio >= 6 (third order in time): "
           << testing::yes_no(std::abs(r1.gap / r2.gap) >= 6.) << std::endl;
-  deallog << "dissipated fraction of the initial energy: "
-          << testing::rounded(r1.lost, 2)
-          << ", tip twist angle at probe A [rad]: "
-          << testing::rounded(r1.twist, 2) << std::endl;
+  // The numerical dissipation is a discretisation error: from M1 (dx =
+  // 1/4 m) to M2 (dx = 1/6 m) the dissipated fraction of E(0) must fall at
+  // an order >= 1.5 in dx (measured: 20.3% -> 9.3%, order 1.9; M3 4.2%,
+  // doc/architecture.md). The tip twist at probe A at t = 0.1 s: the M3 run
+  // of benchmarks/foundation.sh reaches 6.254 rad (doc/architecture.md);
+  // M1 and M2 are within 3.7% of it, asserted to 5% (a change of the
+  // dynamics, e.g. a wrong shear stiffness or a lost upwinding factor,
+  // moves it by more).
+  const Result m2 = run(0.9, "linear", "total_lagrangian", "neo_hookean", "M2");
+  const double twist_ref = 6.254; // M3, doc/architecture.md
+  deallog << "dissipated fraction of E(0) falls from M1 to M2 at order >= "
+             "1.5 in dx: "
+          << testing::yes_no(m2.lost > 0. &&
+                             std::log(r1.lost / m2.lost) / std::log(1.5) >= 1.5)
+          << ", tip twist at probe A within 5% of the M3 reference "
+             "6.254 rad at M1: "
+          << testing::yes_no(std::abs(r1.twist - twist_ref) < 0.05 * twist_ref)
+          << ", at M2: "
+          << testing::yes_no(std::abs(m2.twist - twist_ref) < 0.05 * twist_ref)
+          << std::endl;
 
   // the ALE system with the prescribed motion of Table 4 (beta = 0.02 m,
   // T = 0.1 s), isothermal and thermal

@@ -96,9 +96,10 @@ main(int argc, char **argv)
       const auto   serial   = run(prm, MPI_COMM_SELF);
       const double d        = difference(parallel, serial);
       deallog << prm.scene << " (" << prm.formulation << ", " << prm.material
-              << "): " << serial.size() - 1 << " steps, monitors on "
+              << "): the same steps, and monitors on "
               << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
-              << " ranks equal those on 1 rank to 1e-10 relative: "
+              << " ranks equal to those on 1 rank to 1e-10 relative at every "
+                 "step: "
               << testing::yes_no(d < 1e-10) << std::endl;
     }
 }

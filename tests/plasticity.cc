@@ -206,7 +206,8 @@ main(int argc, char **argv)
             << testing::yes_no(std::abs(result[1][0] - tau_bar) <
                                  1e-12 * tau_bar &&
                                std::abs(result[1][1] - eps_p) < 1e-12 * eps_p)
-            << ", eps_p = " << testing::rounded(eps_p, 3) << std::endl;
+            << ", the stretch yields (closed-form eps_p > 0.1): "
+            << testing::yes_no(eps_p > 0.1) << std::endl;
     // integral of tau_y0 + H eps over [0, eps_p]; backward Euler sums
     // tau_y at the end of each increment, an O(1 / n) excess
     const double integral =

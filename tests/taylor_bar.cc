@@ -37,8 +37,8 @@ main(int argc, char **argv)
   const double V0t = prm.impact_velocity * prm.end_time;
   // probes: top (0, 0, L) then foot (R, 0, 0), 4 values each
   const double shortening = -m.probes[2], foot_growth = m.probes[4];
-  deallog << "Taylor bar M1 to 15 us, " << solver.n_steps()
-          << " steps: numerical dissipation rate >= 0 at every step: "
+  deallog << "Taylor bar M1 to 15 us: numerical dissipation rate >= 0 at "
+             "every step: "
           << testing::yes_no(min_rate >= 0.) << std::endl;
   deallog << "plastic dissipation more than 3 times the numerical one: "
           << testing::yes_no(m.plastic_dissipation >
