@@ -240,9 +240,10 @@ main(int argc, char **argv)
   double min_order = 10;
   for (unsigned int i = 1; i < errors.size(); ++i)
     min_order = std::min(min_order, std::log2(errors[i - 1] / errors[i]));
-  deallog << "SSP-RK3: observed order " << testing::rounded(min_order, 2)
-          << " (>= 2.9: " << testing::yes_no(min_order >= 2.9) << ")"
-          << std::endl;
+  // a second-order scheme (or a stage evaluated at the wrong time) gives 2
+  deallog << "SSP-RK3 on y' = y cos t: observed order >= 2.9 at every "
+             "halving of dt from 10 to 80 steps: "
+          << testing::yes_no(min_order >= 2.9) << std::endl;
 
   // The weights of the stage rates in the step, which the solver uses for
   // the RK-weighted dissipation and external power: for rates r_s that do
