@@ -16,7 +16,10 @@
 // speed here (at F = I, theta = theta_R its c_p is the exact adiabatic
 // speed, and |F_Psi^-T N| <= 1 / sigma_min(F_Psi), |W . N_X| <= |W|), so
 // its dt must not exceed alpha_CFL h_min / c_max with that c_max, and, W
-// being small next to c_p, not be much below it either.
+// being small next to c_p, not be much below it either. The same speed on
+// a total Lagrangian block in uniaxial strain shows the finite-strain
+// estimate c_p / sigma_min(F) below the tangent speed, by less than the
+// alpha_CFL margin (see stretched_block).
 // A muParser motion that is not tangential on the faces is made tangential
 // on the boundary particles (Algorithm 1 step 9): their material points stay
 // on the faces.
@@ -344,8 +347,9 @@ main(int argc, char **argv)
           << std::endl;
   // fails if dt exceeded alpha h_min / c_max by 1e-6 (a dt 20% too large, a
   // step without the referential factor of (18), which the line after
-  // shows to be more than 5%, or with c_p evaluated isothermally, ~30%
-  // slower here); and if the estimate were more than 2% conservative
+  // shows to be worth more than 5%, or with the isothermal c_p, 30% below
+  // the adiabatic one here); and if the estimate were more than 2%
+  // conservative
   deallog << "complete ALE system: dt <= alpha h_min / c_max (c_max the "
              "largest referential speed from the acoustic tensor) to 1e-6: "
           << testing::yes_no(complete.max_dt_ratio > 0. &&
