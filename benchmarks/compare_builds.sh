@@ -104,7 +104,7 @@ for col in a[0].keys():
     scale = max(colmax(col), 1e-300)
     if col[-2:] in ("_x", "_y", "_z"):
         scale = max(scale, *(colmax(col[:-1] + k) for k in "xyz"))
-    if col.startswith("linear_momentum_"):
+    if col.strip().startswith("linear_momentum_"):
         scale = max(scale, pscale)
     d = max((abs(u - v) if not (math.isnan(u) and math.isnan(v)) else 0.0)
             for u, v in zip(x, y)) / scale

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <alesph/discretisation/pair_graph.h>
+#include <alesph/state/field_layout.h>
 
 namespace alesph
 {
@@ -19,19 +20,22 @@ namespace alesph
      *   there, which would not convect a uniform eta_X uniformly);
      * - THERMAL: conduction, -1/(2 theta_a) (Q_a . C_ab - Q_b . C_ba) into
      *   node a and +1/(2 theta_b) (...) into b (not antisymmetric: it
-     *   produces entropy), with Q per node at offset 9 of @p gv (stride
-     *   @p gstride) and theta at @p theta_off of the node vector.
+     *   produces entropy), with Q per node in @p gradients (laid out by
+     *   GradientLayout<THERMAL>, @p gradient_stride apart) and theta at
+     *   @p theta_off of the node vector.
+     *
+     * @p nodes: the ghosted node vector, @p node_stride doubles per node.
      */
     template <bool ALE, bool THERMAL>
     inline void
     transport_fluxes(const PairGraph &graph,
-                     const double    *nv,
-                     const unsigned   stride,
+                     const double    *nodes,
+                     const unsigned   node_stride,
                      const unsigned   g_off,
                      const unsigned   eta_off,
                      const unsigned   theta_off,
-                     const double    *gv,
-                     const unsigned   gstride,
+                     const double    *gradients,
+                     const unsigned   gradient_stride,
                      double          *dJ,
                      double          *deta)
     {
@@ -48,12 +52,12 @@ namespace alesph
       const double       *cba = graph.c_ba.data();
       for (unsigned int a = 0; a < n; ++a)
         {
-          const double *na = nv + stride * a;
+          const double *na = nodes + node_stride * a;
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
                ++k)
             {
               const unsigned int b  = col[k];
-              const double      *nb = nv + stride * b;
+              const double      *nb = nodes + node_stride * b;
               const double      *c1 = cab + 3 * k;
               const double      *c2 = cba + 3 * k;
               if constexpr (ALE)
@@ -78,8 +82,10 @@ namespace alesph
                 }
               if constexpr (THERMAL)
                 {
-                  const double *Qa = gv + gstride * a + 9;
-                  const double *Qb = gv + gstride * b + 9;
+                  constexpr unsigned int qo =
+                    GradientLayout<THERMAL>::heat_flux;
+                  const double *Qa = gradients + gradient_stride * a + qo;
+                  const double *Qb = gradients + gradient_stride * b + qo;
                   const double  q =
                     0.5 * ((Qa[0] * c1[0] + Qa[1] * c1[1] + Qa[2] * c1[2]) -
                            (Qb[0] * c2[0] + Qb[1] * c2[1] + Qb[2] * c2[2]));
