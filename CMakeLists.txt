@@ -19,9 +19,13 @@ if(CCACHE_PROGRAM)
 endif()
 
 # One library holds all of alesph; the application and every test link it.
+# It is an OBJECT library: every object file goes into every executable, so
+# the scenes, which register themselves through static initialisers and are
+# referenced by nothing else, are never dropped by the linker (as they would
+# be from a static archive).
 file(GLOB_RECURSE ALESPH_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc)
-add_library(alesph_lib ${ALESPH_SOURCES})
+add_library(alesph_lib OBJECT ${ALESPH_SOURCES})
 target_include_directories(alesph_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_compile_options(alesph_lib PRIVATE -Wall -Wextra)
 # The pair loops are the hot path: let the compiler use the machine's vector

@@ -10,10 +10,13 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <alesph/io/parameters.h>
 #include <alesph/solver/solver.h>
 
 #include <chrono>
 #include <iostream>
+#include <string>
+#include <vector>
 
 using namespace alesph;
 using namespace dealii;
@@ -28,31 +31,28 @@ main(int argc, char **argv)
   const unsigned                   steps = argc > 3 ? std::stoi(argv[3]) : 20;
   const std::string                form  = argc > 4 ? argv[4] : "tl";
 
-  RunParameters prm;
-  prm.write_vtu = false;
-  prm.end_time  = 1e9;
+  std::vector<std::string> sets = {"G - Output/Write VTU=false",
+                                   "D - Time/End time=1e9"};
   if (what == "box")
-    {
-      const unsigned int n = std::stoi(size);
-      prm.scene            = "box";
-      prm.box_lower        = Point<3>(0, 0, 0);
-      prm.box_upper        = Point<3>(1, 1, 1);
-      prm.box_particles    = {{n, n, n}};
-      prm.initial_velocity = "sin(pi*y); sin(pi*z); sin(pi*x)";
-    }
+    sets.insert(sets.end(),
+                {"A - Scene/Scene=box",
+                 "E - Box/Lower corner=0, 0, 0",
+                 "E - Box/Upper corner=1, 1, 1",
+                 "E - Box/Particles per direction=" + size + ", " + size +
+                   ", " + size,
+                 "E - Box/Initial velocity=sin(pi*y); sin(pi*z); sin(pi*x)"});
   else
-    {
-      prm.scene      = "twisting_column";
-      prm.resolution = size;
-    }
+    sets.insert(sets.end(),
+                {"A - Scene/Scene=twisting_column",
+                 "A - Scene/Resolution=" + size});
   if (form != "tl")
-    {
-      prm.formulation = "ale";
-      prm.ale_beta    = 0.02;
-      prm.ale_period  = 0.1;
-    }
+    sets.insert(sets.end(),
+                {"C - Discretisation/Formulation=ale",
+                 "I - ALE motion/Amplitude=0.02",
+                 "I - ALE motion/Period=0.1"});
   if (form == "ale-thermal")
-    prm.material = "mie_gruneisen";
+    sets.push_back("B - Material/Model=mie_gruneisen");
+  const RunParameters   prm = parse_parameters("", sets);
   std::ostream          quiet(nullptr);
   TotalLagrangianSolver solver(prm, comm, quiet);
   const auto            t0 = std::chrono::steady_clock::now();

@@ -70,15 +70,15 @@ namespace
   Result
   run(const std::string &formulation)
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene       = "translation_patch";
-    prm.material    = "mie_gruneisen";
-    prm.poisson     = 0.3;
-    prm.formulation = formulation;
-    prm.ale_period  = 0.5;
-    prm.end_time    = 0.5;
-    prm.write_vtu   = false;
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "B - Material/Model=mie_gruneisen",
+                           "B - Material/Poisson's ratio=0.3",
+                           "C - Discretisation/Formulation=" + formulation,
+                           "I - ALE motion/Period=0.5",
+                           "D - Time/End time=0.5",
+                           "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     Result r;
@@ -121,14 +121,14 @@ namespace
   std::pair<double, double>
   non_tangential_motion()
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene        = "translation_patch";
-    prm.formulation  = "ale";
-    prm.ale_motion   = "expression";
-    prm.ale_velocity = "0.5; 1; 0.3";
-    prm.end_time     = 0.05;
-    prm.write_vtu    = false;
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=expression",
+                           "I - ALE motion/Velocity=0.5; 1; 0.3",
+                           "D - Time/End time=0.05",
+                           "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))

@@ -21,14 +21,15 @@ main(int argc, char **argv)
   for (const std::string formulation : {"total_lagrangian", "ale"})
     for (const bool projection : {true, false})
       {
-        RunParameters prm;
-        prm.scene       = "rotating_column";
-        prm.resolution  = "M1";
-        prm.end_time    = 0.01;
-        prm.projection  = projection;
-        prm.formulation = formulation;
-        prm.ale_period  = 0.5; // Table 3
-        prm.write_vtu   = false;
+        const RunParameters prm = testing::parameters(
+          {"A - Scene/Scene=rotating_column",
+           "A - Scene/Resolution=M1",
+           "D - Time/End time=0.01",
+           std::string("D - Time/Angular momentum projection=") +
+             (projection ? "true" : "false"),
+           "C - Discretisation/Formulation=" + formulation,
+           "I - ALE motion/Period=0.5", // Table 3
+           "G - Output/Write VTU=false"});
         TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
         const Monitors m0 = solver.compute_monitors();

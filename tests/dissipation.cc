@@ -33,13 +33,13 @@ namespace
       const std::string &formulation = "total_lagrangian",
       const std::string &material    = "neo_hookean")
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.cfl            = cfl;
-    prm.reconstruction = reconstruction;
-    prm.formulation    = formulation;
-    prm.material       = material;
-    prm.write_vtu      = false;
+    std::ostream        quiet(nullptr);
+    const RunParameters prm = testing::parameters(
+      {testing::assign("D - Time/CFL", cfl),
+       "C - Discretisation/Reconstruction=" + reconstruction,
+       "C - Discretisation/Formulation=" + formulation,
+       "B - Material/Model=" + material,
+       "G - Output/Write VTU=false"});
     TotalLagrangianSolver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     const double E0 = solver.compute_monitors().total_energy;
@@ -60,37 +60,36 @@ namespace
   // unit block at rest, clamped at y = 0, its face y = 1 pulled and sheared
   // by a prescribed velocity, to t = 0.02 s
   RunParameters
-  driven_block(const double cfl)
+  driven_block(const double cfl, std::vector<std::string> sets = {})
   {
-    RunParameters prm;
-    prm.scene                 = "box";
-    prm.box_lower             = Point<3>(0, 0, 0);
-    prm.box_upper             = Point<3>(1, 1, 1);
-    prm.box_particles         = {{7, 7, 7}};
-    prm.box_faces[2].type     = "clamped";
-    prm.box_faces[3].type     = "velocity";
-    prm.box_faces[3].velocity = "2*sin(pi*t/0.01); 5*sin(pi*t/0.02); 0";
-    prm.end_time              = 0.02;
-    prm.cfl                   = cfl;
-    prm.write_vtu             = false;
-    return prm;
+    sets.insert(sets.end(),
+                {"A - Scene/Scene=box",
+                 "E - Box/Lower corner=0, 0, 0",
+                 "E - Box/Upper corner=1, 1, 1",
+                 "E - Box/Particles per direction=7, 7, 7",
+                 "E - Box/Face y-/Condition=clamped",
+                 "E - Box/Face y+/Condition=velocity",
+                 "E - Box/Face y+/Velocity=2*sin(pi*t/0.01); "
+                 "5*sin(pi*t/0.02); 0",
+                 "D - Time/End time=0.02",
+                 testing::assign("D - Time/CFL", cfl),
+                 "G - Output/Write VTU=false"});
+    return testing::parameters(sets);
   }
 
   // a 1 x 4 x 1 m cantilever clamped at y = 0, pulled down by gravity
   RunParameters
   hanging_cantilever(const double cfl)
   {
-    RunParameters prm;
-    prm.scene             = "box";
-    prm.box_lower         = Point<3>(0, 0, 0);
-    prm.box_upper         = Point<3>(1, 4, 1);
-    prm.box_particles     = {{5, 17, 5}};
-    prm.box_faces[2].type = "clamped";
-    prm.gravity           = Point<3>(0, 0, -500.);
-    prm.end_time          = 0.05;
-    prm.cfl               = cfl;
-    prm.write_vtu         = false;
-    return prm;
+    return testing::parameters({"A - Scene/Scene=box",
+                                "E - Box/Lower corner=0, 0, 0",
+                                "E - Box/Upper corner=1, 4, 1",
+                                "E - Box/Particles per direction=5, 17, 5",
+                                "E - Box/Face y-/Condition=clamped",
+                                "A - Scene/Gravity=0, 0, -500",
+                                "D - Time/End time=0.05",
+                                testing::assign("D - Time/CFL", cfl),
+                                "G - Output/Write VTU=false"});
   }
 
   struct DrivenResult
@@ -177,8 +176,8 @@ main(int argc, char **argv)
             << ", gravity did work: " << testing::yes_no(g1.work > 0.)
             << std::endl;
 
-    RunParameters prm = driven_block(1.5);
-    prm.stabilisation = 0.;
+    const RunParameters prm =
+      driven_block(1.5, {"C - Discretisation/Stabilisation factor=0"});
     std::ostream quiet(nullptr);
     Solver       solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();

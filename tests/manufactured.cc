@@ -24,19 +24,22 @@ namespace
          const std::string &formulation,
          const bool         dummies)
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene                 = "manufactured";
-    prm.material              = "mie_gruneisen";
-    prm.poisson               = 0.3;
-    prm.formulation           = formulation;
-    prm.ale_beta              = 1e-4;
-    prm.ale_period            = 1e-3;
-    prm.box_particles         = {{n, n, n}};
-    prm.manufactured_boundary = dummies ? "dummy_particles" : "face_particles";
-    prm.boundary_consistent   = !dummies;
-    prm.end_time              = 1e-3;
-    prm.write_vtu             = false;
+    std::ostream        quiet(nullptr);
+    const std::string   nn  = std::to_string(n);
+    const RunParameters prm = testing::parameters(
+      {"A - Scene/Scene=manufactured",
+       "B - Material/Model=mie_gruneisen",
+       "B - Material/Poisson's ratio=0.3",
+       "C - Discretisation/Formulation=" + formulation,
+       "I - ALE motion/Amplitude=1e-4",
+       "I - ALE motion/Period=1e-3",
+       "E - Box/Particles per direction=" + nn + ", " + nn + ", " + nn,
+       std::string("A - Scene/Manufactured boundary=") +
+         (dummies ? "dummy_particles" : "face_particles"),
+       std::string("C - Discretisation/Boundary-consistent pairs=") +
+         (dummies ? "false" : "true"),
+       "D - Time/End time=1e-3",
+       "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))

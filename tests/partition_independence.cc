@@ -16,10 +16,9 @@ using namespace dealii;
 namespace
 {
   std::vector<Monitors>
-  run(RunParameters prm, MPI_Comm comm)
+  run(const RunParameters &prm, MPI_Comm comm)
   {
-    std::ostream quiet(nullptr);
-    prm.write_vtu = false;
+    std::ostream          quiet(nullptr);
     TotalLagrangianSolver solver(prm, comm, quiet);
     solver.setup();
     std::vector<Monitors> history{solver.compute_monitors()};
@@ -75,18 +74,21 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   testing::initlog();
 
-  RunParameters twisting;
-  twisting.end_time = 0.03;
-  RunParameters rotating;
-  rotating.scene      = "rotating_column";
-  rotating.end_time   = 0.01;
-  rotating.projection = true;
+  const RunParameters twisting = testing::parameters(
+    {"D - Time/End time=0.03", "G - Output/Write VTU=false"});
+  const RunParameters rotating =
+    testing::parameters({"A - Scene/Scene=rotating_column",
+                         "D - Time/End time=0.01",
+                         "D - Time/Angular momentum projection=true",
+                         "G - Output/Write VTU=false"});
 
-  RunParameters ale_thermal; // twisting column, ALE motion, Mie-Gruneisen
-  ale_thermal.formulation = "ale";
-  ale_thermal.material    = "mie_gruneisen";
-  ale_thermal.ale_period  = 0.1;
-  ale_thermal.end_time    = 0.01;
+  const RunParameters ale_thermal =
+    testing::parameters({// twisting column, ALE motion, Mie-Gruneisen
+                         "C - Discretisation/Formulation=ale",
+                         "B - Material/Model=mie_gruneisen",
+                         "I - ALE motion/Period=0.1",
+                         "D - Time/End time=0.01",
+                         "G - Output/Write VTU=false"});
 
   const RunParameters taylor = testing::taylor_bar_table5(3e-6);
 

@@ -34,7 +34,8 @@ main(int argc, char **argv)
   const double balance = (m.total_energy + m.accumulated_numerical_dissipation +
                           m.plastic_dissipation - E0) /
                          E0;
-  const double V0t = prm.impact_velocity * prm.end_time;
+  const double V0t =
+    std::stod(prm.value("A - Scene/Impact velocity")) * prm.end_time;
   // probes: top (0, 0, L) then foot (R, 0, 0), 4 values each
   const double shortening = -m.probes[2], foot_growth = m.probes[4];
   deallog << "Taylor bar M1 to 15 us, " << solver.n_steps()

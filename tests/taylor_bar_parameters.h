@@ -5,22 +5,22 @@
 
 #include <alesph/io/parameters.h>
 
+#include "tests.h"
+
 namespace testing
 {
   inline alesph::RunParameters
   taylor_bar_table5(const double end_time)
   {
-    alesph::RunParameters prm;
-    prm.scene             = "taylor_bar";
-    prm.resolution        = "M1";
-    prm.material          = "hencky_plasticity";
-    prm.density           = 8930.;
-    prm.young             = 117e9;
-    prm.poisson           = 0.35;
-    prm.yield_stress      = 0.4e9;
-    prm.hardening_modulus = 0.1e9;
-    prm.end_time          = end_time;
-    prm.write_vtu         = false;
-    return prm;
+    return testing::parameters({"A - Scene/Scene=taylor_bar",
+                                "A - Scene/Resolution=M1",
+                                "B - Material/Model=hencky_plasticity",
+                                "B - Material/Density=8930",
+                                "B - Material/Young's modulus=117e9",
+                                "B - Material/Poisson's ratio=0.35",
+                                "B - Material/Yield stress=0.4e9",
+                                "B - Material/Hardening modulus=0.1e9",
+                                testing::assign("D - Time/End time", end_time),
+                                "G - Output/Write VTU=false"});
   }
 } // namespace testing

@@ -6,10 +6,13 @@
 #include <deal.II/base/logstream.h>
 #include <deal.II/base/mpi.h>
 
+#include <alesph/io/parameters.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace testing
 {
@@ -25,6 +28,27 @@ namespace testing
         dealii::deallog.attach(logfile);
       }
     dealii::deallog.depth_console(0);
+  }
+
+  /**
+   * Run parameters the way a user gives them: @p prm_text as a parameter
+   * file, then each "Subsection/Name=value" of @p sets as with alesph
+   * --set, parsed and validated by alesph::parse_parameters().
+   */
+  inline alesph::RunParameters
+  parameters(const std::vector<std::string> &sets,
+             const std::string              &prm_text = "")
+  {
+    return alesph::parse_parameters(prm_text, sets, "test");
+  }
+
+  /** "path=value" with @p value written so that it reads back exactly. */
+  inline std::string
+  assign(const std::string &path, const double value)
+  {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.17g", value);
+    return path + "=" + buf;
   }
 
   inline const char *

@@ -1,5 +1,6 @@
 #include <alesph/base/tensor_ops.h>
 #include <alesph/scenes/manufactured.h>
+#include <alesph/scenes/scene_tools.h>
 
 #include <cmath>
 
@@ -204,4 +205,177 @@ namespace alesph
                            (12. * dt);
     return temperature(X, t) * deta_dt + div;
   }
+
+  namespace
+  {
+    using namespace dealii;
+
+    /**
+     * §11.2, Table 2: the unit cube with the exact solution above, its
+     * Dirichlet data on dummy particles or on the face particles
+     * (A - Scene/Manufactured boundary), lattice from E - Box/Particles per
+     * direction.
+     */
+    class Manufactured : public SceneModel
+    {
+    public:
+      void
+      declare_parameters(ParameterDeclarations &declarations) override
+      {
+        scene_tools::declare_box_particles(declarations, particles);
+        ParameterDeclarations::Section s(declarations, "A - Scene");
+        s.add("Manufactured boundary",
+              boundary,
+              "dummy_particles",
+              "Where the manufactured scene's exact Dirichlet data live: "
+              "dummy_particles (a band of two kernel supports of exterior "
+              "particles carries them, so the cube's particles have complete "
+              "neighbourhoods) | face_particles (the particles on the faces "
+              "carry them and their neighbours see one-sided neighbourhoods; "
+              "use with C - Discretisation/Boundary-consistent pairs = "
+              "true).",
+              Patterns::Selection("dummy_particles|face_particles"));
+      }
+
+      Scene
+      create(const RunParameters &prm) const override
+      {
+        Scene s;
+        // §11.2, Table 2: unit cube, exact Dirichlet data for v, F (and
+        // theta), sources that make the mapping (86) exact for the nonlinear
+        // model (see ManufacturedSolution). The data live either on a band
+        // of dummy particles outside the cube, two kernel supports wide (the
+        // cube's particles then have complete neighbourhoods, and so do the
+        // dummies they see, whose gradients enter the reconstruction and the
+        // heat flux), or on the face particles themselves (one-sided
+        // neighbourhoods next to the faces).
+        const bool dummies = boundary == "dummy_particles";
+        s.lattice =
+          Lattice::box(Point<3>(0, 0, 0), Point<3>(1, 1, 1), particles.data());
+        if (dummies)
+          {
+            const double dx = s.lattice.dx;
+            // two supports (4 h, h = h/dx times the largest spacing dx)
+            // in every direction, at that direction's own spacing
+            unsigned int n[3];
+            Point<3>     lo, hi;
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                const double       dxi = 1. / (particles[i] - 1);
+                const unsigned int k   = static_cast<unsigned int>(
+                  std::ceil(4. * prm.h_over_dx * dx / dxi - 1e-9));
+                n[i]  = particles[i] + 2 * k;
+                lo[i] = -(k * dxi);
+                hi[i] = 1. + k * dxi;
+              }
+            s.lattice      = Lattice::box(lo, hi, n);
+            s.lattice.dx   = dx;
+            s.dummy_region = [](const Point<3> &X) {
+              for (unsigned int i = 0; i < 3; ++i)
+                if (X[i] < -1e-9 || X[i] > 1. + 1e-9)
+                  return true;
+              return false;
+            };
+          }
+        const MieGruneisen material =
+          MieGruneisen::from_parameters(prm.density,
+                                        prm.young,
+                                        prm.poisson,
+                                        prm.specific_heat,
+                                        prm.is_thermal() ? prm.expansion : 0.,
+                                        prm.theta_R,
+                                        prm.conductivity,
+                                        prm.mg_q);
+        auto ms = std::make_shared<ManufacturedSolution>(material);
+        s.faces.assign(6, FaceCondition());
+        for (auto &f : s.faces)
+          if (!dummies)
+            {
+              f.type     = FaceCondition::Type::velocity;
+              f.velocity = std::make_shared<scene_tools::LambdaVectorFunction>(
+                [ms](const Point<3> &X, const double t, double *v) {
+                  ms->velocity(X, t, v);
+                });
+              f.prescribed_temperature = true;
+              f.temperature_function = [ms](const Point<3> &X, const double t) {
+                return ms->temperature(X, t);
+              };
+            }
+        s.initial_velocity = [ms](const Point<3> &X) {
+          double v[3];
+          ms->velocity(X, 0., v);
+          return Tensor<1, 3>({v[0], v[1], v[2]});
+        };
+        s.initial_deformation = [ms](const Point<3> &X, double *F) {
+          ms->deformation_gradient(X, 0., F);
+        };
+        s.initial_temperature = [ms](const Point<3> &X) {
+          return ms->temperature(X, 0.);
+        };
+        s.initial_position = [ms](const Point<3> &X) {
+          return X + ms->displacement(X, 0.);
+        };
+        s.body_force = [ms](const Point<3> &X, const double t, double *f) {
+          ms->body_force(X, t, f);
+        };
+        // exact data on the faces; with the kernel pseudo-area vectors also
+        // on a layer of two supports, where they spread the boundary area
+        const double layer = prm.boundary_consistent ?
+                               0.25 * s.lattice.dx :
+                               4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
+        if (dummies)
+          s.dirichlet_region = s.dummy_region;
+        else
+          s.dirichlet_region = [layer](const Point<3> &X) {
+            for (unsigned int i = 0; i < 3; ++i)
+              if (X[i] < layer || X[i] > 1. - layer)
+                return true;
+            return false;
+          };
+        s.dirichlet_velocity = [ms](const Point<3> &X,
+                                    const double    t,
+                                    double *v) { ms->velocity(X, t, v); };
+        s.dirichlet_deformation =
+          [ms](const Point<3> &X, const double t, double *F) {
+            ms->deformation_gradient(X, t, F);
+          };
+        if (prm.is_thermal())
+          s.dirichlet_temperature = [ms](const Point<3> &X, const double t) {
+            return ms->temperature(X, t);
+          };
+        if (prm.is_thermal())
+          s.entropy_source = [ms](const Point<3> &X, const double t) {
+            return ms->entropy_source(X, t);
+          };
+        s.exact = [ms](const Point<3> &X,
+                       const double    t,
+                       double         *v,
+                       double         *P,
+                       double         &theta) {
+          ms->velocity(X, t, v);
+          ms->stress(X, t, P);
+          theta = ms->temperature(X, t);
+        };
+        s.error_region = [](const Point<3> &X) {
+          for (unsigned int i = 0; i < 3; ++i)
+            if (X[i] < 0.25 - 1e-9 || X[i] > 0.75 + 1e-9)
+              return false;
+          return true;
+        };
+        s.probes.push_back(scene_tools::probe(
+          "corner", Point<3>(1, 1, 1), Point<3>(0, 0, 0), 2));
+        return s;
+      }
+
+    private:
+      std::array<unsigned int, 3> particles;
+      std::string                 boundary;
+    };
+
+    ALESPH_REGISTER_SCENE(Manufactured,
+                          "manufactured",
+                          "§11.2: the unit cube with a manufactured "
+                          "solution, lattice from E - Box/Particles per "
+                          "direction; Manufactured boundary");
+  } // namespace
 } // namespace alesph

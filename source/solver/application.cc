@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace alesph
 {
@@ -37,36 +38,6 @@ namespace alesph
       "\n"
       "Exit codes: 0 done, 2 bad input (nothing written), 3 unstable run (the\n"
       "last good state is written to the output directory).\n";
-
-    /** The human part of a deal.II exception text. */
-    std::string
-    deal_message(const ExceptionBase &e)
-    {
-      const std::string what = e.what();
-      const std::string key  = "Additional information:";
-      auto              pos  = what.find(key);
-      std::string       msg =
-        (pos == std::string::npos) ? what : what.substr(pos + key.size());
-      const auto end = msg.find("Stacktrace:");
-      if (end != std::string::npos)
-        msg = msg.substr(0, end);
-      // collapse whitespace
-      std::string out;
-      bool        space = false;
-      for (const char c : msg)
-        {
-          if (std::isspace(static_cast<unsigned char>(c)))
-            space = !out.empty();
-          else
-            {
-              if (space)
-                out += ' ';
-              out += c;
-              space = false;
-            }
-        }
-      return out;
-    }
   } // namespace
 
   int
@@ -120,43 +91,32 @@ namespace alesph
           }
       }
 
-    ParameterHandler prm;
-    RunParameters::declare(prm);
     if (print_parameters)
       {
         if (root)
-          {
-            out << "# alesph parameters: each entry with its documentation "
-                   "and unit; every value\n# shown is the default. A file "
-                   "with any subset of these entries is a valid\n# scene "
-                   "file (alesph FILE.prm).\n";
-            prm.print_parameters(out, ParameterHandler::PRM);
-          }
+          out << "# alesph parameters: each entry with its documentation "
+                 "and unit; every value\n# shown is the default. A file "
+                 "with any subset of these entries is a valid\n# scene "
+                 "file (alesph FILE.prm).\n"
+              << default_parameters();
         return 0;
       }
 
     RunParameters parameters;
     try
       {
+        std::string text;
         if (!file.empty())
           {
-            if (!std::filesystem::exists(file))
+            std::ifstream in(file);
+            if (!std::filesystem::exists(file) || !in)
               throw InputError("FILE.prm", file, "an existing parameter file");
-            try
-              {
-                prm.parse_input(file);
-              }
-            catch (const ExceptionBase &e)
-              {
-                throw InputError("(in " + file + ")",
-                                 deal_message(e),
-                                 "the parameters and values listed by "
-                                 "alesph --print-parameters");
-              }
+            std::ostringstream content;
+            content << in.rdbuf();
+            text = content.str();
           }
-        for (const auto &s : sets)
-          set_parameter_from_string(prm, s);
-        parameters.parse(prm);
+        parameters =
+          parse_parameters(text, sets, file.empty() ? "--set" : file);
       }
     catch (const InputError &e)
       {
@@ -186,7 +146,7 @@ namespace alesph
           {
             std::filesystem::create_directories(parameters.output_directory);
             std::ofstream used(parameters.output_directory + "/parameters.prm");
-            prm.print_parameters(used, ParameterHandler::PRM);
+            used << parameters.used_parameters;
           }
         solver.run();
       }

@@ -143,7 +143,78 @@ namespace alesph
     has_prescribed_velocity() const;
   };
 
-  /** Build the scene named in @p parameters. */
+  class ParameterDeclarations;
+
+  /**
+   * One kind of scene, a plugin in the style of ASPECT's: it declares its
+   * own parameters (bound to its members) and builds its Scene from them and
+   * the run's material and discretisation. Each scene lives in one file of
+   * source/scenes/ and registers itself there with ALESPH_REGISTER_SCENE, so
+   * adding a scene touches no central list.
+   */
+  class SceneModel
+  {
+  public:
+    virtual ~SceneModel() = default;
+
+    /** Declare this scene's parameters (in its own subsection; entries
+     * shared with other scenes are declared alike by each). */
+    virtual void
+    declare_parameters(ParameterDeclarations &declarations) = 0;
+
+    /** The scene: lattice, faces, initial conditions, probes, ... (the
+     * ALE motion and gravity are added by make_scene()). */
+    virtual Scene
+    create(const RunParameters &parameters) const = 0;
+
+    /** Checks that involve more than one of this scene's entries
+     * (InputError); single values are checked where they are declared. */
+    virtual void
+    check() const
+    {
+    }
+  };
+
+  /** The registry of scenes: name -> factory. */
+  namespace scene_registry
+  {
+    using Factory = std::function<std::unique_ptr<SceneModel>()>;
+
+    /** Register a scene; @p description documents it in A - Scene/Scene.
+     * Returns true (so that a static initialiser can call it). */
+    bool
+    add(const std::string &name,
+        const std::string &description,
+        const Factory     &factory);
+
+    /** Every registered name, sorted. */
+    std::vector<std::string>
+    names();
+
+    /** "name: description" of every scene, for the documentation. */
+    std::string
+    documentation();
+
+    /** A new model of scene @p name (with its parameters' defaults once
+     * declared). */
+    std::unique_ptr<SceneModel>
+    create(const std::string &name);
+  } // namespace scene_registry
+
+  /** Build the scene named in @p parameters, with the ALE motion of
+   * I - ALE motion and the gravity of A - Scene/Gravity. */
   Scene
   make_scene(const RunParameters &parameters);
 } // namespace alesph
+
+/**
+ * Register scene class @p classname under @p name (a string), documented by
+ * @p description: one line in the scene's own .cc file, inside namespace
+ * alesph, after the class.
+ */
+#define ALESPH_REGISTER_SCENE(classname, name, description)              \
+  [[maybe_unused]] const bool classname##_registered =                   \
+    ::alesph::scene_registry::add(                                       \
+      name, description, []() -> std::unique_ptr<::alesph::SceneModel> { \
+        return std::make_unique<classname>();                            \
+      })

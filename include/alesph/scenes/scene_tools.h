@@ -1,0 +1,105 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/point.h>
+
+#include <alesph/io/parameter_declarations.h>
+#include <alesph/scenes/scene.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+/**
+ * Pieces that several scenes share: probes, muParser vector fields, face
+ * conditions as parameters, and the parameters that more than one scene
+ * reads (each scene declares them with these functions, so they are
+ * declared alike).
+ */
+namespace alesph::scene_tools
+{
+  /** A probe at @p p whose twist is measured about the axis through
+   * @p axis_point along coordinate direction @p axis. */
+  Probe
+  probe(const std::string      &name,
+        const dealii::Point<3> &p,
+        const dealii::Point<3> &axis_point,
+        const unsigned int      axis);
+
+  /** A vector-valued Function<3> from a callable v(X, t, out[3]). */
+  class LambdaVectorFunction : public dealii::Function<3>
+  {
+  public:
+    explicit LambdaVectorFunction(
+      std::function<void(const dealii::Point<3> &, double, double *)> f);
+    double
+    value(const dealii::Point<3> &p,
+          const unsigned int      component) const override;
+
+  private:
+    std::function<void(const dealii::Point<3> &, double, double *)> f;
+  };
+
+  /** Three muParser expressions in x, y, z (and t if @p time_dependent);
+   * InputError naming @p parameter if they do not parse. */
+  std::shared_ptr<dealii::FunctionParser<3>>
+  parse_vector_function(const std::string &parameter,
+                        const std::string &expressions,
+                        const bool         time_dependent);
+
+  /** v0(X) from three muParser expressions in x, y, z. */
+  std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)>
+  initial_velocity(const std::string &parameter,
+                   const std::string &expressions);
+
+  /** Condition imposed strongly on the particles of one boundary face, as
+   * parameters (subsection "Face NAME"). */
+  struct FaceConditionParameters
+  {
+    /** free | clamped | roller | velocity */
+    std::string type;
+    /** Three muParser expressions in x, y, z, t (referential position), for
+     * type = velocity. */
+    std::string velocity;
+    /** insulated | temperature (thermal scenes only). */
+    std::string thermal;
+    /** Prescribed temperature [K] for thermal = temperature. */
+    double temperature;
+  };
+
+  /** Declare subsection "Face NAME" of @p section for each of @p names,
+   * bound to @p faces (same length). */
+  void
+  declare_faces(ParameterDeclarations::Section &section,
+                const std::vector<std::string> &names,
+                FaceConditionParameters        *faces);
+
+  /** The first @p n faces as conditions; @p section and @p names for the
+   * messages. */
+  std::vector<FaceCondition>
+  make_faces(const std::string              &section,
+             const std::vector<std::string> &names,
+             const FaceConditionParameters  *faces,
+             const unsigned int              n);
+
+  /** A - Scene/Angular velocity, Omega_0 of the column scenes [rad/s]. */
+  void
+  declare_angular_velocity(ParameterDeclarations &declarations, double &omega0);
+
+  /** E - Box/Particles per direction (the box and the manufactured cube). */
+  void
+  declare_box_particles(ParameterDeclarations       &declarations,
+                        std::array<unsigned int, 3> &particles);
+
+  /** The column resolutions M1/M2/M3 of §11.3-11.4 as particles per axis. */
+  std::array<unsigned int, 3>
+  column_particles(const std::string &resolution);
+
+  /** The 1 x 6 x 1 m column of §11.1, §11.3 and §11.4 at @p resolution,
+   * its cross-section centred on the y axis, y from @p y0 to y0 + 6. */
+  Lattice
+  column(const std::string &resolution, const double y0);
+} // namespace alesph::scene_tools

@@ -1,0 +1,288 @@
+#include <deal.II/base/exceptions.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/io/parameter_declarations.h>
+
+#include <cctype>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    std::string
+    join(const std::vector<std::string> &sub_path, const std::string &name)
+    {
+      std::string path;
+      for (const auto &s : sub_path)
+        path += s + "/";
+      return path + name;
+    }
+
+    /**
+     * What a pattern allows, in words: the options of a Selection as
+     * "a | b | c", else the pattern's own description on one line.
+     */
+    std::string
+    describe(const Patterns::PatternBase &pattern)
+    {
+      const std::string machine =
+        pattern.description(Patterns::PatternBase::OutputStyle::Machine);
+      // "[Selection a|b|c ]", the format Patterns::Selection::create reads
+      // (a Patterns::Bool is a Selection too, described as "[Bool]")
+      const std::string head = "[Selection ";
+      if (dynamic_cast<const Patterns::Selection *>(&pattern) != nullptr &&
+          machine.rfind(head, 0) == 0 && machine.size() >= head.size() + 2)
+        {
+          std::string options =
+            machine.substr(head.size(), machine.size() - head.size() - 2);
+          std::string out;
+          for (const char c : options)
+            out += (c == '|') ? std::string(" | ") : std::string(1, c);
+          return out;
+        }
+      std::string out;
+      for (const char c : machine)
+        if (!std::isspace(static_cast<unsigned char>(c)))
+          out += c;
+        else if (!out.empty() && out.back() != ' ')
+          out += ' ';
+      return out;
+    }
+    /** The human part of a deal.II exception text (a parse error in a
+     * parameter file), on one line. */
+    std::string
+    deal_message(const ExceptionBase &e)
+    {
+      const std::string what = e.what();
+      const std::string key  = "Additional information:";
+      auto              pos  = what.find(key);
+      std::string       msg =
+        (pos == std::string::npos) ? what : what.substr(pos + key.size());
+      const auto end = msg.find("Stacktrace:");
+      if (end != std::string::npos)
+        msg = msg.substr(0, end);
+      std::string out;
+      bool        space = false;
+      for (const char c : msg)
+        {
+          if (std::isspace(static_cast<unsigned char>(c)))
+            space = !out.empty();
+          else
+            {
+              if (space)
+                out += ' ';
+              out += c;
+              space = false;
+            }
+        }
+      return out;
+    }
+  } // namespace
+
+  Range
+  positive()
+  {
+    return {[](const double x) { return x > 0.; }, "a number > 0"};
+  }
+
+  Range
+  non_negative()
+  {
+    return {[](const double x) { return x >= 0.; }, "a number >= 0"};
+  }
+
+  ParameterDeclarations::ParameterDeclarations(ParameterHandler &prm)
+      : prm(prm)
+  {
+  }
+
+  ParameterHandler &
+  ParameterDeclarations::handler()
+  {
+    return prm;
+  }
+
+  ParameterDeclarations::Section::Section(ParameterDeclarations &declarations,
+                                          const std::string     &name)
+      : declarations(declarations)
+      , sub_path{name}
+  {
+    declarations.prm.enter_subsection(name);
+  }
+
+  ParameterDeclarations::Section::Section(Section           &parent,
+                                          const std::string &name)
+      : declarations(parent.declarations)
+      , sub_path(parent.sub_path)
+  {
+    sub_path.push_back(name);
+    declarations.prm.enter_subsection(name);
+  }
+
+  ParameterDeclarations::Section::~Section()
+  {
+    declarations.prm.leave_subsection();
+  }
+
+  std::string
+  ParameterDeclarations::Section::path(const std::string &name) const
+  {
+    return join(sub_path, name);
+  }
+
+  void
+  ParameterDeclarations::declare(
+    const std::vector<std::string>                 &sub_path,
+    const std::string                              &name,
+    const std::string                              &default_value,
+    const std::string                              &documentation,
+    const Patterns::PatternBase                    &pattern,
+    const std::string                              &allowed,
+    const std::function<void(const std::string &)> &store,
+    std::function<bool()>                           in_range,
+    const std::string                              &range)
+  {
+    const std::string path  = join(sub_path, name);
+    auto              entry = entries.find(path);
+    if (entry == entries.end())
+      {
+        prm.declare_entry(name, default_value, pattern, documentation);
+        Entry e;
+        e.sub_path      = sub_path;
+        e.name          = name;
+        e.default_value = default_value;
+        e.pattern       = pattern.clone();
+        e.allowed       = allowed.empty() ? describe(pattern) : allowed;
+        e.range         = range;
+        entry           = entries.emplace(path, std::move(e)).first;
+        order.push_back(path);
+      }
+    else
+      // a second component binding the same entry (scenes sharing one)
+      AssertThrow(entry->second.default_value == default_value &&
+                    entry->second.pattern->description() ==
+                      pattern.description() &&
+                    entry->second.range == range,
+                  ExcMessage("Parameter " + path +
+                             " declared twice with different defaults, "
+                             "patterns or ranges."));
+    // sets the variable from the default now, and from every later value
+    prm.add_action(name, store);
+    if (in_range)
+      entry->second.in_range.push_back(std::move(in_range));
+  }
+
+  void
+  ParameterDeclarations::set(const std::string &path, const std::string &value)
+  {
+    const auto entry = entries.find(path);
+    if (entry == entries.end())
+      {
+        // name the part of the path that does not exist
+        std::vector<std::string> sub_path;
+        std::string::size_type   start = 0, slash;
+        while ((slash = path.find('/', start)) != std::string::npos)
+          {
+            sub_path.push_back(path.substr(start, slash - start));
+            start = slash + 1;
+          }
+        std::string sections;
+        for (const auto &sub : sub_path)
+          sections += (sections.empty() ? "" : "/") + sub;
+        std::string allowed;
+        if (sub_path.empty())
+          allowed = "a full path \"Subsection/Name\"";
+        else if (prm.subsection_path_exists(sub_path))
+          allowed = "a parameter declared in subsection " + sections;
+        else
+          allowed = "a declared \"Subsection/Name\" (there is no "
+                    "subsection " +
+                    sections + ")";
+        throw InputError(path, value, allowed + " (see --print-parameters)");
+      }
+    const Entry &e = entry->second;
+    if (!e.pattern->match(value))
+      throw InputError(path, value, e.allowed);
+    for (const auto &s : e.sub_path)
+      prm.enter_subsection(s);
+    try
+      {
+        prm.set(e.name, value);
+      }
+    catch (...)
+      {
+        for (unsigned int i = 0; i < e.sub_path.size(); ++i)
+          prm.leave_subsection();
+        throw;
+      }
+    for (unsigned int i = 0; i < e.sub_path.size(); ++i)
+      prm.leave_subsection();
+  }
+
+  void
+  ParameterDeclarations::parse_input(std::istream      &in,
+                                     const std::string &source)
+  {
+    // the same entries with any value allowed: deal.II reads the file
+    // (syntax, unknown entries) ...
+    ParameterHandler shadow;
+    for (const auto &path : order)
+      {
+        const Entry &e = entries.at(path);
+        for (const auto &s : e.sub_path)
+          shadow.enter_subsection(s);
+        shadow.declare_entry(e.name, e.default_value, Patterns::Anything());
+        for (unsigned int i = 0; i < e.sub_path.size(); ++i)
+          shadow.leave_subsection();
+      }
+    try
+      {
+        shadow.parse_input(in, source);
+      }
+    catch (const ExceptionBase &e)
+      {
+        throw InputError("(in " + source + ")",
+                         deal_message(e),
+                         "the parameters and values listed by "
+                         "alesph --print-parameters");
+      }
+    // ... and each value given goes through set(), which checks it
+    for (const auto &path : order)
+      {
+        const Entry      &e     = entries.at(path);
+        const std::string value = shadow.get(e.sub_path, e.name);
+        if (value != e.default_value)
+          set(path, value);
+      }
+  }
+
+  void
+  ParameterDeclarations::check() const
+  {
+    for (const auto &path : order)
+      {
+        const Entry &e = entries.at(path);
+        for (const auto &in_range : e.in_range)
+          if (!in_range())
+            throw InputError(path, prm.get(e.sub_path, e.name), e.range);
+      }
+  }
+
+  std::map<std::string, std::string>
+  ParameterDeclarations::values() const
+  {
+    std::map<std::string, std::string> v;
+    for (const auto &e : entries)
+      v[e.first] = prm.get(e.second.sub_path, e.second.name);
+    return v;
+  }
+
+  std::string
+  ParameterDeclarations::allowed(const std::string &path) const
+  {
+    const auto entry = entries.find(path);
+    return entry == entries.end() ? std::string() : entry->second.allowed;
+  }
+} // namespace alesph

@@ -1,0 +1,91 @@
+#include <alesph/scenes/scene_tools.h>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    const std::vector<std::string> cylinder_faces = {"lateral",
+                                                     "bottom",
+                                                     "top",
+                                                     "symmetry x",
+                                                     "symmetry y"};
+
+    /** A generic cylinder (or its quarter), axis along z from z = 0, with a
+     * condition on each face as parameters (subsection F - Cylinder). */
+    class Cylinder : public SceneModel
+    {
+    public:
+      void
+      declare_parameters(ParameterDeclarations &declarations) override
+      {
+        ParameterDeclarations::Section s(declarations, "F - Cylinder");
+        s.add("Radius",
+              radius,
+              "0.0032",
+              "Radius [m], > 0.",
+              Patterns::Double(),
+              positive());
+        s.add("Height",
+              height,
+              "0.0324",
+              "Height [m], axis along z from z = 0, > 0.",
+              Patterns::Double(),
+              positive());
+        s.add("Radial particles",
+              radial,
+              "4",
+              "Rings from the axis to the surface.",
+              Patterns::Integer(1));
+        s.add("Axial particles",
+              axial,
+              "21",
+              "Layers along the axis.",
+              Patterns::Integer(2));
+        s.add("Quarter",
+              quarter,
+              "true",
+              "Model the quarter x, y >= 0 with symmetry planes.",
+              Patterns::Bool());
+        s.add("Initial velocity",
+              initial_velocity,
+              "0; 0; 0",
+              "Initial velocity [m/s] of the cylinder scene: three muParser "
+              "expressions in x, y, z separated by ';'.",
+              Patterns::Anything());
+        scene_tools::declare_faces(s, cylinder_faces, faces.data());
+      }
+
+      Scene
+      create(const RunParameters &) const override
+      {
+        Scene s;
+        s.lattice = Lattice::cylinder(radius, height, radial, axial, quarter);
+        s.faces   = scene_tools::make_faces("F - Cylinder",
+                                          cylinder_faces,
+                                          faces.data(),
+                                          quarter ? 5 : 3);
+        s.initial_velocity =
+          scene_tools::initial_velocity("F - Cylinder/Initial velocity",
+                                        initial_velocity);
+        s.probes.push_back(scene_tools::probe(
+          "top", Point<3>(0, 0, height), Point<3>(0, 0, 0), 2));
+        s.probes.push_back(scene_tools::probe(
+          "foot", Point<3>(radius, 0, 0), Point<3>(0, 0, 0), 2));
+        return s;
+      }
+
+    private:
+      double                                              radius, height;
+      unsigned int                                        radial, axial;
+      bool                                                quarter;
+      std::string                                         initial_velocity;
+      std::array<scene_tools::FaceConditionParameters, 5> faces;
+    };
+
+    ALESPH_REGISTER_SCENE(Cylinder,
+                          "cylinder",
+                          "a generic cylinder, subsection F - Cylinder");
+  } // namespace
+} // namespace alesph

@@ -1,0 +1,190 @@
+#include <alesph/base/exceptions.h>
+#include <alesph/scenes/scene_tools.h>
+
+#include <cmath>
+#include <map>
+
+namespace alesph::scene_tools
+{
+  using namespace dealii;
+
+  Probe
+  probe(const std::string &name,
+        const Point<3>    &p,
+        const Point<3>    &axis_point,
+        const unsigned int axis)
+  {
+    Probe pr;
+    pr.name                 = name;
+    pr.point                = p;
+    pr.axis_point           = axis_point;
+    pr.axis_direction[axis] = 1.;
+    return pr;
+  }
+
+  LambdaVectorFunction::LambdaVectorFunction(
+    std::function<void(const Point<3> &, double, double *)> f)
+      : Function<3>(3)
+      , f(std::move(f))
+  {
+  }
+
+  double
+  LambdaVectorFunction::value(const Point<3>    &p,
+                              const unsigned int component) const
+  {
+    double v[3];
+    f(p, this->get_time(), v);
+    return v[component];
+  }
+
+  std::shared_ptr<FunctionParser<3>>
+  parse_vector_function(const std::string &parameter,
+                        const std::string &expressions,
+                        const bool         time_dependent)
+  {
+    auto f = std::make_shared<FunctionParser<3>>(3);
+    try
+      {
+        f->initialize(time_dependent ? "x,y,z,t" : "x,y,z",
+                      expressions,
+                      std::map<std::string, double>{{"pi", M_PI}},
+                      time_dependent);
+      }
+    catch (...)
+      {
+        throw InputError(parameter,
+                         expressions,
+                         "three muParser expressions in x, y, z" +
+                           std::string(time_dependent ? ", t" : "") +
+                           " separated by ';'");
+      }
+    return f;
+  }
+
+  std::function<Tensor<1, 3>(const Point<3> &)>
+  initial_velocity(const std::string &parameter, const std::string &expressions)
+  {
+    auto v0 = parse_vector_function(parameter, expressions, false);
+    return [v0](const Point<3> &X) {
+      return Tensor<1, 3>({v0->value(X, 0), v0->value(X, 1), v0->value(X, 2)});
+    };
+  }
+
+  void
+  declare_faces(ParameterDeclarations::Section &section,
+                const std::vector<std::string> &names,
+                FaceConditionParameters        *faces)
+  {
+    for (unsigned int f = 0; f < names.size(); ++f)
+      {
+        ParameterDeclarations::Section s(section, "Face " + names[f]);
+        s.add("Condition",
+              faces[f].type,
+              "free",
+              "Strong condition on the particles of this face: free "
+              "(traction-free) | clamped (v = 0) | roller (zero normal "
+              "velocity) | velocity (prescribed).",
+              Patterns::Selection("free|clamped|roller|velocity"));
+        s.add("Velocity",
+              faces[f].velocity,
+              "0; 0; 0",
+              "Prescribed velocity [m/s] for Condition = velocity: three "
+              "muParser expressions in x, y, z (referential position) and t, "
+              "separated by ';'.",
+              Patterns::Anything());
+        s.add("Thermal condition",
+              faces[f].thermal,
+              "insulated",
+              "Thermal scenes: insulated (no heat flux) | temperature "
+              "(prescribed, strong).",
+              Patterns::Selection("insulated|temperature"));
+        s.add("Temperature",
+              faces[f].temperature,
+              "293.15",
+              "Prescribed temperature [K] for Thermal condition = "
+              "temperature, > 0.",
+              Patterns::Double(),
+              positive());
+      }
+  }
+
+  std::vector<FaceCondition>
+  make_faces(const std::string              &section,
+             const std::vector<std::string> &names,
+             const FaceConditionParameters  *params,
+             const unsigned int              n)
+  {
+    std::vector<FaceCondition> faces(n);
+    for (unsigned int f = 0; f < n; ++f)
+      {
+        const auto &p = params[f];
+        if (p.type == "free")
+          faces[f].type = FaceCondition::Type::free;
+        else if (p.type == "clamped")
+          faces[f].type = FaceCondition::Type::clamped;
+        else if (p.type == "roller")
+          faces[f].type = FaceCondition::Type::roller;
+        else
+          {
+            faces[f].type = FaceCondition::Type::velocity;
+            faces[f].velocity =
+              parse_vector_function(section + "/Face " + names[f] + "/Velocity",
+                                    p.velocity,
+                                    true);
+          }
+        faces[f].prescribed_temperature = p.thermal == "temperature";
+        faces[f].temperature            = p.temperature;
+      }
+    return faces;
+  }
+
+  void
+  declare_angular_velocity(ParameterDeclarations &declarations, double &omega0)
+  {
+    ParameterDeclarations::Section s(declarations, "A - Scene");
+    s.add("Angular velocity",
+          omega0,
+          "105",
+          "Omega_0 of the column scenes twisting_column and rotating_column "
+          "[rad/s].",
+          Patterns::Double());
+  }
+
+  void
+  declare_box_particles(ParameterDeclarations       &declarations,
+                        std::array<unsigned int, 3> &particles)
+  {
+    ParameterDeclarations::Section s(declarations, "E - Box");
+    s.add("Particles per direction",
+          particles,
+          "5, 25, 5",
+          "Particles along x, y, z of the box and of the manufactured scene's "
+          "unit cube (a vertex lattice, >= 2 each).",
+          Patterns::List(Patterns::Integer(2), 3, 3));
+  }
+
+  std::array<unsigned int, 3>
+  column_particles(const std::string &resolution)
+  {
+    // 625 = 5 x 25 x 5, 1715 = 7 x 35 x 7, 3969 = 9 x 49 x 9 (vertex lattices
+    // with particles on the surface; M1 and M3 have equal spacing in all
+    // directions, 0.25 m and 0.125 m).
+    if (resolution == "M1")
+      return {{5, 25, 5}};
+    if (resolution == "M2")
+      return {{7, 35, 7}};
+    if (resolution == "M3")
+      return {{9, 49, 9}};
+    throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+  }
+
+  Lattice
+  column(const std::string &resolution, const double y0)
+  {
+    const auto n = column_particles(resolution);
+    return Lattice::box(Point<3>(-0.5, y0, -0.5),
+                        Point<3>(0.5, y0 + 6., 0.5),
+                        n.data());
+  }
+} // namespace alesph::scene_tools

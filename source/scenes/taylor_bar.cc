@@ -1,0 +1,81 @@
+#include <alesph/base/exceptions.h>
+#include <alesph/scenes/scene_tools.h>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /**
+     * §11.5, Table 5: copper bar, L = 32.4 mm, r = 3.2 mm, hitting a rigid
+     * frictionless wall at z = 0 with V_0 = 227 m/s; a quarter (x, y >= 0)
+     * with rollers on the symmetry planes and on the wall face (v_z = 0 there
+     * from t = 0: the impact). The material comes from B - Material
+     * (prm/taylor_bar.prm sets Table 5).
+     */
+    class TaylorBar : public SceneModel
+    {
+    public:
+      void
+      declare_parameters(ParameterDeclarations &declarations) override
+      {
+        ParameterDeclarations::Section s(declarations, "A - Scene");
+        s.add("Impact velocity",
+              impact_velocity,
+              "227",
+              "V_0 of the Taylor bar [m/s], > 0.",
+              Patterns::Double(),
+              positive());
+      }
+
+      Scene
+      create(const RunParameters &prm) const override
+      {
+        Scene        s;
+        const double R = 3.2e-3, L = 32.4e-3;
+        const auto   n = particles(prm.resolution);
+        s.lattice      = Lattice::cylinder(R, L, n[0], n[1], true);
+        s.faces.assign(5, FaceCondition());
+        s.faces[1].type    = FaceCondition::Type::roller; // the wall
+        s.faces[3].type    = FaceCondition::Type::roller; // symmetry x = 0
+        s.faces[4].type    = FaceCondition::Type::roller; // symmetry y = 0
+        const double V0    = impact_velocity;
+        s.initial_velocity = [V0](const Point<3> &) {
+          return Tensor<1, 3>({0., 0., -V0});
+        };
+        // the foot's radius is R + u_x(foot), the length L + u_z(top)
+        s.probes.push_back(
+          scene_tools::probe("top", Point<3>(0, 0, L), Point<3>(0, 0, 0), 2));
+        s.probes.push_back(
+          scene_tools::probe("foot", Point<3>(R, 0, 0), Point<3>(0, 0, 0), 2));
+        return s;
+      }
+
+    private:
+      /** Radial rings and axial layers of the quarter bar at M1 | M2 | M3
+       * (close to the paper's 1560 / 3744 / 7280 particles): about equal
+       * radial and axial spacing, R / n_r = L / (n_a - 1), L / R = 10.125. */
+      static std::array<unsigned int, 2>
+      particles(const std::string &resolution)
+      {
+        if (resolution == "M1")
+          return {{5, 51}};
+        if (resolution == "M2")
+          return {{7, 71}};
+        if (resolution == "M3")
+          return {{9, 91}};
+        throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+      }
+
+      double impact_velocity;
+    };
+
+    ALESPH_REGISTER_SCENE(TaylorBar,
+                          "taylor_bar",
+                          "§11.5: the quarter copper bar hitting a rigid "
+                          "wall, material from B - Material, "
+                          "prm/taylor_bar.prm sets Table 5; Resolution, "
+                          "Impact velocity");
+  } // namespace
+} // namespace alesph
