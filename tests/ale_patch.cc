@@ -188,15 +188,15 @@ namespace
   Result
   run(const std::string &formulation)
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene       = "translation_patch";
-    prm.material    = "mie_gruneisen";
-    prm.poisson     = 0.3;
-    prm.formulation = formulation;
-    prm.ale_period  = 0.5;
-    prm.end_time    = 0.5;
-    prm.write_vtu   = false;
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "B - Material/Model=mie_gruneisen",
+                           "B - Material/Poisson's ratio=0.3",
+                           "C - Discretisation/Formulation=" + formulation,
+                           "I - ALE motion/Period=0.5",
+                           "D - Time/End time=0.5",
+                           "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     Result r;
@@ -241,14 +241,14 @@ namespace
   std::pair<double, double>
   non_tangential_motion()
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene        = "translation_patch";
-    prm.formulation  = "ale";
-    prm.ale_motion   = "expression";
-    prm.ale_velocity = "0.5; 1; 0.3";
-    prm.end_time     = 0.05;
-    prm.write_vtu    = false;
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=expression",
+                           "I - ALE motion/Velocity=0.5; 1; 0.3",
+                           "D - Time/End time=0.05",
+                           "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))
@@ -290,20 +290,22 @@ namespace
   double
   stretched_block(double &ratio_at_I)
   {
-    std::ostream  quiet(nullptr);
-    RunParameters prm;
-    prm.scene            = "box";
-    prm.box_lower        = Point<3>(0, 0, 0);
-    prm.box_upper        = Point<3>(1, 1, 1);
-    prm.box_particles    = {{6, 6, 6}};
-    prm.initial_velocity = "2*x; 0; 0";
-    for (unsigned int f = 0; f < 6; ++f)
+    std::ostream             quiet(nullptr);
+    std::vector<std::string> sets = {"A - Scene/Scene=box",
+                                     "E - Box/Lower corner=0, 0, 0",
+                                     "E - Box/Upper corner=1, 1, 1",
+                                     "E - Box/Particles per direction=6, 6, 6",
+                                     "E - Box/Initial velocity=2*x; 0; 0",
+                                     "D - Time/End time=0.025",
+                                     "G - Output/Write VTU=false"};
+    for (const char *face : {"x-", "x+", "y-", "y+", "z-", "z+"})
       {
-        prm.box_faces[f].type     = "velocity";
-        prm.box_faces[f].velocity = "2*x; 0; 0";
+        sets.push_back(std::string("E - Box/Face ") + face +
+                       "/Condition=velocity");
+        sets.push_back(std::string("E - Box/Face ") + face +
+                       "/Velocity=2*x; 0; 0");
       }
-    prm.end_time  = 0.025;
-    prm.write_vtu = false;
+    const RunParameters prm = testing::parameters(sets);
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     double max_ratio = 0;
