@@ -32,8 +32,13 @@ target_compile_options(alesph_lib PRIVATE -Wall -Wextra)
 # units and fused multiply-add (results then differ from a generic build at
 # round-off only).
 option(ALESPH_NATIVE "Optimise for the build machine (-march=native)" ON)
+# fast: fused multiply-adds where the compiler finds them (default); off:
+# none, so that two builds of the same arithmetic agree to the last bit
+# wherever the code lives (benchmarks/compare_builds.sh)
+set(ALESPH_FP_CONTRACT "fast" CACHE STRING "-ffp-contract=fast|off")
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  target_compile_options(alesph_lib PUBLIC -O3 -ffp-contract=fast)
+  target_compile_options(alesph_lib PUBLIC -O3
+    -ffp-contract=${ALESPH_FP_CONTRACT})
   if(ALESPH_NATIVE)
     target_compile_options(alesph_lib PUBLIC -march=native)
   endif()

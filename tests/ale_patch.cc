@@ -12,7 +12,7 @@
 // U_X(N_X)^2 = lambda_max(Q(N_X)) / rho_X from the acoustic tensor
 // Q_ik = A_iJkL N_J N_L of the Mie-Gruneisen energy, A = dP/dF at fixed
 // entropy by finite differences of the material's stress at the node's F
-// and entropy. Solver::compute_time_step promises an upper bound of that
+// and entropy. CflCondition::time_step promises an upper bound of that
 // speed here (at F = I, theta = theta_R its c_p is the exact adiabatic
 // speed, and |F_Psi^-T N| <= 1 / sigma_min(F_Psi), |W . N_X| <= |W|), so
 // its dt must not exceed alpha_CFL h_min / c_max with that c_max, and, W
@@ -283,7 +283,7 @@ namespace
    * Here the solver's estimate c_p / sigma_min(F) is below the true speed:
    * the tangent stiffness across the stretch grows with J (the volumetric
    * term kappa (J - 1) H of (85) contributes kappa H (x) H). The comment of
-   * Solver::compute_time_step calls it an estimate whose shortfall
+   * CflCondition::time_step calls it an estimate whose shortfall
    * alpha_CFL = 0.9 covers, so what is asserted is dt <= h_min / c_max
    * (ratio < 1 / 0.9; measured 1.046); a dt 20% too large fails it.
    */
@@ -368,7 +368,7 @@ main(int argc, char **argv)
                "at F = I dt = alpha h_min / c_max to 1e-6: "
             << testing::yes_no(std::abs(at_I - 1.) < 1e-6)
             << ", dt <= h_min / c_max at every step (the alpha_CFL = 0.9 "
-               "margin Solver::compute_time_step names for its estimate): "
+               "margin CflCondition::time_step names for its estimate): "
             << testing::yes_no(stretched > 0. && stretched < 1. / 0.9)
             << std::endl;
   }
