@@ -294,6 +294,30 @@ namespace alesph
             Patterns::Double(),
             positive());
     }
+    {
+      ParameterDeclarations::Section s(declarations, "J - Checkpoint");
+      s.add("Interval",
+            checkpoint_interval,
+            "0",
+            "Simulated time between checkpoints [s], >= 0; 0 = none. "
+            "A checkpoint is also written when the run receives SIGTERM "
+            "or SIGINT; alesph FILE.prm --resume continues from the "
+            "newest one.",
+            Patterns::Double(),
+            non_negative());
+      s.add("Wall-clock interval",
+            checkpoint_wall_interval,
+            "0",
+            "Wall-clock time between checkpoints [s], >= 0; 0 = none.",
+            Patterns::Double(),
+            non_negative());
+      s.add("Keep",
+            checkpoint_keep,
+            "2",
+            "How many checkpoints to keep in the output directory; the "
+            "oldest are removed.",
+            Patterns::Integer(1));
+    }
   }
 
   void

@@ -17,7 +17,8 @@ namespace alesph
   namespace
   {
     const char *usage =
-      "Usage: alesph [FILE.prm] [--set \"Subsection/Name=value\"]...\n"
+      "Usage: alesph [FILE.prm] [--set \"Subsection/Name=value\"]... "
+      "[--resume [CHECKPOINT]]\n"
       "       alesph --print-parameters | --help\n"
       "\n"
       "Runs the scene described by FILE.prm (deal.II parameter file format).\n"
@@ -31,12 +32,18 @@ namespace alesph
       "  --set \"Sub/Name=value\"  override one parameter (repeatable; "
       "applied\n"
       "                          after FILE.prm)\n"
+      "  --resume [CHECKPOINT]   continue from a checkpoint directory "
+      "(default:\n"
+      "                          the newest in the output directory); "
+      "monitors.csv\n"
+      "                          and the .pvd series continue\n"
       "  --print-parameters      print every parameter with its "
       "documentation,\n"
       "                          unit and default, then exit\n"
       "  --help                  this text\n"
       "\n"
-      "Exit codes: 0 done, 2 bad input (nothing written), 3 unstable run (the\n"
+      "Exit codes: 0 done, 2 bad input (nothing written), 4 stopped by "
+      "SIGTERM/SIGINT\n(a checkpoint was written), 3 unstable run (the\n"
       "last good state is written to the output directory).\n";
   } // namespace
 
@@ -49,6 +56,8 @@ namespace alesph
     const bool               root = Utilities::MPI::this_mpi_process(comm) == 0;
     std::string              file;
     std::vector<std::string> sets;
+    bool                     resume = false;
+    std::string              checkpoint;
     bool                     print_parameters = false;
     for (unsigned int i = 0; i < args.size(); ++i)
       {
@@ -61,6 +70,16 @@ namespace alesph
           }
         else if (a == "--print-parameters")
           print_parameters = true;
+        else if (a == "--resume")
+          {
+            resume = true;
+            // an optional checkpoint directory (not an option, not a prm)
+            if (i + 1 < args.size() && !args[i + 1].empty() &&
+                args[i + 1][0] != '-' && args[i + 1].size() > 0 &&
+                (args[i + 1].size() < 4 ||
+                 args[i + 1].substr(args[i + 1].size() - 4) != ".prm"))
+              checkpoint = args[++i];
+          }
         else if (a == "--set")
           {
             if (i + 1 >= args.size())
@@ -142,6 +161,8 @@ namespace alesph
       {
         Solver solver(parameters, comm, out);
         solver.setup(); // validates what depends on the scene
+        if (resume)
+          solver.resume(checkpoint);
         if (root)
           {
             std::filesystem::create_directories(parameters.output_directory);
@@ -161,6 +182,12 @@ namespace alesph
         if (root)
           err << "Error: " << e.what() << "\n";
         return 3;
+      }
+    catch (const InterruptedError &e)
+      {
+        if (root)
+          err << "alesph: " << e.what() << "\n";
+        return 4;
       }
     return 0;
   }

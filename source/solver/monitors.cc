@@ -1,6 +1,10 @@
 #include <alesph/solver/monitors.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
+#include <string>
 
 namespace alesph
 {
@@ -33,6 +37,44 @@ namespace alesph
                    "l2_region_error_temperature");
     std::fprintf(file, "\n");
     std::fflush(file);
+  }
+
+  void
+  MonitorWriter::resume(const std::string &filename, const unsigned int step)
+  {
+    std::ifstream in(filename);
+    if (!in)
+      throw std::runtime_error("Cannot read " + filename +
+                               " to continue it after a restart.");
+    const std::string tmp = filename + ".tmp";
+    {
+      std::ofstream out(tmp);
+      std::string   line;
+      bool          header = true;
+      while (std::getline(in, line))
+        {
+          if (!header)
+            {
+              // the step is the second column; a torn last row is dropped
+              const auto c1 = line.find(',');
+              const auto c2 = line.find(',', c1 + 1);
+              if (c1 == std::string::npos || c2 == std::string::npos)
+                continue;
+              const unsigned long s =
+                std::strtoul(line.c_str() + c1 + 1, nullptr, 10);
+              if (s > step)
+                break;
+            }
+          out << line << "\n";
+          header = false;
+        }
+      if (!out)
+        throw std::runtime_error("Cannot write " + tmp + ".");
+    }
+    std::filesystem::rename(tmp, filename);
+    file = std::fopen(filename.c_str(), "a");
+    if (!file)
+      throw std::runtime_error("Cannot open " + filename + " for writing.");
   }
 
   void

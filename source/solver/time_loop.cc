@@ -1,10 +1,13 @@
 #include <deal.II/base/mpi.h>
 
+#include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 
 // The time loop of a run: monitors every `Monitor interval` steps, output
 // every `Output interval` of simulated time, progress on the log.
@@ -12,6 +15,29 @@
 namespace alesph
 {
   using namespace dealii;
+
+  namespace
+  {
+    /** Set by SIGTERM / SIGINT: checkpoint after the current step, stop. */
+    volatile std::sig_atomic_t stop_requested = 0;
+
+    extern "C" void
+    request_stop(int)
+    {
+      stop_requested = 1;
+    }
+
+    /** The first multiple of @p interval (by repeated addition, as the
+     * uninterrupted loop accumulates it) beyond @p t + @p eps. */
+    double
+    next_after(const double interval, const double t, const double eps)
+    {
+      double next = interval;
+      while (next <= t + eps)
+        next += interval;
+      return next;
+    }
+  } // namespace
 
   void
   Solver::run()
@@ -27,21 +53,43 @@ namespace alesph
         std::vector<std::string> names;
         for (const auto &pr : the_scene.probes)
           names.push_back(pr.name);
-        monitors.open(prm.output_directory + "/monitors.csv",
-                      names,
-                      static_cast<bool>(the_scene.exact),
-                      static_cast<bool>(the_scene.error_region));
+        if (resumed)
+          monitors.resume(prm.output_directory + "/monitors.csv", step_number);
+        else
+          monitors.open(prm.output_directory + "/monitors.csv",
+                        names,
+                        static_cast<bool>(the_scene.exact),
+                        static_cast<bool>(the_scene.error_region));
       }
-    monitors.write(compute_monitors());
-    if (prm.write_vtu)
-      write_output();
+    if (!resumed)
+      {
+        monitors.write(compute_monitors());
+        if (prm.write_vtu)
+          write_output();
+      }
+    stop_requested         = 0;
+    const auto old_sigterm = std::signal(SIGTERM, request_stop);
+    const auto old_sigint  = std::signal(SIGINT, request_stop);
+    struct RestoreSignals
+    {
+      decltype(old_sigterm) term, intr;
+      ~RestoreSignals()
+      {
+        std::signal(SIGTERM, term);
+        std::signal(SIGINT, intr);
+      }
+    } restore_signals{old_sigterm, old_sigint};
 
-    const auto   wall_start  = std::chrono::steady_clock::now();
-    auto         last_report = wall_start;
-    double       next_output = prm.output_interval;
-    double       next_report = 0.1 * prm.end_time;
-    bool         wrote_last  = true;
-    const double eps         = 1e-12 * prm.end_time;
+    const auto   wall_start      = std::chrono::steady_clock::now();
+    auto         last_report     = wall_start;
+    const double eps             = 1e-12 * prm.end_time;
+    double       next_output     = next_after(prm.output_interval, t, eps);
+    double       next_report     = next_after(0.1 * prm.end_time, t, eps);
+    bool         wrote_last      = true;
+    double       next_checkpoint = prm.checkpoint_interval > 0 ?
+                                     next_after(prm.checkpoint_interval, t, eps) :
+                                     std::numeric_limits<double>::infinity();
+    auto         last_checkpoint = wall_start;
     while (t < prm.end_time - eps &&
            (prm.max_steps == 0 || step_number < prm.max_steps))
       {
@@ -58,6 +106,31 @@ namespace alesph
             while (next_output <= t + eps)
               next_output += prm.output_interval;
           }
+        // checkpoints: simulated-time interval, wall-clock interval (rank
+        // 0's clock decides for all), and SIGTERM / SIGINT on any rank
+        {
+          const auto   now_c = std::chrono::steady_clock::now();
+          const double since =
+            std::chrono::duration<double>(now_c - last_checkpoint).count();
+          const bool wall_due = prm.checkpoint_wall_interval > 0 &&
+                                Utilities::MPI::broadcast(comm, since, 0) >=
+                                  prm.checkpoint_wall_interval;
+          const bool stop =
+            Utilities::MPI::max(static_cast<int>(stop_requested), comm) > 0;
+          if (t >= next_checkpoint - eps || wall_due || stop)
+            {
+              const std::string where = write_checkpoint();
+              last_checkpoint         = std::chrono::steady_clock::now();
+              while (next_checkpoint <= t + eps)
+                next_checkpoint += prm.checkpoint_interval;
+              if (stop)
+                throw InterruptedError(
+                  "stopped by a signal at t = " + std::to_string(t) +
+                  " s, step " + std::to_string(step_number) +
+                  "; checkpoint written to " + where +
+                  ". Continue with: alesph FILE.prm --resume");
+            }
+        }
         const auto   now = std::chrono::steady_clock::now();
         const double wall =
           std::chrono::duration<double>(now - wall_start).count();

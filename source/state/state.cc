@@ -152,7 +152,7 @@ namespace alesph
   } // namespace
 
   void
-  State::serialize(std::vector<char> &out) const
+  State::serialize(std::vector<char> &out, const bool derived) const
   {
     for (const auto &f : owned_evolved)
       append_field(out,
@@ -170,10 +170,22 @@ namespace alesph
                    "plastic_state",
                    plastic.data(),
                    plastic.size() * sizeof(HenckyPlasticity::State));
+    if (derived)
+      {
+        append_field(out,
+                     "nodes",
+                     nodes.begin(),
+                     std::size_t(n_owned_nodes) * field_layout.node_size *
+                       sizeof(double));
+        append_field(out, "F", F.data(), F.size() * sizeof(double));
+        append_field(out, "J", J.data(), J.size() * sizeof(double));
+      }
   }
 
   std::size_t
-  State::deserialize(const std::vector<char> &in, std::size_t pos)
+  State::deserialize(const std::vector<char> &in,
+                     std::size_t              pos,
+                     const bool               derived)
   {
     for (auto &f : owned_evolved)
       pos = read_field(
@@ -190,6 +202,17 @@ namespace alesph
                        "plastic_state",
                        plastic.data(),
                        plastic.size() * sizeof(HenckyPlasticity::State));
+    if (derived)
+      {
+        pos = read_field(in,
+                         pos,
+                         "nodes",
+                         nodes.begin(),
+                         std::size_t(n_owned_nodes) * field_layout.node_size *
+                           sizeof(double));
+        pos = read_field(in, pos, "F", F.data(), F.size() * sizeof(double));
+        pos = read_field(in, pos, "J", J.data(), J.size() * sizeof(double));
+      }
     return pos;
   }
 } // namespace alesph

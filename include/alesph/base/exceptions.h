@@ -40,4 +40,17 @@ namespace alesph
     {
     }
   };
+
+  /**
+   * A run stopped by SIGTERM or SIGINT after writing a checkpoint: the
+   * message says where it is and how to continue.
+   */
+  class InterruptedError : public std::runtime_error
+  {
+  public:
+    explicit InterruptedError(const std::string &what)
+        : std::runtime_error(what)
+    {
+    }
+  };
 } // namespace alesph

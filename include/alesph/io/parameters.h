@@ -82,6 +82,14 @@ namespace alesph
     // H - Stability
     double energy_tolerance;
 
+    // J - Checkpoint
+    /** Simulated time between checkpoints [s]; 0: none. */
+    double checkpoint_interval;
+    /** Wall-clock time between checkpoints [s]; 0: none. */
+    double checkpoint_wall_interval;
+    /** How many checkpoints to keep (the oldest are removed). */
+    unsigned int checkpoint_keep;
+
     /** Every registered scene with its own parameters as parsed, by name;
      * make_scene() builds the one named in scene. */
     std::map<std::string, std::shared_ptr<const SceneModel>> scene_models;

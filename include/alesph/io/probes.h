@@ -3,6 +3,7 @@
 #include <alesph/discretisation/pair_graph.h>
 #include <alesph/scenes/scene.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace alesph
@@ -36,6 +37,21 @@ namespace alesph
            const unsigned int stride,
            const double      *X,
            MPI_Comm           comm) const;
+
+    /** The accumulated twist and the last directions (checkpoint). */
+    std::vector<double>
+    checkpoint_values() const
+    {
+      std::vector<double> v = twist;
+      v.insert(v.end(), last_direction.begin(), last_direction.end());
+      return v;
+    }
+    void
+    restore_checkpoint_values(const std::vector<double> &v)
+    {
+      std::copy(v.begin(), v.begin() + twist.size(), twist.begin());
+      std::copy(v.begin() + twist.size(), v.end(), last_direction.begin());
+    }
 
     std::size_t
     size() const

@@ -7,6 +7,8 @@
 #include <alesph/scenes/scene.h>
 #include <alesph/state/state.h>
 
+#include <vector>
+
 namespace alesph
 {
   /**
@@ -111,6 +113,23 @@ namespace alesph
     max_external_work() const
     {
       return max_work;
+    }
+
+    /** The accumulated quantities, for a checkpoint, and back. */
+    std::vector<double>
+    checkpoint_values() const
+    {
+      return {rate, accumulated, plastic, work, max_work, initial_energy};
+    }
+    void
+    restore_checkpoint_values(const std::vector<double> &v)
+    {
+      rate           = v.at(0);
+      accumulated    = v.at(1);
+      plastic        = v.at(2);
+      work           = v.at(3);
+      max_work       = v.at(4);
+      initial_energy = v.at(5);
     }
 
     /** Total energy at t = 0 [J]. */

@@ -46,6 +46,11 @@ namespace alesph
          const std::vector<std::string> &probe_names,
          const bool                      with_errors        = false,
          const bool                      with_region_errors = false);
+    /** Continue @p filename after a restart: keep its header and the rows
+     * up to step @p step (a killed run may have written later ones), then
+     * append. */
+    void
+    resume(const std::string &filename, const unsigned int step);
     void
     write(const Monitors &m);
     bool

@@ -73,6 +73,27 @@ namespace alesph
     void
     run();
 
+    /**
+     * Write a checkpoint of the current state (checkpoint.cc): every rank
+     * writes its part into OUTPUT/checkpoint_SSSSSSSS.tmp/, then the
+     * directory is renamed to checkpoint_SSSSSSSS (S the step), so a killed
+     * run never leaves a torn one; the oldest beyond `J - Checkpoint/Keep`
+     * are removed. Returns the checkpoint's path.
+     */
+    std::string
+    write_checkpoint();
+
+    /**
+     * Continue from the checkpoint at @p path (its directory; empty: the
+     * newest in the output directory) after setup(). Refused with an
+     * InputError saying what differs when it was written by another rank
+     * count, another format, or parameters that change the physics
+     * (everything but `G - Output`, `J - Checkpoint`, `D - Time/End time`
+     * and `D - Time/Maximum steps`).
+     */
+    void
+    resume(const std::string &path);
+
     /** One SSP-RK3 step; returns the time step used. */
     double
     step();
@@ -308,6 +329,9 @@ namespace alesph
     double       dt_last                     = 0;
     double       initial_linear_momentum[3]  = {0, 0, 0};
     double       initial_angular_momentum[3] = {0, 0, 0};
+
+    /** Set by resume(): run() continues monitors.csv and the .pvd. */
+    bool resumed = false;
 
     // output bookkeeping
     unsigned int                                output_number    = 0;

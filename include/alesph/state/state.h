@@ -108,13 +108,18 @@ namespace alesph
     base(const std::string &name) const;
 
     /** Append the checkpointed fields of the owned nodes to @p out, each
-     * with its name and size. */
+     * with its name and size; with @p derived also the owned part of the
+     * node vector and F, J (a restart then needs no recomputation, and
+     * continues bit for bit). */
     void
-    serialize(std::vector<char> &out) const;
-    /** Read what serialize() wrote (same layout and owned count); throws
-     * naming the field that does not match. Returns the bytes read. */
+    serialize(std::vector<char> &out, const bool derived = false) const;
+    /** Read what serialize() wrote (same layout, owned count and
+     * @p derived); throws naming the field that does not match. Returns
+     * the position after what was read. */
     std::size_t
-    deserialize(const std::vector<char> &in, std::size_t position = 0);
+    deserialize(const std::vector<char> &in,
+                std::size_t              position = 0,
+                const bool               derived  = false);
 
   private:
     struct OwnedField
