@@ -1,6 +1,3 @@
-#include <deal.II/base/symmetric_tensor.h>
-#include <deal.II/base/tensor.h>
-
 #include <alesph/base/tensor_ops.h>
 #include <alesph/physics/hencky_plasticity.h>
 
@@ -10,9 +7,6 @@
 
 namespace alesph
 {
-  using dealii::SymmetricTensor;
-  using dealii::Tensor;
-
   double
   JohnsonCook::thermal_factor(const double theta) const
   {
@@ -38,8 +32,10 @@ namespace alesph
                             const double rate,
                             const double theta) const
   {
+    const double e = std::max(eps_p, 0.);
+    // N = 1 (linear hardening (26)) spares the pow call; pow(e, 1) = e
     const double hardening =
-      tau_y0 + (H != 0. ? H * std::pow(std::max(eps_p, 0.), N) : 0.);
+      tau_y0 + (H != 0. ? H * (N == 1. ? e : std::pow(e, N)) : 0.);
     return hardening * rate_factor(rate) * thermal_factor(theta);
   }
 
@@ -87,42 +83,184 @@ namespace alesph
     return std::sqrt(mu / rho);
   }
 
+
   namespace
   {
-    /** b_e = F C_p^{-1} F^T as a symmetric tensor. */
-    SymmetricTensor<2, 3>
-    elastic_left_cauchy_green(const double *F, const double *Cp_inv)
+    /**
+     * What the Hencky model (23)-(30) needs of the trial elastic left
+     * Cauchy-Green tensor b_e = F C_p^{-1} F^T, found without eigenvectors.
+     *
+     * b_e = q I + B with q = tr b_e / 3 and the deviator B. The eigenvalues
+     * m_0 >= m_1 >= m_2 of B come from the trigonometric solution of its
+     * characteristic polynomial x^3 - 3 p^2 x - det B with
+     * p^2 = tr(B^2) / 6: m_k = 2 p cos(phi + 2 pi k' / 3),
+     * phi = acos(det B / (2 p^3)) / 3. Working with the deviator keeps the
+     * near-identity states accurate (B is formed from b_e's entries, not
+     * from the polynomial's coefficients, so a triple root is no worse than
+     * a simple one). Near a repeated eigenvalue the computed m_k split by
+     * O(sqrt(eps) p), but they stay the exact roots of a polynomial whose
+     * constant term is off by O(eps p^3); any function of b_e evaluated
+     * through its interpolating polynomial on these nodes (spectral()) is
+     * therefore accurate to O(eps) whatever the splitting.
+     *
+     * The principal logarithmic stretches e_i = ln(lambda_i) / 2,
+     * lambda_i = q + m_i, enter only through their differences
+     * e_i - e_{i+1} = atanh((lambda_i - lambda_{i+1}) /
+     * (lambda_i + lambda_{i+1})), which are accurate for close eigenvalues,
+     * and ln J_e = ln(det b_e) / 2.
+     *
+     * Symmetric storage: 00, 11, 22, 01, 02, 12.
+     */
+    struct ElasticStretch
     {
-      double FC[9];
+      double q;
+      double B[6];
+      double B2[6];
+      /** Eigenvalues of B, descending. */
+      double m[3];
+      /** e_0 - e_1 and e_1 - e_2. */
+      double de[2];
+      /** Divided differences (e_i - e_{i+1}) / (lambda_i - lambda_{i+1}). */
+      double dd[2];
+      /** Deviatoric logarithmic stretches e_i' = e_i - ln J_e / 3. */
+      double e_dev[3];
+      double lnJ;
+      /** False when B vanishes (to 1e-100 q): then m = 0 and the second
+       * divided differences, which multiply B^2, are dropped. */
+      bool anisotropic;
+    };
+
+    /** atanh(z) / z, accurate as z -> 0. */
+    inline double
+    atanh_over(const double z)
+    {
+      const double z2 = z * z;
+      if (z2 < 4e-6) // truncation error z^8 / 9 < 3e-23
+        return 1. + z2 * (1. / 3. + z2 * (1. / 5. + z2 * (1. / 7.)));
+      return std::atanh(z) / z;
+    }
+
+    /** expm1(x) / x, accurate as x -> 0. */
+    inline double
+    expm1_over(const double x)
+    {
+      if (std::abs(x) < 1e-5) // truncation error x^4 / 120 < 1e-22
+        return 1. + x * (0.5 + x * (1. / 6. + x * (1. / 24.)));
+      return std::expm1(x) / x;
+    }
+
+    ElasticStretch
+    elastic_stretch(const double *F, const double *Cp_inv)
+    {
+      ElasticStretch S;
+      double         FC[9], b[6];
       tensor::mult(F, Cp_inv, FC);
-      SymmetricTensor<2, 3> b;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = i; j < 3; ++j)
-          {
-            double s = 0;
-            for (unsigned int k = 0; k < 3; ++k)
-              s += FC[3 * i + k] * F[3 * j + k];
-            b[i][j] = s;
-          }
-      return b;
+      static constexpr unsigned int row[6] = {0, 1, 2, 0, 0, 1};
+      static constexpr unsigned int col[6] = {0, 1, 2, 1, 2, 2};
+      for (unsigned int k = 0; k < 6; ++k)
+        b[k] = FC[3 * row[k]] * F[3 * col[k]] +
+               FC[3 * row[k] + 1] * F[3 * col[k] + 1] +
+               FC[3 * row[k] + 2] * F[3 * col[k] + 2];
+      // b_e = q I + B: the differences b_ii - q are exact; removing their
+      // mean (the rounding of q) leaves B traceless to round-off of B
+      const double q = (b[0] + b[1] + b[2]) / 3.;
+      double      *B = S.B, *B2 = S.B2;
+      S.q = q;
+      for (unsigned int k = 0; k < 6; ++k)
+        B[k] = k < 3 ? b[k] - q : b[k];
+      const double shift = (B[0] + B[1] + B[2]) / 3.;
+      for (unsigned int k = 0; k < 3; ++k)
+        B[k] -= shift;
+      B2[0]             = B[0] * B[0] + B[3] * B[3] + B[4] * B[4];
+      B2[1]             = B[3] * B[3] + B[1] * B[1] + B[5] * B[5];
+      B2[2]             = B[4] * B[4] + B[5] * B[5] + B[2] * B[2];
+      B2[3]             = B[0] * B[3] + B[3] * B[1] + B[4] * B[5];
+      B2[4]             = B[0] * B[4] + B[3] * B[5] + B[4] * B[2];
+      B2[5]             = B[3] * B[4] + B[1] * B[5] + B[5] * B[2];
+      const double p2   = (B2[0] + B2[1] + B2[2]) / 6.;
+      const double detB = B[0] * (B[1] * B[2] - B[5] * B[5]) -
+                          B[3] * (B[3] * B[2] - B[5] * B[4]) +
+                          B[4] * (B[3] * B[5] - B[1] * B[4]);
+      // ln J_e = ln(det b_e) / 2 = log1p(tr A + sigma_2(A) + det A) / 2 with
+      // A = b_e - I (exact differences): accurate to round-off of A, not of
+      // 1, near the identity
+      {
+        const double A0 = b[0] - 1., A1 = b[1] - 1., A2 = b[2] - 1.;
+        const double sigma2 =
+          A0 * A1 + A0 * A2 + A1 * A2 - b[3] * b[3] - b[4] * b[4] - b[5] * b[5];
+        const double detA = A0 * (A1 * A2 - b[5] * b[5]) -
+                            b[3] * (b[3] * A2 - b[5] * b[4]) +
+                            b[4] * (b[3] * b[5] - A1 * b[4]);
+        S.lnJ = 0.5 * std::log1p(A0 + A1 + A2 + sigma2 + detA);
+      }
+      S.anisotropic = p2 > 1e-200 * q * q;
+      if (S.anisotropic)
+        {
+          const double p   = std::sqrt(p2);
+          const double r   = std::clamp(detB / (2. * p2 * p), -1., 1.);
+          const double phi = std::acos(r) / 3.;
+          const double c = std::cos(phi), s = std::sqrt(3.) * std::sin(phi);
+          S.m[0] = 2. * p * c;
+          S.m[2] = -p * (c + s);
+          S.m[1] = -(S.m[0] + S.m[2]);
+        }
+      else
+        S.m[0] = S.m[1] = S.m[2] = 0.;
+      for (unsigned int i = 0; i < 2; ++i)
+        {
+          const double sum = 2. * q + S.m[i] + S.m[i + 1];
+          const double z   = (S.m[i] - S.m[i + 1]) / sum;
+          const double a   = atanh_over(z);
+          S.de[i]          = z * a;
+          S.dd[i]          = a / sum;
+        }
+      S.e_dev[0] = (2. * S.de[0] + S.de[1]) / 3.;
+      S.e_dev[1] = (S.de[1] - S.de[0]) / 3.;
+      S.e_dev[2] = -(S.de[0] + 2. * S.de[1]) / 3.;
+      return S;
+    }
+
+    /**
+     * The matrix function f(b_e) from the divided differences of f on the
+     * spectrum, c0 = f(lambda_0), c1 = f[lambda_0, lambda_1],
+     * c2 = f[lambda_0, lambda_1, lambda_2]: the Newton form
+     * c0 I + c1 (B - m_0 I) + c2 (B - m_0 I)(B - m_1 I) of the polynomial
+     * that interpolates f on the eigenvalues, which equals f(b_e) for a
+     * symmetric b_e (Cayley-Hamilton). Symmetric storage.
+     */
+    void
+    spectral(const ElasticStretch &S,
+             const double          c0,
+             const double          c1,
+             const double          c2,
+             double               *out)
+    {
+      const double m0 = S.m[0], m1 = S.m[1];
+      const double a = c0 - c1 * m0 + c2 * m0 * m1, b = c1 - c2 * (m0 + m1);
+      for (unsigned int k = 0; k < 6; ++k)
+        out[k] = b * S.B[k] + c2 * S.B2[k] + (k < 3 ? a : 0.);
+    }
+
+    /** Full row-major 3x3 from symmetric storage. */
+    void
+    unpack(const double *s, double *A)
+    {
+      A[0] = s[0];
+      A[4] = s[1];
+      A[8] = s[2];
+      A[1] = A[3] = s[3];
+      A[2] = A[6] = s[4];
+      A[5] = A[7] = s[5];
     }
   } // namespace
 
   double
   HenckyPlasticity::energy(const double *F, const State &state) const
   {
-    const auto b = elastic_left_cauchy_green(F, state.Cp_inv);
-    const auto e = dealii::eigenvalues(b);
-    double     l[3], sum = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        l[i] = 0.5 * std::log(e[i]);
-        sum += l[i];
-      }
-    double dev2 = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      dev2 += (l[i] - sum / 3.) * (l[i] - sum / 3.);
-    return mu * dev2 + 0.5 * kappa * sum * sum;
+    const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
+    const double dev2      = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
+                        S.e_dev[2] * S.e_dev[2];
+    return mu * dev2 + 0.5 * kappa * S.lnJ * S.lnJ;
   }
 
   double
@@ -145,23 +283,12 @@ namespace alesph
       }
     // a step of zero length (the set-up's evaluation at t = 0) has no rate
     const double step = dt > 0. ? dt : std::numeric_limits<double>::infinity();
-    // trial state: principal logarithmic elastic stretches of b_e
-    const auto pairs =
-      dealii::eigenvectors(elastic_left_cauchy_green(F, old.Cp_inv),
-                           dealii::SymmetricTensorEigenvectorMethod::jacobi);
-    double e[3], lnJ = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        e[i] = 0.5 * std::log(pairs[i].first);
-        lnJ += e[i];
-      }
-    double dev[3], tau_dev2 = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        dev[i] = 2. * mu * (e[i] - lnJ / 3.); // tau'_i
-        tau_dev2 += dev[i] * dev[i];
-      }
-    const double tau_bar_trial = std::sqrt(1.5 * tau_dev2);
+    // trial state: the principal logarithmic elastic stretches of b_e
+    const ElasticStretch S = elastic_stretch(F, old.Cp_inv);
+    const double dev2      = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
+                        S.e_dev[2] * S.e_dev[2];
+    // tau' = 2 mu e', tau_bar = sqrt(3/2 tau' : tau')
+    const double tau_bar_trial = 2. * mu * std::sqrt(1.5 * dev2);
     const auto  &hd            = hardening;
     double       dg            = 0.;
     double       ty = hd.yield_stress(old.eps_p, 0., theta); // rate 0 below
@@ -195,55 +322,56 @@ namespace alesph
               }
           }
         ty = hd.yield_stress(old.eps_p + dg, dg / step, theta);
-        // radial return: tau' scales by (1 - 3 mu dg / tau_bar_trial), the
-        // principal logarithmic strains by the same flow direction
-        const double scale = 1. - 3. * mu * dg / tau_bar_trial;
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            const double nu_i = 1.5 * dev[i] / tau_bar_trial;
-            e[i] -= dg * nu_i;
-            dev[i] *= scale;
-          }
       }
     const double tau_bar = tau_bar_trial - 3. * mu * dg;
+    // radial return: e'^{n+1} = scale e'^trial, the flow direction (27)
+    // being (3/2) tau' / tau_bar; e^{n+1} = ln J_e / 3 + scale e'
+    const double scale = dg > 0. ? 1. - 3. * mu * dg / tau_bar_trial : 1.;
+    const double c2_dev =
+      S.anisotropic ? (S.dd[0] - S.dd[1]) / (S.m[0] - S.m[2]) : 0.;
 
-    // Kirchhoff stress and b_e^{n+1} in the principal frame
-    double tau[9] = {}, be[9] = {};
-    for (unsigned int k = 0; k < 3; ++k)
-      {
-        const Tensor<1, 3> &n  = pairs[k].second;
-        const double        tk = dev[k] + kappa * lnJ;
-        const double        bk = std::exp(2. * e[k]);
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            {
-              tau[3 * i + j] += tk * n[i] * n[j];
-              be[3 * i + j] += bk * n[i] * n[j];
-            }
-      }
+    // Kirchhoff stress tau = 2 mu scale dev(ln V_e) + kappa ln J_e I, the
+    // matrix function of b_e with f(lambda) = ln(lambda) / 2 - ln J_e / 3
+    double tau_s[6], tau[9];
+    spectral(S, S.e_dev[0], S.dd[0], c2_dev, tau_s);
+    const double g = 2. * mu * scale, pressure = kappa * S.lnJ;
+    for (unsigned int k = 0; k < 6; ++k)
+      tau_s[k] = g * tau_s[k] + (k < 3 ? pressure : 0.);
+    unpack(tau_s, tau);
     // P = tau F^{-T}
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int j = 0; j < 3; ++j)
-        {
-          double s = 0;
-          for (unsigned int k = 0; k < 3; ++k)
-            s += tau[3 * i + k] * Finv[3 * j + k];
-          P[3 * i + j] = s;
-        }
-    // C_p^{-1} = F^{-1} b_e F^{-T} (73a), symmetrised
+        P[3 * i + j] = tau[3 * i] * Finv[3 * j] +
+                       tau[3 * i + 1] * Finv[3 * j + 1] +
+                       tau[3 * i + 2] * Finv[3 * j + 2];
     updated.eps_p = old.eps_p + dg; // (73b)
     if (dg > 0.)
       {
-        double Fb[9], C[9];
+        // b_e^{n+1} = exp(2 e^{n+1}) on the principal frame of the trial
+        // b_e: f(lambda) = exp(2 ln J_e / 3 + 2 scale e'(lambda)); its
+        // divided differences from f_i - f_{i+1} = f_{i+1} expm1(x_i),
+        // x_i = 2 scale (e_i - e_{i+1})
+        double f[3], df[2];
+        f[0] = std::exp(2. * S.lnJ / 3. + 2. * scale * S.e_dev[0]);
+        for (unsigned int i = 0; i < 2; ++i)
+          {
+            const double x = 2. * scale * S.de[i];
+            const double a = expm1_over(x);
+            f[i + 1]       = f[i] / (1. + x * a);
+            df[i]          = f[i + 1] * 2. * scale * a * S.dd[i];
+          }
+        const double c2 =
+          S.anisotropic ? (df[0] - df[1]) / (S.m[0] - S.m[2]) : 0.;
+        double be_s[6], be[9], Fb[9], C[9];
+        spectral(S, f[0], df[0], c2, be_s);
+        unpack(be_s, be);
+        // C_p^{-1} = F^{-1} b_e^{n+1} F^{-T} (73a), symmetrised
         tensor::mult(Finv, be, Fb);
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
-            {
-              double s = 0;
-              for (unsigned int k = 0; k < 3; ++k)
-                s += Fb[3 * i + k] * Finv[3 * j + k];
-              C[3 * i + j] = s;
-            }
+            C[3 * i + j] = Fb[3 * i] * Finv[3 * j] +
+                           Fb[3 * i + 1] * Finv[3 * j + 1] +
+                           Fb[3 * i + 2] * Finv[3 * j + 2];
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
             updated.Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);

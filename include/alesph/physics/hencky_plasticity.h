@@ -78,6 +78,15 @@ namespace alesph
    * The return is exact for proportional loading with linear hardening, in
    * any number of increments, and keeps det C_p^{-1} (plastic
    * incompressibility).
+   *
+   * Evaluation without eigenvectors: tau and b_e^{n+1} are isotropic
+   * functions of the trial b_e with the same principal directions, so both
+   * are formed as matrix functions f(b_e) = c_0 I + c_1 (b_e - lambda_0 I) +
+   * c_2 (b_e - lambda_0 I)(b_e - lambda_1 I) from the divided differences
+   * c_k of f on the eigenvalues (closed-form, trigonometric), with the
+   * logarithmic-stretch differences taken as atanh of the eigenvalue
+   * differences. This stays accurate at and near repeated eigenvalues
+   * (b_e = I included); doc/plasticity.md gives the argument and the cost.
    */
   struct HenckyPlasticity
   {
