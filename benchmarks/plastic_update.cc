@@ -8,8 +8,9 @@
 // - 40% elastic from the virgin state: F = R (I + 1e-3 noise), R a rotation;
 // - 20% elastic unloading from a plastic state: C_p^{-1} from a plastic step
 //   at F_1, then F = R (0.99 F_1 + 0.01 I);
-// - 30% plastic: F = I + 0.15 noise (det F > 0.5), C_p^{-1} = I or from an
-//   earlier plastic step;
+// - 30% plastic: half a large step from the virgin state, F = I + 0.15 noise
+//   (det F > 0.5); half continued loading from a plastic state at F_1,
+//   F = F_1 + 0.02 (F_1 - I) (a small trial step, as in a time step);
 // - 10% near identity: F = I exactly, F = I + 1e-12 noise, F a rotation.
 // Prints, per group and for the mix, the return mappings per second, the
 // neo-Hookean stresses per second on the same F and their ratio. With
@@ -101,12 +102,17 @@ namespace
                 G[i] = 0.99 * F1[i] + (i % 4 == 0 ? 0.01 : 0.);
               tensor::mult(Q, G, s[k].F);
               break;
-            case 2: // plastic
-              if (k % 2)
-                s[k].old = plastic_state(m, gen, F1);
-              do
-                perturbed_identity(gen, 0.15, s[k].F);
-              while (tensor::det(s[k].F) < 0.5);
+            case 2:      // plastic
+              if (k % 2) // continued loading: a small trial step
+                {
+                  s[k].old = plastic_state(m, gen, F1);
+                  for (unsigned int i = 0; i < 9; ++i)
+                    s[k].F[i] = F1[i] + 0.02 * (F1[i] - (i % 4 == 0));
+                }
+              else // a large step from the virgin state
+                do
+                  perturbed_identity(gen, 0.15, s[k].F);
+                while (tensor::det(s[k].F) < 0.5);
               break;
             default: // near identity
               if (k % 3 == 0)

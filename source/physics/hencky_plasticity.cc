@@ -128,7 +128,65 @@ namespace alesph
       /** False when B vanishes (to 1e-100 q): then m = 0 and the second
        * divided differences, which multiply B^2, are dropped. */
       bool anisotropic;
+      /** True when the small-strain series gave D (m, de, dd, e_dev unset). */
+      bool series;
+      /** D = dev(ln V_e) = dev(ln b_e) / 2, symmetric storage. */
+      double D[6];
+      /** D : D = sum e_i'^2. */
+      double dev2;
     };
+
+    /** Weights of the two series below: (-1)^{k+1} / k and 1 / k!. */
+    struct SeriesWeights
+    {
+      double log[41], exp[41];
+      SeriesWeights()
+      {
+        log[0] = 0.;
+        exp[0] = 1.;
+        for (unsigned int k = 1; k < 41; ++k)
+          {
+            log[k] = (k % 2 ? 1. : -1.) / k;
+            exp[k] = exp[k - 1] / k;
+          }
+      }
+    };
+    const SeriesWeights series_weights;
+
+    /**
+     * Coefficients (alpha, beta, gamma) of sum_k w_k Y^k = alpha I + beta Y +
+     * gamma Y^2 for a traceless symmetric Y with s2 = tr(Y^2) / 2 and
+     * d = det Y, from k = k0 on, with the powers reduced by Cayley-Hamilton,
+     * Y^3 = s2 Y + d I: if Y^k = a I + b Y + c Y^2 then
+     * Y^{k+1} = c d I + (a + c s2) Y + b Y^2. The sum stops when
+     * rho^k |w_k|, rho = 2 sqrt(s2 / 3) >= |eigenvalues of Y|, falls below
+     * 1e-17 of @p scale.
+     */
+    void
+    power_series(const double  s2,
+                 const double  d,
+                 const double *w,
+                 const bool    from_zero,
+                 const double  scale,
+                 double       *coef)
+    {
+      const double rho = 2. * std::sqrt(s2 / 3.), tol = 1e-17 * scale;
+      double a = from_zero, b = !from_zero, c = 0, rk = from_zero ? 1. : rho;
+      coef[0] = coef[1] = coef[2] = 0.;
+      for (unsigned int k = from_zero ? 0 : 1; k < 40; ++k)
+        {
+          coef[0] += w[k] * a;
+          coef[1] += w[k] * b;
+          coef[2] += w[k] * c;
+          if (rk * std::abs(w[k]) < tol)
+            break;
+          const double an = c * d, bn = a + c * s2;
+          c = b;
+          a = an;
+          b = bn;
+          rk *= rho;
+        }
+    }
 
     /** atanh(z) / z, accurate as z -> 0. */
     inline double
@@ -147,6 +205,27 @@ namespace alesph
       if (std::abs(x) < 1e-5) // truncation error x^4 / 120 < 1e-22
         return 1. + x * (0.5 + x * (1. / 6. + x * (1. / 24.)));
       return std::expm1(x) / x;
+    }
+
+    /**
+     * The matrix function f(b_e) from the divided differences of f on the
+     * spectrum, c0 = f(lambda_0), c1 = f[lambda_0, lambda_1],
+     * c2 = f[lambda_0, lambda_1, lambda_2]: the Newton form
+     * c0 I + c1 (B - m_0 I) + c2 (B - m_0 I)(B - m_1 I) of the polynomial
+     * that interpolates f on the eigenvalues, which equals f(b_e) for a
+     * symmetric b_e (Cayley-Hamilton). Symmetric storage.
+     */
+    void
+    spectral(const ElasticStretch &S,
+             const double          c0,
+             const double          c1,
+             const double          c2,
+             double               *out)
+    {
+      const double m0 = S.m[0], m1 = S.m[1];
+      const double a = c0 - c1 * m0 + c2 * m0 * m1, b = c1 - c2 * (m0 + m1);
+      for (unsigned int k = 0; k < 6; ++k)
+        out[k] = b * S.B[k] + c2 * S.B2[k] + (k < 3 ? a : 0.);
     }
 
     ElasticStretch
@@ -194,6 +273,30 @@ namespace alesph
         S.lnJ = 0.5 * std::log1p(A0 + A1 + A2 + sigma2 + detA);
       }
       S.anisotropic = p2 > 1e-200 * q * q;
+      // small elastic strains (all of them in metal plasticity, where
+      // |e'| <~ tau_y / 2 mu): ln(b_e) = ln(q) I + ln(I + X), X = B / q,
+      // as the series sum (-1)^{k+1} X^k / k, no transcendental function;
+      // |eigenvalues of X| <= rho = 2 sqrt(p2) / q <= 0.05: <= 14 terms
+      S.series = p2 <= 6.25e-4 * q * q;
+      if (S.series)
+        {
+          const double iq = 1. / q, s2 = 3. * p2 * iq * iq;
+          double       c[3];
+          power_series(s2,
+                       detB * iq * iq * iq,
+                       series_weights.log,
+                       false,
+                       2. * std::sqrt(p2) * iq,
+                       c);
+          // dev(ln b_e) / 2 = (beta X + gamma dev(X^2)) / 2,
+          // dev(X^2) = (B^2 - 2 p2 I) / q^2
+          const double u = 0.5 * c[1] * iq, v = 0.5 * c[2] * iq * iq;
+          for (unsigned int k = 0; k < 6; ++k)
+            S.D[k] = u * B[k] + v * (B2[k] - (k < 3 ? 2. * p2 : 0.));
+          S.dev2 = S.D[0] * S.D[0] + S.D[1] * S.D[1] + S.D[2] * S.D[2] +
+                   2. * (S.D[3] * S.D[3] + S.D[4] * S.D[4] + S.D[5] * S.D[5]);
+          return S;
+        }
       if (S.anisotropic)
         {
           const double p   = std::sqrt(p2);
@@ -217,28 +320,15 @@ namespace alesph
       S.e_dev[0] = (2. * S.de[0] + S.de[1]) / 3.;
       S.e_dev[1] = (S.de[1] - S.de[0]) / 3.;
       S.e_dev[2] = -(S.de[0] + 2. * S.de[1]) / 3.;
+      S.dev2     = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
+               S.e_dev[2] * S.e_dev[2];
+      // D: f(lambda) = ln(lambda) / 2 - ln J_e / 3 on the spectrum
+      spectral(S,
+               S.e_dev[0],
+               S.dd[0],
+               S.anisotropic ? (S.dd[0] - S.dd[1]) / (S.m[0] - S.m[2]) : 0.,
+               S.D);
       return S;
-    }
-
-    /**
-     * The matrix function f(b_e) from the divided differences of f on the
-     * spectrum, c0 = f(lambda_0), c1 = f[lambda_0, lambda_1],
-     * c2 = f[lambda_0, lambda_1, lambda_2]: the Newton form
-     * c0 I + c1 (B - m_0 I) + c2 (B - m_0 I)(B - m_1 I) of the polynomial
-     * that interpolates f on the eigenvalues, which equals f(b_e) for a
-     * symmetric b_e (Cayley-Hamilton). Symmetric storage.
-     */
-    void
-    spectral(const ElasticStretch &S,
-             const double          c0,
-             const double          c1,
-             const double          c2,
-             double               *out)
-    {
-      const double m0 = S.m[0], m1 = S.m[1];
-      const double a = c0 - c1 * m0 + c2 * m0 * m1, b = c1 - c2 * (m0 + m1);
-      for (unsigned int k = 0; k < 6; ++k)
-        out[k] = b * S.B[k] + c2 * S.B2[k] + (k < 3 ? a : 0.);
     }
 
     /** Full row-major 3x3 from symmetric storage. */
@@ -252,15 +342,31 @@ namespace alesph
       A[2] = A[6] = s[4];
       A[5] = A[7] = s[5];
     }
+
+    /** C_p^{-1} = F^{-1} b_e^{n+1} F^{-T} (73a), symmetrised. */
+    void
+    plastic_right_cauchy_green(const double *Finv,
+                               const double *be,
+                               double       *Cp_inv)
+    {
+      double Fb[9], C[9];
+      tensor::mult(Finv, be, Fb);
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          C[3 * i + j] = Fb[3 * i] * Finv[3 * j] +
+                         Fb[3 * i + 1] * Finv[3 * j + 1] +
+                         Fb[3 * i + 2] * Finv[3 * j + 2];
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);
+    }
   } // namespace
 
   double
   HenckyPlasticity::energy(const double *F, const State &state) const
   {
     const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
-    const double dev2      = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
-                        S.e_dev[2] * S.e_dev[2];
-    return mu * dev2 + 0.5 * kappa * S.lnJ * S.lnJ;
+    return mu * S.dev2 + 0.5 * kappa * S.lnJ * S.lnJ;
   }
 
   double
@@ -285,10 +391,8 @@ namespace alesph
     const double step = dt > 0. ? dt : std::numeric_limits<double>::infinity();
     // trial state: the principal logarithmic elastic stretches of b_e
     const ElasticStretch S = elastic_stretch(F, old.Cp_inv);
-    const double dev2      = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
-                        S.e_dev[2] * S.e_dev[2];
     // tau' = 2 mu e', tau_bar = sqrt(3/2 tau' : tau')
-    const double tau_bar_trial = 2. * mu * std::sqrt(1.5 * dev2);
+    const double tau_bar_trial = 2. * mu * std::sqrt(1.5 * S.dev2);
     const auto  &hd            = hardening;
     double       dg            = 0.;
     double       ty = hd.yield_stress(old.eps_p, 0., theta); // rate 0 below
@@ -327,16 +431,12 @@ namespace alesph
     // radial return: e'^{n+1} = scale e'^trial, the flow direction (27)
     // being (3/2) tau' / tau_bar; e^{n+1} = ln J_e / 3 + scale e'
     const double scale = dg > 0. ? 1. - 3. * mu * dg / tau_bar_trial : 1.;
-    const double c2_dev =
-      S.anisotropic ? (S.dd[0] - S.dd[1]) / (S.m[0] - S.m[2]) : 0.;
 
-    // Kirchhoff stress tau = 2 mu scale dev(ln V_e) + kappa ln J_e I, the
-    // matrix function of b_e with f(lambda) = ln(lambda) / 2 - ln J_e / 3
-    double tau_s[6], tau[9];
-    spectral(S, S.e_dev[0], S.dd[0], c2_dev, tau_s);
+    // Kirchhoff stress tau = 2 mu scale dev(ln V_e) + kappa ln J_e I
+    double       tau_s[6], tau[9];
     const double g = 2. * mu * scale, pressure = kappa * S.lnJ;
     for (unsigned int k = 0; k < 6; ++k)
-      tau_s[k] = g * tau_s[k] + (k < 3 ? pressure : 0.);
+      tau_s[k] = g * S.D[k] + (k < 3 ? pressure : 0.);
     unpack(tau_s, tau);
     // P = tau F^{-T}
     for (unsigned int i = 0; i < 3; ++i)
@@ -345,7 +445,38 @@ namespace alesph
                        tau[3 * i + 1] * Finv[3 * j + 1] +
                        tau[3 * i + 2] * Finv[3 * j + 2];
     updated.eps_p = old.eps_p + dg; // (73b)
-    if (dg > 0.)
+    if (dg > 0. && S.series)
+      {
+        // b_e^{n+1} = J_e^{2/3} exp(Y), Y = 2 scale D (traceless, small),
+        // as the series sum Y^k / k!
+        const double *D = S.D;
+        double        D2[6];
+        D2[0]             = D[0] * D[0] + D[3] * D[3] + D[4] * D[4];
+        D2[1]             = D[3] * D[3] + D[1] * D[1] + D[5] * D[5];
+        D2[2]             = D[4] * D[4] + D[5] * D[5] + D[2] * D[2];
+        D2[3]             = D[0] * D[3] + D[3] * D[1] + D[4] * D[5];
+        D2[4]             = D[0] * D[4] + D[3] * D[5] + D[4] * D[2];
+        D2[5]             = D[3] * D[4] + D[1] * D[5] + D[5] * D[2];
+        const double detD = D[0] * (D[1] * D[2] - D[5] * D[5]) -
+                            D[3] * (D[3] * D[2] - D[5] * D[4]) +
+                            D[4] * (D[3] * D[5] - D[1] * D[4]);
+        const double y = 2. * scale;
+        double       c[3];
+        power_series(0.5 * y * y * (D2[0] + D2[1] + D2[2]),
+                     y * y * y * detD,
+                     series_weights.exp,
+                     true,
+                     1.,
+                     c);
+        const double J23 = std::exp(2. * S.lnJ / 3.);
+        double       be_s[6], be[9];
+        for (unsigned int k = 0; k < 6; ++k)
+          be_s[k] = J23 * (c[1] * y * D[k] + c[2] * y * y * D2[k] +
+                           (k < 3 ? c[0] : 0.));
+        unpack(be_s, be);
+        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
+      }
+    else if (dg > 0.)
       {
         // b_e^{n+1} = exp(2 e^{n+1}) on the principal frame of the trial
         // b_e: f(lambda) = exp(2 ln J_e / 3 + 2 scale e'(lambda)); its
@@ -362,19 +493,10 @@ namespace alesph
           }
         const double c2 =
           S.anisotropic ? (df[0] - df[1]) / (S.m[0] - S.m[2]) : 0.;
-        double be_s[6], be[9], Fb[9], C[9];
+        double be_s[6], be[9];
         spectral(S, f[0], df[0], c2, be_s);
         unpack(be_s, be);
-        // C_p^{-1} = F^{-1} b_e^{n+1} F^{-T} (73a), symmetrised
-        tensor::mult(Finv, be, Fb);
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            C[3 * i + j] = Fb[3 * i] * Finv[3 * j] +
-                           Fb[3 * i + 1] * Finv[3 * j + 1] +
-                           Fb[3 * i + 2] * Finv[3 * j + 2];
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            updated.Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);
+        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
       }
     else
       for (unsigned int i = 0; i < 9; ++i)
