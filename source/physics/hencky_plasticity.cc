@@ -88,7 +88,10 @@ namespace alesph
   {
     /**
      * What the Hencky model (23)-(30) needs of the trial elastic left
-     * Cauchy-Green tensor b_e = F C_p^{-1} F^T, found without eigenvectors.
+     * Cauchy-Green tensor b_e = F C_p^{-1} F^T, found without eigenvectors:
+     * D = dev(ln V_e), D : D and ln J_e. For small strains (series = true)
+     * D comes from the series of ln(I + B / q) and nothing below is used;
+     * otherwise as follows.
      *
      * b_e = q I + B with q = tr b_e / 3 and the deviator B. The eigenvalues
      * m_0 >= m_1 >= m_2 of B come from the trigonometric solution of its
@@ -178,7 +181,7 @@ namespace alesph
           coef[0] += w[k] * a;
           coef[1] += w[k] * b;
           coef[2] += w[k] * c;
-          if (rk * std::abs(w[k]) < tol)
+          if (rk * std::abs(w[k]) <= tol)
             break;
           const double an = c * d, bn = a + c * s2;
           c = b;

@@ -81,11 +81,15 @@ namespace alesph
    *
    * Evaluation without eigenvectors: tau and b_e^{n+1} are isotropic
    * functions of the trial b_e with the same principal directions, so both
-   * are formed as matrix functions f(b_e) = c_0 I + c_1 (b_e - lambda_0 I) +
-   * c_2 (b_e - lambda_0 I)(b_e - lambda_1 I) from the divided differences
-   * c_k of f on the eigenvalues (closed-form, trigonometric), with the
+   * are formed as matrix functions of b_e = q I + B. For small elastic
+   * strains (|eigenvalues of B / q| <= 0.05, every trial state of metal
+   * plasticity) ln(I + B / q) and the exponential of the returned
+   * deviatoric log strain are power series reduced to I, B, B^2 by
+   * Cayley-Hamilton. Otherwise f(b_e) = c_0 I + c_1 (B - m_0 I) +
+   * c_2 (B - m_0 I)(B - m_1 I) from the divided differences c_k of f on
+   * the closed-form (trigonometric) eigenvalues m_k of B, with the
    * logarithmic-stretch differences taken as atanh of the eigenvalue
-   * differences. This stays accurate at and near repeated eigenvalues
+   * differences. Both stay accurate at and near repeated eigenvalues
    * (b_e = I included); doc/plasticity.md gives the argument and the cost.
    */
   struct HenckyPlasticity
