@@ -1,6 +1,3 @@
-#include <deal.II/base/symmetric_tensor.h>
-#include <deal.II/base/tensor.h>
-
 #include <alesph/base/tensor_ops.h>
 #include <alesph/physics/hencky_plasticity.h>
 
@@ -10,9 +7,6 @@
 
 namespace alesph
 {
-  using dealii::SymmetricTensor;
-  using dealii::Tensor;
-
   double
   JohnsonCook::thermal_factor(const double theta) const
   {
@@ -38,8 +32,10 @@ namespace alesph
                             const double rate,
                             const double theta) const
   {
+    const double e = std::max(eps_p, 0.);
+    // N = 1 (linear hardening (26)) spares the pow call; pow(e, 1) = e
     const double hardening =
-      tau_y0 + (H != 0. ? H * std::pow(std::max(eps_p, 0.), N) : 0.);
+      tau_y0 + (H != 0. ? H * (N == 1. ? e : std::pow(e, N)) : 0.);
     return hardening * rate_factor(rate) * thermal_factor(theta);
   }
 
@@ -87,42 +83,293 @@ namespace alesph
     return std::sqrt(mu / rho);
   }
 
+
   namespace
   {
-    /** b_e = F C_p^{-1} F^T as a symmetric tensor. */
-    SymmetricTensor<2, 3>
-    elastic_left_cauchy_green(const double *F, const double *Cp_inv)
+    /**
+     * What the Hencky model (23)-(30) needs of the trial elastic left
+     * Cauchy-Green tensor b_e = F C_p^{-1} F^T, found without eigenvectors:
+     * D = dev(ln V_e), D : D and ln J_e. For small strains (series = true)
+     * D comes from the series of ln(I + B / q) and nothing below is used;
+     * otherwise as follows.
+     *
+     * b_e = q I + B with q = tr b_e / 3 and the deviator B. The eigenvalues
+     * m_0 >= m_1 >= m_2 of B come from the trigonometric solution of its
+     * characteristic polynomial x^3 - 3 p^2 x - det B with
+     * p^2 = tr(B^2) / 6: m_k = 2 p cos(phi + 2 pi k' / 3),
+     * phi = acos(det B / (2 p^3)) / 3. Working with the deviator keeps the
+     * near-identity states accurate (B is formed from b_e's entries, not
+     * from the polynomial's coefficients, so a triple root is no worse than
+     * a simple one). Near a repeated eigenvalue the computed m_k split by
+     * O(sqrt(eps) p), but they stay the exact roots of a polynomial whose
+     * constant term is off by O(eps p^3); any function of b_e evaluated
+     * through its interpolating polynomial on these nodes (spectral()) is
+     * therefore accurate to O(eps) whatever the splitting.
+     *
+     * The principal logarithmic stretches e_i = ln(lambda_i) / 2,
+     * lambda_i = q + m_i, enter only through their differences
+     * e_i - e_{i+1} = atanh((lambda_i - lambda_{i+1}) /
+     * (lambda_i + lambda_{i+1})), which are accurate for close eigenvalues,
+     * and ln J_e = ln(det b_e) / 2.
+     *
+     * Symmetric storage: 00, 11, 22, 01, 02, 12.
+     */
+    struct ElasticStretch
     {
-      double FC[9];
-      tensor::mult(F, Cp_inv, FC);
-      SymmetricTensor<2, 3> b;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = i; j < 3; ++j)
+      double q;
+      double B[6];
+      double B2[6];
+      /** Eigenvalues of B, descending. */
+      double m[3];
+      /** e_0 - e_1 and e_1 - e_2. */
+      double de[2];
+      /** Divided differences (e_i - e_{i+1}) / (lambda_i - lambda_{i+1}). */
+      double dd[2];
+      /** Deviatoric logarithmic stretches e_i' = e_i - ln J_e / 3. */
+      double e_dev[3];
+      double lnJ;
+      /** False when B vanishes (to 1e-100 q): then m = 0 and the second
+       * divided differences, which multiply B^2, are dropped. */
+      bool anisotropic;
+      /** True when the small-strain series gave D (m, de, dd, e_dev unset). */
+      bool series;
+      /** D = dev(ln V_e) = dev(ln b_e) / 2, symmetric storage. */
+      double D[6];
+      /** D : D = sum e_i'^2. */
+      double dev2;
+    };
+
+    /** Weights of the two series below: (-1)^{k+1} / k and 1 / k!. */
+    struct SeriesWeights
+    {
+      double log[41], exp[41];
+      SeriesWeights()
+      {
+        log[0] = 0.;
+        exp[0] = 1.;
+        for (unsigned int k = 1; k < 41; ++k)
           {
-            double s = 0;
-            for (unsigned int k = 0; k < 3; ++k)
-              s += FC[3 * i + k] * F[3 * j + k];
-            b[i][j] = s;
+            log[k] = (k % 2 ? 1. : -1.) / k;
+            exp[k] = exp[k - 1] / k;
           }
-      return b;
+      }
+    };
+    const SeriesWeights series_weights;
+
+    /**
+     * Coefficients (alpha, beta, gamma) of sum_k w_k Y^k = alpha I + beta Y +
+     * gamma Y^2 for a traceless symmetric Y with s2 = tr(Y^2) / 2 and
+     * d = det Y, from k = k0 on, with the powers reduced by Cayley-Hamilton,
+     * Y^3 = s2 Y + d I: if Y^k = a I + b Y + c Y^2 then
+     * Y^{k+1} = c d I + (a + c s2) Y + b Y^2. The sum stops when
+     * rho^k |w_k|, rho = 2 sqrt(s2 / 3) >= |eigenvalues of Y|, falls below
+     * 1e-17 of @p scale.
+     */
+    void
+    power_series(const double  s2,
+                 const double  d,
+                 const double *w,
+                 const bool    from_zero,
+                 const double  scale,
+                 double       *coef)
+    {
+      const double rho = 2. * std::sqrt(s2 / 3.), tol = 1e-17 * scale;
+      double a = from_zero, b = !from_zero, c = 0, rk = from_zero ? 1. : rho;
+      coef[0] = coef[1] = coef[2] = 0.;
+      for (unsigned int k = from_zero ? 0 : 1; k < 40; ++k)
+        {
+          coef[0] += w[k] * a;
+          coef[1] += w[k] * b;
+          coef[2] += w[k] * c;
+          if (rk * std::abs(w[k]) <= tol)
+            break;
+          const double an = c * d, bn = a + c * s2;
+          c = b;
+          a = an;
+          b = bn;
+          rk *= rho;
+        }
+    }
+
+    /** atanh(z) / z, accurate as z -> 0. */
+    inline double
+    atanh_over(const double z)
+    {
+      const double z2 = z * z;
+      if (z2 < 4e-6) // truncation error z^8 / 9 < 3e-23
+        return 1. + z2 * (1. / 3. + z2 * (1. / 5. + z2 * (1. / 7.)));
+      return std::atanh(z) / z;
+    }
+
+    /** expm1(x) / x, accurate as x -> 0. */
+    inline double
+    expm1_over(const double x)
+    {
+      if (std::abs(x) < 1e-5) // truncation error x^4 / 120 < 1e-22
+        return 1. + x * (0.5 + x * (1. / 6. + x * (1. / 24.)));
+      return std::expm1(x) / x;
+    }
+
+    /**
+     * The matrix function f(b_e) from the divided differences of f on the
+     * spectrum, c0 = f(lambda_0), c1 = f[lambda_0, lambda_1],
+     * c2 = f[lambda_0, lambda_1, lambda_2]: the Newton form
+     * c0 I + c1 (B - m_0 I) + c2 (B - m_0 I)(B - m_1 I) of the polynomial
+     * that interpolates f on the eigenvalues, which equals f(b_e) for a
+     * symmetric b_e (Cayley-Hamilton). Symmetric storage.
+     */
+    void
+    spectral(const ElasticStretch &S,
+             const double          c0,
+             const double          c1,
+             const double          c2,
+             double               *out)
+    {
+      const double m0 = S.m[0], m1 = S.m[1];
+      const double a = c0 - c1 * m0 + c2 * m0 * m1, b = c1 - c2 * (m0 + m1);
+      for (unsigned int k = 0; k < 6; ++k)
+        out[k] = b * S.B[k] + c2 * S.B2[k] + (k < 3 ? a : 0.);
+    }
+
+    ElasticStretch
+    elastic_stretch(const double *F, const double *Cp_inv)
+    {
+      ElasticStretch S;
+      double         FC[9], b[6];
+      tensor::mult(F, Cp_inv, FC);
+      static constexpr unsigned int row[6] = {0, 1, 2, 0, 0, 1};
+      static constexpr unsigned int col[6] = {0, 1, 2, 1, 2, 2};
+      for (unsigned int k = 0; k < 6; ++k)
+        b[k] = FC[3 * row[k]] * F[3 * col[k]] +
+               FC[3 * row[k] + 1] * F[3 * col[k] + 1] +
+               FC[3 * row[k] + 2] * F[3 * col[k] + 2];
+      // b_e = q I + B: the differences b_ii - q are exact; removing their
+      // mean (the rounding of q) leaves B traceless to round-off of B
+      const double q = (b[0] + b[1] + b[2]) / 3.;
+      double      *B = S.B, *B2 = S.B2;
+      S.q = q;
+      for (unsigned int k = 0; k < 6; ++k)
+        B[k] = k < 3 ? b[k] - q : b[k];
+      const double shift = (B[0] + B[1] + B[2]) / 3.;
+      for (unsigned int k = 0; k < 3; ++k)
+        B[k] -= shift;
+      B2[0]             = B[0] * B[0] + B[3] * B[3] + B[4] * B[4];
+      B2[1]             = B[3] * B[3] + B[1] * B[1] + B[5] * B[5];
+      B2[2]             = B[4] * B[4] + B[5] * B[5] + B[2] * B[2];
+      B2[3]             = B[0] * B[3] + B[3] * B[1] + B[4] * B[5];
+      B2[4]             = B[0] * B[4] + B[3] * B[5] + B[4] * B[2];
+      B2[5]             = B[3] * B[4] + B[1] * B[5] + B[5] * B[2];
+      const double p2   = (B2[0] + B2[1] + B2[2]) / 6.;
+      const double detB = B[0] * (B[1] * B[2] - B[5] * B[5]) -
+                          B[3] * (B[3] * B[2] - B[5] * B[4]) +
+                          B[4] * (B[3] * B[5] - B[1] * B[4]);
+      // ln J_e = ln(det b_e) / 2 = log1p(tr A + sigma_2(A) + det A) / 2 with
+      // A = b_e - I (exact differences): accurate to round-off of A, not of
+      // 1, near the identity
+      {
+        const double A0 = b[0] - 1., A1 = b[1] - 1., A2 = b[2] - 1.;
+        const double sigma2 =
+          A0 * A1 + A0 * A2 + A1 * A2 - b[3] * b[3] - b[4] * b[4] - b[5] * b[5];
+        const double detA = A0 * (A1 * A2 - b[5] * b[5]) -
+                            b[3] * (b[3] * A2 - b[5] * b[4]) +
+                            b[4] * (b[3] * b[5] - A1 * b[4]);
+        S.lnJ = 0.5 * std::log1p(A0 + A1 + A2 + sigma2 + detA);
+      }
+      S.anisotropic = p2 > 1e-200 * q * q;
+      // small elastic strains (all of them in metal plasticity, where
+      // |e'| <~ tau_y / 2 mu): ln(b_e) = ln(q) I + ln(I + X), X = B / q,
+      // as the series sum (-1)^{k+1} X^k / k, no transcendental function;
+      // |eigenvalues of X| <= rho = 2 sqrt(p2) / q <= 0.05: <= 14 terms
+      S.series = p2 <= 6.25e-4 * q * q;
+      if (S.series)
+        {
+          const double iq = 1. / q, s2 = 3. * p2 * iq * iq;
+          double       c[3];
+          power_series(s2,
+                       detB * iq * iq * iq,
+                       series_weights.log,
+                       false,
+                       2. * std::sqrt(p2) * iq,
+                       c);
+          // dev(ln b_e) / 2 = (beta X + gamma dev(X^2)) / 2,
+          // dev(X^2) = (B^2 - 2 p2 I) / q^2
+          const double u = 0.5 * c[1] * iq, v = 0.5 * c[2] * iq * iq;
+          for (unsigned int k = 0; k < 6; ++k)
+            S.D[k] = u * B[k] + v * (B2[k] - (k < 3 ? 2. * p2 : 0.));
+          S.dev2 = S.D[0] * S.D[0] + S.D[1] * S.D[1] + S.D[2] * S.D[2] +
+                   2. * (S.D[3] * S.D[3] + S.D[4] * S.D[4] + S.D[5] * S.D[5]);
+          return S;
+        }
+      if (S.anisotropic)
+        {
+          const double p   = std::sqrt(p2);
+          const double r   = std::clamp(detB / (2. * p2 * p), -1., 1.);
+          const double phi = std::acos(r) / 3.;
+          const double c = std::cos(phi), s = std::sqrt(3.) * std::sin(phi);
+          S.m[0] = 2. * p * c;
+          S.m[2] = -p * (c + s);
+          S.m[1] = -(S.m[0] + S.m[2]);
+        }
+      else
+        S.m[0] = S.m[1] = S.m[2] = 0.;
+      for (unsigned int i = 0; i < 2; ++i)
+        {
+          const double sum = 2. * q + S.m[i] + S.m[i + 1];
+          const double z   = (S.m[i] - S.m[i + 1]) / sum;
+          const double a   = atanh_over(z);
+          S.de[i]          = z * a;
+          S.dd[i]          = a / sum;
+        }
+      S.e_dev[0] = (2. * S.de[0] + S.de[1]) / 3.;
+      S.e_dev[1] = (S.de[1] - S.de[0]) / 3.;
+      S.e_dev[2] = -(S.de[0] + 2. * S.de[1]) / 3.;
+      S.dev2     = S.e_dev[0] * S.e_dev[0] + S.e_dev[1] * S.e_dev[1] +
+               S.e_dev[2] * S.e_dev[2];
+      // D: f(lambda) = ln(lambda) / 2 - ln J_e / 3 on the spectrum
+      spectral(S,
+               S.e_dev[0],
+               S.dd[0],
+               S.anisotropic ? (S.dd[0] - S.dd[1]) / (S.m[0] - S.m[2]) : 0.,
+               S.D);
+      return S;
+    }
+
+    /** Full row-major 3x3 from symmetric storage. */
+    void
+    unpack(const double *s, double *A)
+    {
+      A[0] = s[0];
+      A[4] = s[1];
+      A[8] = s[2];
+      A[1] = A[3] = s[3];
+      A[2] = A[6] = s[4];
+      A[5] = A[7] = s[5];
+    }
+
+    /** C_p^{-1} = F^{-1} b_e^{n+1} F^{-T} (73a), symmetrised. */
+    void
+    plastic_right_cauchy_green(const double *Finv,
+                               const double *be,
+                               double       *Cp_inv)
+    {
+      double Fb[9], C[9];
+      tensor::mult(Finv, be, Fb);
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          C[3 * i + j] = Fb[3 * i] * Finv[3 * j] +
+                         Fb[3 * i + 1] * Finv[3 * j + 1] +
+                         Fb[3 * i + 2] * Finv[3 * j + 2];
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);
     }
   } // namespace
 
   double
   HenckyPlasticity::energy(const double *F, const State &state) const
   {
-    const auto b = elastic_left_cauchy_green(F, state.Cp_inv);
-    const auto e = dealii::eigenvalues(b);
-    double     l[3], sum = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        l[i] = 0.5 * std::log(e[i]);
-        sum += l[i];
-      }
-    double dev2 = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      dev2 += (l[i] - sum / 3.) * (l[i] - sum / 3.);
-    return mu * dev2 + 0.5 * kappa * sum * sum;
+    const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
+    return mu * S.dev2 + 0.5 * kappa * S.lnJ * S.lnJ;
   }
 
   double
@@ -145,23 +392,10 @@ namespace alesph
       }
     // a step of zero length (the set-up's evaluation at t = 0) has no rate
     const double step = dt > 0. ? dt : std::numeric_limits<double>::infinity();
-    // trial state: principal logarithmic elastic stretches of b_e
-    const auto pairs =
-      dealii::eigenvectors(elastic_left_cauchy_green(F, old.Cp_inv),
-                           dealii::SymmetricTensorEigenvectorMethod::jacobi);
-    double e[3], lnJ = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        e[i] = 0.5 * std::log(pairs[i].first);
-        lnJ += e[i];
-      }
-    double dev[3], tau_dev2 = 0;
-    for (unsigned int i = 0; i < 3; ++i)
-      {
-        dev[i] = 2. * mu * (e[i] - lnJ / 3.); // tau'_i
-        tau_dev2 += dev[i] * dev[i];
-      }
-    const double tau_bar_trial = std::sqrt(1.5 * tau_dev2);
+    // trial state: the principal logarithmic elastic stretches of b_e
+    const ElasticStretch S = elastic_stretch(F, old.Cp_inv);
+    // tau' = 2 mu e', tau_bar = sqrt(3/2 tau' : tau')
+    const double tau_bar_trial = 2. * mu * std::sqrt(1.5 * S.dev2);
     const auto  &hd            = hardening;
     double       dg            = 0.;
     double       ty = hd.yield_stress(old.eps_p, 0., theta); // rate 0 below
@@ -195,58 +429,77 @@ namespace alesph
               }
           }
         ty = hd.yield_stress(old.eps_p + dg, dg / step, theta);
-        // radial return: tau' scales by (1 - 3 mu dg / tau_bar_trial), the
-        // principal logarithmic strains by the same flow direction
-        const double scale = 1. - 3. * mu * dg / tau_bar_trial;
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            const double nu_i = 1.5 * dev[i] / tau_bar_trial;
-            e[i] -= dg * nu_i;
-            dev[i] *= scale;
-          }
       }
     const double tau_bar = tau_bar_trial - 3. * mu * dg;
+    // radial return: e'^{n+1} = scale e'^trial, the flow direction (27)
+    // being (3/2) tau' / tau_bar; e^{n+1} = ln J_e / 3 + scale e'
+    const double scale = dg > 0. ? 1. - 3. * mu * dg / tau_bar_trial : 1.;
 
-    // Kirchhoff stress and b_e^{n+1} in the principal frame
-    double tau[9] = {}, be[9] = {};
-    for (unsigned int k = 0; k < 3; ++k)
-      {
-        const Tensor<1, 3> &n  = pairs[k].second;
-        const double        tk = dev[k] + kappa * lnJ;
-        const double        bk = std::exp(2. * e[k]);
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            {
-              tau[3 * i + j] += tk * n[i] * n[j];
-              be[3 * i + j] += bk * n[i] * n[j];
-            }
-      }
+    // Kirchhoff stress tau = 2 mu scale dev(ln V_e) + kappa ln J_e I
+    double       tau_s[6], tau[9];
+    const double g = 2. * mu * scale, pressure = kappa * S.lnJ;
+    for (unsigned int k = 0; k < 6; ++k)
+      tau_s[k] = g * S.D[k] + (k < 3 ? pressure : 0.);
+    unpack(tau_s, tau);
     // P = tau F^{-T}
     for (unsigned int i = 0; i < 3; ++i)
       for (unsigned int j = 0; j < 3; ++j)
-        {
-          double s = 0;
-          for (unsigned int k = 0; k < 3; ++k)
-            s += tau[3 * i + k] * Finv[3 * j + k];
-          P[3 * i + j] = s;
-        }
-    // C_p^{-1} = F^{-1} b_e F^{-T} (73a), symmetrised
+        P[3 * i + j] = tau[3 * i] * Finv[3 * j] +
+                       tau[3 * i + 1] * Finv[3 * j + 1] +
+                       tau[3 * i + 2] * Finv[3 * j + 2];
     updated.eps_p = old.eps_p + dg; // (73b)
-    if (dg > 0.)
+    if (dg > 0. && S.series)
       {
-        double Fb[9], C[9];
-        tensor::mult(Finv, be, Fb);
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            {
-              double s = 0;
-              for (unsigned int k = 0; k < 3; ++k)
-                s += Fb[3 * i + k] * Finv[3 * j + k];
-              C[3 * i + j] = s;
-            }
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            updated.Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);
+        // b_e^{n+1} = J_e^{2/3} exp(Y), Y = 2 scale D (traceless, small),
+        // as the series sum Y^k / k!
+        const double *D = S.D;
+        double        D2[6];
+        D2[0]             = D[0] * D[0] + D[3] * D[3] + D[4] * D[4];
+        D2[1]             = D[3] * D[3] + D[1] * D[1] + D[5] * D[5];
+        D2[2]             = D[4] * D[4] + D[5] * D[5] + D[2] * D[2];
+        D2[3]             = D[0] * D[3] + D[3] * D[1] + D[4] * D[5];
+        D2[4]             = D[0] * D[4] + D[3] * D[5] + D[4] * D[2];
+        D2[5]             = D[3] * D[4] + D[1] * D[5] + D[5] * D[2];
+        const double detD = D[0] * (D[1] * D[2] - D[5] * D[5]) -
+                            D[3] * (D[3] * D[2] - D[5] * D[4]) +
+                            D[4] * (D[3] * D[5] - D[1] * D[4]);
+        const double y = 2. * scale;
+        double       c[3];
+        power_series(0.5 * y * y * (D2[0] + D2[1] + D2[2]),
+                     y * y * y * detD,
+                     series_weights.exp,
+                     true,
+                     1.,
+                     c);
+        const double J23 = std::exp(2. * S.lnJ / 3.);
+        double       be_s[6], be[9];
+        for (unsigned int k = 0; k < 6; ++k)
+          be_s[k] = J23 * (c[1] * y * D[k] + c[2] * y * y * D2[k] +
+                           (k < 3 ? c[0] : 0.));
+        unpack(be_s, be);
+        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
+      }
+    else if (dg > 0.)
+      {
+        // b_e^{n+1} = exp(2 e^{n+1}) on the principal frame of the trial
+        // b_e: f(lambda) = exp(2 ln J_e / 3 + 2 scale e'(lambda)); its
+        // divided differences from f_i - f_{i+1} = f_{i+1} expm1(x_i),
+        // x_i = 2 scale (e_i - e_{i+1})
+        double f[3], df[2];
+        f[0] = std::exp(2. * S.lnJ / 3. + 2. * scale * S.e_dev[0]);
+        for (unsigned int i = 0; i < 2; ++i)
+          {
+            const double x = 2. * scale * S.de[i];
+            const double a = expm1_over(x);
+            f[i + 1]       = f[i] / (1. + x * a);
+            df[i]          = f[i + 1] * 2. * scale * a * S.dd[i];
+          }
+        const double c2 =
+          S.anisotropic ? (df[0] - df[1]) / (S.m[0] - S.m[2]) : 0.;
+        double be_s[6], be[9];
+        spectral(S, f[0], df[0], c2, be_s);
+        unpack(be_s, be);
+        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
       }
     else
       for (unsigned int i = 0; i < 9; ++i)
