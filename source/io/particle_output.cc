@@ -2,14 +2,16 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <alesph/io/atomic_file.h>
 #include <alesph/solver/solver.h>
 
 #include <cmath>
-#include <fstream>
+#include <string>
 
 // Particle output for ParaView (README, "Output"): one VTU per rank and
 // output time, a PVTU that joins them, and the .pvd time series, with the
-// fields at the particles' current positions.
+// fields at the particles' current positions. Every file is written
+// atomically (io/atomic_file.h): a killed run leaves no torn output.
 
 namespace alesph
 {
@@ -124,23 +126,55 @@ namespace alesph
     flags.cycle = step_number;
     const std::string base =
       "solution_" + Utilities::int_to_string(output_number, 4);
-    {
-      std::ofstream out(prm.output_directory + "/" + base + "." +
-                        Utilities::int_to_string(rank, 3) + ".vtu");
-      DataOutBase::write_vtu(patches, names, vectors, flags, out);
-    }
-    if (rank == 0)
+    const std::string directory = prm.output_directory + "/";
+    const std::string tag       = std::to_string(rank);
+
+    // Each file is written under a temporary name and renamed when complete
+    // (write_file_atomically), and a file is written only once those it
+    // names exist: the pieces on every rank, then the PVTU joining them, then
+    // the .pvd listing it. A kill at any moment thus leaves only complete
+    // files under the final names, and a .pvd that names only files that
+    // exist. A write that fails on any rank stops every rank (OutputError).
+    std::string error;
+    try
       {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < size; ++r)
-          pieces.push_back(base + "." + Utilities::int_to_string(r, 3) +
-                           ".vtu");
-        std::ofstream pvtu(prm.output_directory + "/" + base + ".pvtu");
-        DataOutBase::write_pvtu_record(pvtu, pieces, names, vectors, flags);
-        pvd_records.emplace_back(t, base + ".pvtu");
-        std::ofstream pvd(prm.output_directory + "/solution.pvd");
-        DataOutBase::write_pvd_record(pvd, pvd_records);
+        write_file_atomically(
+          directory + base + "." + Utilities::int_to_string(rank, 3) + ".vtu",
+          tag,
+          [&](std::ostream &out) {
+            DataOutBase::write_vtu(patches, names, vectors, flags, out);
+          });
       }
+    catch (const OutputError &e)
+      {
+        error = e.what();
+      }
+    throw_output_error_on_all_ranks(error, comm);
+
+    if (rank == 0)
+      try
+        {
+          std::vector<std::string> pieces;
+          for (unsigned int r = 0; r < size; ++r)
+            pieces.push_back(base + "." + Utilities::int_to_string(r, 3) +
+                             ".vtu");
+          write_file_atomically(directory + base + ".pvtu",
+                                tag,
+                                [&](std::ostream &out) {
+                                  DataOutBase::write_pvtu_record(
+                                    out, pieces, names, vectors, flags);
+                                });
+          pvd_records.emplace_back(t, base + ".pvtu");
+          write_file_atomically(
+            directory + "solution.pvd", tag, [&](std::ostream &out) {
+              DataOutBase::write_pvd_record(out, pvd_records);
+            });
+        }
+      catch (const OutputError &e)
+        {
+          error = e.what();
+        }
+    throw_output_error_on_all_ranks(error, comm);
     ++output_number;
   }
 

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <alesph/io/atomic_file.h>
 #include <alesph/solver/solver.h>
 
 #include <chrono>
@@ -17,9 +18,11 @@ namespace alesph
   Solver::run()
   {
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
-    if (rank == 0)
-      std::filesystem::create_directories(prm.output_directory);
-    MPI_Barrier(comm);
+    // before any work: an output directory that cannot be created or
+    // written to is bad input (InputError naming the parameter)
+    ensure_writable_directory(prm.output_directory,
+                              "G - Output/Directory",
+                              comm);
 
     MonitorWriter monitors;
     if (rank == 0)

@@ -1,0 +1,195 @@
+#include <deal.II/base/mpi.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/io/atomic_file.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <streambuf>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace alesph
+{
+  using namespace dealii;
+
+  namespace
+  {
+    /**
+     * A stream buffer on a POSIX file descriptor that remembers the errno of
+     * the first failing write(2), so that a failed output can say why (full
+     * disk, file size limit, I/O error) rather than only that the stream
+     * went bad.
+     */
+    class FileBuffer : public std::streambuf
+    {
+    public:
+      explicit FileBuffer(const int fd)
+          : fd(fd)
+          , buffer(1 << 16)
+      {
+        setp(buffer.data(), buffer.data() + buffer.size());
+      }
+
+      /** errno of the first failed write, 0 if none failed. */
+      int
+      error() const
+      {
+        return first_error;
+      }
+
+    protected:
+      int_type
+      overflow(const int_type c) override
+      {
+        if (!drain())
+          return traits_type::eof();
+        if (!traits_type::eq_int_type(c, traits_type::eof()))
+          {
+            *pptr() = traits_type::to_char_type(c);
+            pbump(1);
+          }
+        return traits_type::not_eof(c);
+      }
+
+      int
+      sync() override
+      {
+        return drain() ? 0 : -1;
+      }
+
+    private:
+      /** Write out the buffered characters; false once a write failed. */
+      bool
+      drain()
+      {
+        if (first_error != 0)
+          return false;
+        const char *p = pbase();
+        while (p < pptr())
+          {
+            const ssize_t n = ::write(fd, p, pptr() - p);
+            if (n < 0 && errno == EINTR)
+              continue;
+            if (n <= 0)
+              {
+                first_error = (n < 0) ? errno : EIO;
+                return false;
+              }
+            p += n;
+          }
+        setp(buffer.data(), buffer.data() + buffer.size());
+        return true;
+      }
+
+      const int         fd;
+      std::vector<char> buffer;
+      int               first_error = 0;
+    };
+
+    /**
+     * Create @p directory if needed and check that a file can be created in
+     * it: the reason it cannot be used, empty if it can.
+     */
+    std::string
+    directory_problem(const std::string &directory)
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(directory, ec);
+      if (ec)
+        return "cannot create it: " + ec.message();
+      if (!std::filesystem::is_directory(directory, ec))
+        return "it exists and is not a directory";
+      const std::string probe =
+        directory + "/.alesph_write_check." + std::to_string(::getpid());
+      const int fd =
+        ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+      if (fd < 0)
+        return std::string("cannot create a file in it: ") +
+               std::strerror(errno);
+      ::close(fd);
+      ::unlink(probe.c_str());
+      return "";
+    }
+  } // namespace
+
+  void
+  write_file_atomically(const std::string                         &filename,
+                        const std::string                         &tag,
+                        const std::function<void(std::ostream &)> &writer)
+  {
+    const std::string temporary = filename + ".tmp." + tag;
+    const int         fd =
+      ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0)
+      throw OutputError("cannot write output file '" + filename +
+                        "': cannot create '" + temporary +
+                        "': " + std::strerror(errno));
+
+    std::string reason;
+    {
+      FileBuffer   buffer(fd);
+      std::ostream out(&buffer);
+      try
+        {
+          writer(out);
+          out.flush();
+        }
+      catch (const std::exception &e)
+        {
+          reason = e.what();
+        }
+      // the system's reason beats a library's "the stream is bad"
+      if (buffer.error() != 0)
+        reason = std::strerror(buffer.error());
+      else if (reason.empty() && !out.good())
+        reason = "the output stream reported an error";
+    }
+    if (::close(fd) != 0 && reason.empty())
+      reason = std::string("closing it failed: ") + std::strerror(errno);
+    if (reason.empty())
+      {
+        std::error_code ec;
+        std::filesystem::rename(temporary, filename, ec);
+        if (ec)
+          reason = "cannot rename '" + temporary + "' onto it: " + ec.message();
+      }
+    if (!reason.empty())
+      {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw OutputError("cannot write output file '" + filename +
+                          "': " + reason);
+      }
+  }
+
+  void
+  ensure_writable_directory(const std::string &directory,
+                            const std::string &parameter,
+                            const MPI_Comm     comm)
+  {
+    std::string problem;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      problem = directory_problem(directory);
+    problem = Utilities::MPI::broadcast(comm, problem, 0);
+    if (!problem.empty())
+      throw InputError(parameter,
+                       directory,
+                       "a writable directory (" + problem + ")");
+  }
+
+  void
+  throw_output_error_on_all_ranks(const std::string &error, const MPI_Comm comm)
+  {
+    if (Utilities::MPI::max(error.empty() ? 0u : 1u, comm) == 0)
+      return;
+    std::string what;
+    for (const std::string &e : Utilities::MPI::all_gather(comm, error))
+      if (!e.empty())
+        what += (what.empty() ? "" : "; ") + e;
+    throw OutputError(what);
+  }
+} // namespace alesph
