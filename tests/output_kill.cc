@@ -1,0 +1,571 @@
+// Output that survives a kill (issue 11): the application alesph, run as a
+// separate process, is killed with SIGKILL while it writes VTU output at
+// every step; every file left under a final name is complete (each .vtu and
+// .pvtu ends its XML and holds as many points as its header says, the .pvd
+// names only files that exist, monitors.csv has only whole rows). A write
+// that fails (file size limit, as a full disk) stops the run with a message
+// naming the file and the reason and leaves no torn file; an output
+// directory that cannot be written to is refused before any work, naming the
+// parameter. write_file_atomically() replaces a file whole or not at all.
+
+#include <deal.II/base/mpi.h>
+
+#include <alesph/base/exceptions.h>
+#include <alesph/io/atomic_file.h>
+#include <alesph/solver/solver.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "tests.h"
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char **environ;
+
+using namespace alesph;
+using namespace dealii;
+namespace fs = std::filesystem;
+
+namespace
+{
+  using testing::yes_no;
+
+  bool
+  contains(const std::string &text, const std::string &what)
+  {
+    return text.find(what) != std::string::npos;
+  }
+
+  std::string
+  read(const fs::path &file)
+  {
+    std::ifstream      in(file, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  /** The application, built next to the tests (build/alesph). */
+  fs::path
+  alesph_binary()
+  {
+    return fs::canonical("/proc/self/exe").parent_path() / ".." / ".." /
+           "alesph";
+  }
+
+  /**
+   * Start alesph with @p args, its output and errors to @p log, with the
+   * file size limited to @p max_file_size bytes if non-zero (SIGXFSZ
+   * ignored, so that a write beyond it fails with EFBIG as on a full disk).
+   */
+  pid_t
+  start(const std::vector<std::string> &args,
+        const std::string              &log,
+        const rlim_t                    max_file_size = 0)
+  {
+    const std::string        binary       = alesph_binary().string();
+    std::vector<std::string> argv_strings = {binary};
+    argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+    std::vector<char *> argv;
+    for (auto &a : argv_strings)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(
+      &actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+
+    // the child inherits the limit and the ignored signal; the parent
+    // writes nothing while they are in force
+    rlimit old_limit;
+    getrlimit(RLIMIT_FSIZE, &old_limit);
+    struct sigaction old_action, ignore;
+    ignore            = {};
+    ignore.sa_handler = SIG_IGN;
+    if (max_file_size > 0)
+      {
+        rlimit limit = {max_file_size, old_limit.rlim_max};
+        setrlimit(RLIMIT_FSIZE, &limit);
+        sigaction(SIGXFSZ, &ignore, &old_action);
+      }
+    // Open MPI's helper for a singleton run keeps its data in shared memory
+    // files, which the limit would break: have it use neither
+    std::vector<std::string> env_strings;
+    for (char **e = environ; *e != nullptr; ++e)
+      env_strings.emplace_back(*e);
+    if (max_file_size > 0)
+      {
+        env_strings.emplace_back("PMIX_MCA_gds=hash");
+        env_strings.emplace_back("OMPI_MCA_btl=self");
+      }
+    std::vector<char *> env;
+    for (auto &e : env_strings)
+      env.push_back(e.data());
+    env.push_back(nullptr);
+    pid_t     pid = -1;
+    const int rc  = posix_spawn(
+      &pid, binary.c_str(), &actions, nullptr, argv.data(), env.data());
+    if (max_file_size > 0)
+      {
+        setrlimit(RLIMIT_FSIZE, &old_limit);
+        sigaction(SIGXFSZ, &old_action, nullptr);
+      }
+    posix_spawn_file_actions_destroy(&actions);
+    AssertThrow(rc == 0,
+                ExcMessage("cannot start " + binary + ": " +
+                           std::strerror(rc)));
+    return pid;
+  }
+
+  /**
+   * Wait for @p pid until it exits or @p done() holds, polling every 10 ms,
+   * at most @p timeout seconds; true if it has exited, with its @p status.
+   */
+  template <typename Done>
+  bool
+  wait_for(const pid_t pid, int &status, const double timeout, Done done)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    while (true)
+      {
+        if (waitpid(pid, &status, WNOHANG) == pid)
+          return true;
+        if (done() || std::chrono::duration<double>(
+                        std::chrono::steady_clock::now() - start)
+                          .count() > timeout)
+          return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+  }
+
+  int
+  exit_code(const int status)
+  {
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  /** Files in @p directory whose names match @p pattern. */
+  std::vector<fs::path>
+  files_matching(const fs::path &directory, const std::string &pattern)
+  {
+    const std::regex      re(pattern);
+    std::vector<fs::path> found;
+    std::error_code       ec;
+    for (const auto &entry : fs::directory_iterator(directory, ec))
+      if (std::regex_match(entry.path().filename().string(), re))
+        found.push_back(entry.path());
+    std::sort(found.begin(), found.end());
+    return found;
+  }
+
+  /** The value of the first attribute @p name="..." in @p text. */
+  std::string
+  attribute(const std::string &text, const std::string &name)
+  {
+    const std::string key   = name + "=\"";
+    const auto        begin = text.find(key);
+    if (begin == std::string::npos)
+      return "";
+    const auto end = text.find('"', begin + key.size());
+    return text.substr(begin + key.size(), end - begin - key.size());
+  }
+
+  /** Every value of the attribute @p name="..." in @p text. */
+  std::vector<std::string>
+  attributes(const std::string &text, const std::string &name)
+  {
+    const std::regex         re(name + "=\"([^\"]*)\"");
+    std::vector<std::string> values;
+    for (std::sregex_iterator i(text.begin(), text.end(), re), end; i != end;
+         ++i)
+      values.push_back((*i)[1]);
+    return values;
+  }
+
+  bool
+  ends_with_vtkfile(const std::string &text)
+  {
+    const auto        last  = text.find_last_not_of(" \n\r\t");
+    const std::string close = "</VTKFile>";
+    return last != std::string::npos && last + 1 >= close.size() &&
+           text.compare(last + 1 - close.size(), close.size(), close) == 0;
+  }
+
+  /** Decode base64 @p text (stops at the first character outside it). */
+  std::vector<unsigned char>
+  decode_base64(const std::string &text)
+  {
+    const std::string alphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::vector<unsigned char> bytes;
+    unsigned int               bits = 0, n_bits = 0;
+    for (const char c : text)
+      {
+        const auto v = alphabet.find(c);
+        if (v == std::string::npos)
+          break;
+        bits = (bits << 6) | static_cast<unsigned int>(v);
+        n_bits += 6;
+        if (n_bits >= 8)
+          {
+            n_bits -= 8;
+            bytes.push_back(static_cast<unsigned char>((bits >> n_bits) & 255));
+          }
+      }
+    return bytes;
+  }
+
+  /**
+   * A .vtu is complete: its XML ends with </VTKFile> and its point
+   * coordinates hold NumberOfPoints x 3 values. deal.II writes them either
+   * as text or as a zlib block: a base64 header {1 block, raw size, raw
+   * size of the last block, compressed size}, then the compressed bytes in
+   * base64; both sizes are checked against what is there.
+   */
+  bool
+  vtu_complete(const fs::path &file)
+  {
+    const std::string text = read(file);
+    if (!ends_with_vtkfile(text))
+      return false;
+    const std::string points_count = attribute(text, "NumberOfPoints");
+    const auto        points       = text.find("<Points>");
+    if (points_count.empty() || points == std::string::npos)
+      return false;
+    const std::uint64_t n = std::stoull(points_count);
+    const auto tag_end    = text.find('>', text.find("<DataArray", points));
+    const auto data_end   = text.find("</DataArray>", tag_end);
+    if (tag_end == std::string::npos || data_end == std::string::npos)
+      return false;
+    const std::string tag  = text.substr(points, tag_end - points);
+    const std::string data = text.substr(tag_end + 1, data_end - tag_end - 1);
+    if (attribute(tag, "format") == "ascii")
+      {
+        std::istringstream in(data);
+        std::uint64_t      count = 0;
+        double             x;
+        while (in >> x)
+          ++count;
+        return count == 3 * n;
+      }
+    const std::uint64_t value_size = contains(tag, "Float64") ? 8 : 4;
+    const auto          start      = data.find_first_not_of(" \n\r\t");
+    if (start == std::string::npos || data.size() < start + 24)
+      return false;
+    const auto header = decode_base64(data.substr(start, 24));
+    if (header.size() != 16)
+      return false;
+    std::uint32_t h[4];
+    std::memcpy(h, header.data(), 16);
+    const auto payload = decode_base64(data.substr(start + 24));
+    return h[0] == 1 && h[1] == 3 * n * value_size && h[2] == h[1] &&
+           payload.size() == h[3];
+  }
+
+  /** A .pvtu is complete and every piece it names exists. */
+  bool
+  pvtu_complete(const fs::path &file)
+  {
+    const std::string text   = read(file);
+    const auto        pieces = attributes(text, "Source");
+    bool              ok     = ends_with_vtkfile(text) && !pieces.empty();
+    for (const auto &p : pieces)
+      ok = ok && fs::exists(file.parent_path() / p);
+    return ok;
+  }
+
+  /** Every line of a CSV file ends with a newline and has as many fields as
+   * the header. */
+  bool
+  csv_rows_complete(const fs::path &file, unsigned int &n_rows)
+  {
+    const std::string text = read(file);
+    n_rows                 = 0;
+    if (text.empty() || text.back() != '\n')
+      return false;
+    std::istringstream in(text);
+    std::string        line;
+    long               columns = -1;
+    while (std::getline(in, line))
+      {
+        const long c = std::count(line.begin(), line.end(), ',');
+        if (columns < 0)
+          columns = c;
+        else if (c != columns)
+          return false;
+        ++n_rows;
+      }
+    return n_rows >= 2;
+  }
+
+  /**
+   * Kill a run that writes VTU output at every step once a few outputs are
+   * there, then check every file under a final name.
+   */
+  void
+  check_kill()
+  {
+    const fs::path directory = "kill-output";
+    fs::remove_all(directory);
+    const pid_t        pid    = start({"--set",
+                                       "A - Scene/Resolution=M2",
+                                       "--set",
+                                       "D - Time/End time=100",
+                                       "--set",
+                                       "G - Output/Output interval=1e-6",
+                                       "--set",
+                                       "G - Output/Directory=" + directory.string()},
+                            "kill-run.log");
+    const unsigned int wanted = 6;
+    int                status = 0;
+    const bool         exited = wait_for(pid, status, 120, [&]() {
+      return files_matching(directory, R"(solution_\d+\.pvtu)").size() >=
+             wanted;
+    });
+    if (!exited)
+      {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    const bool killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+    deallog << "kill: the run was killed by SIGKILL mid-way: "
+            << yes_no(!exited && killed) << std::endl;
+    if (exited)
+      deallog << "  it exited by itself; its log:\n"
+              << read("kill-run.log") << std::endl;
+
+    const auto pvtus = files_matching(directory, R"(solution_\d+\.pvtu)");
+    const auto vtus  = files_matching(directory, R"(solution_\d+\.\d+\.vtu)");
+    deallog << "kill: at least " << wanted
+            << " outputs present: " << yes_no(pvtus.size() >= wanted)
+            << std::endl;
+
+    bool all_vtu = !vtus.empty();
+    for (const auto &f : vtus)
+      all_vtu = all_vtu && vtu_complete(f);
+    deallog << "kill: every .vtu is complete XML with its points: "
+            << yes_no(all_vtu) << std::endl;
+
+    bool all_pvtu = !pvtus.empty();
+    for (const auto &f : pvtus)
+      all_pvtu = all_pvtu && pvtu_complete(f);
+    deallog << "kill: every .pvtu is complete and its pieces exist: "
+            << yes_no(all_pvtu) << std::endl;
+
+    // the .pvd is written after the PVTU it adds: it lists every PVTU
+    // present, except perhaps the newest, and nothing else
+    const std::string pvd      = read(directory / "solution.pvd");
+    const auto        listed   = attributes(pvd, "file");
+    bool              pvd_good = ends_with_vtkfile(pvd) && !listed.empty() &&
+                    listed.size() + 1 >= pvtus.size() &&
+                    listed.size() <= pvtus.size();
+    for (const auto &f : listed)
+      pvd_good = pvd_good && fs::exists(directory / f);
+    deallog << "kill: solution.pvd is complete, lists only files that "
+               "exist and all but at most the newest: "
+            << yes_no(pvd_good) << std::endl;
+
+    unsigned int n_rows = 0;
+    const bool rows_ok  = csv_rows_complete(directory / "monitors.csv", n_rows);
+    deallog << "kill: monitors.csv has only complete rows: " << yes_no(rows_ok)
+            << std::endl;
+
+    // nothing else under a final name; temporaries (NAME.tmp.RANK) may be
+    // left by the kill
+    const auto others = files_matching(
+      directory,
+      R"((?!parameters\.prm$|monitors\.csv$|solution\.pvd$|solution_\d+\.pvtu$|solution_\d+\.\d+\.vtu$|.*\.tmp\.\d+$).*)");
+    deallog << "kill: no other files (only temporaries NAME.tmp.RANK): "
+            << yes_no(others.empty()) << std::endl;
+  }
+
+  /**
+   * A write that fails, as on a full disk: with a file size limit of 16 KiB
+   * the first VTU file (9 kB) fits, a later one (26 kB) does not.
+   */
+  void
+  check_failing_write()
+  {
+    const fs::path directory = "full-output";
+    fs::remove_all(directory);
+    const pid_t pid =
+      start({"--set", "G - Output/Directory=" + directory.string()},
+            "full-run.log",
+            16384);
+    int        status = 0;
+    const bool exited = wait_for(pid, status, 120, []() { return false; });
+    if (!exited)
+      {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    const std::string log = read("full-run.log");
+    deallog << "full: exit code 1, not a signal: "
+            << yes_no(exited && exit_code(status) == 1) << std::endl;
+    const std::regex failed(
+      "alesph: error: cannot write output file "
+      "'full-output/(solution_\\d+\\.000\\.vtu)': ([^\\n]*)");
+    std::smatch m;
+    const bool  named = std::regex_search(log, m, failed) &&
+                       m[2] == std::string(std::strerror(EFBIG));
+    deallog << "full: message names the file and the reason: " << yes_no(named)
+            << std::endl;
+    if (!named)
+      deallog << "  log was: " << log << std::endl;
+
+    const auto vtus   = files_matching(directory, R"(solution_\d+\.\d+\.vtu)");
+    bool       intact = named && !fs::exists(directory / m[1].str()) &&
+                  !vtus.empty() &&
+                  files_matching(directory, R"(.*\.tmp\..*)").empty();
+    for (const auto &f : vtus)
+      intact = intact && vtu_complete(f);
+    for (const auto &f : attributes(read(directory / "solution.pvd"), "file"))
+      intact = intact && pvtu_complete(directory / f);
+    deallog << "full: the failed file is absent, the earlier ones complete, "
+               "no temporary left: "
+            << yes_no(intact) << std::endl;
+  }
+
+  /** An existing directory where even root cannot create a file. */
+  void
+  check_unwritable_directory()
+  {
+    const pid_t pid =
+      start({"--set", "G - Output/Directory=/proc"}, "unwritable-run.log");
+    int        status = 0;
+    const bool exited = wait_for(pid, status, 120, []() { return false; });
+    if (!exited)
+      {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    const std::string log   = read("unwritable-run.log");
+    const bool        named = contains(log, "'G - Output/Directory'") &&
+                       contains(log, "'/proc'") &&
+                       contains(log, "a writable directory");
+    deallog << "unwritable /proc: exit code 2: "
+            << yes_no(exited && exit_code(status) == 2)
+            << ", message names the parameter, the value and what is "
+               "allowed: "
+            << yes_no(named) << std::endl;
+    if (!named)
+      deallog << "  log was: " << log << std::endl;
+  }
+
+  /** Solver::run() refuses a directory under a regular file at once. */
+  void
+  check_directory_under_file()
+  {
+    std::ofstream("a-regular-file") << "not a directory\n";
+    const std::string  value = "a-regular-file/output";
+    std::ostringstream quiet;
+    Solver solver(testing::parameters({"G - Output/Directory=" + value}),
+                  MPI_COMM_WORLD,
+                  quiet);
+    solver.setup();
+    std::string message;
+    try
+      {
+        solver.run();
+      }
+    catch (const InputError &e)
+      {
+        message = e.what();
+      }
+    deallog << "under a file: Solver::run() throws InputError naming the "
+               "parameter, the value, what is allowed and why: "
+            << yes_no(contains(message, "'G - Output/Directory'") &&
+                      contains(message, "'" + value + "'") &&
+                      contains(message, "a writable directory") &&
+                      contains(message, std::strerror(ENOTDIR)))
+            << std::endl;
+    deallog << "under a file: before any work (no step taken): "
+            << yes_no(solver.n_steps() == 0) << std::endl;
+  }
+
+  /** write_file_atomically() replaces a file whole or not at all. */
+  void
+  check_atomic_file()
+  {
+    const fs::path directory = "atomic";
+    fs::remove_all(directory);
+    fs::create_directories(directory);
+    const std::string file = (directory / "f.txt").string();
+    write_file_atomically(file, "0", [](std::ostream &out) { out << "old\n"; });
+    write_file_atomically(file, "0", [](std::ostream &out) { out << "new\n"; });
+    deallog << "atomic: the file is replaced whole, no temporary left: "
+            << yes_no(read(file) == "new\n" &&
+                      files_matching(directory, ".*tmp.*").empty())
+            << std::endl;
+
+    std::string message;
+    try
+      {
+        write_file_atomically(file, "0", [](std::ostream &out) {
+          out << "half";
+          throw std::runtime_error("writer failed");
+        });
+      }
+    catch (const OutputError &e)
+      {
+        message = e.what();
+      }
+    deallog << "atomic: a failed writer leaves the old file, no temporary, "
+               "and an OutputError naming the file: "
+            << yes_no(read(file) == "new\n" &&
+                      files_matching(directory, ".*tmp.*").empty() &&
+                      contains(message, file) &&
+                      contains(message, "writer failed"))
+            << std::endl;
+
+    message.clear();
+    const std::string missing = (directory / "missing" / "f.txt").string();
+    try
+      {
+        write_file_atomically(missing, "0", [](std::ostream &out) {
+          out << "x";
+        });
+      }
+    catch (const OutputError &e)
+      {
+        message = e.what();
+      }
+    deallog << "atomic: a missing directory gives an OutputError naming the "
+               "file and the reason: "
+            << yes_no(contains(message, missing) &&
+                      contains(message, std::strerror(ENOENT)))
+            << std::endl;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  // the runs of the application are separate processes, started before
+  // this one initialises MPI (so that they inherit nothing of it); hence
+  // the log is opened by hand rather than by testing::initlog()
+  testing::logfile.open("output");
+  deallog.attach(testing::logfile);
+  deallog.depth_console(0);
+  check_kill();
+  check_failing_write();
+  check_unwritable_directory();
+
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  check_directory_under_file();
+  check_atomic_file();
+}
