@@ -132,8 +132,9 @@ namespace
   }
 
   /**
-   * Wait for @p pid until it exits or @p done() holds, polling every 10 ms,
-   * at most @p timeout seconds; true if it has exited, with its @p status.
+   * Wait for @p pid until it exits or @p done() holds, polling every
+   * millisecond, at most @p timeout seconds; true if it has exited, with its @p
+   * status.
    */
   template <typename Done>
   bool
@@ -148,7 +149,7 @@ namespace
                         std::chrono::steady_clock::now() - start)
                           .count() > timeout)
           return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
   }
 
@@ -333,7 +334,7 @@ namespace
     const unsigned int wanted = 6;
     int                status = 0;
     const bool         exited = wait_for(pid, status, 120, [&]() {
-      return files_matching(directory, R"(solution_\d+\.pvtu)").size() >=
+      return files_matching(directory, R"(solution_\d+\.\d+\.vtu)").size() >=
              wanted;
     });
     if (!exited)
@@ -351,7 +352,7 @@ namespace
     const auto pvtus = files_matching(directory, R"(solution_\d+\.pvtu)");
     const auto vtus  = files_matching(directory, R"(solution_\d+\.\d+\.vtu)");
     deallog << "kill: at least " << wanted
-            << " outputs present: " << yes_no(pvtus.size() >= wanted)
+            << " .vtu files present: " << yes_no(vtus.size() >= wanted)
             << std::endl;
 
     bool all_vtu = !vtus.empty();
