@@ -2,6 +2,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/io/atomic_file.h>
 #include <alesph/io/parameters.h>
 #include <alesph/solver/application.h>
 #include <alesph/solver/solver.h>
@@ -43,7 +44,8 @@ namespace alesph
       "  --help                  this text\n"
       "\n"
       "Exit codes: 0 done, 2 bad input (nothing written), 4 stopped by "
-      "SIGTERM/SIGINT\n(a checkpoint was written), 3 unstable run (the\n"
+      "SIGTERM/SIGINT\n(a checkpoint was written), 5 an output file could "
+      "not be written,\n3 unstable run (the\n"
       "last good state is written to the output directory).\n";
   } // namespace
 
@@ -163,12 +165,15 @@ namespace alesph
         solver.setup(); // validates what depends on the scene
         if (resume)
           solver.resume(checkpoint);
+        ensure_writable_directory(parameters.output_directory,
+                                  "G - Output/Directory",
+                                  comm);
         if (root)
-          {
-            std::filesystem::create_directories(parameters.output_directory);
-            std::ofstream used(parameters.output_directory + "/parameters.prm");
-            used << parameters.used_parameters;
-          }
+          write_file_atomically(parameters.output_directory + "/parameters.prm",
+                                "0",
+                                [&](std::ostream &out) {
+                                  out << parameters.used_parameters;
+                                });
         solver.run();
       }
     catch (const InputError &e)
@@ -182,6 +187,12 @@ namespace alesph
         if (root)
           err << "Error: " << e.what() << "\n";
         return 3;
+      }
+    catch (const OutputError &e)
+      {
+        if (root)
+          err << "Error: " << e.what() << "\n";
+        return 5;
       }
     catch (const InterruptedError &e)
       {

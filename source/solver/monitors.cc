@@ -1,4 +1,8 @@
+#include <alesph/io/atomic_file.h>
 #include <alesph/solver/monitors.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cstdlib>
 #include <filesystem>
@@ -109,7 +113,9 @@ namespace alesph
     for (const double e : m.errors)
       std::fprintf(file, ", %.16e", e);
     std::fprintf(file, "\n");
-    std::fflush(file);
+    if (std::fflush(file) != 0 || std::ferror(file))
+      throw OutputError("cannot write output file 'monitors.csv': " +
+                        std::string(std::strerror(errno)));
   }
 
   MonitorWriter::~MonitorWriter()
