@@ -398,6 +398,66 @@ namespace
    * A write that fails, as on a full disk: with a file size limit of 16 KiB
    * the first VTU file (9 kB) fits, a later one (26 kB) does not.
    */
+  /**
+   * SIGTERM mid-run (issue 11): the run writes a checkpoint and stops with
+   * exit code 4 and a message saying where; resumed from it, monitors.csv
+   * equals that of an uninterrupted run byte for byte.
+   */
+  void
+  check_sigterm()
+  {
+    const std::vector<std::string> common = {"--set",
+                                             "A - Scene/Resolution=M2",
+                                             "--set",
+                                             "D - Time/End time=0.1",
+                                             "--set",
+                                             "G - Output/Write VTU=false"};
+    const auto                     with   = [&](const std::string &directory) {
+      std::vector<std::string> a = common;
+      a.push_back("--set");
+      a.push_back("G - Output/Directory=" + directory);
+      return a;
+    };
+    for (const auto *d : {"term-output", "term-whole"})
+      fs::remove_all(d);
+    int        status = 0;
+    const auto rows   = [](const fs::path &file) {
+      const std::string text = read(file);
+      return std::count(text.begin(), text.end(), '\n');
+    };
+    const pid_t pid    = start(with("term-output"), "term-run.log");
+    bool        exited = wait_for(pid, status, 120, [&]() {
+      return rows("term-output/monitors.csv") >= 10;
+    });
+    if (!exited)
+      {
+        kill(pid, SIGTERM);
+        exited = wait_for(pid, status, 120, []() { return false; });
+      }
+    const std::string log     = read("term-run.log");
+    const bool        stopped = exited && exit_code(status) == 4 &&
+                         contains(log, "checkpoint written to") &&
+                         contains(log, "--resume");
+    std::vector<std::string> resume = with("term-output");
+    resume.push_back("--resume");
+    int status_resume = 0, status_whole = 0;
+    wait_for(start(resume, "term-resume.log"), status_resume, 120, []() {
+      return false;
+    });
+    wait_for(start(with("term-whole"), "term-whole.log"),
+             status_whole,
+             120,
+             []() { return false; });
+    const std::string m1 = read("term-whole/monitors.csv"),
+                      m2 = read("term-output/monitors.csv");
+    deallog << "SIGTERM: exit code 4 with a checkpoint and how to continue: "
+            << yes_no(stopped) << "; resumed to the end: "
+            << yes_no(exit_code(status_resume) == 0 &&
+                      exit_code(status_whole) == 0)
+            << ", monitors.csv equals the uninterrupted run's: "
+            << yes_no(!m1.empty() && m1 == m2) << std::endl;
+  }
+
   void
   check_failing_write()
   {
@@ -563,6 +623,7 @@ main(int argc, char **argv)
   deallog.attach(testing::logfile);
   deallog.depth_console(0);
   check_kill();
+  check_sigterm();
   check_failing_write();
   check_unwritable_directory();
 
