@@ -18,6 +18,16 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# AddressSanitizer and UndefinedBehaviorSanitizer for every target (library,
+# application, benchmarks, tests): cmake -DALESPH_SANITIZE=ON; see
+# doc/architecture.md, "Sanitizers", for the command and the recorded run.
+option(ALESPH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ALESPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # One library holds all of alesph; the application and every test link it.
 # It is an OBJECT library: every object file goes into every executable, so
 # the scenes, which register themselves through static initialisers and are
