@@ -12,7 +12,7 @@ namespace alesph
    * correction f_a += Omega_a (lambda x X_a + mu) (77) with the 6 x 6
    * system (78) summed over ranks.
    * - Total Lagrangian: of the stage forces, about the stage positions of
-   *   (75) (SspRk3::projection_positions), so that a free body's linear and
+   *   (75) (SspRk3::projection_position), so that a free body's linear and
    *   angular momenta after the whole step equal those before it.
    * - ALE: of the momenta after the step, about the new positions (the
    *   stage positions of (75) would need J_Psi of later stages;
