@@ -101,12 +101,18 @@ main(int argc, char **argv)
   bad_input("non-integer monitor interval",
             {"--set", "G - Output/Monitor interval=1e-5"},
             {"Monitor interval", "1e-5", "Integer range 1..."});
-  bad_input("plasticity with the ALE formulation",
+  bad_input("a solved material motion in a total Lagrangian run",
+            {"--set", "I - ALE motion/Motion=solved"},
+            {"I - ALE motion/Motion", "solved", "Formulation = ale"});
+  bad_input("plasticity with a reduced ALE system",
             {"--set",
              "B - Material/Model=hencky_plasticity",
              "--set",
-             "C - Discretisation/Formulation=ale"},
-            {"C - Discretisation/Formulation", "ale", "total_lagrangian"});
+             "C - Discretisation/Formulation=ale_without_J"},
+            {"C - Discretisation/Formulation", "ale_without_J", "ale or"});
+  bad_input("ALE motion parameter out of [0, 1]",
+            {"--set", "I - ALE motion/Zeta=1.5"},
+            {"I - ALE motion/Zeta", "1.5", "1"});
   bad_input("melting below the transition temperature",
             {"--set",
              "B - Material/Model=hencky_plasticity",

@@ -18,8 +18,8 @@ namespace
   std::vector<Monitors>
   run(const RunParameters &prm, MPI_Comm comm)
   {
-    std::ostream          quiet(nullptr);
-    Solver solver(prm, comm, quiet);
+    std::ostream quiet(nullptr);
+    Solver       solver(prm, comm, quiet);
     solver.setup();
     std::vector<Monitors> history{solver.compute_monitors()};
     while (solver.time() < prm.end_time * (1 - 1e-12))
@@ -47,6 +47,10 @@ namespace
         rel(x.kinetic_energy, y.kinetic_energy, e);
         rel(x.internal_energy, y.internal_energy, e);
         rel(x.plastic_dissipation, y.plastic_dissipation, e);
+        if (x.extra.size() != y.extra.size())
+          return 1e300;
+        for (unsigned int i = 0; i < x.extra.size(); ++i)
+          rel(x.extra[i], y.extra[i], e);
         rel(x.numerical_dissipation,
             y.numerical_dissipation,
             std::abs(x.numerical_dissipation) + 1e-300);
@@ -91,8 +95,14 @@ main(int argc, char **argv)
                          "G - Output/Write VTU=false"});
 
   const RunParameters taylor = testing::taylor_bar_table5(3e-6);
+  // ALE plasticity: the solved motion (41) and the plastic remap (74)
+  const RunParameters taylor_ale =
+    testing::taylor_bar_table5(3e-6,
+                               {"C - Discretisation/Formulation=ale",
+                                "I - ALE motion/Motion=solved",
+                                "I - ALE motion/F bar=axial_z"});
 
-  for (const auto &prm : {twisting, rotating, ale_thermal, taylor})
+  for (const auto &prm : {twisting, rotating, ale_thermal, taylor, taylor_ale})
     {
       const auto   parallel = run(prm, MPI_COMM_WORLD);
       const auto   serial   = run(prm, MPI_COMM_SELF);

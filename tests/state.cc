@@ -50,12 +50,16 @@ namespace
   bool
   tiles(const FieldLayout &l)
   {
-    std::vector<int> nodes(l.node_size, 0), gradients(l.gradient_size, 0);
+    std::vector<int> nodes(l.node_size, 0), gradients(l.gradient_size, 0),
+      material(l.material_size, 0);
     for (const auto &f : l.fields())
       {
         if (f.block == FieldBlock::owned)
           continue;
-        auto &slots = f.block == FieldBlock::nodes ? nodes : gradients;
+        auto &slots =
+          f.block == FieldBlock::nodes ?
+            nodes :
+            (f.block == FieldBlock::gradients ? gradients : material);
         for (unsigned int c = 0; c < f.n_components; ++c)
           {
             if (f.offset + c >= slots.size())
@@ -67,6 +71,9 @@ namespace
       if (s != 1)
         return false;
     for (const int s : gradients)
+      if (s != 1)
+        return false;
+    for (const int s : material)
       if (s != 1)
         return false;
     return true;
@@ -92,36 +99,42 @@ main(int argc, char **argv)
   for (const bool ale : {false, true})
     for (const bool thermal : {false, true})
       for (const bool plastic : {false, true})
-        {
-          if (plastic && (ale || thermal))
-            continue;
-          const FieldLayout l(ale, thermal, plastic);
-          const bool agree = ale ? (thermal ? offsets_agree<true, true>(l) :
-                                              offsets_agree<true, false>(l)) :
-                                   (thermal ? offsets_agree<false, true>(l) :
-                                              offsets_agree<false, false>(l));
-          const bool only_needed = l.has_field("F_psi") == ale &&
-                                   l.has_field("J_psi") == ale &&
-                                   l.has_field("entropy") == thermal &&
-                                   l.has_field("heat_flux") == thermal &&
-                                   l.has_field("plastic_state") == plastic;
-          bool flags = true; // evolved and history fields are checkpointed
-          for (const auto &f : l.fields())
-            flags = flags && f.checkpointed == (f.kind == FieldKind::evolved ||
-                                                f.kind == FieldKind::history);
-          flags =
-            flags && (!plastic || l.field("plastic_state").convected == ale);
-          deallog << "layout ale=" << ale << " thermal=" << thermal
-                  << " plastic=" << plastic << ": " << l.node_size << " + "
-                  << l.gradient_size << " ghosted doubles per node"
-                  << ", offsets = compile-time constants: "
-                  << testing::yes_no(agree)
-                  << ", fields tile the ghosted blocks: "
-                  << testing::yes_no(tiles(l)) << ", only the needed fields: "
-                  << testing::yes_no(only_needed)
-                  << ", evolved and history checkpointed: "
-                  << testing::yes_no(flags) << std::endl;
-        }
+        for (const bool solved : {false, true})
+          {
+            if ((plastic && thermal) || (solved && !ale))
+              continue;
+            const FieldLayout l(ale, thermal, plastic, solved);
+            const bool agree = ale ? (thermal ? offsets_agree<true, true>(l) :
+                                                offsets_agree<true, false>(l)) :
+                                     (thermal ? offsets_agree<false, true>(l) :
+                                                offsets_agree<false, false>(l));
+            const bool only_needed =
+              l.has_field("F_psi") == ale && l.has_field("J_psi") == ale &&
+              l.has_field("entropy") == thermal &&
+              l.has_field("heat_flux") == thermal &&
+              l.has_field("plastic_state") == plastic &&
+              l.has_field("material_momentum") == solved &&
+              l.has_field("plastic_gradient") == (plastic && ale) &&
+              l.material_size == (solved ? MaterialLayout::size : 0u);
+            bool flags = true; // evolved and history fields are checkpointed
+            for (const auto &f : l.fields())
+              flags =
+                flags && f.checkpointed == (f.kind == FieldKind::evolved ||
+                                            f.kind == FieldKind::history);
+            flags =
+              flags && (!plastic || l.field("plastic_state").convected == ale);
+            deallog << "layout ale=" << ale << " thermal=" << thermal
+                    << " plastic=" << plastic << " solved=" << solved << ": "
+                    << l.node_size << " + " << l.gradient_size << " + "
+                    << l.material_size << " ghosted doubles per node"
+                    << ", offsets = compile-time constants: "
+                    << testing::yes_no(agree)
+                    << ", fields tile the ghosted blocks: "
+                    << testing::yes_no(tiles(l)) << ", only the needed fields: "
+                    << testing::yes_no(only_needed)
+                    << ", evolved and history checkpointed: "
+                    << testing::yes_no(flags) << std::endl;
+          }
 
   // a solver's state: save/restore and serialisation
   const std::vector<std::vector<std::string>> runs = {

@@ -10,17 +10,21 @@
 namespace testing
 {
   inline alesph::RunParameters
-  taylor_bar_table5(const double end_time)
+  taylor_bar_table5(const double                    end_time,
+                    const std::vector<std::string> &more = {})
   {
-    return testing::parameters({"A - Scene/Scene=taylor_bar",
-                                "A - Scene/Resolution=M1",
-                                "B - Material/Model=hencky_plasticity",
-                                "B - Material/Density=8930",
-                                "B - Material/Young's modulus=117e9",
-                                "B - Material/Poisson's ratio=0.35",
-                                "B - Material/Yield stress=0.4e9",
-                                "B - Material/Hardening modulus=0.1e9",
-                                testing::assign("D - Time/End time", end_time),
-                                "G - Output/Write VTU=false"});
+    std::vector<std::string> sets = {"A - Scene/Scene=taylor_bar",
+                                     "A - Scene/Resolution=M1",
+                                     "B - Material/Model=hencky_plasticity",
+                                     "B - Material/Density=8930",
+                                     "B - Material/Young's modulus=117e9",
+                                     "B - Material/Poisson's ratio=0.35",
+                                     "B - Material/Yield stress=0.4e9",
+                                     "B - Material/Hardening modulus=0.1e9",
+                                     testing::assign("D - Time/End time",
+                                                     end_time),
+                                     "G - Output/Write VTU=false"};
+    sets.insert(sets.end(), more.begin(), more.end());
+    return testing::parameters(sets);
   }
 } // namespace testing

@@ -334,12 +334,28 @@ namespace alesph
                          "temperature (" +
                            transition.str() + " K)");
       }
-    if (is_plastic() && is_ale())
+    if (ale_motion && ale_motion->is_solved())
+      {
+        if (!is_ale())
+          throw InputError("I - ALE motion/Motion",
+                           ale_motion->motion,
+                           "none, sinusoidal or expression (ignored) with "
+                           "C - Discretisation/Formulation = "
+                           "total_lagrangian; a solved material motion needs "
+                           "Formulation = ale");
+        if (formulation != "ale")
+          throw InputError("C - Discretisation/Formulation",
+                           formulation,
+                           "ale with I - ALE motion/Motion = solved (the "
+                           "material stress (45) needs F_Psi of (47c) and "
+                           "J_Psi of (47d))");
+      }
+    if (is_plastic() && is_ale() && formulation != "ale")
       throw InputError("C - Discretisation/Formulation",
                        formulation,
-                       "total_lagrangian with B - Material/Model = "
-                       "hencky_plasticity (the ALE convection (74) of the "
-                       "plastic variables is not built yet)");
+                       "ale or total_lagrangian with B - Material/Model = "
+                       "hencky_plasticity (the plastic remap (74) uses J_Psi "
+                       "of (47d))");
     if (output_directory.empty())
       throw InputError("G - Output/Directory", "", "a non-empty path");
   }
@@ -425,10 +441,10 @@ namespace alesph
       set_parameter_from_string(declarations, s);
 
     declarations.check();
+    components.give_to(parameters);
     parameters.check();
     for (const auto &m : components.scene_models)
       m.second->check();
-    components.give_to(parameters);
     parameters.used_parameters = print(prm);
     parameters.values          = declarations.values();
     return parameters;

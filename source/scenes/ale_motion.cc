@@ -82,10 +82,56 @@ namespace alesph
     s.add("Motion",
           motion,
           "sinusoidal",
-          "Prescribed material velocity W for the ale formulations: "
+          "Material velocity W for the ale formulations: none (W = 0) | "
           "sinusoidal (paper (79)-(80) on the scene's bounding box, "
-          "tangential on its faces) | expression (Velocity below).",
-          Patterns::Selection("sinusoidal|expression"));
+          "tangential on its faces) | expression (Velocity below) | solved "
+          "(the conservation law (41) for p_W = rho_chi W, (47f), with the "
+          "stress P_W of (42)-(46) and the parameters below; W tangential on "
+          "the boundary particles).",
+          Patterns::Selection("none|sinusoidal|expression|solved"));
+    s.add("Alpha",
+          alpha,
+          "1",
+          "alpha of (42) for Motion = solved: weight of the F-bar part "
+          "Psi_hat(F_bar F_Psi), in [0, 1].",
+          Patterns::Double(0., 1.));
+    s.add("Gamma",
+          gamma,
+          "0",
+          "gamma of (42)-(43) for Motion = solved: weight of the spring "
+          "energy d/4 E (ln lambda_Psi)^2, in [0, 1].",
+          Patterns::Double(0., 1.));
+    s.add("Zeta",
+          zeta,
+          "0.02",
+          "zeta of (46) for Motion = solved: the fictitious shear modulus "
+          "mu_hat = zeta mu, in [0, 1].",
+          Patterns::Double(0., 1.));
+    s.add("F bar",
+          f_bar,
+          "identity",
+          "F_bar(F) of (42) for Motion = solved: identity (F_bar_Phi = "
+          "F_Psi) | axial_x | axial_y | axial_z (the selective (91): the "
+          "identity with the axis' diagonal entry of F, F_33 for axial_z) | "
+          "full (F_bar = F, F_bar_Phi = F_Phi).",
+          Patterns::Selection("identity|axial_x|axial_y|axial_z|full"));
+    s.add("Plastic remap",
+          plastic_remap,
+          "plastic_metric",
+          "What the ALE remap (74) of a plastic model convects: "
+          "plastic_metric (C_p^{-1} and eps_p, as (71)-(74) print it) | "
+          "elastic_strain (the elastic left Cauchy-Green tensor b_e = F "
+          "C_p^{-1} F^T and eps_p; C_p^{-1} = F^{-1} b_e F^{-T} with the new "
+          "F). doc/ale_plasticity.md compares them.",
+          Patterns::Selection("plastic_metric|elastic_strain"));
+    s.add("Stabilisation speeds",
+          stabilisation_speeds,
+          "physical",
+          "Wave speeds of the upwinding (67)-(68) of (41) for Motion = "
+          "solved: physical (the material's referential speeds, as the "
+          "printed (68) reads) | fictitious (those of the potential (42): "
+          "rho c_s^2 = zeta mu, rho c_p^2 = 4/3 zeta mu + gamma E / 6).",
+          Patterns::Selection("physical|fictitious"));
     s.add("Amplitude",
           beta,
           "0.02",
@@ -111,6 +157,14 @@ namespace alesph
   void
   AleMotion::apply(Scene &s) const
   {
+    if (motion == "none" || motion == "solved")
+      {
+        // W = 0 (none), or W from p_W, which the solver integrates (solved)
+        s.ale_velocity = [](const Point<3> &, const double) {
+          return Tensor<1, 3>();
+        };
+        return;
+      }
     if (motion == "sinusoidal")
       sinusoidal_motion(s, beta, period);
     else

@@ -64,6 +64,17 @@ namespace alesph
     return e;
   }
 
+  std::vector<std::string>
+  Solver::extra_monitor_names() const
+  {
+    std::vector<std::string> names;
+    if (form.ale && form.plastic)
+      names.emplace_back("plastic_remap_energy");
+    if (form.solved_motion)
+      names.emplace_back("material_motion_dissipation");
+    return names;
+  }
+
   Monitors
   Solver::compute_monitors() const
   {
@@ -117,6 +128,10 @@ namespace alesph
       budget.accounting() == EnergyBudget::Accounting::unchecked ?
         std::numeric_limits<double>::quiet_NaN() :
         budget.external_work();
+    if (form.ale && form.plastic)
+      m.extra.push_back(budget.remap_energy());
+    if (form.solved_motion)
+      m.extra.push_back(budget.material_dissipation());
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

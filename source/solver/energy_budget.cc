@@ -96,6 +96,8 @@ namespace alesph
   {
     accumulated0 = accumulated;
     plastic0     = plastic;
+    remap0       = remap;
+    material0    = material;
     work0        = work;
     max_work0    = max_work;
   }
@@ -105,6 +107,8 @@ namespace alesph
   {
     accumulated = accumulated0;
     plastic     = plastic0;
+    remap       = remap0;
+    material    = material0;
     work        = work0;
     max_work    = max_work0;
   }

@@ -16,7 +16,8 @@ namespace alesph
   MonitorWriter::open(const std::string              &filename,
                       const std::vector<std::string> &probe_names,
                       const bool                      with_errors,
-                      const bool                      with_region_errors)
+                      const bool                      with_region_errors,
+                      const std::vector<std::string> &extra_names)
   {
     file = std::fopen(filename.c_str(), "w");
     if (!file)
@@ -39,6 +40,8 @@ namespace alesph
       std::fprintf(file,
                    ", l2_region_error_velocity, l2_region_error_stress, "
                    "l2_region_error_temperature");
+    for (const auto &n : extra_names)
+      std::fprintf(file, ", %s", n.c_str());
     std::fprintf(file, "\n");
     std::fflush(file);
   }
@@ -111,6 +114,8 @@ namespace alesph
                  m.external_work,
                  m.plastic_dissipation);
     for (const double e : m.errors)
+      std::fprintf(file, ", %.16e", e);
+    for (const double e : m.extra)
       std::fprintf(file, ", %.16e", e);
     std::fprintf(file, "\n");
     if (std::fflush(file) != 0 || std::ferror(file))

@@ -4,8 +4,13 @@
 #include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/sph_graph_builder.h>
+#include <alesph/operators/gradient.h>
+#include <alesph/scenes/ale_motion.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace alesph
 {
@@ -25,10 +30,13 @@ namespace alesph
   Solver::setup()
   {
     TimerOutput::Scope scope(computing_timer, "setup");
-    model        = Material::from_parameters(prm);
-    form.ale     = prm.is_ale();
-    form.thermal = prm.is_thermal();
-    form.plastic = prm.is_plastic();
+    model              = Material::from_parameters(prm);
+    form.ale           = prm.is_ale();
+    form.thermal       = prm.is_thermal();
+    form.plastic       = prm.is_plastic();
+    form.solved_motion = form.ale && prm.ale_motion->is_solved();
+    remap_elastic_strain =
+      form.ale && prm.ale_motion->plastic_remap == "elastic_strain";
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
                      (prm.formulation == "ale_without_F_J" ?
@@ -85,8 +93,39 @@ namespace alesph
            Stabilisation::Reconstruction::constant);
 
     // only the fields the formulation needs
-    fields.reinit(pair_graph,
-                  FieldLayout(form.ale, form.thermal, form.plastic));
+    fields.reinit(
+      pair_graph,
+      FieldLayout(form.ale, form.thermal, form.plastic, form.solved_motion));
+    if (form.solved_motion)
+      {
+        // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
+        const AleMotion &am    = *prm.ale_motion;
+        motion_alpha           = am.alpha;
+        motion_mu_hat          = am.zeta * model.shear_modulus();
+        motion_f_bar           = am.f_bar == "identity" ? -1 :
+                                 am.f_bar == "axial_x"  ? 0 :
+                                 am.f_bar == "axial_y"  ? 1 :
+                                 am.f_bar == "axial_z"  ? 2 :
+                                                          3;
+        material_motion.spring = am.gamma * prm.young;
+        material_motion.factor = prm.stabilisation;
+        if (am.stabilisation_speeds == "physical")
+          {
+            material_motion.c_p = speeds.c_p;
+            material_motion.c_s = speeds.c_s;
+          }
+        else
+          {
+            // the potential (42) near F_Psi = I: shear modulus mu_hat (the
+            // isochoric (46) has no bulk part), and the spring (43) adds
+            // the Lame-type constant gamma E / 6 (Psi_spr ~ gamma E
+            // (tr eps)^2 / 12)
+            material_motion.c_s = std::sqrt(motion_mu_hat / speeds.rho);
+            material_motion.c_p =
+              std::sqrt((4. / 3. * motion_mu_hat + am.gamma * prm.young / 6.) /
+                        speeds.rho);
+          }
+      }
     const FieldLayout &layout = fields.layout();
     const unsigned int n      = pair_graph.n_owned;
     boundary.reinit(the_scene, pair_graph);
@@ -138,10 +177,20 @@ namespace alesph
             model.get<MieGruneisen>().entropy(tensor::det(&fields.F_phi[9 * a]),
                                               the_scene.initial_temperature(X));
       }
+    double kinetic_free = 0.; // before the essential conditions act
     for (unsigned int a = 0; a < n; ++a)
-      for (unsigned int i = 0; i < 3; ++i)
-        fields.momentum[3 * a + i] = rho * fields.node(a)[layout.velocity + i];
-    t = 0;
+      {
+        for (unsigned int i = 0; i < 3; ++i)
+          fields.momentum[3 * a + i] =
+            rho * fields.node(a)[layout.velocity + i];
+        if (!boundary.is_dummy(a))
+          for (unsigned int i = 0; i < 3; ++i)
+            kinetic_free += 0.5 * pair_graph.volume[a] * rho *
+                            fields.node(a)[layout.velocity + i] *
+                            fields.node(a)[layout.velocity + i];
+      }
+    kinetic_free = Utilities::MPI::sum(kinetic_free, comm);
+    t            = 0;
     dispatch_derived();
     if (form.plastic) // an initial deformation beyond yield returns at once
       fields.plastic = fields.plastic_trial;
@@ -151,8 +200,14 @@ namespace alesph
                  layout.node_size,
                  true);
     {
+      // E(0) is the energy of the initial data; what the essential
+      // conditions take away (or add) when first imposed, such as the
+      // kinetic energy of the Taylor bar's layer on the wall, is work done
+      // at t = 0 (the external_work monitor starts there)
       const Monitors m0     = compute_monitors();
-      budget.initial_energy = m0.total_energy;
+      const double   loss   = kinetic_free - m0.kinetic_energy;
+      budget.initial_energy = m0.total_energy + loss;
+      budget.add_external_work(-loss);
       // a free body (the projection is refused otherwise) keeps these
       for (unsigned int i = 0; i < 3; ++i)
         {
@@ -183,6 +238,8 @@ namespace alesph
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     fields.save_base();
     budget.save();
+    if (form.ale && form.plastic)
+      plastic_gradients_at_start_of_step();
     if (prm.projection && !form.ale)
       projection.record_velocity(0, fields);
 
@@ -209,6 +266,8 @@ namespace alesph
                                                  prm.end_time,
                                                  rhs_body_power) :
                            0.);
+        if (form.solved_motion)
+          stage_material_dissipation[stage] = rhs_material_dissipation;
         if (prm.projection && !form.ale)
           projection.project_stage_forces(stage, dt, pair_graph, fields);
         {
@@ -224,15 +283,31 @@ namespace alesph
     t = t_start + dt;
     ++step_number;
     dt_last = dt;
+    if (form.solved_motion)
+      {
+        double d = 0.;
+        for (unsigned int k = 0; k < SspRk3::n_stages; ++k)
+          d += dt * SspRk3::weight[k] * stage_material_dissipation[k];
+        budget.add_material_dissipation(Utilities::MPI::sum(d, comm));
+      }
+    bool rederive = false;
     if (form.plastic)
       {
-        // the last stage's return mapping (at t^n + dt) is the step's (73)
+        // the last stage's return mapping (at t^n + dt) is the step's (73),
+        // the predictor of (73)-(74); with ALE the remap (74) follows
         fields.plastic = fields.plastic_trial;
         double d       = 0.;
         for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
           if (!boundary.is_dummy(a))
-            d += pair_graph.volume[a] * fields.plastic_step_dissipation[a];
+            d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
+                 fields.plastic_step_dissipation[a];
         budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+        if (form.ale)
+          {
+            TimerOutput::Scope scope(computing_timer, "plastic remap");
+            convect_plastic_state(dt);
+            rederive = true;
+          }
       }
     if (prm.projection && form.ale)
       {
@@ -242,7 +317,28 @@ namespace alesph
                                    initial_angular_momentum,
                                    pair_graph,
                                    fields);
-        dispatch_derived(); // v, v_hat and P_chi from the corrected momenta
+        rederive = true;
+      }
+    if (rederive)
+      {
+        // v, v_hat and P_chi from the corrected momenta; P from the
+        // remapped plastic state (a return at dt = 0 if the remap left it
+        // outside the yield surface, kept as the state at t^n+1)
+        TimerOutput::Scope scope(computing_timer, "update");
+        plastic_stage_dt = 0.;
+        dispatch_derived();
+        if (form.plastic)
+          {
+            fields.plastic = fields.plastic_trial;
+            double d       = 0.;
+            for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+              if (!boundary.is_dummy(a))
+                d += pair_graph.volume[a] * fields.J_psi[a] *
+                     fields.plastic_step_dissipation[a];
+            // the return the remap made necessary dissipates too (without
+            // it the Taylor bar's balance misses 3% of E(0) by 20 us)
+            budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+          }
       }
     budget.finish_step(dt, SspRk3::weight, comm);
 
@@ -251,6 +347,96 @@ namespace alesph
                  fields.layout().node_size,
                  false);
     return dt;
+  }
+
+  void
+  Solver::plastic_gradients_at_start_of_step()
+  {
+    // (72): the corrected gradients of C_p^{-1} and eps_p at t^n
+    TimerOutput::Scope scope(computing_timer, "plastic remap");
+    const unsigned int n = pair_graph.n_owned;
+    double            *g = fields.plastic_ghosted.begin();
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const auto &p = fields.plastic[a];
+        if (remap_elastic_strain) // b_e = F C_p^{-1} F^T at t^n
+          tensor::congruence(&fields.F[9 * a], p.Cp_inv, &g[10 * a]);
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            g[10 * a + i] = p.Cp_inv[i];
+        g[10 * a + 9] = p.eps_p;
+      }
+    fields.plastic_ghosted.update_ghost_values();
+    pair_loops::gradient_gather<1, 10, 10>(
+      pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
+  }
+
+  void
+  Solver::convect_plastic_state(const double dt)
+  {
+    // the corrector (74): C^{n+1} = C^int + dt [grad C]^n g^{n+1},
+    // g = H_Psi^T W / J_Psi = F_Psi^{-1} W at t^n+1 (the material velocity
+    // seen from the fixed particle). Two safeguards the paper leaves
+    // implicit: eps_p stays >= 0 (a centred remap can undershoot, and the
+    // Johnson-Cook law needs eps_p^N), and det C_p^{-1} = 1 (plastic
+    // incompressibility, which a linear combination of unimodular tensors
+    // loses at O(dt^2)) by the scaling C_p^{-1} / det^{1/3}. Neither acts
+    // on a uniform plastic state, which the remap leaves unchanged.
+    const unsigned int      n            = pair_graph.n_owned;
+    const unsigned int      w            = fields.layout().material_velocity;
+    const HenckyPlasticity &m            = model.get<HenckyPlasticity>();
+    double                  remap_energy = 0.;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        if (boundary.is_dummy(a))
+          continue;
+        const double *W = fields.node(a) + w;
+        double        H[9];
+        tensor::cofactor(&fields.F_psi[9 * a], H);
+        double       g[3] = {0, 0, 0};
+        const double s    = dt / fields.J_psi[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            g[i] += s * H[3 * j + i] * W[j];
+        if (g[0] == 0. && g[1] == 0. && g[2] == 0.)
+          continue;
+        const double *G   = &fields.plastic_gradient[30 * a];
+        auto         &p   = fields.plastic[a];
+        const double  w_a = pair_graph.volume[a] * fields.J_psi[a];
+        remap_energy -= w_a * m.energy(&fields.F[9 * a], p);
+        double d[10];
+        for (unsigned int c = 0; c < 10; ++c)
+          d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
+        if (remap_elastic_strain)
+          {
+            // b_e^{n+1} = F C_p^{-1,int} F^T + dt [grad b_e]^n g, then
+            // C_p^{-1} = F^{-1} b_e F^{-T}
+            const double *F = &fields.F[9 * a];
+            double        b[9], Finv[9];
+            tensor::congruence(F, p.Cp_inv, b);
+            for (unsigned int i = 0; i < 9; ++i)
+              b[i] += d[i];
+            tensor::invert(F, Finv);
+            tensor::congruence(Finv, b, p.Cp_inv);
+          }
+        else
+          for (unsigned int i = 0; i < 9; ++i)
+            p.Cp_inv[i] += d[i];
+        p.eps_p = std::max(p.eps_p + d[9], 0.);
+        for (unsigned int i = 0; i < 3; ++i) // keep it symmetric
+          for (unsigned int j = i + 1; j < 3; ++j)
+            p.Cp_inv[3 * i + j] = p.Cp_inv[3 * j + i] =
+              0.5 * (p.Cp_inv[3 * i + j] + p.Cp_inv[3 * j + i]);
+        const double det = tensor::det(p.Cp_inv);
+        if (det > 0.)
+          {
+            const double scale = std::cbrt(1. / det);
+            for (unsigned int i = 0; i < 9; ++i)
+              p.Cp_inv[i] *= scale;
+          }
+        remap_energy += w_a * m.energy(&fields.F[9 * a], p);
+      }
+    budget.add_remap_energy(Utilities::MPI::sum(remap_energy, comm));
   }
 
   void

@@ -2,10 +2,12 @@
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/heat_flux.h>
 #include <alesph/operators/internal_forces.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/operators/transport.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
 
+#include <cmath>
 #include <type_traits>
 
 // One stage of Algorithm 1 (doc/architecture.md, "One time step"): the
@@ -16,6 +18,66 @@
 namespace alesph
 {
   using namespace dealii;
+
+  namespace
+  {
+    /** dPsi_hat/dA of the isochoric neo-Hookean (46),
+     * mu_hat J_A^{-2/3} (A - (A : A) / 3 A^{-T}), added with weight @p w
+     * (row-major). */
+    void
+    add_isochoric_stress(const double *A, const double mu_hat_w, double *P)
+    {
+      const double J  = tensor::det(A);
+      double       AA = 0.;
+      for (unsigned int i = 0; i < 9; ++i)
+        AA += A[i] * A[i];
+      double H[9]; // cofactor J A^{-T}
+      tensor::cofactor(A, H);
+      const double c = mu_hat_w * std::pow(J, -2. / 3.);
+      for (unsigned int i = 0; i < 9; ++i)
+        P[i] += c * (A[i] - AA / (3. * J) * H[i]);
+    }
+  } // namespace
+
+  void
+  Solver::material_stress(const double *F,
+                          const double *F_psi,
+                          const double  rho_chi,
+                          double       *out) const
+  {
+    // (45) without the spring, P_hat_W = (1 - alpha) dPsi_hat(F_Psi)/dF_Psi
+    // + alpha F_bar^T dPsi_hat(F_bar_Phi)/dF_bar_Phi, F_bar_Phi =
+    // F_bar(F) F_Psi, F_bar held fixed (44)
+    double *P = out + MaterialLayout::stress;
+    for (unsigned int i = 0; i < 9; ++i)
+      P[i] = 0.;
+    if (motion_alpha < 1.)
+      add_isochoric_stress(F_psi, (1. - motion_alpha) * motion_mu_hat, P);
+    if (motion_alpha > 0.)
+      {
+        double Fbar[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        if (motion_f_bar == 3)
+          for (unsigned int i = 0; i < 9; ++i)
+            Fbar[i] = F[i];
+        else if (motion_f_bar >= 0)
+          Fbar[4 * motion_f_bar] = F[4 * motion_f_bar];
+        double A[9], dA[9] = {};
+        tensor::mult(Fbar, F_psi, A);
+        add_isochoric_stress(A, motion_alpha * motion_mu_hat, dA);
+        for (unsigned int i = 0; i < 3; ++i) // F_bar^T dA
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int k = 0; k < 3; ++k)
+              P[3 * i + j] += Fbar[3 * k + i] * dA[3 * k + j];
+      }
+    // the spring factor ln(lambda) / lambda of (50), lambda^2 = F_Psi :
+    // F_Psi / 3 (43)
+    double FF = 0.;
+    for (unsigned int i = 0; i < 9; ++i)
+      FF += F_psi[i] * F_psi[i];
+    const double lambda          = std::sqrt(FF / 3.);
+    out[MaterialLayout::spring]  = std::log(lambda) / lambda;
+    out[MaterialLayout::density] = rho_chi;
+  }
 
   template <bool ALE, bool THERMAL>
   void
@@ -70,6 +132,24 @@ namespace alesph
       rhs_dissipation = pair_loops::internal_forces<N::size, G::size>(
         pair_graph, s, N::size, g, G::size, stabilisation, fields.force.data());
     }
+    if constexpr (ALE)
+      if (form.solved_motion)
+        {
+          // (47f): the material forces (50), (54b) of the solved motion
+          {
+            TimerOutput::Scope scope(computing_timer, "ghost exchange");
+            fields.material.update_ghost_values();
+          }
+          TimerOutput::Scope scope(computing_timer, "pair loop: material");
+          rhs_material_dissipation =
+            pair_loops::material_forces(pair_graph,
+                                        fields.material.begin(),
+                                        s,
+                                        N::size,
+                                        N::material_velocity,
+                                        material_motion,
+                                        fields.material_force.data());
+        }
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
     // particles, whose state is prescribed
@@ -159,6 +239,9 @@ namespace alesph
     const double *F_psi0 = ALE ? fields.base("F_psi").data() : nullptr;
     const double *J0     = ALE ? fields.base("J_psi").data() : nullptr;
     const double *eta0   = THERMAL ? fields.base("entropy").data() : nullptr;
+    const double *pW0    = ALE && form.solved_motion ?
+                             fields.base("material_momentum").data() :
+                             nullptr;
     for (unsigned int a = 0; a < n; ++a)
       {
         const double inv_vol = dt / pair_graph.volume[a];
@@ -194,6 +277,12 @@ namespace alesph
               fields.J_psi[a] =
                 ac * J0[a] +
                 bc * (fields.J_psi[a] + inv_vol * fields.rate_J_psi[a]);
+            if (pW0) // (47f)
+              for (unsigned int i = 0; i < 3; ++i)
+                fields.material_momentum[3 * a + i] =
+                  ac * pW0[3 * a + i] +
+                  bc * (fields.material_momentum[3 * a + i] +
+                        inv_vol * fields.material_force[3 * a + i]);
           }
         if constexpr (THERMAL) // (47e)
           fields.entropy[a] =
@@ -262,7 +351,17 @@ namespace alesph
         if constexpr (ALE)
           {
             double *W = s + N::size * a + N::material_velocity;
-            if (!ale_modes.empty())
+            if (form.solved_motion)
+              {
+                // W = p_W / rho_chi, rho_chi = J_Psi rho_X (41); none on
+                // the dummy particles
+                const double inv_rho_chi = 1. / (fields.J_psi[a] * rho);
+                for (unsigned int i = 0; i < 3; ++i)
+                  W[i] = boundary.is_dummy(a) ?
+                           0. :
+                           fields.material_momentum[3 * a + i] * inv_rho_chi;
+              }
+            else if (!ale_modes.empty())
               {
                 const double *M = &ale_modes[3 * nm * a];
                 for (unsigned int i = 0; i < 3; ++i)
@@ -283,6 +382,10 @@ namespace alesph
             // Algorithm 1 step 9: W tangential on the boundary (a no-op for
             // the motion (79), tangential by construction)
             boundary.make_tangential(a, W);
+            if (form.solved_motion) // the normal part does not accumulate
+              for (unsigned int i = 0; i < 3; ++i)
+                fields.material_momentum[3 * a + i] =
+                  fields.J_psi[a] * rho * W[i];
             double *Fpsi = &fields.F_psi[9 * a];
             if (form.variant == Formulation::Variant::without_F_J)
               {
@@ -368,6 +471,12 @@ namespace alesph
                   node[N::flux + 3 * i + j] =
                     PH[3 * i + j] + rho * node[N::velocity + i] * g[j];
               }
+            if (form.solved_motion)
+              material_stress(&fields.F[9 * a],
+                              &fields.F_psi[9 * a],
+                              fields.J_psi[a] * rho,
+                              fields.material.begin() +
+                                MaterialLayout::size * a);
           }
         else
           for (unsigned int i = 0; i < 9; ++i)

@@ -62,7 +62,8 @@ namespace alesph
           monitors.open(prm.output_directory + "/monitors.csv",
                         names,
                         static_cast<bool>(the_scene.exact),
-                        static_cast<bool>(the_scene.error_region));
+                        static_cast<bool>(the_scene.error_region),
+                        extra_monitor_names());
       }
     if (!resumed)
       {

@@ -30,10 +30,12 @@ namespace alesph
 
   FieldLayout::FieldLayout(const bool ale,
                            const bool thermal,
-                           const bool plastic)
+                           const bool plastic,
+                           const bool solved_motion)
       : ale(ale)
       , thermal(thermal)
       , plastic(plastic)
+      , solved_motion(ale && solved_motion)
   {
     if (ale)
       thermal ? set_offsets<true, true>(*this) :
@@ -72,6 +74,8 @@ namespace alesph
         owned("F_psi", 9, K::evolved);
         owned("J_psi", 1, K::evolved);
         owned("material_position", 3, K::evolved);
+        if (this->solved_motion)
+          owned("material_momentum", 3, K::evolved);
       }
     if (thermal)
       owned("entropy", 1, K::evolved);
@@ -111,6 +115,22 @@ namespace alesph
       {
         owned("rate_J_psi", 1, K::rate);
         owned("ale_gradients", 18, K::rate);
+        if (this->solved_motion)
+          {
+            using M       = MaterialLayout;
+            material_size = M::size;
+            const auto material =
+              [&](const char *name, const unsigned int n, const unsigned o) {
+                field_list.push_back(
+                  {name, n, K::derived, B::material, o, false, false});
+              };
+            material("material_stress", 9, M::stress);
+            material("spring_factor", 1, M::spring);
+            material("referential_density", 1, M::density);
+            owned("material_force", 3, K::rate);
+          }
+        if (plastic)
+          owned("plastic_gradient", 30, K::rate);
       }
     if (thermal)
       {

@@ -13,6 +13,14 @@ namespace alesph
     const unsigned int n = n_owned_nodes;
     graph.reinit_vector(nodes, layout.node_size);
     graph.reinit_vector(gradients, layout.gradient_size);
+    if (layout.solved_motion)
+      graph.reinit_vector(material, layout.material_size);
+    else
+      material.reinit(0);
+    if (layout.ale && layout.plastic)
+      graph.reinit_vector(plastic_ghosted, 10);
+    else
+      plastic_ghosted.reinit(0);
 
     const auto sized = [n](std::vector<double> &v,
                            const unsigned int   components,
@@ -36,6 +44,9 @@ namespace alesph
     sized(entropy, 1, layout.thermal);
     sized(rate_entropy, 1, layout.thermal);
     sized(temperature_gradient, 3, layout.thermal);
+    sized(material_momentum, 3, layout.solved_motion);
+    sized(material_force, 3, layout.solved_motion);
+    sized(plastic_gradient, 30, layout.ale && layout.plastic);
     plastic.assign(layout.plastic ? n : 0, HenckyPlasticity::State());
     plastic_trial = plastic_base = plastic;
     sized(plastic_step_dissipation, 1, layout.plastic);
@@ -51,6 +62,8 @@ namespace alesph
         add("F_psi", F_psi);
         add("J_psi", J_psi);
         add("material_position", material_position);
+        if (layout.solved_motion)
+          add("material_momentum", material_momentum);
       }
     if (layout.thermal)
       add("entropy", entropy);

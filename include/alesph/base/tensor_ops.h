@@ -50,6 +50,18 @@ namespace alesph
             A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
     }
 
+    /** C = A B A^T */
+    inline void
+    congruence(const double *A, const double *B, double *C)
+    {
+      double AB[9];
+      mult(A, B, AB);
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          C[3 * i + j] = AB[3 * i] * A[3 * j] + AB[3 * i + 1] * A[3 * j + 1] +
+                         AB[3 * i + 2] * A[3 * j + 2];
+    }
+
     /** y = A x */
     inline void
     vmult(const double *A, const double *x, double *y)

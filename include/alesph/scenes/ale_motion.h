@@ -9,9 +9,12 @@ namespace alesph
   class ParameterDeclarations;
 
   /**
-   * The prescribed material velocity W of the ALE formulations, the same
-   * component for every scene (subsection I - ALE motion): the sinusoidal
-   * motion (79)-(80) on the scene's bounding box, or muParser expressions.
+   * The material velocity W of the ALE formulations, the same component for
+   * every scene (subsection I - ALE motion): none (W = 0), prescribed (the
+   * sinusoidal motion (79)-(80) on the scene's bounding box, or muParser
+   * expressions), or solved by the conservation law (41) for p_W with the
+   * stress P_W of (42)-(46) and the parameters alpha, gamma, zeta and the
+   * selective F-bar of (91).
    */
   class AleMotion
   {
@@ -24,8 +27,31 @@ namespace alesph
     void
     apply(Scene &scene) const;
 
-    /** sinusoidal | expression */
+    /** none | sinusoidal | expression | solved */
     std::string motion;
+    /** True for motion = solved: W from p_W by (41), (47f). */
+    bool
+    is_solved() const
+    {
+      return motion == "solved";
+    }
+    /** alpha of (42): weight of the F-bar part, in [0, 1]. */
+    double alpha;
+    /** gamma of (42)-(43): weight of the spring energy, in [0, 1]. */
+    double gamma;
+    /** zeta of (46): mu_hat = zeta mu, in [0, 1]. */
+    double zeta;
+    /** The function F-bar(F) of (42): identity | axial_x | axial_y |
+     * axial_z ((91) keeps F_zz, i.e. diag(1, 1, F_33)) | full (F). */
+    std::string f_bar;
+    /** The wave speeds of the upwinding (67)-(68) of (41): fictitious
+     * (those of the potential (42) with mu_hat and the spring) or physical
+     * (the material's, as the printed (68) reads). */
+    std::string stabilisation_speeds;
+    /** What the ALE remap (74) convects: plastic_metric (C_p^{-1} and
+     * eps_p, as (71)-(74) print it) or elastic_strain (b_e = F C_p^{-1}
+     * F^T and eps_p, C_p^{-1} recovered from the new F). */
+    std::string plastic_remap;
     /** beta of (79) [m] */
     double beta;
     /** T of (79) [s] */

@@ -7,6 +7,8 @@
 #include <alesph/scenes/scene.h>
 #include <alesph/state/state.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace alesph
@@ -76,6 +78,39 @@ namespace alesph
     void
     finish_step(const double dt, const double *weights, MPI_Comm comm);
 
+    /** Add work done on the body outside the stages (global) [J]: the
+     * kinetic energy the essential conditions remove (or add) at t = 0,
+     * when they are first imposed on the initial velocity (the Taylor
+     * bar's wall layer). */
+    void
+    add_external_work(const double w)
+    {
+      work += w;
+      max_work = std::max(max_work, std::abs(work));
+    }
+    /** Add the stored-energy change of a plastic remap (74) (global) [J]. */
+    void
+    add_remap_energy(const double e)
+    {
+      remap += e;
+    }
+    double
+    remap_energy() const
+    {
+      return remap;
+    }
+    /** Add the material motion's upwinding dissipation of a step (global,
+     * RK-weighted) [J]. */
+    void
+    add_material_dissipation(const double d)
+    {
+      material += d;
+    }
+    double
+    material_dissipation() const
+    {
+      return material;
+    }
     /** Add the plastic dissipation of a step (global) [J]. */
     void
     add_plastic_dissipation(const double d)
@@ -119,7 +154,14 @@ namespace alesph
     std::vector<double>
     checkpoint_values() const
     {
-      return {rate, accumulated, plastic, work, max_work, initial_energy};
+      return {rate,
+              accumulated,
+              plastic,
+              work,
+              max_work,
+              initial_energy,
+              remap,
+              material};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -130,6 +172,8 @@ namespace alesph
       work           = v.at(3);
       max_work       = v.at(4);
       initial_energy = v.at(5);
+      remap          = v.at(6);
+      material       = v.at(7);
     }
 
     /** Total energy at t = 0 [J]. */
@@ -142,9 +186,12 @@ namespace alesph
     double     rate                 = 0;
     double     accumulated          = 0;
     double     plastic              = 0;
+    double     remap                = 0;
+    double     material             = 0;
     double     work                 = 0;
     double     max_work             = 0;
     // at the start of the step
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
+    double remap0 = 0, material0 = 0;
   };
 } // namespace alesph

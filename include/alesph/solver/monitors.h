@@ -35,6 +35,13 @@ namespace alesph
     std::vector<double> probes;
     /** Scenes with an exact solution: relative L2 errors of v, P, theta. */
     std::vector<double> errors;
+    /** Formulation-specific columns after the errors, in the order of
+     * Solver::extra_monitor_names(): ALE plasticity: plastic_remap_energy
+     * (the change of stored energy the remap (74) made, accumulated [J]);
+     * solved ALE motion: material_motion_dissipation (what the upwinding
+     * (67) of (41) took from the material motion, accumulated [J]; not
+     * part of the physical energy). */
+    std::vector<double> extra;
   };
 
   /** monitors.csv: header and one row per monitor interval, rank 0 only. */
@@ -45,7 +52,8 @@ namespace alesph
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
          const bool                      with_errors        = false,
-         const bool                      with_region_errors = false);
+         const bool                      with_region_errors = false,
+         const std::vector<std::string> &extra_names        = {});
     /** Continue @p filename after a restart: keep its header and the rows
      * up to step @p step (a killed run may have written later ones), then
      * append. */

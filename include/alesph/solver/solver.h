@@ -7,6 +7,7 @@
 #include <alesph/io/parameters.h>
 #include <alesph/io/probes.h>
 #include <alesph/operators/boundary_conditions.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/operators/momentum_projection.h>
 #include <alesph/operators/upwinding.h>
 #include <alesph/physics/material.h>
@@ -43,6 +44,9 @@ namespace alesph
     bool thermal = false;
     /** Hencky von Mises plasticity: C_p^{-1} and eps_p per particle. */
     bool plastic = false;
+    /** ALE with the material motion solved by (41), (47f): p_W evolved,
+     * W = p_W / (J_Psi rho_X). */
+    bool solved_motion = false;
   };
 
   /**
@@ -97,6 +101,10 @@ namespace alesph
     /** One SSP-RK3 step; returns the time step used. */
     double
     step();
+
+    /** Names of the formulation's extra monitor columns (Monitors::extra). */
+    std::vector<std::string>
+    extra_monitor_names() const;
 
     /** Global monitors of the current state. */
     Monitors
@@ -279,6 +287,14 @@ namespace alesph
      * conditions, the stress. */
     void
     dispatch_derived();
+    /** The material-motion entries (MaterialLayout) of a node from its F,
+     * F_Psi and rho_chi: P_hat_W of (45) with (46) and F-bar, the spring
+     * factor of (50). */
+    void
+    material_stress(const double *F,
+                    const double *F_psi,
+                    const double  rho_chi,
+                    double       *out) const;
     /** Strong velocities at time @p time on the constrained nodes. */
     void
     apply_velocity_conditions(const double time);
@@ -323,6 +339,24 @@ namespace alesph
     double rhs_body_power  = 0;
     /** Tabulated spatial modes of a separable prescribed W. */
     std::vector<double> ale_modes;
+    /** Solved ALE motion: the constants of (50), (68), and alpha, mu_hat
+     * and the F-bar axis of (42)-(46) (-1: identity, 3: full F). */
+    MaterialMotionCoefficients material_motion;
+    double                     motion_alpha  = 1;
+    double                     motion_mu_hat = 0;
+    int                        motion_f_bar  = -1;
+    /** The remap (74) convects b_e instead of C_p^{-1}. */
+    bool remap_elastic_strain = false;
+    /** Dissipation of the material motion's upwinding, this rank, last
+     * stage (not part of the physical energy). */
+    double rhs_material_dissipation = 0;
+    double stage_material_dissipation[3] = {0, 0, 0};
+    /** ALE plasticity: the remap (74) of the plastic state after a step,
+     * with the gradients (72) taken at t^n. */
+    void
+    plastic_gradients_at_start_of_step();
+    void
+    convect_plastic_state(const double dt);
 
     double       t                           = 0;
     unsigned int step_number                 = 0;

@@ -30,7 +30,11 @@ namespace alesph
     /** The ghosted gradient vector (second ghost update of a stage). */
     gradients,
     /** Owned particles only. */
-    owned
+    owned,
+    /** The ghosted material-motion vector of the solved ALE motion (41):
+     * what the material force loop (50) reads at neighbours
+     * (MaterialLayout). */
+    material
   };
 
   /** One named field of a formulation's state. */
@@ -85,6 +89,18 @@ namespace alesph
     static constexpr unsigned int size              = THERMAL ? 12 : 9;
   };
 
+  /** Offsets in the ghosted material-motion vector of the solved ALE motion
+   * (41): the non-spring stress P_hat_W of (45) (9, row-major), the spring
+   * factor ln(lambda_Psi) / lambda_Psi of (50) and rho_chi = J_Psi rho_X of
+   * the upwinding (68). */
+  struct MaterialLayout
+  {
+    static constexpr unsigned int stress  = 0;
+    static constexpr unsigned int spring  = 9;
+    static constexpr unsigned int density = 10;
+    static constexpr unsigned int size    = 11;
+  };
+
   /**
    * The fields of one formulation, by name, with their kind, block, offset
    * and flags: the run-time view of NodeLayout and GradientLayout plus the
@@ -96,15 +112,21 @@ namespace alesph
   {
   public:
     FieldLayout() = default;
-    FieldLayout(const bool ale, const bool thermal, const bool plastic);
+    FieldLayout(const bool ale,
+                const bool thermal,
+                const bool plastic,
+                const bool solved_motion = false);
 
     bool ale     = false;
     bool thermal = false;
     bool plastic = false;
+    /** The material motion is solved by (41) (p_W evolved). */
+    bool solved_motion = false;
 
-    /** Doubles per node in the node and gradient vectors. */
+    /** Doubles per node in the node, gradient and material vectors. */
     unsigned int node_size     = 0;
     unsigned int gradient_size = 0;
+    unsigned int material_size = 0;
 
     /** Node-vector offsets (invalid_offset where the field does not
      * exist). */

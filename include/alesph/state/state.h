@@ -69,6 +69,12 @@ namespace alesph
     // ghosted blocks
     Vector nodes;
     Vector gradients;
+    /** Solved ALE motion: MaterialLayout per node (P_hat_W, the spring
+     * factor, rho_chi). */
+    Vector material;
+    /** ALE with plasticity: a ghost copy of the plastic state at t^n
+     * (C_p^{-1}, eps_p: 10 per node) for the gradients (72). */
+    Vector plastic_ghosted;
 
     // evolved, owned (the RK unknowns besides the position Phi in `nodes`)
     std::vector<double> momentum;          ///< p_chi, 3 per node
@@ -77,6 +83,7 @@ namespace alesph
     std::vector<double> J_psi;             ///< J_Psi, 1 (ALE)
     std::vector<double> material_position; ///< Psi, 3 (ALE)
     std::vector<double> entropy;           ///< eta_chi, 1 (thermal)
+    std::vector<double> material_momentum; ///< p_W, 3 (solved ALE motion)
 
     // derived, owned
     std::vector<double> F; ///< F = F_Phi F_Psi^{-1}, 9
@@ -95,6 +102,9 @@ namespace alesph
     std::vector<double> rate_entropy;         ///< (47e), 1 (thermal)
     std::vector<double> ale_gradients;        ///< grad v_hat, grad W: 18
     std::vector<double> temperature_gradient; ///< grad theta, 3 (thermal)
+    std::vector<double> material_force;       ///< T_W (50), 3 (solved)
+    /** grad_chi of C_p^{-1} and eps_p at t^n, (72): 10 x 3 (ALE plastic). */
+    std::vector<double> plastic_gradient;
 
     /** Copy the evolved and history fields into the base state U^n. */
     void

@@ -12,9 +12,14 @@ namespace alesph
   /**
    * The time step (70), dt = alpha_CFL h_min / max_a c_a, with h_min the
    * smallest referential distance between neighbours (fixed with the
-   * graph) and c_a = (c_p / sigma_min(F_a) + |W_a|) / sigma_min(F_Psi,a):
-   * the finite-strain material speed carried to the referential
-   * configuration by (18). Derivation and its limits: doc/ale.md ("CFL").
+   * graph) and c_a = (c_p + |F_a W_a|) / sigma_min(F_Phi,a): the largest
+   * referential speed of (18) of a wave moving at c_p relative to the
+   * material, the referential particles moving at v_hat - v = F W in the
+   * spatial configuration (total Lagrangian: c_p / sigma_min(F_a)).
+   * Bounding F_Phi = F F_Psi as a whole, not F and F_Psi one by one,
+   * matters where the ALE motion compensates the deformation (the Taylor
+   * bar's wall: sigma_min(F) ~ 0.1, sigma_min(F_Phi) ~ 0.5). Derivation and
+   * its limits: doc/ale.md ("CFL").
    * The current distances between particles do not enter.
    */
   class CflCondition
