@@ -273,6 +273,46 @@ namespace
   }
 
   /**
+   * The solved material motion (41) on the rigid translation (F = I, no
+   * deformation): P_W of (45) vanishes exactly (the isochoric stress of the
+   * identity, the spring at lambda = 1), so W stays 0 bit for bit and the
+   * material points stay at chi up to the round-off of the SSP-RK3
+   * combinations (3/4 x + 1/4 x != x). Returns the largest |W| and
+   * |Psi - chi| over the run.
+   */
+  std::pair<double, double>
+  solved_motion_without_deformation()
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "B - Material/Model=mie_gruneisen",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=solved",
+                           "I - ALE motion/Gamma=0.5",
+                           "I - ALE motion/F bar=full",
+                           "D - Time/End time=0.05",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    double             W_max = 0, moved = 0;
+    const unsigned int w = solver.state().layout().material_velocity;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              W_max = std::max(W_max, std::abs(solver.state().node(a)[w + i]));
+              moved = std::max(moved,
+                               std::abs(solver.material_position(a)[i] -
+                                        solver.graph().chi[3 * a + i]));
+            }
+      }
+    return {W_max, moved};
+  }
+
+  /**
    * Total Lagrangian, neo-Hookean (85): a unit block in uniaxial strain,
    * v = (2 x, 0, 0) m/s prescribed on every face and initially inside, to
    * F_11 = 1.05 (J = 1.05; next to the faces a little more). Returns the
@@ -306,7 +346,7 @@ namespace
                        "/Velocity=2*x; 0; 0");
       }
     const RunParameters prm = testing::parameters(sets);
-    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     double max_ratio = 0;
     while (solver.time() < prm.end_time * (1 - 1e-12))
@@ -386,6 +426,13 @@ main(int argc, char **argv)
           << ", interior ones move by more than 0.05 m: "
           << testing::yes_no(moved > 0.05) << std::endl;
 
+  {
+    const auto [W_max, moved] = solved_motion_without_deformation();
+    deallog << "solved material motion (41) without deformation: W = 0 "
+               "exactly and Psi = chi to 1e-14 m (the round-off of the RK "
+               "combinations): "
+            << testing::yes_no(W_max == 0. && moved < 1e-14) << std::endl;
+  }
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "
           << testing::yes_no(no_FJ.broke) << std::endl;

@@ -147,4 +147,50 @@ main(int argc, char **argv)
                                std::abs(length - length_tl) < 1e-2 * length_tl)
             << std::endl;
   }
+  {
+    // the remap (72)-(74) leaves a uniform plastic state unchanged: after
+    // 40 steps of the ALE bar (W != 0), every particle gets the same
+    // unimodular C_p^{-1} and eps_p, and one remap over the last dt moves
+    // no component by more than round-off
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::taylor_bar_table5(1e-3,
+                                 {"C - Discretisation/Formulation=ale",
+                                  "I - ALE motion/Motion=solved",
+                                  "I - ALE motion/F bar=axial_z"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    double dt = 0;
+    for (unsigned int k = 0; k < 40; ++k)
+      dt = solver.step();
+    const unsigned int      w     = solver.state().layout().material_velocity;
+    double                  W_max = 0;
+    HenckyPlasticity::State uniform;
+    const double            c[9] = {1.2, 0.1, 0, 0.1, 1. / 1.2, 0, 0, 0, 1};
+    const double            det  = 1.2 * (1. / 1.2) - 0.01;
+    for (unsigned int i = 0; i < 9; ++i)
+      uniform.Cp_inv[i] = c[i] / std::cbrt(det);
+    uniform.eps_p = 0.3;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        solver.plastic_state(a) = uniform;
+        const double *W         = solver.state().node(a) + w;
+        W_max =
+          std::max(W_max, std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
+      }
+    solver.plastic_gradients_at_start_of_step();
+    solver.convect_plastic_state(dt);
+    double change = 0;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        const auto &p = solver.plastic_state(a);
+        for (unsigned int i = 0; i < 9; ++i)
+          change = std::max(change, std::abs(p.Cp_inv[i] - uniform.Cp_inv[i]));
+        change = std::max(change, std::abs(p.eps_p - uniform.eps_p));
+      }
+    deallog << "ALE remap: the material moves (|W| > 1 m/s somewhere): "
+            << testing::yes_no(W_max > 1.)
+            << ", a uniform plastic state stays unchanged to 1e-14: "
+            << testing::yes_no(change < 1e-14) << std::endl;
+  }
 }

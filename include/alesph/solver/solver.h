@@ -257,6 +257,24 @@ namespace alesph
       const ExactSolution                                 &exact,
       const std::function<bool(const dealii::Point<3> &)> &region = {}) const;
 
+    /**
+     * ALE plasticity, the remap of Algorithm 1 step 12: the corrected
+     * gradients (72) of the plastic state at t^n (called at the start of a
+     * step), and the corrector (74) over @p dt with the material velocity
+     * of the current state (called after the stages). Public for the tests
+     * (a uniform plastic state stays unchanged); step() calls both.
+     */
+    void
+    plastic_gradients_at_start_of_step();
+    void
+    convect_plastic_state(const double dt);
+    /** The plastic state of owned node @p a, writable (for the tests). */
+    HenckyPlasticity::State &
+    plastic_state(const unsigned int a)
+    {
+      return fields.plastic[a];
+    }
+
     /** Evaluate the internal forces of the current state (for tests). */
     void
     evaluate_forces(std::vector<double> &forces);
@@ -349,14 +367,8 @@ namespace alesph
     bool remap_elastic_strain = false;
     /** Dissipation of the material motion's upwinding, this rank, last
      * stage (not part of the physical energy). */
-    double rhs_material_dissipation = 0;
+    double rhs_material_dissipation      = 0;
     double stage_material_dissipation[3] = {0, 0, 0};
-    /** ALE plasticity: the remap (74) of the plastic state after a step,
-     * with the gradients (72) taken at t^n. */
-    void
-    plastic_gradients_at_start_of_step();
-    void
-    convect_plastic_state(const double dt);
 
     double       t                           = 0;
     unsigned int step_number                 = 0;
