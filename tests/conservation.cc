@@ -1,22 +1,16 @@
 // Rotating column (§11.3), M1, short run, total Lagrangian and with the
 // prescribed ALE motion of Table 3: linear momentum stays at round-off (the
-// pair forces (48), (54a) are antisymmetric); in the total Lagrangian form
-// the angular momentum projection (75)-(78) on the stage forces keeps the
-// angular momentum constant to 1e-12 relative, and without any projection
-// it drifts measurably (so the projection is what holds it).
+// pair forces (48), (54a) are antisymmetric); the angular momentum
+// projection (75)-(78) on the stage forces keeps the angular momentum
+// constant to 1e-12 relative in both forms, and without it the angular
+// momentum drifts measurably (so the projection is what holds it).
 //
-// With ALE the projection is not the one of (75)-(78): Solver::
-// project_momenta resets the linear and angular momenta to their initial
-// values after every step (the stage-force projection with ALE is future
-// work). "Angular momentum constant" would then hold by construction and
-// could not fail, so it is not claimed; neither is the linear momentum of
-// that run. What can fail is that the reset corrects the drift and does
-// not change the motion otherwise: for a spinning body K = |A|^2 / (2 I),
-// so restoring A changes the final kinetic energy by about twice the
-// relative drift of A that the run without projection shows (measured 1.7
-// times it; asserted between 0.5 and 3 times). A reset that did nothing,
-// or a wrong multiplier in the 6x6 system of (78) or a wrong target, falls
-// outside.
+// With ALE the positions Phi move with v_hat = v + F W, not with v, and the
+// stage positions and the convective moments v_hat x P of the projection are
+// those derived in MomentumProjection::project_stage_forces (doc/ale.md).
+// Nothing resets the momenta after the step: the claim can fail (a wrong
+// stage position or convective term leaves a drift of the order of the
+// unprojected one, 1e-8 or more here).
 
 #include <alesph/solver/solver.h>
 
@@ -32,8 +26,6 @@ main(int argc, char **argv)
   testing::initlog();
   std::ostream quiet(nullptr);
 
-  // final kinetic energy of the ALE run with the momentum reset
-  double kinetic_with_projection = 0;
   for (const std::string formulation : {"total_lagrangian", "ale"})
     for (const bool projection : {true, false})
       {
@@ -74,18 +66,8 @@ main(int argc, char **argv)
                                     std::abs(A0));
               }
           }
-        const double kinetic = solver.compute_monitors().kinetic_energy;
-        const bool   reset   = projection && formulation == "ale";
         deallog << formulation << (projection ? ", with" : ", without")
                 << " projection";
-        if (reset)
-          {
-            kinetic_with_projection = kinetic;
-            deallog << ": momenta reset after each step (nothing claimed "
-                       "about them)"
-                    << std::endl;
-            continue;
-          }
         deallog << ": linear momentum at round-off (< 1e-14 sum |p|): "
                 << testing::yes_no(max_L < 1e-14);
         if (projection)
@@ -94,17 +76,5 @@ main(int argc, char **argv)
         else
           deallog << ", angular momentum drifts by more than 1e-8 relative: "
                   << testing::yes_no(max_dA > 1e-8) << std::endl;
-        if (!projection && formulation == "ale")
-          {
-            // K = |A|^2 / (2 I) for a spinning body: restoring A changes K
-            // by about twice the relative drift of A
-            const double dK =
-              std::abs(kinetic_with_projection - kinetic) / kinetic;
-            deallog << "ale: the end-of-step momentum reset changes the "
-                       "final kinetic energy by 0.5 to 3 times the relative "
-                       "angular momentum drift of the run without it: "
-                    << testing::yes_no(dK > 0.5 * max_dA && dK < 3. * max_dA)
-                    << std::endl;
-          }
       }
 }

@@ -119,6 +119,8 @@ namespace alesph
   {
     for (auto &v : stage_velocity)
       v.assign(3 * n, 0.);
+    for (auto &f : stage_force)
+      f.assign(3 * n, 0.);
     scratch.assign(3 * n, 0.);
   }
 
@@ -126,9 +128,11 @@ namespace alesph
   MomentumProjection::record_velocity(const unsigned int k, const State &state)
   {
     const FieldLayout &l = state.layout();
+    // the velocity the positions Phi move with: v_hat with ALE, else v
+    const unsigned int o = l.ale ? l.v_hat : l.velocity;
     for (unsigned int a = 0; a < state.n_owned(); ++a)
       for (unsigned int i = 0; i < 3; ++i)
-        stage_velocity[k][3 * a + i] = state.node(a)[l.velocity + i];
+        stage_velocity[k][3 * a + i] = state.node(a)[o + i];
   }
 
   void
@@ -141,16 +145,41 @@ namespace alesph
     const std::vector<double> &x0    = state.base("position");
     std::vector<double>       &X     = scratch;
     std::vector<double>       &force = state.force;
-    for (unsigned int i = 0; i < 3 * n; ++i)
-      X[i] = SspRk3::projection_position(stage,
-                                         dt,
-                                         x0[i],
-                                         stage_velocity[0][i],
-                                         stage_velocity[1][i],
-                                         stage_velocity[2][i]);
+    const bool ale = state.layout().ale;
+    if (ale)
+      // (75) derived for Phi moving with v_hat (doc/ale.md): with V =
+      // v_hat^n + v_hat* + 4 v_hat** and F = f^n + f* + 4 f**, A^{n+1} - A^n
+      // = dt/6 sum_a [Phi^n x F + V x P^n + dt/6 V x F], P = Omega p. The
+      // terms are grouped by the last stage whose data they need:
+      //   stage n:  (Phi^n + dt/6 v_hat^n) x f^n + v_hat^n x P^n
+      //   stage *:  (Phi^n + dt/6 (v_hat^n + v_hat*)) x f*
+      //             + v_hat* x (P^n + dt/6 f^n)
+      //   stage **: (Phi^n + dt/6 V) x f** + v_hat** x (P^n + dt/6 (f^n +
+      //             f*)),   times 4,
+      // and each group is made zero. With W = 0 (v_hat = v = P / m) the
+      // second terms become those of the total Lagrangian positions below.
+      for (unsigned int i = 0; i < 3 * n; ++i)
+        {
+          double V = stage_velocity[0][i];
+          if (stage >= 1)
+            V += stage_velocity[1][i];
+          if (stage == 2)
+            V += 4. * stage_velocity[2][i];
+          X[i] = x0[i] + dt / 6. * V;
+        }
+    else
+      for (unsigned int i = 0; i < 3 * n; ++i)
+        X[i] = SspRk3::projection_position(stage,
+                                           dt,
+                                           x0[i],
+                                           stage_velocity[0][i],
+                                           stage_velocity[1][i],
+                                           stage_velocity[2][i]);
     // required changes: the projected forces sum to zero, and so do their
-    // moments about the stage positions
-    double fm[6] = {0, 0, 0, 0, 0, 0};
+    // moments about the stage positions (plus, with ALE, the convective
+    // moments of the group)
+    double                     fm[6] = {0, 0, 0, 0, 0, 0};
+    const std::vector<double> &p0    = state.base("momentum");
     for (unsigned int a = 0; a < n; ++a)
       {
         double c[3];
@@ -159,6 +188,22 @@ namespace alesph
           {
             fm[i] -= c[i];
             fm[3 + i] -= force[3 * a + i];
+          }
+        if (ale)
+          {
+            const double w = graph.volume[a];
+            double       P[3];
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                P[i] = w * p0[3 * a + i];
+                if (stage >= 1)
+                  P[i] += dt / 6. * stage_force[0][3 * a + i];
+                if (stage == 2)
+                  P[i] += dt / 6. * stage_force[1][3 * a + i];
+              }
+            tensor::cross(&stage_velocity[stage][3 * a], P, c);
+            for (unsigned int i = 0; i < 3; ++i)
+              fm[i] -= c[i];
           }
       }
     Utilities::MPI::sum(ArrayView<const double>(fm, 6),
@@ -175,6 +220,8 @@ namespace alesph
         for (unsigned int i = 0; i < 3; ++i)
           force[3 * a + i] += w * (c[i] + mu[i]);
       }
+    if (ale && stage < 2)
+      stage_force[stage] = force;
   }
 
   void

@@ -240,7 +240,7 @@ namespace alesph
     budget.save();
     if (form.ale && form.plastic)
       plastic_gradients_at_start_of_step();
-    if (prm.projection && !form.ale)
+    if (prm.projection)
       projection.record_velocity(0, fields);
 
     // SSP-RK3 (69): U = a U^n + b (U + dt R(U)); strong boundary conditions
@@ -268,7 +268,7 @@ namespace alesph
                            0.);
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
-        if (prm.projection && !form.ale)
+        if (prm.projection)
           projection.project_stage_forces(stage, dt, pair_graph, fields);
         {
           TimerOutput::Scope scope(computing_timer, "update");
@@ -277,7 +277,7 @@ namespace alesph
           plastic_stage_dt = SspRk3::c[stage] * dt;
           dispatch_derived();
         }
-        if (prm.projection && !form.ale && stage < 2)
+        if (prm.projection && stage < 2)
           projection.record_velocity(stage + 1, fields);
       }
     t = t_start + dt;
@@ -308,16 +308,6 @@ namespace alesph
             convect_plastic_state(dt);
             rederive = true;
           }
-      }
-    if (prm.projection && form.ale)
-      {
-        TimerOutput::Scope scope(computing_timer,
-                                 "angular momentum projection");
-        projection.project_momenta(initial_linear_momentum,
-                                   initial_angular_momentum,
-                                   pair_graph,
-                                   fields);
-        rederive = true;
       }
     if (rederive)
       {

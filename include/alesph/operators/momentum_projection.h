@@ -14,9 +14,12 @@ namespace alesph
    * - Total Lagrangian: of the stage forces, about the stage positions of
    *   (75) (SspRk3::projection_position), so that a free body's linear and
    *   angular momenta after the whole step equal those before it.
-   * - ALE: of the momenta after the step, about the new positions (the
-   *   stage positions of (75) would need J_Psi of later stages;
-   *   doc/ale.md).
+   * - ALE: of the stage forces too, with the stage positions and the
+   *   convective moments v_hat x P derived for positions Phi that move
+   *   with v_hat (project_stage_forces(), doc/ale.md), so that the momenta
+   *   after the step equal those before it as in the total Lagrangian
+   *   case. project_momenta() (a correction of the momenta after the
+   *   step) is what the solver did before; it stays for comparison.
    */
   class MomentumProjection
   {
@@ -25,12 +28,14 @@ namespace alesph
     void
     reinit(const unsigned int n);
 
-    /** Keep the velocity of the state for the stage positions: @p k = 0
-     * at t^n, 1 and 2 after the first and second stages. */
+    /** Keep the velocity the positions move with (v, or v_hat with ALE)
+     * for the stage positions: @p k = 0 at t^n, 1 and 2 after the first
+     * and second stages. */
     void
     record_velocity(const unsigned int k, const State &state);
 
-    /** Project the stage forces of @p state (total Lagrangian). */
+    /** Project the stage forces of @p state (after record_velocity() of
+     * this stage). */
     void
     project_stage_forces(const unsigned int stage,
                          const double       dt,
@@ -48,6 +53,8 @@ namespace alesph
 
   private:
     std::vector<double> stage_velocity[3];
+    /** ALE: the projected forces of the first two stages. */
+    mutable std::vector<double> stage_force[2];
     /** The stage positions (no allocation in a stage). */
     mutable std::vector<double> scratch;
   };
