@@ -85,6 +85,40 @@ namespace alesph
   }
 
   bool
+  BoundaryConditions::apply_contact(const unsigned int a,
+                                    const double      *x,
+                                    double            *v) const
+  {
+    bool                changed = false;
+    const std::uint32_t mask    = graph->faces[a];
+    if (mask == 0)
+      return false;
+    const double  *chi = &graph->chi[3 * a];
+    const Point<3> X(chi[0], chi[1], chi[2]);
+    for (unsigned int f = 0; f < scene->faces.size(); ++f)
+      if ((mask & (1u << f)) &&
+          scene->faces[f].type == FaceCondition::Type::contact)
+        {
+          // the rigid plane through the node's referential position with
+          // the face's outward normal (a planar face)
+          const auto nrm = scene->lattice.normal(f, X);
+          double     gap = 0., vn = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              gap += (chi[i] - x[i]) * nrm[i];
+              vn += v[i] * nrm[i];
+            }
+          if (gap <= 1e-12 * graph->dx && vn > 0.)
+            {
+              for (unsigned int i = 0; i < 3; ++i)
+                v[i] -= vn * nrm[i];
+              changed = true;
+            }
+        }
+    return changed;
+  }
+
+  bool
   BoundaryConditions::prescribed_temperature(const unsigned int a,
                                              const double      *x,
                                              const double       time,

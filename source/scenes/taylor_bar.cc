@@ -27,6 +27,16 @@ namespace alesph
               "V_0 of the Taylor bar [m/s], > 0.",
               Patterns::Double(),
               positive());
+        s.add("Wall",
+              wall,
+              "roller",
+              "The rigid wall at z = 0: roller (bilateral, frictionless: "
+              "v_z = 0 on the wall face at all times, the paper's "
+              "\"(frictionless) roller support\") | contact (unilateral, "
+              "frictionless: the particles of the wall face may leave it, "
+              "and their v_z is removed only while they touch it and move "
+              "into it).",
+              Patterns::Selection("roller|contact"));
       }
 
       Scene
@@ -37,7 +47,9 @@ namespace alesph
         const auto   n = particles(prm.resolution);
         s.lattice      = Lattice::cylinder(R, L, n[0], n[1], true);
         s.faces.assign(5, FaceCondition());
-        s.faces[1].type    = FaceCondition::Type::roller; // the wall
+        s.faces[1].type    = wall == "contact" ? // the wall
+                            FaceCondition::Type::contact :
+                               FaceCondition::Type::roller;
         s.faces[3].type    = FaceCondition::Type::roller; // symmetry x = 0
         s.faces[4].type    = FaceCondition::Type::roller; // symmetry y = 0
         const double V0    = impact_velocity;
@@ -68,7 +80,8 @@ namespace alesph
         throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
       }
 
-      double impact_velocity;
+      double      impact_velocity;
+      std::string wall;
     };
 
     ALESPH_REGISTER_SCENE(TaylorBar,

@@ -55,6 +55,10 @@ namespace alesph
                        "false for a scene with a body force (it changes the "
                        "momenta)");
     budget.classify(the_scene, form.ale, form.thermal);
+    has_contact = false;
+    for (const auto &f : the_scene.faces)
+      if (f.type == FaceCondition::Type::contact)
+        has_contact = true;
 
     SphGraphParameters gp;
     gp.kernel              = Kernel::parse(prm.kernel);

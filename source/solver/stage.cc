@@ -307,12 +307,17 @@ namespace alesph
   {
     const unsigned int n = pair_graph.n_owned;
     const unsigned int o = fields.layout().velocity;
+    const unsigned int x = fields.layout().position;
     for (unsigned int a = 0; a < n; ++a)
       if (boundary.is_constrained(a))
-        boundary.prescribed_velocity(a,
-                                     material_point(a),
-                                     time,
-                                     fields.node(a) + o);
+        {
+          boundary.prescribed_velocity(a,
+                                       material_point(a),
+                                       time,
+                                       fields.node(a) + o);
+          if (has_contact)
+            boundary.apply_contact(a, fields.node(a) + x, fields.node(a) + o);
+        }
   }
 
   template <bool ALE, bool THERMAL, typename Model>

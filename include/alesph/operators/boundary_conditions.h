@@ -52,6 +52,12 @@ namespace alesph
     void
     make_tangential(const unsigned int a, double *W) const;
 
+    /** Unilateral contact faces of node @p a at current position @p x:
+     * the normal velocity into the plane is removed where the node is on
+     * or beyond it. Returns whether @p v changed. */
+    bool
+    apply_contact(const unsigned int a, const double *x, double *v) const;
+
     /** Nodes on a boundary face or in the Dirichlet layer. */
     bool
     is_constrained(const unsigned int a) const

@@ -21,7 +21,12 @@ namespace alesph
       free,
       clamped,
       roller,
-      velocity
+      velocity,
+      /** Frictionless unilateral contact with the rigid plane where the
+       * face starts: its nodes may leave the plane, and their normal
+       * velocity is removed only while they are on or beyond it and move
+       * into it (the bilateral roller removes it always). */
+      contact
     } type = Type::free;
     /** For Type::velocity: v(chi, t), three components. */
     std::shared_ptr<dealii::Function<3>> velocity;

@@ -363,6 +363,8 @@ namespace alesph
     double                     motion_alpha  = 1;
     double                     motion_mu_hat = 0;
     int                        motion_f_bar  = -1;
+    /** Some face is a unilateral contact. */
+    bool has_contact = false;
     /** The remap (74) convects b_e instead of C_p^{-1}. */
     bool remap_elastic_strain = false;
     /** Dissipation of the material motion's upwinding, this rank, last
