@@ -91,6 +91,40 @@ namespace alesph
     };
 
     /**
+     * fsync(2) @p fd, retried on EINTR; true on success or where the file
+     * system does not support it (EINVAL, EROFS: nothing to make durable).
+     */
+    bool
+    sync_descriptor(const int fd)
+    {
+      int r;
+      do
+        r = ::fsync(fd);
+      while (r != 0 && errno == EINTR);
+      return r == 0 || errno == EINVAL || errno == EROFS;
+    }
+
+    /** fsync the directory that holds @p filename (its entries: a rename
+     * into it); true on success or where that is not supported. */
+    bool
+    sync_directory_of(const std::string &filename)
+    {
+      std::string directory =
+        std::filesystem::path(filename).parent_path().string();
+      if (directory.empty())
+        directory = ".";
+      const int fd =
+        ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      if (fd < 0)
+        return errno == EACCES; // a directory we may write but not read
+      const bool ok    = sync_descriptor(fd);
+      const int  saved = errno;
+      ::close(fd);
+      errno = saved;
+      return ok;
+    }
+
+    /**
      * Create @p directory if needed and check that a file can be created in
      * it: the reason it cannot be used, empty if it can.
      */
@@ -148,6 +182,10 @@ namespace alesph
       else if (reason.empty() && !out.good())
         reason = "the output stream reported an error";
     }
+    // the data on the disk before the rename makes it visible: otherwise a
+    // power loss could leave the new name on an empty or partial file
+    if (reason.empty() && !sync_descriptor(fd))
+      reason = std::string("fsync failed: ") + std::strerror(errno);
     if (::close(fd) != 0 && reason.empty())
       reason = std::string("closing it failed: ") + std::strerror(errno);
     if (reason.empty())
@@ -156,6 +194,10 @@ namespace alesph
         std::filesystem::rename(temporary, filename, ec);
         if (ec)
           reason = "cannot rename '" + temporary + "' onto it: " + ec.message();
+        // and the directory entry of the rename itself
+        else if (!sync_directory_of(filename))
+          reason = std::string("fsync of its directory failed: ") +
+                   std::strerror(errno);
       }
     if (!reason.empty())
       {
@@ -164,6 +206,14 @@ namespace alesph
         throw OutputError("cannot write output file '" + filename +
                           "': " + reason);
       }
+  }
+
+  void
+  sync_directory(const std::string &directory)
+  {
+    if (!sync_directory_of(directory + "/."))
+      throw OutputError("cannot fsync the directory '" + directory +
+                        "': " + std::strerror(errno));
   }
 
   void

@@ -2,6 +2,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/io/atomic_file.h>
 #include <alesph/solver/solver.h>
 
 #include <algorithm>
@@ -32,6 +33,7 @@ namespace alesph
       for (const auto &[path, value] : prm.values)
         if (path.rfind("G - Output/", 0) != 0 &&
             path.rfind("J - Checkpoint/", 0) != 0 &&
+            path.rfind("H - Stability/", 0) != 0 &&
             path != "D - Time/End time" && path != "D - Time/Maximum steps")
           s << path << " = " << value << "\n";
       return s.str();
@@ -183,26 +185,41 @@ namespace alesph
       }
     fields.serialize(w.data, true);
 
-    bool ok = true;
-    {
-      std::ofstream out(rank_file(tmp, rank), std::ios::binary);
-      out.write(w.data.data(), w.data.size());
-      out.flush();
-      ok = static_cast<bool>(out);
-    }
-    if (Utilities::MPI::min(ok ? 1 : 0, comm) == 0)
-      throw std::runtime_error("alesph: writing the checkpoint " + tmp +
-                               " failed (disk full or not writable)");
-    MPI_Barrier(comm);
+    // each rank's file complete and on the disk (a full disk is an
+    // OutputError on every rank, exit code 5) ...
+    std::string error;
+    try
+      {
+        write_file_atomically(rank_file(tmp, rank),
+                              std::to_string(rank),
+                              [&](std::ostream &out) {
+                                out.write(w.data.data(), w.data.size());
+                              });
+      }
+    catch (const OutputError &e)
+      {
+        error = e.what();
+      }
+    throw_output_error_on_all_ranks(error, comm);
+    // ... before the directory gets its final name
     if (rank == 0)
       {
-        std::filesystem::remove_all(name);
-        std::filesystem::rename(tmp, name);
-        const auto all = list_checkpoints(prm.output_directory);
-        for (std::size_t i = 0; i + prm.checkpoint_keep < all.size(); ++i)
-          std::filesystem::remove_all(all[i]);
+        try
+          {
+            std::filesystem::remove_all(name);
+            std::filesystem::rename(tmp, name);
+            sync_directory(prm.output_directory);
+            const auto all = list_checkpoints(prm.output_directory);
+            for (std::size_t i = 0; i + prm.checkpoint_keep < all.size(); ++i)
+              std::filesystem::remove_all(all[i]);
+          }
+        catch (const std::exception &e)
+          {
+            error = std::string("cannot complete the checkpoint '") + name +
+                    "': " + e.what();
+          }
       }
-    MPI_Barrier(comm);
+    throw_output_error_on_all_ranks(error, comm);
     return name;
   }
 

@@ -37,8 +37,10 @@ namespace alesph
    * same directory uses at the same time (the MPI rank).
    *
    * A kill at any moment leaves @p filename either as it was or complete;
-   * at most the temporary is left behind. The data is not forced to the
-   * disk (no fsync): a killed process loses nothing, a machine crash may.
+   * at most the temporary is left behind. The temporary is fsync'ed before
+   * the rename and the directory after it, so that a power loss or machine
+   * crash too leaves either the old file or the complete new one, never the
+   * new name on an empty or partial file.
    *
    * @throws OutputError naming @p filename and the reason (the system's
    * message for the failing call) if creating, writing, closing or renaming
@@ -48,6 +50,15 @@ namespace alesph
   write_file_atomically(const std::string                         &filename,
                         const std::string                         &tag,
                         const std::function<void(std::ostream &)> &writer);
+
+  /**
+   * fsync(2) @p directory, so that the renames into it survive a power
+   * loss (where the file system supports it).
+   *
+   * @throws OutputError naming @p directory and the reason if it fails.
+   */
+  void
+  sync_directory(const std::string &directory);
 
   /**
    * Collective over @p comm: make sure that @p directory exists (creating it
