@@ -23,8 +23,14 @@ run() { # formulation boundary n
   [ "$bnd" = face_particles ] && consistent=true
   local d=/tmp/alesph-bench/mms_${f}_${bnd}_$n
   local start end
+  # a total Lagrangian run refuses the ALE motion of the prm file: drop it
+  local prm=prm/manufactured.prm
+  if [ "$f" = total_lagrangian ]; then
+    prm=/tmp/alesph-bench/manufactured_tl.prm
+    sed '/^subsection I - ALE motion/,/^end/d' prm/manufactured.prm > $prm
+  fi
   start=$(date +%s.%N)
-  $B/alesph prm/manufactured.prm --set "C - Discretisation/Formulation=$f" \
+  $B/alesph $prm --set "C - Discretisation/Formulation=$f" \
     --set "A - Scene/Manufactured boundary=$bnd" \
     --set "C - Discretisation/Boundary-consistent pairs=$consistent" \
     --set "E - Box/Particles per direction=$n,$n,$n" \

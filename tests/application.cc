@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 
 #include "tests.h"
@@ -32,6 +34,9 @@ namespace
     return {code, out.str(), err.str()};
   }
 
+  /** The bad-input cases run so far. */
+  unsigned int n_cases = 0;
+
   bool
   contains(const std::string &text, const std::string &what)
   {
@@ -50,26 +55,64 @@ namespace
     return false;
   }
 
+  /** Every file under @p directory with its contents (none if absent). */
+  std::map<std::string, std::string>
+  snapshot(const std::string &directory)
+  {
+    std::map<std::string, std::string> files;
+    if (fs::exists(directory))
+      for (const auto &e : fs::recursive_directory_iterator(directory))
+        if (e.is_regular_file())
+          {
+            std::ifstream      in(e.path(), std::ios::binary);
+            std::ostringstream content;
+            content << in.rdbuf();
+            files[e.path().string()] = content.str();
+          }
+    return files;
+  }
+
+  /**
+   * Run alesph with @p args (output directory bad-output, emptied first and
+   * then filled by @p prepare if given) and check that it refuses them:
+   * exit code 2; one message, "Error: Invalid input: parameter 'P' has
+   * value 'V'; allowed: A" on one line, that names each of @p must_name;
+   * and nothing written (bad-output absent, or as @p prepare left it).
+   */
   void
   bad_input(const std::string              &label,
             const std::vector<std::string> &args,
-            const std::vector<std::string> &must_name)
+            const std::vector<std::string> &must_name,
+            const std::function<void()>    &prepare = {})
   {
     fs::remove_all("bad-output");
-    std::vector<std::string> a = args;
+    if (prepare)
+      prepare();
+    const bool               existed = fs::exists("bad-output");
+    const auto               before  = snapshot("bad-output");
+    std::vector<std::string> a       = args;
     a.push_back("--set");
     a.push_back("G - Output/Directory=bad-output");
     const Outcome r     = run(a);
     bool          named = true;
     for (const auto &w : must_name)
       named = named && contains(r.err, w);
+    const std::string head = "Error: Invalid input: parameter '";
+    const bool        one_message =
+      r.err.rfind(head, 0) == 0 && !r.err.empty() &&
+      r.err.find('\n') == r.err.size() - 1 &&
+      r.err.find("' has value '", head.size()) != std::string::npos &&
+      r.err.find("'; allowed: ", head.size()) != std::string::npos;
+    const bool untouched =
+      existed ? (snapshot("bad-output") == before) : !fs::exists("bad-output");
     deallog << label << ": exit code 2: " << testing::yes_no(r.code == 2)
-            << ", message names " << must_name.size()
+            << ", one message (parameter, value, allowed): "
+            << testing::yes_no(one_message) << ", names " << must_name.size()
             << " expected items: " << testing::yes_no(named)
-            << ", nothing written: "
-            << testing::yes_no(!fs::exists("bad-output")) << std::endl;
-    if (!named)
+            << ", nothing written: " << testing::yes_no(untouched) << std::endl;
+    if (!named || !one_message)
       deallog << "  message was: " << r.err << std::endl;
+    ++n_cases;
   }
 } // namespace
 
@@ -163,6 +206,188 @@ main(int argc, char **argv)
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
 
+  // unknown subsections, wrong types
+  {
+    std::ofstream f("unknown-section.prm");
+    f << "subsection Z - Nothing\n  set Density = 3\nend\n";
+  }
+  bad_input("unknown subsection in a file",
+            {"unknown-section.prm"},
+            {"unknown-section.prm", "Z - Nothing"});
+  bad_input("unknown subsection in --set",
+            {"--set", "Z - Nothing/Density=3"},
+            {"Z - Nothing/Density", "there is no subsection Z - Nothing"});
+  bad_input("a word for a Boolean",
+            {"--set", "G - Output/Write VTU=maybe"},
+            {"G - Output/Write VTU", "maybe", "true | false"});
+  bad_input("a word for an integer",
+            {"--set", "D - Time/Maximum steps=many"},
+            {"D - Time/Maximum steps", "many", "Integer"});
+  bad_input("unknown kernel",
+            {"--set", "C - Discretisation/Kernel=gaussian"},
+            {"C - Discretisation/Kernel", "gaussian", "wendland_c2"});
+
+  // physical values out of range
+  bad_input("zero yield stress",
+            {"--set", "B - Material/Yield stress=0"},
+            {"B - Material/Yield stress", "'0'", "> 0"});
+  bad_input("negative hardening modulus",
+            {"--set", "B - Material/Hardening modulus=-1e8"},
+            {"B - Material/Hardening modulus", "-1e8", ">= 0"});
+  bad_input("negative reference temperature",
+            {"--set", "B - Material/Reference temperature=-10"},
+            {"B - Material/Reference temperature", "-10", "> 0"});
+  bad_input("zero transition temperature",
+            {"--set", "B - Material/Transition temperature=0"},
+            {"B - Material/Transition temperature", "'0'", "> 0"});
+  bad_input("zero specific heat",
+            {"--set", "B - Material/Specific heat=0"},
+            {"B - Material/Specific heat", "'0'", "> 0"});
+  bad_input(
+    "negative face temperature",
+    {"--set", "A - Scene/Scene=box", "--set", "E - Box/Face x-/Temperature=-1"},
+    {"E - Box/Face x-/Temperature", "-1", "> 0"});
+  bad_input("zero impact velocity",
+            {"--set",
+             "A - Scene/Scene=taylor_bar",
+             "--set",
+             "A - Scene/Impact velocity=0"},
+            {"A - Scene/Impact velocity", "'0'", "> 0"});
+  bad_input("CFL 2",
+            {"--set", "D - Time/CFL=2"},
+            {"D - Time/CFL", "'2'", "(0, 1.5]"});
+  bad_input("negative stabilisation factor",
+            {"--set", "C - Discretisation/Stabilisation factor=-1"},
+            {"C - Discretisation/Stabilisation factor", "-1", ">= 0"});
+  bad_input("zero end time",
+            {"--set", "D - Time/End time=0"},
+            {"D - Time/End time", "'0'", "> 0"});
+  bad_input("negative output interval",
+            {"--set", "G - Output/Output interval=-0.01"},
+            {"G - Output/Output interval", "-0.01", "> 0"});
+  bad_input("negative progress interval",
+            {"--set", "G - Output/Progress interval=-1"},
+            {"G - Output/Progress interval", "-1", ">= 0"});
+  bad_input("negative checkpoint interval",
+            {"--set", "J - Checkpoint/Interval=-1e-3"},
+            {"J - Checkpoint/Interval", "-1e-3", ">= 0"});
+  bad_input("keep no checkpoint",
+            {"--set", "J - Checkpoint/Keep=0"},
+            {"J - Checkpoint/Keep", "'0'", "Integer range 1"});
+  bad_input("zero energy growth tolerance",
+            {"--set", "H - Stability/Energy growth tolerance=0"},
+            {"H - Stability/Energy growth tolerance", "'0'", "> 0"});
+  bad_input("time step collapse fraction 1",
+            {"--set", "H - Stability/Time step collapse fraction=1"},
+            {"H - Stability/Time step collapse fraction", "'1'", "(0, 1)"});
+  bad_input("clumping fraction 1",
+            {"--set", "H - Stability/Clumping fraction=1"},
+            {"H - Stability/Clumping fraction", "'1'", "[0, 1)"});
+  bad_input("zero ALE period",
+            {"--set",
+             "C - Discretisation/Formulation=ale",
+             "--set",
+             "I - ALE motion/Period=0"},
+            {"I - ALE motion/Period", "'0'", "> 0"});
+  bad_input("upper corner below the lower",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Upper corner=-1, 6, 0.5"},
+            {"E - Box/Upper corner", "-1", "lower corner"});
+
+  // inconsistent combinations
+  bad_input("a prescribed temperature with an isothermal model",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Face x-/Thermal condition=temperature"},
+            {"E - Box/Face x-/Thermal condition",
+             "'temperature'",
+             "isothermal",
+             "mie_gruneisen"});
+  bad_input("ALE motion parameters in a total Lagrangian run",
+            {"--set", "I - ALE motion/Amplitude=0.01"},
+            {"I - ALE motion/Amplitude", "'0.01'", "total_lagrangian"});
+  bad_input("a probe outside the body",
+            {"--set", "A - Scene/Probes=far: 5, 3, 0"},
+            {"A - Scene/Probes", "far: 5, 3, 0", "points in the body"});
+  bad_input("a malformed probe",
+            {"--set", "A - Scene/Probes=tip 0, 6, 0"},
+            {"A - Scene/Probes", "tip 0, 6, 0", "NAME: x, y, z"});
+  bad_input("a face the geometry lacks",
+            {"--set",
+             "A - Scene/Scene=cylinder",
+             "--set",
+             "F - Cylinder/Quarter=false",
+             "--set",
+             "F - Cylinder/Face symmetry x/Condition=roller"},
+            {"F - Cylinder/Face symmetry x/Condition",
+             "'roller'",
+             "Quarter = false"});
+
+  // expressions
+  bad_input("a malformed expression",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Initial velocity=sin(x; 0; 0"},
+            {"E - Box/Initial velocity", "sin(x; 0; 0", "muParser"});
+  bad_input("an expression that is infinite",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Initial velocity=1/0; 0; 0"},
+            {"E - Box/Initial velocity", "1/0; 0; 0", "finite", "inf"});
+  bad_input("a face velocity that is not a number",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Face y+/Condition=velocity",
+             "--set",
+             "E - Box/Face y+/Velocity=0; sqrt(-1); 0"},
+            {"E - Box/Face y+/Velocity", "sqrt(-1)", "finite"});
+
+  // files and command line
+  fs::create_directories("a-directory.prm");
+  bad_input("an unreadable parameter file (a directory)",
+            {"a-directory.prm"},
+            {"FILE.prm", "a-directory.prm", "regular file"});
+  bad_input("two parameter files",
+            {"unknown.prm", "illtyped.prm"},
+            {"command line", "unknown.prm illtyped.prm"});
+
+  // checkpoints that do not match: another density, none at all, and a
+  // directory that is not one
+  const auto checkpointed = [] {
+    run({"--set",
+         "D - Time/Maximum steps=6",
+         "--set",
+         "J - Checkpoint/Interval=0.002",
+         "--set",
+         "G - Output/Write VTU=false",
+         "--set",
+         "G - Output/Directory=bad-output"});
+  };
+  bad_input("a checkpoint of other physics",
+            {"--set",
+             "B - Material/Density=1200",
+             "--set",
+             "G - Output/Write VTU=false",
+             "--resume"},
+            {"--resume",
+             "B - Material/Density = 1100",
+             "B - Material/Density = 1200"},
+            checkpointed);
+  bad_input("resume without a checkpoint",
+            {"--resume"},
+            {"--resume", "bad-output", "checkpoint_"});
+  fs::create_directories("not-a-checkpoint");
+  bad_input("resume from a directory that is not a checkpoint",
+            {"--resume", "not-a-checkpoint"},
+            {"--resume", "not-a-checkpoint", "cannot be read"});
+  deallog << "distinct bad-input cases: " << n_cases << std::endl;
+
   // instability, two ways: the reduced ALE system without F_Psi and J_Psi
   // gains energy (the energy check stops it), and a column twisted at
   // 600 rad/s without upwinding inverts particles (with the energy check
@@ -221,6 +446,80 @@ main(int argc, char **argv)
               << std::endl;
     }
 
+  // particle clumping: a box squeezed between a clamped face y- and a face
+  // y+ pushed in at 10 m/s; stopped at the first step where a pair of
+  // neighbours is closer than 0.95 of its referential distance
+  {
+    fs::remove_all("clumped");
+    const Outcome r = run({"--set",
+                           "A - Scene/Scene=box",
+                           "--set",
+                           "E - Box/Face y-/Condition=clamped",
+                           "--set",
+                           "E - Box/Face y+/Condition=velocity",
+                           "--set",
+                           "E - Box/Face y+/Velocity=0; -10; 0",
+                           "--set",
+                           "H - Stability/Clumping fraction=0.95",
+                           "--set",
+                           "G - Output/Directory=clumped"});
+    // "..., 0.9xx of their referential distance ..."
+    const std::string key = " of their referential distance";
+    const auto        end = r.err.find(key);
+    const auto        begin =
+      end == std::string::npos ? end : r.err.rfind(' ', end - 1);
+    const double  ratio = begin == std::string::npos ?
+                            0. :
+                            std::stod(r.err.substr(begin + 1, end - begin - 1));
+    std::ifstream pvd("clumped/solution.pvd");
+    std::string   line;
+    unsigned int  datasets = 0;
+    while (std::getline(pvd, line))
+      datasets += contains(line, "DataSet");
+    deallog << "clumping: exit code 3: " << testing::yes_no(r.code == 3)
+            << ", message says when: "
+            << testing::yes_no(contains(r.err, "Instability at t = ") &&
+                               contains(r.err, ", step "))
+            << ", what: "
+            << testing::yes_no(contains(r.err, "particle clumping") &&
+                               contains(r.err, "Clumping fraction = 0.95"))
+            << ", which particles and where: "
+            << testing::yes_no(contains(r.err, "particle ") &&
+                               contains(r.err, "(referential [") &&
+                               contains(r.err, ", current [") &&
+                               contains(r.err, "and its neighbour particle"))
+            << ", the ratio just below 0.95: "
+            << testing::yes_no(ratio < 0.95 && ratio > 0.9)
+            << ", the state written: "
+            << testing::yes_no(datasets >= 2 &&
+                               contains(r.err, "was written to clumped"))
+            << std::endl;
+    if (r.code != 3)
+      deallog << "  message was: " << r.err << std::endl;
+  }
+
+  // the time step collapse fraction: the twisting column's step (70)
+  // shrinks as F stretches, below 0.999 of the first within 0.1 s
+  {
+    fs::remove_all("collapsed");
+    const Outcome r = run({"--set",
+                           "H - Stability/Time step collapse fraction=0.999",
+                           "--set",
+                           "G - Output/Directory=collapsed"});
+    deallog << "time step collapse fraction 0.999: exit code 3: "
+            << testing::yes_no(r.code == 3) << ", message says when, what "
+            << "and where: "
+            << testing::yes_no(
+                 contains(r.err, "Instability at t = ") &&
+                 contains(r.err, "the time step (70) fell to") &&
+                 contains(r.err, "Time step collapse fraction = 0.999") &&
+                 contains(r.err, "particle ") &&
+                 contains(r.err, "sigma_min(F)"))
+            << std::endl;
+    if (r.code != 3)
+      deallog << "  message was: " << r.err << std::endl;
+  }
+
   // --help and --print-parameters
   {
     const Outcome h = run({"--help"});
@@ -261,6 +560,11 @@ main(int argc, char **argv)
             << ", reaches t = 0.1 s: "
             << testing::yes_no(std::abs(t_last - 0.1) < 1e-12)
             << ", one monitor row per step: " << testing::yes_no(rows > 100)
+            << ", reports its smallest neighbour distance ratio: "
+            << testing::yes_no(
+                 contains(r.out,
+                          "smallest neighbour distance |x_b - x_a| / "
+                          "|chi_b - chi_a| = 0."))
             << std::endl;
     deallog << "default run: monitors.csv header: " << header << std::endl;
     deallog << "default run: writes parameters.prm, a .pvd series and VTU: "

@@ -37,16 +37,19 @@ main(int argc, char **argv)
   for (const std::string formulation : {"total_lagrangian", "ale"})
     for (const bool projection : {true, false})
       {
-        const RunParameters prm = testing::parameters(
-          {"A - Scene/Scene=rotating_column",
-           "A - Scene/Resolution=M1",
-           "D - Time/End time=0.01",
-           std::string("D - Time/Angular momentum projection=") +
-             (projection ? "true" : "false"),
-           "C - Discretisation/Formulation=" + formulation,
-           "I - ALE motion/Period=0.5", // Table 3
-           "G - Output/Write VTU=false"});
-        Solver solver(prm, MPI_COMM_WORLD, quiet);
+        std::vector<std::string> sets = {
+          "A - Scene/Scene=rotating_column",
+          "A - Scene/Resolution=M1",
+          "D - Time/End time=0.01",
+          std::string("D - Time/Angular momentum projection=") +
+            (projection ? "true" : "false"),
+          "C - Discretisation/Formulation=" + formulation,
+          "G - Output/Write VTU=false"};
+        // (a total Lagrangian run refuses ALE motion parameters)
+        if (formulation == "ale")
+          sets.push_back("I - ALE motion/Period=0.5"); // Table 3
+        const RunParameters prm = testing::parameters(sets);
+        Solver              solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
         const Monitors m0 = solver.compute_monitors();
         // momentum scale: sum_a Omega_a |p_a|

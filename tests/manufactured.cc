@@ -24,23 +24,28 @@ namespace
          const std::string &formulation,
          const bool         dummies)
   {
-    std::ostream        quiet(nullptr);
-    const std::string   nn  = std::to_string(n);
-    const RunParameters prm = testing::parameters(
-      {"A - Scene/Scene=manufactured",
-       "B - Material/Model=mie_gruneisen",
-       "B - Material/Poisson's ratio=0.3",
-       "C - Discretisation/Formulation=" + formulation,
-       "I - ALE motion/Amplitude=1e-4",
-       "I - ALE motion/Period=1e-3",
-       "E - Box/Particles per direction=" + nn + ", " + nn + ", " + nn,
-       std::string("A - Scene/Manufactured boundary=") +
-         (dummies ? "dummy_particles" : "face_particles"),
-       std::string("C - Discretisation/Boundary-consistent pairs=") +
-         (dummies ? "false" : "true"),
-       "D - Time/End time=1e-3",
-       "G - Output/Write VTU=false"});
-    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    std::ostream             quiet(nullptr);
+    const std::string        nn   = std::to_string(n);
+    std::vector<std::string> sets = {
+      "A - Scene/Scene=manufactured",
+      "B - Material/Model=mie_gruneisen",
+      "B - Material/Poisson's ratio=0.3",
+      "C - Discretisation/Formulation=" + formulation,
+      "E - Box/Particles per direction=" + nn + ", " + nn + ", " + nn,
+      std::string("A - Scene/Manufactured boundary=") +
+        (dummies ? "dummy_particles" : "face_particles"),
+      std::string("C - Discretisation/Boundary-consistent pairs=") +
+        (dummies ? "false" : "true"),
+      "D - Time/End time=1e-3",
+      "G - Output/Write VTU=false"};
+    // Table 2's motion (a total Lagrangian run refuses ALE motion
+    // parameters)
+    if (formulation != "total_lagrangian")
+      sets.insert(sets.end(),
+                  {"I - ALE motion/Amplitude=1e-4",
+                   "I - ALE motion/Period=1e-3"});
+    const RunParameters prm = testing::parameters(sets);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     while (solver.time() < prm.end_time * (1 - 1e-12))
       solver.step();

@@ -27,6 +27,8 @@ namespace alesph
     std::string
     describe(const Patterns::PatternBase &pattern)
     {
+      if (dynamic_cast<const Patterns::Bool *>(&pattern) != nullptr)
+        return "true | false";
       const std::string machine =
         pattern.description(Patterns::PatternBase::OutputStyle::Machine);
       // "[Selection a|b|c ]", the format Patterns::Selection::create reads
@@ -277,6 +279,26 @@ namespace alesph
     for (const auto &e : entries)
       v[e.first] = prm.get(e.second.sub_path, e.second.name);
     return v;
+  }
+
+  std::vector<std::string>
+  ParameterDeclarations::changed() const
+  {
+    std::vector<std::string> paths;
+    for (const auto &path : order)
+      {
+        const Entry &e = entries.at(path);
+        if (prm.get(e.sub_path, e.name) != e.default_value)
+          paths.push_back(path);
+      }
+    return paths;
+  }
+
+  std::string
+  ParameterDeclarations::default_value(const std::string &path) const
+  {
+    const auto entry = entries.find(path);
+    return entry == entries.end() ? std::string() : entry->second.default_value;
   }
 
   std::string

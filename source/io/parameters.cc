@@ -44,6 +44,17 @@ namespace alesph
             Patterns::List(Patterns::Double(), 3, 3),
             Range(),
             "three comma-separated numbers");
+      s.add("Probes",
+            probe_points,
+            "",
+            "Probes in addition to the scene's own, followed in monitors.csv "
+            "(columns probe_NAME_ux, _uy, _uz, _twist): \"NAME: x, y, z\" "
+            "items separated by ';', each a referential point [m] in the body "
+            "(the particle nearest to it is followed; a point farther than "
+            "one particle spacing from every particle is refused). The twist "
+            "is measured about the axis of the scene's first probe (the z "
+            "axis through the origin if it has none). Empty: none.",
+            Patterns::Anything());
     }
     {
       ParameterDeclarations::Section s(declarations, "B - Material");
@@ -150,15 +161,17 @@ namespace alesph
       s.add("Transition temperature",
             transition_temperature,
             "293.15",
-            "theta_transition of (25) [K]: no thermal softening at "
+            "theta_transition of (25) [K], > 0: no thermal softening at "
             "or below it.",
-            Patterns::Double());
+            Patterns::Double(),
+            positive());
       s.add("Melting temperature",
             melting_temperature,
             "1356",
             "theta_melting of (25) [K], > the transition "
             "temperature.",
-            Patterns::Double());
+            Patterns::Double(),
+            positive());
     }
     {
       ParameterDeclarations::Section s(declarations, "C - Discretisation");
@@ -279,8 +292,9 @@ namespace alesph
         progress_interval,
         "2",
         "Wall-clock seconds between progress lines [s] (a line is also printed "
-        "at every tenth of the end time); 0 = every step.",
-        Patterns::Double());
+        "at every tenth of the end time), >= 0; 0 = every step.",
+        Patterns::Double(),
+        non_negative());
     }
     {
       ParameterDeclarations::Section s(declarations, "H - Stability");
@@ -293,6 +307,25 @@ namespace alesph
             "E(0) and the work put in [-], > 0.",
             Patterns::Double(),
             positive());
+      s.add("Time step collapse fraction",
+            dt_collapse_fraction,
+            "1e-9",
+            "Stop when the time step (70) falls below this fraction of the "
+            "first step [-], in (0, 1).",
+            Patterns::Double(),
+            Range{[](const double x) { return x > 0. && x < 1.; },
+                  "a number in the open interval (0, 1)"});
+      s.add("Clumping fraction",
+            clumping_fraction,
+            "0",
+            "Stop when some pair of neighbours comes closer than this "
+            "fraction of its referential distance, |x_b - x_a| < f "
+            "|chi_b - chi_a| (particle clumping) [-], in [0, 1); 0 = off. "
+            "Checked at every step; the run's smallest ratio is printed at "
+            "its end.",
+            Patterns::Double(),
+            Range{[](const double x) { return x >= 0. && x < 1.; },
+                  "a number in [0, 1)"});
     }
     {
       ParameterDeclarations::Section s(declarations, "J - Checkpoint");
@@ -342,6 +375,7 @@ namespace alesph
                        "plastic variables is not built yet)");
     if (output_directory.empty())
       throw InputError("G - Output/Directory", "", "a non-empty path");
+    parse_probe_points(probe_points); // InputError if malformed
   }
 
   namespace
@@ -426,12 +460,60 @@ namespace alesph
 
     declarations.check();
     parameters.check();
+    // the prescribed ALE motion means nothing to a total Lagrangian run: a
+    // value given for it is a mistake (the formulation, or the motion)
+    if (!parameters.is_ale())
+      for (const auto &path : declarations.changed())
+        if (path.rfind("I - ALE motion/", 0) == 0)
+          throw InputError(path,
+                           declarations.values().at(path),
+                           "its default (" + declarations.default_value(path) +
+                             ") with C - Discretisation/Formulation = "
+                             "total_lagrangian: the ALE motion is used by the "
+                             "ale formulations only");
     for (const auto &m : components.scene_models)
       m.second->check();
     components.give_to(parameters);
     parameters.used_parameters = print(prm);
     parameters.values          = declarations.values();
     return parameters;
+  }
+
+  std::vector<std::pair<std::string, Point<3>>>
+  parse_probe_points(const std::string &text)
+  {
+    std::vector<std::pair<std::string, Point<3>>> probes;
+    const std::string allowed = "\"NAME: x, y, z\" items separated by ';' "
+                                "(NAME of letters, digits and '_', each "
+                                "once; x, y, z numbers [m]), or nothing";
+    for (const std::string &item_text : Utilities::split_string_list(text, ';'))
+      {
+        const std::string item  = Utilities::trim(item_text);
+        const auto        colon = item.find(':');
+        if (colon == std::string::npos)
+          throw InputError("A - Scene/Probes", text, allowed);
+        const std::string name = Utilities::trim(item.substr(0, colon));
+        bool              good = !name.empty();
+        for (const char c : name)
+          good =
+            good && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+        const std::vector<std::string> xyz =
+          Utilities::split_string_list(item.substr(colon + 1), ',');
+        good = good && xyz.size() == 3;
+        Point<3> p;
+        for (unsigned int i = 0; good && i < 3; ++i)
+          {
+            good = Patterns::Double().match(xyz[i]);
+            if (good)
+              p[i] = Utilities::string_to_double(xyz[i]);
+          }
+        for (const auto &other : probes)
+          good = good && other.first != name;
+        if (!good)
+          throw InputError("A - Scene/Probes", text, allowed);
+        probes.emplace_back(name, p);
+      }
+    return probes;
   }
 
   std::string

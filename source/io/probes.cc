@@ -21,6 +21,7 @@ namespace alesph
     local.assign(probes->size(), -1);
     twist.assign(probes->size(), 0.);
     last_direction.assign(3 * probes->size(), 0.);
+    nearest.assign(probes->size(), 0.);
     for (unsigned int q = 0; q < probes->size(); ++q)
       {
         const auto &pt   = (*probes)[q].point;
@@ -36,7 +37,8 @@ namespace alesph
                 arg  = a;
               }
           }
-        const double       gbest = Utilities::MPI::min(best, graph.comm);
+        const double gbest = Utilities::MPI::min(best, graph.comm);
+        nearest[q]         = gbest;
         const unsigned int owner =
           Utilities::MPI::min(best == gbest ? rank : 1u << 30, graph.comm);
         if (owner == rank)

@@ -117,7 +117,8 @@ namespace alesph
       {
         auto w = scene_tools::parse_vector_function("I - ALE motion/Velocity",
                                                     velocity,
-                                                    true);
+                                                    true,
+                                                    s.lattice.position);
         s.ale_velocity = [w](const Point<3> &chi, const double t) {
           w->set_time(t);
           return Tensor<1, 3>(

@@ -62,15 +62,16 @@ namespace alesph
       }
 
       Scene
-      create(const RunParameters &) const override
+      create(const RunParameters &prm) const override
       {
         Scene s;
         s.lattice = Lattice::box(lower, upper, particles.data());
-        s.faces =
-          scene_tools::make_faces("E - Box", box_faces, faces.data(), 6);
+        s.faces   = scene_tools::make_faces(
+          "E - Box", box_faces, faces.data(), 6, s.lattice, prm);
         s.initial_velocity =
           scene_tools::initial_velocity("E - Box/Initial velocity",
-                                        initial_velocity);
+                                        initial_velocity,
+                                        s.lattice.position);
         Point<3> c = 0.5 * (lower + upper);
         s.probes.push_back(scene_tools::probe("corner", upper, c, 2));
         return s;

@@ -1,3 +1,4 @@
+#include <alesph/base/exceptions.h>
 #include <alesph/scenes/scene_tools.h>
 
 namespace alesph
@@ -57,18 +58,38 @@ namespace alesph
         scene_tools::declare_faces(s, cylinder_faces, faces.data());
       }
 
+      void
+      check() const override
+      {
+        // a full cylinder has no symmetry planes
+        if (!quarter)
+          for (unsigned int f = 3; f < 5; ++f)
+            if (faces[f].type != "free" || faces[f].thermal != "insulated")
+              throw InputError(
+                "F - Cylinder/Face " + cylinder_faces[f] +
+                  (faces[f].type != "free" ? "/Condition" :
+                                             "/Thermal condition"),
+                faces[f].type != "free" ? faces[f].type : faces[f].thermal,
+                "its default (free, insulated) with F - Cylinder/Quarter = "
+                "false: a full cylinder has no face " +
+                  cylinder_faces[f] + " (only lateral, bottom and top)");
+      }
+
       Scene
-      create(const RunParameters &) const override
+      create(const RunParameters &prm) const override
       {
         Scene s;
         s.lattice = Lattice::cylinder(radius, height, radial, axial, quarter);
         s.faces   = scene_tools::make_faces("F - Cylinder",
                                           cylinder_faces,
                                           faces.data(),
-                                          quarter ? 5 : 3);
+                                          quarter ? 5 : 3,
+                                          s.lattice,
+                                          prm);
         s.initial_velocity =
           scene_tools::initial_velocity("F - Cylinder/Initial velocity",
-                                        initial_velocity);
+                                        initial_velocity,
+                                        s.lattice.position);
         s.probes.push_back(scene_tools::probe(
           "top", Point<3>(0, 0, height), Point<3>(0, 0, 0), 2));
         s.probes.push_back(scene_tools::probe(

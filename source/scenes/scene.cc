@@ -3,6 +3,7 @@
 #include <alesph/scenes/scene.h>
 
 #include <map>
+#include <sstream>
 
 namespace alesph
 {
@@ -116,6 +117,33 @@ namespace alesph
           for (unsigned int i = 0; i < 3; ++i)
             f[i] = rho * g[i];
         };
+      }
+
+    // the user's probes, twisting about the axis of the scene's first
+    for (const auto &[name, point] : parse_probe_points(prm.probe_points))
+      {
+        for (const auto &own : s.probes)
+          if (own.name == name)
+            throw InputError("A - Scene/Probes",
+                             prm.probe_points,
+                             "names other than those of the scene's own "
+                             "probes (" +
+                               name + " is one)");
+        Probe pr;
+        pr.name  = name;
+        pr.point = point;
+        if (!s.probes.empty())
+          {
+            pr.axis_point     = s.probes.front().axis_point;
+            pr.axis_direction = s.probes.front().axis_direction;
+          }
+        else
+          pr.axis_direction[2] = 1.;
+        std::ostringstream item;
+        item << name << ": " << point[0] << ", " << point[1] << ", "
+             << point[2];
+        pr.given_as = item.str();
+        s.probes.push_back(pr);
       }
 
     // the prescribed ALE motion (used by the ale formulations only)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 
 namespace alesph::scene_tools
 {
@@ -39,10 +40,14 @@ namespace alesph::scene_tools
   }
 
   std::shared_ptr<FunctionParser<3>>
-  parse_vector_function(const std::string &parameter,
-                        const std::string &expressions,
-                        const bool         time_dependent)
+  parse_vector_function(const std::string           &parameter,
+                        const std::string           &expressions,
+                        const bool                   time_dependent,
+                        const std::vector<Point<3>> &samples)
   {
+    const std::string allowed = "three muParser expressions in x, y, z" +
+                                std::string(time_dependent ? ", t" : "") +
+                                " separated by ';'";
     auto f = std::make_shared<FunctionParser<3>>(3);
     try
       {
@@ -53,19 +58,41 @@ namespace alesph::scene_tools
       }
     catch (...)
       {
-        throw InputError(parameter,
-                         expressions,
-                         "three muParser expressions in x, y, z" +
-                           std::string(time_dependent ? ", t" : "") +
-                           " separated by ';'");
+        throw InputError(parameter, expressions, allowed);
       }
+    // finite at t = 0 on the body: 1/0, sqrt(-1), log(0) ... refused here
+    // rather than as a NaN in the first step
+    f->set_time(0.);
+    for (const auto &X : samples)
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          double value;
+          try
+            {
+              value = f->value(X, c);
+            }
+          catch (...)
+            {
+              throw InputError(parameter, expressions, allowed);
+            }
+          if (!std::isfinite(value))
+            {
+              std::ostringstream where;
+              where << allowed << ", finite on the body at t = 0 (component "
+                    << c + 1 << " is " << value << " at x, y, z = " << X[0]
+                    << ", " << X[1] << ", " << X[2] << ")";
+              throw InputError(parameter, expressions, where.str());
+            }
+        }
     return f;
   }
 
   std::function<Tensor<1, 3>(const Point<3> &)>
-  initial_velocity(const std::string &parameter, const std::string &expressions)
+  initial_velocity(const std::string           &parameter,
+                   const std::string           &expressions,
+                   const std::vector<Point<3>> &samples)
   {
-    auto v0 = parse_vector_function(parameter, expressions, false);
+    auto v0 = parse_vector_function(parameter, expressions, false, samples);
     return [v0](const Point<3> &X) {
       return Tensor<1, 3>({v0->value(X, 0), v0->value(X, 1), v0->value(X, 2)});
     };
@@ -113,12 +140,29 @@ namespace alesph::scene_tools
   make_faces(const std::string              &section,
              const std::vector<std::string> &names,
              const FaceConditionParameters  *params,
-             const unsigned int              n)
+             const unsigned int              n,
+             const Lattice                  &lattice,
+             const RunParameters            &prm)
   {
     std::vector<FaceCondition> faces(n);
     for (unsigned int f = 0; f < n; ++f)
       {
-        const auto &p = params[f];
+        const auto       &p    = params[f];
+        const std::string face = section + "/Face " + names[f];
+        if (p.thermal == "temperature" && !prm.is_thermal())
+          throw InputError(face + "/Thermal condition",
+                           p.thermal,
+                           "insulated with the isothermal B - Material/Model "
+                           "= " +
+                             prm.material +
+                             " (a prescribed temperature needs the thermal "
+                             "model mie_gruneisen)");
+        // the face's particles, where a prescribed velocity must be finite
+        std::vector<Point<3>> on_face;
+        if (p.type == "velocity")
+          for (unsigned int a = 0; a < lattice.size(); ++a)
+            if (lattice.faces[a] & (1u << f))
+              on_face.push_back(lattice.position[a]);
         if (p.type == "free")
           faces[f].type = FaceCondition::Type::free;
         else if (p.type == "clamped")
@@ -127,11 +171,11 @@ namespace alesph::scene_tools
           faces[f].type = FaceCondition::Type::roller;
         else
           {
-            faces[f].type = FaceCondition::Type::velocity;
-            faces[f].velocity =
-              parse_vector_function(section + "/Face " + names[f] + "/Velocity",
-                                    p.velocity,
-                                    true);
+            faces[f].type     = FaceCondition::Type::velocity;
+            faces[f].velocity = parse_vector_function(face + "/Velocity",
+                                                      p.velocity,
+                                                      true,
+                                                      on_face);
           }
         faces[f].prescribed_temperature = p.thermal == "temperature";
         faces[f].temperature            = p.temperature;

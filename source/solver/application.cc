@@ -7,6 +7,8 @@
 #include <alesph/solver/application.h>
 #include <alesph/solver/solver.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -61,6 +63,8 @@ namespace alesph
     bool                     resume = false;
     std::string              checkpoint;
     bool                     print_parameters = false;
+    /** The first argument that is not understood (an InputError below). */
+    std::string command_line_error;
     for (unsigned int i = 0; i < args.size(); ++i)
       {
         const std::string &a = args[i];
@@ -85,34 +89,23 @@ namespace alesph
         else if (a == "--set")
           {
             if (i + 1 >= args.size())
-              {
-                if (root)
-                  err << "Error: --set needs an argument "
-                         "\"Subsection/Name=value\".\n";
-                return 2;
-              }
-            sets.push_back(args[++i]);
+              command_line_error = "--set without \"Subsection/Name=value\"";
+            else
+              sets.push_back(args[++i]);
           }
         else if (a.rfind("--set=", 0) == 0)
           sets.push_back(a.substr(6));
         else if (!a.empty() && a[0] == '-')
-          {
-            if (root)
-              err << "Error: unknown option '" << a << "'.\n" << usage;
-            return 2;
-          }
+          command_line_error = a;
         else if (file.empty())
           file = a;
         else
-          {
-            if (root)
-              err << "Error: more than one parameter file given ('" << file
-                  << "', '" << a << "').\n";
-            return 2;
-          }
+          command_line_error = file + " " + a;
+        if (!command_line_error.empty())
+          break;
       }
 
-    if (print_parameters)
+    if (print_parameters && command_line_error.empty())
       {
         if (root)
           out << "# alesph parameters: each entry with its documentation "
@@ -126,14 +119,35 @@ namespace alesph
     RunParameters parameters;
     try
       {
+        if (!command_line_error.empty())
+          throw InputError("command line",
+                           command_line_error,
+                           "FILE.prm (at most one), --set "
+                           "\"Subsection/Name=value\", --resume "
+                           "[CHECKPOINT], --print-parameters, --help");
         std::string text;
         if (!file.empty())
           {
-            std::ifstream in(file);
-            if (!std::filesystem::exists(file) || !in)
+            std::error_code ec;
+            if (!std::filesystem::exists(file, ec))
               throw InputError("FILE.prm", file, "an existing parameter file");
+            // a directory opens as a stream on Linux and reads as nothing:
+            // it must not run the defaults
+            if (!std::filesystem::is_regular_file(file, ec))
+              throw InputError("FILE.prm",
+                               file,
+                               "a readable regular file (this is not a "
+                               "regular file)");
+            std::ifstream      in(file);
             std::ostringstream content;
-            content << in.rdbuf();
+            if (in)
+              content << in.rdbuf();
+            if (!in || in.bad())
+              throw InputError(
+                "FILE.prm",
+                file,
+                "a readable parameter file (it cannot be read: " +
+                  std::string(std::strerror(errno)) + ")");
             text = content.str();
           }
         parameters =

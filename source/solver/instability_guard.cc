@@ -3,6 +3,7 @@
 #include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -50,7 +51,7 @@ namespace alesph
         dt_first = dt;
         return;
       }
-    if (dt >= 1e-9 * dt_first)
+    if (dt >= prm.dt_collapse_fraction * dt_first)
       return;
     // the step (70) collapsed: some particle's F has nearly lost rank
     const unsigned int n    = pair_graph.n_owned;
@@ -76,14 +77,93 @@ namespace alesph
       from_owner(where.str(), smin == gmin && n > 0, comm, owner);
     std::ostringstream msg;
     msg << "Instability at t = " << t << " s, step " << step_number
-        << ": the time step (70) fell to " << dt << " s, below 1e-9 of the "
-        << "first one (" << dt_first << " s): " << where_text
+        << ": the time step (70) fell to " << dt << " s, below "
+        << "H - Stability/Time step collapse fraction = "
+        << prm.dt_collapse_fraction << " of the first one (" << dt_first
+        << " s): " << where_text
         << ", so its finite-strain wave speed c_p / sigma_min(F) "
            "diverges.";
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
     throw InstabilityError(msg.str() + " The last good state was written to " +
                            prm.output_directory + ".");
+  }
+
+  void
+  Solver::check_clumping()
+  {
+    // the smallest squared ratio over the half list (owned-owned pairs once,
+    // owned-ghost pairs in the owned row; the ghosts' positions are those
+    // of the time step's ghost update)
+    const unsigned int n      = pair_graph.n_owned;
+    const unsigned int offset = fields.layout().position;
+    double             r2min  = std::numeric_limits<double>::infinity();
+    unsigned int       amin = 0, bmin = 0;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double *xa = fields.node(a) + offset;
+        const double *ca = &pair_graph.chi[3 * a];
+        for (unsigned int k = pair_graph.row_start[a];
+             k < pair_graph.row_start[a + 1];
+             ++k)
+          {
+            const unsigned int b   = pair_graph.col[k];
+            const double      *xb  = fields.node(b) + offset;
+            const double      *cb  = &pair_graph.chi[3 * b];
+            double             dx2 = 0., dc2 = 0.;
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                dx2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
+                dc2 += (cb[i] - ca[i]) * (cb[i] - ca[i]);
+              }
+            if (dx2 < r2min * dc2)
+              {
+                r2min = dx2 / dc2;
+                amin  = a;
+                bmin  = b;
+              }
+          }
+      }
+    const double ratio  = std::sqrt(r2min);
+    const double gratio = Utilities::MPI::min(ratio, comm);
+    smallest_ratio      = std::min(smallest_ratio, gratio);
+    if (!(gratio < prm.clumping_fraction))
+      return;
+    const bool         mine = ratio == gratio && n > 0;
+    std::ostringstream where;
+    if (mine)
+      {
+        double xa[3], xb[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            xa[i] = fields.node(amin)[offset + i];
+            xb[i] = fields.node(bmin)[offset + i];
+          }
+        double dc = 0.;
+        for (unsigned int i = 0; i < 3; ++i)
+          dc += std::pow(pair_graph.chi[3 * bmin + i] -
+                           pair_graph.chi[3 * amin + i],
+                         2);
+        where << "particle " << pair_graph.lattice_id[amin] << " (referential "
+              << format_point(&pair_graph.chi[3 * amin]) << ", current "
+              << format_point(xa) << ") and its neighbour particle "
+              << pair_graph.lattice_id[bmin] << " (referential "
+              << format_point(&pair_graph.chi[3 * bmin]) << ", current "
+              << format_point(xb) << ") are " << ratio * std::sqrt(dc)
+              << " m apart, " << ratio << " of their referential distance "
+              << std::sqrt(dc) << " m";
+      }
+    unsigned int       owner;
+    const std::string  where_text = from_owner(where.str(), mine, comm, owner);
+    std::ostringstream msg;
+    msg << "Instability at t = " << t << " s, step " << step_number
+        << ": particle clumping: " << where_text
+        << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
+        << ".";
+    if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
+      write_output();
+    throw InstabilityError(msg.str() + " This state (t = " + std::to_string(t) +
+                           " s) was written to " + prm.output_directory + ".");
   }
 
   void

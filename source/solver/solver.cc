@@ -7,6 +7,8 @@
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
 
+#include <sstream>
+
 namespace alesph
 {
   using namespace dealii;
@@ -147,6 +149,20 @@ namespace alesph
       fields.plastic = fields.plastic_trial;
 
     probes.reinit(the_scene.probes, pair_graph, boundary.dummy_flags());
+    for (unsigned int q = 0; q < the_scene.probes.size(); ++q)
+      if (!the_scene.probes[q].given_as.empty() &&
+          probes.distance(q) > the_scene.lattice.dx)
+        {
+          std::ostringstream allowed;
+          allowed << "points in the body (referential configuration); the "
+                     "particle nearest to "
+                  << the_scene.probes[q].name << " is " << probes.distance(q)
+                  << " m away, more than the particle spacing "
+                  << the_scene.lattice.dx << " m";
+          throw InputError("A - Scene/Probes",
+                           the_scene.probes[q].given_as,
+                           allowed.str());
+        }
     probes.track(fields.nodes.begin() + layout.position,
                  layout.node_size,
                  true);
@@ -179,6 +195,7 @@ namespace alesph
       dt = cfl.time_step(fields, wave_speed, prm.cfl);
     }
     check_time_step(dt);
+    check_clumping();
     if (t + dt > prm.end_time)
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     fields.save_base();

@@ -162,6 +162,11 @@ namespace alesph
                           .count();
     pout << "alesph: reached t = " << t << " s in " << step_number << " steps, "
          << wall << " s wall; output in " << prm.output_directory << std::endl;
+    pout << "alesph: smallest neighbour distance |x_b - x_a| / |chi_b - "
+            "chi_a| = "
+         << smallest_ratio
+         << " (H - Stability/Clumping fraction = " << prm.clumping_fraction
+         << ")" << std::endl;
     computing_timer.print_summary();
   }
 } // namespace alesph

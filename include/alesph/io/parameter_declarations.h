@@ -117,6 +117,15 @@ namespace alesph
     std::map<std::string, std::string>
     values() const;
 
+    /** The entries whose value differs from their default (as text), by
+     * full path, in declaration order. */
+    std::vector<std::string>
+    changed() const;
+
+    /** The default of entry @p path, as declared (empty if none). */
+    std::string
+    default_value(const std::string &path) const;
+
     /** Words saying what entry @p path allows. */
     std::string
     allowed(const std::string &path) const;

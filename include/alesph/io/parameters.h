@@ -36,6 +36,8 @@ namespace alesph
     /** Gravitational acceleration g: body force rho_X g per unit material
      * volume, any scene [m/s^2]. */
     dealii::Point<3> gravity;
+    /** Extra probes, "NAME: x, y, z; ..." (parse_probe_points()). */
+    std::string probe_points;
 
     // B - Material
     std::string material;
@@ -81,6 +83,12 @@ namespace alesph
 
     // H - Stability
     double energy_tolerance;
+    /** The guard stops a run whose time step falls below this fraction of
+     * the first one. */
+    double dt_collapse_fraction;
+    /** The guard stops a run where a pair of neighbours comes closer than
+     * this fraction of its referential distance; 0: off. */
+    double clumping_fraction;
 
     // J - Checkpoint
     /** Simulated time between checkpoints [s]; 0: none. */
@@ -136,6 +144,15 @@ namespace alesph
     void
     check() const;
   };
+
+  /**
+   * The probes of A - Scene/Probes, "NAME: x, y, z" items separated by ';'
+   * (empty: none), as names and referential points. InputError naming
+   * A - Scene/Probes for a malformed item, a bad name (letters, digits,
+   * '_') or a name given twice.
+   */
+  std::vector<std::pair<std::string, dealii::Point<3>>>
+  parse_probe_points(const std::string &text);
 
   /**
    * The one way from input to parameters: parse @p prm_text (a parameter

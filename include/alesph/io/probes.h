@@ -59,11 +59,19 @@ namespace alesph
       return local.size();
     }
 
+    /** Referential distance from probe @p q's point to its particle. */
+    double
+    distance(const unsigned int q) const
+    {
+      return nearest[q];
+    }
+
   private:
     const std::vector<Probe> *probes = nullptr;
     /** Local index on the owner rank, else -1. */
     std::vector<int>    local;
     std::vector<double> twist;
     std::vector<double> last_direction;
+    std::vector<double> nearest;
   };
 } // namespace alesph

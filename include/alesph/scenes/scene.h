@@ -41,6 +41,10 @@ namespace alesph
     /** Twist is the rotation of (x - axis_point) about axis_direction. */
     dealii::Point<3>     axis_point;
     dealii::Tensor<1, 3> axis_direction;
+    /** For a probe the user gave (A - Scene/Probes): that parameter's
+     * item, for the message if the point lies outside the body; empty for
+     * the scene's own probes. */
+    std::string given_as;
   };
 
   /**

@@ -43,17 +43,24 @@ namespace alesph::scene_tools
     std::function<void(const dealii::Point<3> &, double, double *)> f;
   };
 
-  /** Three muParser expressions in x, y, z (and t if @p time_dependent);
-   * InputError naming @p parameter if they do not parse. */
+  /**
+   * Three muParser expressions in x, y, z (and t if @p time_dependent);
+   * InputError naming @p parameter if they do not parse, or if their value
+   * at t = 0 at one of the points @p samples (the body's particles where
+   * the field acts) is not finite (1/0, sqrt(-1), ...).
+   */
   std::shared_ptr<dealii::FunctionParser<3>>
-  parse_vector_function(const std::string &parameter,
-                        const std::string &expressions,
-                        const bool         time_dependent);
+  parse_vector_function(const std::string                   &parameter,
+                        const std::string                   &expressions,
+                        const bool                           time_dependent,
+                        const std::vector<dealii::Point<3>> &samples = {});
 
-  /** v0(X) from three muParser expressions in x, y, z. */
+  /** v0(X) from three muParser expressions in x, y, z, checked finite at
+   * @p samples (the particles). */
   std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)>
-  initial_velocity(const std::string &parameter,
-                   const std::string &expressions);
+  initial_velocity(const std::string                   &parameter,
+                   const std::string                   &expressions,
+                   const std::vector<dealii::Point<3>> &samples);
 
   /** Condition imposed strongly on the particles of one boundary face, as
    * parameters (subsection "Face NAME"). */
@@ -77,13 +84,19 @@ namespace alesph::scene_tools
                 const std::vector<std::string> &names,
                 FaceConditionParameters        *faces);
 
-  /** The first @p n faces as conditions; @p section and @p names for the
-   * messages. */
+  /**
+   * The first @p n faces as conditions; @p section and @p names for the
+   * messages. InputError for a prescribed temperature with an isothermal
+   * material of @p prm, and for a prescribed velocity that is not finite
+   * on the face's particles of @p lattice at t = 0.
+   */
   std::vector<FaceCondition>
   make_faces(const std::string              &section,
              const std::vector<std::string> &names,
              const FaceConditionParameters  *faces,
-             const unsigned int              n);
+             const unsigned int              n,
+             const Lattice                  &lattice,
+             const RunParameters            &prm);
 
   /** A - Scene/Angular velocity, Omega_0 of the column scenes [rad/s]. */
   void

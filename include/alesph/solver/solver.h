@@ -17,6 +17,7 @@
 #include <alesph/time/cfl.h>
 
 #include <functional>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -140,6 +141,18 @@ namespace alesph
     n_steps() const
     {
       return step_number;
+    }
+    /**
+     * Smallest ratio |x_b - x_a| / |chi_b - chi_a| of current to
+     * referential distance over the neighbour pairs, at the starts of the
+     * steps taken so far by this object (global; infinity before the first
+     * step). The particle clumping guard compares it with
+     * H - Stability/Clumping fraction.
+     */
+    double
+    smallest_neighbour_ratio() const
+    {
+      return smallest_ratio;
     }
     /** Rate of numerical dissipation (64) of the last step (global) [W]. */
     double
@@ -284,9 +297,16 @@ namespace alesph
     apply_velocity_conditions(const double time);
 
     // the instability guard (instability_guard.cc)
-    /** Stop if the time step (70) collapsed below 1e-9 of the first. */
+    /** Stop if the time step (70) collapsed below H - Stability/Time step
+     * collapse fraction of the first. */
     void
     check_time_step(const double dt);
+    /** Stop if a pair of neighbours came closer than H - Stability/Clumping
+     * fraction of its referential distance (state at the start of the
+     * step, ghosts up to date): the state is written, and InstabilityError
+     * says when, where and what. Keeps the run's smallest ratio. */
+    void
+    check_clumping();
     /** Stop on NaN, J <= 0, J_Psi <= 0 or energy growth: the state at the
      * start of the step is restored and written, and InstabilityError says
      * when, where and what. */
@@ -315,6 +335,9 @@ namespace alesph
     double wave_speed = 0;
     /** The first time step, against which a collapse of (70) is judged. */
     double dt_first = 0;
+    /** Smallest |x_b - x_a| / |chi_b - chi_a| over the pairs seen by
+     * check_clumping() in this process (global). */
+    double smallest_ratio = std::numeric_limits<double>::infinity();
     /** The return mapping's step: the stage's time since t^n. */
     double plastic_stage_dt = 0;
     /** What the last evaluate_rhs() found on this rank: the dissipation
