@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -26,12 +27,16 @@ namespace
     std::string out, err;
   };
 
+  /** Run alesph in-process; what the library prints to std::cerr
+   * directly (deal.II's notices) is appended to the error stream. */
   Outcome
   run(const std::vector<std::string> &args)
   {
-    std::ostringstream out, err;
+    std::ostringstream out, err, direct;
+    std::streambuf    *cerr_buffer = std::cerr.rdbuf(direct.rdbuf());
     const int          code = run_application(args, MPI_COMM_WORLD, out, err);
-    return {code, out.str(), err.str()};
+    std::cerr.rdbuf(cerr_buffer);
+    return {code, out.str(), err.str() + direct.str()};
   }
 
   /** The bad-input cases run so far. */

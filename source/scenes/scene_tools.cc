@@ -1,7 +1,10 @@
+#include <deal.II/base/utilities.h>
+
 #include <alesph/base/exceptions.h>
 #include <alesph/scenes/scene_tools.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -49,6 +52,18 @@ namespace alesph::scene_tools
                                 std::string(time_dependent ? ", t" : "") +
                                 " separated by ';'";
     auto f = std::make_shared<FunctionParser<3>>(3);
+    // deal.II prints muParser's report to std::cerr before it throws: keep
+    // it out of the output, and its gist in the one message
+    std::ostringstream report;
+    struct Redirect
+    {
+      std::streambuf *saved;
+      ~Redirect()
+      {
+        std::cerr.rdbuf(saved);
+      }
+    } redirect{std::cerr.rdbuf(report.rdbuf())};
+    bool parsed = true;
     try
       {
         f->initialize(time_dependent ? "x,y,z,t" : "x,y,z",
@@ -58,7 +73,29 @@ namespace alesph::scene_tools
       }
     catch (...)
       {
-        throw InputError(parameter, expressions, allowed);
+        parsed = false;
+      }
+    if (!parsed)
+      {
+        // "Message:  <Missing parenthesis>", "Formula:  <sin(x >", ...
+        std::string        gist, line;
+        std::istringstream lines(report.str());
+        while (std::getline(lines, line))
+          for (const std::string key : {"Message:", "Formula:", "Position:"})
+            if (line.rfind(key, 0) == 0)
+              {
+                const auto open = line.find('<'), close = line.rfind('>');
+                if (open != std::string::npos && close > open)
+                  gist +=
+                    (gist.empty() ? "" : ", ") + key.substr(0, key.size() - 1) +
+                    " " +
+                    Utilities::trim(line.substr(open + 1, close - open - 1));
+              }
+        throw InputError(parameter,
+                         expressions,
+                         allowed + (gist.empty() ?
+                                      std::string() :
+                                      " (muParser: " + gist + ")"));
       }
     // finite at t = 0 on the body: 1/0, sqrt(-1), log(0) ... refused here
     // rather than as a NaN in the first step

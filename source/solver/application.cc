@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 namespace alesph
@@ -173,9 +174,13 @@ namespace alesph
                "alesph --help).\n";
       }
 
+    // outside the try block: destroyed after the handler below, not while
+    // the exception unwinds (its TimerOutput would print a notice then)
+    std::unique_ptr<Solver> solver_object;
     try
       {
-        Solver solver(parameters, comm, out);
+        solver_object  = std::make_unique<Solver>(parameters, comm, out);
+        Solver &solver = *solver_object;
         solver.setup(); // validates what depends on the scene
         if (resume)
           solver.resume(checkpoint);
