@@ -5,7 +5,9 @@
 // to those of an uninterrupted run (nothing duplicated or lost); the
 // checkpoints kept are the newest J - Checkpoint/Keep; a resume with other
 // physics parameters, on another rank count, or without a checkpoint is
-// refused with exit code 2 and a message saying what differs.
+// refused with exit code 2 and a message saying what differs. And the same
+// run twice, on the same rank count, gives monitors.csv equal byte for byte
+// (determinism).
 
 #include <deal.II/base/mpi.h>
 
@@ -94,9 +96,10 @@ main(int argc, char **argv)
   const unsigned int ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   const bool root       = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   const std::string tag = std::to_string(ranks);
-  const std::string whole = "whole_" + tag, parts = "parts_" + tag;
+  const std::string whole = "whole_" + tag, parts = "parts_" + tag,
+                    again = "again_" + tag;
   if (root)
-    for (const auto &d : {whole, parts})
+    for (const auto &d : {whole, parts, again})
       std::filesystem::remove_all(d);
   MPI_Barrier(MPI_COMM_WORLD);
 
@@ -109,8 +112,18 @@ main(int argc, char **argv)
   std::vector<std::string> resume = scene(parts, {});
   resume.push_back("--resume");
   const int c = run(resume, msg);
+  // determinism: the same prm on the same rank count, run again
+  const int g = run(scene(again, {}), msg);
   deallog << ranks << " rank(s): runs complete: "
-          << testing::yes_no(a == 0 && b == 0 && c == 0) << std::endl;
+          << testing::yes_no(a == 0 && b == 0 && c == 0 && g == 0) << std::endl;
+  if (root)
+    {
+      const std::string m1 = contents(whole + "/monitors.csv"),
+                        m2 = contents(again + "/monitors.csv");
+      deallog << "the same run twice on " << ranks
+              << " rank(s): monitors.csv equal byte for byte: "
+              << testing::yes_no(!m1.empty() && m1 == m2) << std::endl;
+    }
   if (root)
     {
       const std::string m1 = contents(whole + "/monitors.csv"),
