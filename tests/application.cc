@@ -6,6 +6,7 @@
 
 #include <alesph/solver/application.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -538,6 +539,51 @@ main(int argc, char **argv)
                  contains(p.out, "Young's modulus E [Pa]") &&
                  contains(p.out, "every value\n# shown is the default"))
             << std::endl;
+  }
+
+  // a probe of A - Scene/Probes at the point of the scene's probe A: its
+  // four columns join monitors.csv and equal A's in every row (the same
+  // particle, the same twist axis)
+  {
+    fs::remove_all("probed");
+    const Outcome r = run({"--set",
+                           "A - Scene/Probes=again: 0.5, 6, 0.5",
+                           "--set",
+                           "D - Time/Maximum steps=20",
+                           "--set",
+                           "G - Output/Write VTU=false",
+                           "--set",
+                           "G - Output/Directory=probed"});
+    std::ifstream csv("probed/monitors.csv");
+    std::string   header, line;
+    std::getline(csv, header);
+    const auto split = [](const std::string &text) {
+      std::vector<std::string> items;
+      std::istringstream       in(text);
+      std::string              item;
+      while (std::getline(in, item, ','))
+        items.push_back(item.substr(item.find_first_not_of(' ')));
+      return items;
+    };
+    const std::vector<std::string> names  = split(header);
+    const auto                     column = [&](const std::string &name) {
+      return std::find(names.begin(), names.end(), name) - names.begin();
+    };
+    bool         equal = column("probe_again_ux") < long(names.size());
+    unsigned int rows  = 0;
+    while (std::getline(csv, line))
+      {
+        const std::vector<std::string> v = split(line);
+        for (const std::string c : {"_ux", "_uy", "_uz", "_twist"})
+          equal = equal && v.size() == names.size() &&
+                  v[column("probe_A" + c)] == v[column("probe_again" + c)];
+        ++rows;
+      }
+    deallog << "a probe given in A - Scene/Probes: exit code 0: "
+            << testing::yes_no(r.code == 0)
+            << ", its columns equal those of the scene's probe at the same "
+               "point in all 21 rows: "
+            << testing::yes_no(equal && rows == 21) << std::endl;
   }
 
   // the no-argument default run, in its own directory

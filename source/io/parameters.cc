@@ -317,12 +317,15 @@ namespace alesph
                   "a number in the open interval (0, 1)"});
       s.add("Clumping fraction",
             clumping_fraction,
-            "0",
+            "1e-3",
             "Stop when some pair of neighbours comes closer than this "
             "fraction of its referential distance, |x_b - x_a| < f "
             "|chi_b - chi_a| (particle clumping) [-], in [0, 1); 0 = off. "
             "Checked at every step; the run's smallest ratio is printed at "
-            "its end.",
+            "its end. The Taylor bar (total Lagrangian), whose particles at "
+            "the wall's edge flatten most of the benchmarks, comes to 0.0198 "
+            "(M1) and 0.0101 (M3) by 80 us; the ratio falls with the "
+            "spacing there, so finer runs may need a smaller fraction.",
             Patterns::Double(),
             Range{[](const double x) { return x >= 0. && x < 1.; },
                   "a number in [0, 1)"});
