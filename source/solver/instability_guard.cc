@@ -160,10 +160,14 @@ namespace alesph
         << ": particle clumping: " << where_text
         << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
         << ".";
-    if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
+    const bool written =
+      prm.write_vtu && std::filesystem::exists(prm.output_directory);
+    if (written)
       write_output();
-    throw InstabilityError(msg.str() + " This state (t = " + std::to_string(t) +
-                           " s) was written to " + prm.output_directory + ".");
+    throw InstabilityError(
+      msg.str() + " This state (t = " + std::to_string(t) + " s) " +
+      (written ? "was written to " + prm.output_directory + "." :
+                 "was not written (G - Output/Write VTU = false)."));
   }
 
   void
