@@ -131,21 +131,61 @@ main(int argc, char **argv)
             << testing::yes_no(ale.min_rate >= 0.) << std::endl;
     deallog << "ALE: the remap changed the stored energy (plastic_remap_energy "
                "!= 0): "
-            << testing::yes_no(ale.m.extra.size() == 2 &&
+            << testing::yes_no(ale.m.extra.size() == 3 &&
                                std::abs(ale.m.extra[0]) > 1e-4 * ale.E0)
             << ", the material motion dissipated (> 0): "
-            << testing::yes_no(ale.m.extra.size() == 2 && ale.m.extra[1] > 0.)
+            << testing::yes_no(ale.m.extra.size() == 3 && ale.m.extra[1] > 0.)
             << std::endl;
     deallog << "ALE: the wall centre's particle moved up (sigma_min(F_Phi) "
                ">= 1.2 sigma_min(F)): "
             << testing::yes_no(ale.sigma_F_phi >= 1.2 * ale.sigma_F)
             << ", the time step at least 1.2 times TL's at 20 us: "
             << testing::yes_no(ale.dt >= 1.2 * tl.dt) << std::endl;
+    deallog << "ALE: the particles are more regular (smallest current over "
+               "referential neighbour distance larger than TL's): "
+            << testing::yes_no(tl.m.extra.size() == 1 &&
+                               ale.m.extra[2] > tl.m.extra[0])
+            << std::endl;
     deallog << "ALE: foot radius and length within 1% of TL's: "
             << testing::yes_no(std::abs(radius - radius_tl) <
                                  1e-2 * radius_tl &&
                                std::abs(length - length_tl) < 1e-2 * length_tl)
             << std::endl;
+  }
+  {
+    // the wall as unilateral contact (A - Scene/Wall = contact): the wall
+    // face's particles never go through the plane z = 0 by more than
+    // round-off (1e-12 m), some leave it, the balance holds as with the
+    // roller
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::taylor_bar_table5(15e-6, {"A - Scene/Wall=contact"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const Monitors m0    = solver.compute_monitors();
+    const double   E0    = m0.total_energy - m0.external_work;
+    double         z_min = 0., z_max = 0.;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+          if (solver.graph().chi[3 * a + 2] == 0.)
+            {
+              z_min = std::min(z_min, solver.position(a)[2]);
+              z_max = std::max(z_max, solver.position(a)[2]);
+            }
+      }
+    const Monitors m = solver.compute_monitors();
+    const double   balance =
+      (m.total_energy + m.accumulated_numerical_dissipation +
+       m.plastic_dissipation - m.external_work - E0) /
+      E0;
+    deallog
+      << "contact wall: no particle through the wall by more than 1e-12 m: "
+      << testing::yes_no(z_min > -1e-12)
+      << ", some leave it (by more than 1 um): "
+      << testing::yes_no(z_max > 1e-6) << ", E + D - W_ext = E(0) to 0.2%: "
+      << testing::yes_no(std::abs(balance) < 2e-3) << std::endl;
   }
   {
     // the remap (72)-(74) leaves a uniform plastic state unchanged: after

@@ -86,7 +86,7 @@ namespace alesph
 
   bool
   BoundaryConditions::apply_contact(const unsigned int a,
-                                    const double      *x,
+                                    double            *x,
                                     double            *v) const
   {
     bool                changed = false;
@@ -114,6 +114,12 @@ namespace alesph
                 v[i] -= vn * nrm[i];
               changed = true;
             }
+          // a stage that started above the plane may have carried the node
+          // through it: back onto the plane (Phi is geometry here: the
+          // strains come from F_Phi of (47b), which this does not touch)
+          if (gap < 0.)
+            for (unsigned int i = 0; i < 3; ++i)
+              x[i] += gap * nrm[i];
         }
     return changed;
   }

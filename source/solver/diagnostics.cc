@@ -72,6 +72,8 @@ namespace alesph
       names.emplace_back("plastic_remap_energy");
     if (form.solved_motion)
       names.emplace_back("material_motion_dissipation");
+    if (form.plastic)
+      names.emplace_back("min_neighbour_distance_ratio");
     return names;
   }
 
@@ -132,6 +134,8 @@ namespace alesph
       m.extra.push_back(budget.remap_energy());
     if (form.solved_motion)
       m.extra.push_back(budget.material_dissipation());
+    if (form.plastic)
+      m.extra.push_back(current_ratio);
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

@@ -127,6 +127,7 @@ namespace alesph
     const double ratio  = std::sqrt(r2min);
     const double gratio = Utilities::MPI::min(ratio, comm);
     smallest_ratio      = std::min(smallest_ratio, gratio);
+    current_ratio       = gratio;
     if (!(gratio < prm.clumping_fraction))
       return;
     const bool         mine = ratio == gratio && n > 0;

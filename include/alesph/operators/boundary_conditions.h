@@ -54,9 +54,10 @@ namespace alesph
 
     /** Unilateral contact faces of node @p a at current position @p x:
      * the normal velocity into the plane is removed where the node is on
-     * or beyond it. Returns whether @p v changed. */
+     * or beyond it, and a node beyond it is put back onto it. Returns
+     * whether @p v changed. */
     bool
-    apply_contact(const unsigned int a, const double *x, double *v) const;
+    apply_contact(const unsigned int a, double *x, double *v) const;
 
     /** Nodes on a boundary face or in the Dirichlet layer. */
     bool

@@ -40,7 +40,9 @@ namespace alesph
      * (the change of stored energy the remap (74) made, accumulated [J]);
      * solved ALE motion: material_motion_dissipation (what the upwinding
      * (67) of (41) took from the material motion, accumulated [J]; not
-     * part of the physical energy). */
+     * part of the physical energy); plasticity: min_neighbour_distance_ratio
+     * (the particle regularity: smallest |x_b - x_a| / |chi_b - chi_a| over
+     * the neighbour pairs at the start of the last step). */
     std::vector<double> extra;
   };
 

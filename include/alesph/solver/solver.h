@@ -372,6 +372,9 @@ namespace alesph
     /** Smallest |x_b - x_a| / |chi_b - chi_a| over the pairs seen by
      * check_clumping() in this process (global). */
     double smallest_ratio = std::numeric_limits<double>::infinity();
+    /** The same ratio at the start of the last step (1 before the first:
+     * the particles start at chi). */
+    double current_ratio = 1.;
     /** The return mapping's step: the stage's time since t^n. */
     double plastic_stage_dt = 0;
     /** What the last evaluate_rhs() found on this rank: the dissipation
