@@ -395,8 +395,9 @@ namespace
   }
 
   /**
-   * A write that fails, as on a full disk: with a file size limit of 16 KiB
-   * the first VTU file (9 kB) fits, a later one (26 kB) does not.
+   * A write that fails, as on a full disk: with a file size limit of 20 KiB
+   * parameters.prm (17 kB) and the first VTU file (9 kB) fit, a later one
+   * (26 kB) does not.
    */
   /**
    * SIGTERM mid-run (issue 11): the run writes a checkpoint and stops with
@@ -466,7 +467,7 @@ namespace
     const pid_t pid =
       start({"--set", "G - Output/Directory=" + directory.string()},
             "full-run.log",
-            16384);
+            20480);
     int        status = 0;
     const bool exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)

@@ -162,6 +162,16 @@ namespace alesph
     }
     {
       ParameterDeclarations::Section s(declarations, "C - Discretisation");
+      s.add("Method",
+            method,
+            "sph",
+            "Spatial discretisation, the builder of the pair graph: sph "
+            "(corrected SPH particles on the scene's lattice, (49)) | fv "
+            "(the vertex-centred finite volume comparison method, the "
+            "paper's ref. [26]: the median dual of a hexahedral mesh whose "
+            "vertices are the same lattice points; box lattices only, "
+            "Kernel, h over dx and Correction do not apply; doc/fv.md).",
+            Patterns::Selection("sph|fv"));
       s.add("Formulation",
             formulation,
             "total_lagrangian",
@@ -340,6 +350,12 @@ namespace alesph
                        "total_lagrangian with B - Material/Model = "
                        "hencky_plasticity (the ALE convection (74) of the "
                        "plastic variables is not built yet)");
+    if (method == "fv" && boundary_consistent)
+      throw InputError("C - Discretisation/Boundary-consistent pairs",
+                       "true",
+                       "false with C - Discretisation/Method = fv (the "
+                       "median-dual pair vectors are antisymmetric and "
+                       "linearly exact already)");
     if (output_directory.empty())
       throw InputError("G - Output/Directory", "", "a non-empty path");
   }

@@ -3,6 +3,7 @@
 
 #include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
+#include <alesph/discretisation/fv_graph_builder.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
@@ -58,7 +59,19 @@ namespace alesph
                                   SphGraphParameters::Correction::gradient :
                                   SphGraphParameters::Correction::none);
     SphGraphDiagnostics diagnostics;
-    pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
+    if (prm.method == "fv")
+      {
+        if (the_scene.lattice.shape != Lattice::Shape::box)
+          throw InputError("C - Discretisation/Method",
+                           "fv",
+                           "sph for scene '" + the_scene.name +
+                             "' (the FV builder meshes box lattices only: "
+                             "scenes box, manufactured, translation_patch, "
+                             "twisting_column, rotating_column)");
+        pair_graph = build_fv_graph(the_scene.lattice, comm);
+      }
+    else
+      pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
     if (gp.boundary_consistent)
       pout << "alesph: boundary-consistent pair vectors: "
            << diagnostics.consistency.iterations

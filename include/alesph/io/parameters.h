@@ -58,6 +58,8 @@ namespace alesph
     double melting_temperature;
 
     // C - Discretisation
+    /** sph | fv: which builder makes the pair graph (doc/fv.md). */
+    std::string method;
     std::string formulation;
     std::string kernel;
     double      h_over_dx;

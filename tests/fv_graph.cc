@@ -1,0 +1,408 @@
+// The vertex-centred finite volume pair graph (build_fv_graph, doc/fv.md):
+// on an anisotropic box mesh every median-dual cell closes (its dual faces
+// and boundary facets sum to zero), the dual volumes sum to the mesh volume
+// and equal the lattice's trapezoidal volumes, the nodes are the SPH
+// lattice's, the difference-form gradient is exact for linear fields at
+// interior, face, edge-line and corner nodes, the pair forces sum to zero
+// with the semi-discrete power balance; through the solver, the FV rigid
+// translation (total Lagrangian, and the complete ALE system with heat)
+// stays at round-off; scenes and options the FV path does not support are
+// refused; on 2 ranks, the FV box scene gives the monitors of 1 rank.
+// Measured numbers go to stdout (not compared).
+
+#include <alesph/base/exceptions.h>
+#include <alesph/base/tensor_ops.h>
+#include <alesph/discretisation/fv_graph_builder.h>
+#include <alesph/operators/gradient.h>
+#include <alesph/operators/internal_forces.h>
+#include <alesph/physics/neo_hookean.h>
+#include <alesph/solver/solver.h>
+
+#include <bitset>
+#include <iostream>
+#include <memory>
+#include <random>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+namespace
+{
+  double
+  norm(const double *v)
+  {
+    return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+
+  void
+  check_geometry(const Lattice &lattice, const std::string &name, MPI_Comm comm)
+  {
+    FvGraphDiagnostics diag;
+    const PairGraph    g    = build_fv_graph(lattice, comm, &diag);
+    const double       d[3] = {
+            lattice.position.back()[0] - lattice.position.front()[0],
+            lattice.position.back()[1] - lattice.position.front()[1],
+            lattice.position.back()[2] - lattice.position.front()[2]};
+    const double box_volume = d[0] * d[1] * d[2];
+    const double area_scale = box_volume /
+                              std::pow(double(g.n_global), 1. / 3.) /
+                              std::pow(double(g.n_global), 1. / 3.) /
+                              lattice.dx; // ~ one face of a dual cell
+
+    // closure: sum_b S_ab + B_a = 0 (full directed list); the graph's
+    // boundary area equals the geometric one; C_ba = -C_ab for every pair
+    double closure = 0, boundary_match = 0, antisymmetry = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double s[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          s[i] = diag.dual_boundary_area[3 * a + i];
+        for (unsigned int k = g.full_row_start[a]; k < g.full_row_start[a + 1];
+             ++k)
+          for (unsigned int i = 0; i < 3; ++i)
+            s[i] += g.full_c[3 * k + i];
+        closure = std::max(closure, norm(s) / area_scale);
+        double e[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          e[i] =
+            g.boundary_area[3 * a + i] - diag.dual_boundary_area[3 * a + i];
+        boundary_match = std::max(boundary_match, norm(e) / area_scale);
+      }
+    for (std::size_t k = 0; k < g.n_pairs(); ++k)
+      for (unsigned int i = 0; i < 3; ++i)
+        antisymmetry =
+          std::max(antisymmetry,
+                   std::abs(g.c_ab[3 * k + i] + g.c_ba[3 * k + i]));
+    closure        = Utilities::MPI::max(closure, comm);
+    boundary_match = Utilities::MPI::max(boundary_match, comm);
+    antisymmetry   = Utilities::MPI::max(antisymmetry, comm);
+
+    // the boundary facets of each face sum to its area
+    double outward[3] = {0, 0, 0}, inward[3] = {0, 0, 0};
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          const double b = diag.dual_boundary_area[3 * a + i];
+          (b > 0 ? outward : inward)[i] += b;
+        }
+    double face_area_error = 0;
+    for (unsigned int i = 0; i < 3; ++i)
+      {
+        const double A = d[(i + 1) % 3] * d[(i + 2) % 3];
+        face_area_error =
+          std::max({face_area_error,
+                    std::abs(Utilities::MPI::sum(outward[i], comm) - A) / A,
+                    std::abs(Utilities::MPI::sum(inward[i], comm) + A) / A});
+      }
+
+    // volumes: sum = mesh volume = box volume; each equals the lattice's
+    // trapezoidal volume; the nodes are the lattice's, bit for bit
+    double sum = 0, per_node = 0;
+    bool   same_nodes = true;
+    for (unsigned int a = 0; a < g.n_total(); ++a)
+      {
+        const auto id = g.lattice_id[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          same_nodes &= g.chi[3 * a + i] == lattice.position[id][i];
+        same_nodes &= g.faces[a] == lattice.faces[id];
+        per_node = std::max(per_node,
+                            std::abs(g.volume[a] - lattice.volume[id]) /
+                              lattice.volume[id]);
+        if (a < g.n_owned)
+          sum += g.volume[a];
+      }
+    sum                       = Utilities::MPI::sum(sum, comm);
+    per_node                  = Utilities::MPI::max(per_node, comm);
+    same_nodes                = Utilities::MPI::min(int(same_nodes), comm);
+    const double volume_error = std::abs(sum - diag.mesh_volume) / box_volume;
+    const double mesh_error =
+      std::abs(diag.mesh_volume - box_volume) / box_volume;
+
+    // gradient of f = A chi + c, by node kind (number of faces it lies on)
+    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
+    LinearAlgebra::distributed::Vector<double> f;
+    g.reinit_vector(f, 3);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double y[3];
+        tensor::vmult(A, &g.chi[3 * a], y);
+        for (unsigned int i = 0; i < 3; ++i)
+          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
+      }
+    f.update_ghost_values();
+    std::vector<double> grad(9 * g.n_owned);
+    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
+    double err[4] = {0, 0, 0, 0};
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double e = 0;
+        for (unsigned int i = 0; i < 9; ++i)
+          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
+        const unsigned int kind =
+          std::min<std::size_t>(3, std::bitset<32>(g.faces[a]).count());
+        err[kind] = std::max(err[kind], e);
+      }
+    for (auto &e : err)
+      e = Utilities::MPI::max(e, comm);
+
+    const unsigned int n_pairs = Utilities::MPI::sum(g.n_pairs(), comm);
+    deallog << name << ": " << g.n_global << " nodes, "
+            << diag.cells[0] * diag.cells[1] * diag.cells[2]
+            << " cells, every dual cell closes to 1e-13: "
+            << testing::yes_no(closure < 1e-13)
+            << ", graph boundary area = boundary facets to 1e-13: "
+            << testing::yes_no(boundary_match < 1e-13)
+            << ", C_ba = -C_ab for every pair: "
+            << testing::yes_no(antisymmetry == 0.)
+            << ", boundary facets sum to each face's area to 1e-13: "
+            << testing::yes_no(face_area_error < 1e-13) << std::endl;
+    deallog << name << ": dual volumes sum to the mesh volume to 1e-13: "
+            << testing::yes_no(volume_error < 1e-13 && mesh_error < 1e-13)
+            << ", each equals the lattice volume to 1e-13: "
+            << testing::yes_no(per_node < 1e-13)
+            << ", nodes and face bits are the lattice's: "
+            << testing::yes_no(same_nodes) << std::endl;
+    deallog << name
+            << ": gradient of a linear field exact to 1e-12 at interior "
+               "nodes: "
+            << testing::yes_no(err[0] < 1e-12)
+            << ", face nodes: " << testing::yes_no(err[1] < 1e-12)
+            << ", edge-line nodes: " << testing::yes_no(err[2] < 1e-12)
+            << ", corners: " << testing::yes_no(err[3] < 1e-12) << std::endl;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      std::cout << name << ": pairs " << n_pairs << ", closure residual "
+                << closure << ", boundary area mismatch " << boundary_match
+                << ", face area error " << face_area_error << ", volume error "
+                << volume_error << " (mesh " << mesh_error << ", per node "
+                << per_node << "), gradient error interior " << err[0]
+                << " face " << err[1] << " edge " << err[2] << " corner "
+                << err[3] << std::endl;
+
+    // pair forces of a random stress and velocity field: sum zero, and
+    // sum v.T + sum Omega P : grad v = -D (the power balance)
+    const NeoHookean m = NeoHookean::from_young_poisson(1100., 17e6, 0.45);
+    LinearAlgebra::distributed::Vector<double> vp;
+    g.reinit_vector(vp, 12);
+    std::mt19937 gen(11 + Utilities::MPI::this_mpi_process(comm));
+    std::uniform_real_distribution<double> u(-1., 1.);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double *X = &g.chi[3 * a];
+        double        F[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          F[i] = (i % 4 == 0 ? 1. : 0.) + 0.1 * std::sin(X[i % 3] + i) +
+                 0.02 * u(gen);
+        for (unsigned int i = 0; i < 3; ++i)
+          vp.local_element(12 * a + i) = std::cos(2 * X[i]) + 0.3 * u(gen);
+        m.stress(F, vp.begin() + 12 * a + 3);
+      }
+    vp.update_ghost_values();
+    LinearAlgebra::distributed::Vector<double> gv;
+    g.reinit_vector(gv, 9);
+    pair_loops::velocity_gradient(g, vp.begin(), 12, gv.begin(), 9);
+    gv.update_ghost_values();
+    Stabilisation stab;
+    stab.reconstruction = Stabilisation::Reconstruction::linear;
+    stab.rho            = m.rho;
+    stab.c_p            = m.pressure_wave_speed();
+    stab.c_s            = m.shear_wave_speed();
+    stab.factor         = 1.;
+    std::vector<double> force(3 * g.n_owned, 0.);
+    const double        diss = Utilities::MPI::sum(
+      pair_loops::internal_forces(
+        g, vp.begin(), 12, gv.begin(), 9, stab, force.data()),
+      comm);
+    double fsum[3] = {0, 0, 0}, abs_sum = 0, power = 0, stress_power = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double *v = vp.begin() + 12 * a;
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            fsum[i] += force[3 * a + i];
+            abs_sum += std::abs(force[3 * a + i]);
+            power += v[i] * force[3 * a + i];
+          }
+        stress_power += g.volume[a] * tensor::ddot(vp.begin() + 12 * a + 3,
+                                                   gv.begin() + 9 * a);
+      }
+    for (auto &s : fsum)
+      s = Utilities::MPI::sum(s, comm);
+    abs_sum                = Utilities::MPI::sum(abs_sum, comm);
+    power                  = Utilities::MPI::sum(power, comm);
+    stress_power           = Utilities::MPI::sum(stress_power, comm);
+    const double force_sum = norm(fsum) / abs_sum;
+    const double imbalance =
+      std::abs(power + stress_power + diss) / std::abs(stress_power);
+    deallog << name << ": pair forces sum to zero to 1e-13 (relative): "
+            << testing::yes_no(force_sum < 1e-13)
+            << ", power balance to 1e-12: "
+            << testing::yes_no(imbalance < 1e-12)
+            << ", upwinding dissipates: " << testing::yes_no(diss > 0)
+            << std::endl;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      std::cout << name << ": force sum " << force_sum << ", power imbalance "
+                << imbalance << std::endl;
+  }
+
+  /** Largest relative L2 errors of v, P, theta over a translation run. */
+  std::array<double, 3>
+  translation(const std::string &formulation, MPI_Comm comm)
+  {
+    std::ostream             quiet(nullptr);
+    std::vector<std::string> sets = {"A - Scene/Scene=translation_patch",
+                                     "C - Discretisation/Method=fv",
+                                     "C - Discretisation/Formulation=" +
+                                       formulation,
+                                     "D - Time/End time=0.25",
+                                     "G - Output/Write VTU=false"};
+    if (formulation == "ale")
+      for (const char *s : {"B - Material/Model=mie_gruneisen",
+                            "B - Material/Poisson's ratio=0.3",
+                            "I - ALE motion/Motion=sinusoidal",
+                            "I - ALE motion/Amplitude=0.02",
+                            "I - ALE motion/Period=0.5"})
+        sets.push_back(s);
+    const RunParameters prm = testing::parameters(sets);
+    Solver              solver(prm, comm, quiet);
+    solver.setup();
+    std::array<double, 3> e = {{0, 0, 0}};
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        const Monitors m = solver.compute_monitors();
+        for (unsigned int i = 0; i < 3; ++i)
+          e[i] = std::max(e[i], m.errors[i]);
+      }
+    return e;
+  }
+
+  std::string
+  refusal(const std::vector<std::string> &sets)
+  {
+    // the solver outlives the try block: its TimerOutput must not be
+    // destroyed while the exception is in flight
+    std::ostream            quiet(nullptr);
+    std::unique_ptr<Solver> solver;
+    try
+      {
+        solver = std::make_unique<Solver>(testing::parameters(sets),
+                                          MPI_COMM_WORLD,
+                                          quiet);
+        solver->setup();
+      }
+    catch (const InputError &e)
+      {
+        return e.parameter + " = " + e.value;
+      }
+    return "accepted";
+  }
+
+  std::vector<Monitors>
+  run_box(MPI_Comm comm)
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=box",
+                           "C - Discretisation/Method=fv",
+                           "E - Box/Lower corner=-0.1, 0, -0.1",
+                           "E - Box/Upper corner=0.1, 1, 0.1",
+                           "E - Box/Particles per direction=5, 21, 5",
+                           "E - Box/Initial velocity=10 * y; 0; 0",
+                           "E - Box/Face y-/Condition=clamped",
+                           "D - Time/End time=0.005",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, comm, quiet);
+    solver.setup();
+    std::vector<Monitors> history{solver.compute_monitors()};
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        history.push_back(solver.compute_monitors());
+      }
+    return history;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+  const MPI_Comm     comm   = MPI_COMM_WORLD;
+  const bool         root   = Utilities::MPI::this_mpi_process(comm) == 0;
+  const unsigned int n_proc = Utilities::MPI::n_mpi_processes(comm);
+
+  // anisotropic spacings 0.2, 0.25, 1/6, and a column off the origin
+  const unsigned int n[3] = {16, 13, 19};
+  check_geometry(Lattice::box(Point<3>(0, 0, 0), Point<3>(3, 3, 3), n),
+                 "box 16x13x19",
+                 comm);
+  const unsigned int m[3] = {5, 25, 5};
+  check_geometry(Lattice::box(Point<3>(-0.5, -3, -0.5),
+                              Point<3>(0.5, 3, 0.5),
+                              m),
+                 "column 5x25x5",
+                 comm);
+
+  for (const std::string formulation : {"total_lagrangian", "ale"})
+    {
+      const auto e = translation(formulation, comm);
+      deallog << "FV translation patch, " << formulation
+              << ": velocity, stress and temperature errors below 1e-11 at "
+                 "every step: "
+              << testing::yes_no(e[0] < 1e-11 && e[1] < 1e-11 && e[2] < 1e-11)
+              << std::endl;
+      if (root)
+        std::cout << "translation " << formulation << ": " << e[0] << " "
+                  << e[1] << " " << e[2] << std::endl;
+    }
+
+  deallog << "refused: fv on the Taylor bar: "
+          << refusal(
+               {"A - Scene/Scene=taylor_bar", "C - Discretisation/Method=fv"})
+          << "; fv with boundary-consistent pairs: "
+          << refusal({"C - Discretisation/Method=fv",
+                      "C - Discretisation/Boundary-consistent pairs=true"})
+          << std::endl;
+
+  // the FV box scene (clamped, bending): energy decays; with 2 ranks, the
+  // monitors of 1 rank to 1e-10 relative at every step
+  const std::vector<Monitors> box    = run_box(comm);
+  bool                        decays = true;
+  for (unsigned int k = 1; k < box.size(); ++k)
+    decays &= box[k].total_energy <= box[k - 1].total_energy * (1 + 1e-12);
+  deallog << "FV box scene, " << box.size() - 1
+          << " steps: total energy does not grow: " << testing::yes_no(decays)
+          << ", some is dissipated: "
+          << testing::yes_no(box.back().total_energy <
+                             box.front().total_energy * (1 - 1e-6))
+          << std::endl;
+  if (n_proc > 1)
+    {
+      const std::vector<Monitors> single = run_box(MPI_COMM_SELF);
+      double diff = single.size() == box.size() ? 0 : 1e300;
+      for (unsigned int k = 0; k < std::min(box.size(), single.size()); ++k)
+        {
+          const auto  &x = box[k], &y = single[k];
+          const double E = std::abs(x.total_energy);
+          diff           = std::max(
+            {diff,
+                       std::abs(x.time - y.time) / (x.time + 1e-300),
+                       std::abs(x.kinetic_energy - y.kinetic_energy) / E,
+                       std::abs(x.internal_energy - y.internal_energy) / E,
+                       std::abs(x.numerical_dissipation - y.numerical_dissipation) /
+                         (std::abs(x.numerical_dissipation) + 1e-300)});
+          for (unsigned int i = 0; i < x.probes.size(); ++i)
+            diff = std::max(diff,
+                            std::abs(x.probes[i] - y.probes[i]) /
+                              (std::abs(x.probes[i]) + 1e-3));
+        }
+      deallog << "FV box scene: " << n_proc
+              << " ranks equal 1 rank to 1e-10 relative at every step: "
+              << testing::yes_no(diff < 1e-10) << std::endl;
+      if (root)
+        std::cout << "np" << n_proc << " - np1: " << diff << std::endl;
+    }
+}
