@@ -7,7 +7,9 @@
 // with the semi-discrete power balance; through the solver, the FV rigid
 // translation (total Lagrangian, and the complete ALE system with heat)
 // stays at round-off; scenes and options the FV path does not support are
-// refused; on 2 ranks, the FV box scene gives the monitors of 1 rank.
+// refused; the FV manufactured solution converges (v at second order, P
+// and theta at >= 1.6 at these sizes, 1 rank); on 2 ranks, the FV box
+// scene gives the monitors of 1 rank.
 // Measured numbers go to stdout (not compared).
 
 #include <alesph/base/exceptions.h>
@@ -299,6 +301,28 @@ namespace
     return "accepted";
   }
 
+  /** Relative L2 errors of v, P, theta of the FV manufactured solution
+   * (total Lagrangian, dummy particles) at t = 1e-3 s on n^3 nodes. */
+  std::vector<double>
+  manufactured(const unsigned int n, MPI_Comm comm)
+  {
+    std::ostream        quiet(nullptr);
+    const std::string   nn  = std::to_string(n);
+    const RunParameters prm = testing::parameters(
+      {"A - Scene/Scene=manufactured",
+       "B - Material/Model=mie_gruneisen",
+       "B - Material/Poisson's ratio=0.3",
+       "C - Discretisation/Method=fv",
+       "E - Box/Particles per direction=" + nn + ", " + nn + ", " + nn,
+       "D - Time/End time=1e-3",
+       "G - Output/Write VTU=false"});
+    Solver solver(prm, comm, quiet);
+    solver.setup();
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    return solver.compute_monitors().errors;
+  }
+
   std::vector<Monitors>
   run_box(MPI_Comm comm)
   {
@@ -357,6 +381,35 @@ main(int argc, char **argv)
       if (root)
         std::cout << "translation " << formulation << ": " << e[0] << " "
                   << e[1] << " " << e[2] << std::endl;
+    }
+
+  // FV manufactured solution (1 rank only: the 33^3 run takes ~10 s); the
+  // stress and temperature orders reach 1.9 only from 33^3 to 65^3
+  // (benchmarks/manufactured.sh with METHOD=fv, doc/fv.md)
+  if (n_proc == 1)
+    {
+      const auto e9  = manufactured(9, comm);
+      const auto e17 = manufactured(17, comm);
+      const auto e33 = manufactured(33, comm);
+      const auto p   = [](const std::vector<double> &c,
+                        const std::vector<double> &f,
+                        const unsigned int         i) {
+        return std::log(c[i] / f[i]) / std::log(2.);
+      };
+      const char *names[3] = {"velocity", "stress", "temperature"};
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          const double bound = i == 0 ? 1.8 : 1.6;
+          deallog << "FV manufactured solution, total Lagrangian: " << names[i]
+                  << " order >= " << testing::rounded(bound, 2)
+                  << " from 9^3 to 17^3 and from 17^3 to 33^3: "
+                  << testing::yes_no(p(e9, e17, i) >= bound &&
+                                     p(e17, e33, i) >= bound)
+                  << std::endl;
+          std::cout << "manufactured " << names[i] << ": errors " << e9[i]
+                    << " " << e17[i] << " " << e33[i] << ", orders "
+                    << p(e9, e17, i) << " " << p(e17, e33, i) << std::endl;
+        }
     }
 
   deallog << "refused: fv on the Taylor bar: "

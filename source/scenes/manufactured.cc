@@ -261,9 +261,14 @@ namespace alesph
             Point<3>     lo, hi;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                const double       dxi = 1. / (particles[i] - 1);
-                const unsigned int k   = static_cast<unsigned int>(
-                  std::ceil(4. * prm.h_over_dx * dx / dxi - 1e-9));
+                const double dxi = 1. / (particles[i] - 1);
+                // the FV pairs are the mesh edges: two layers give the first
+                // one (whose gradients the reconstruction reads) a complete
+                // neighbourhood
+                const unsigned int k =
+                  prm.method == "fv" ? 2u :
+                                       static_cast<unsigned int>(std::ceil(
+                                         4. * prm.h_over_dx * dx / dxi - 1e-9));
                 n[i]  = particles[i] + 2 * k;
                 lo[i] = -(k * dxi);
                 hi[i] = 1. + k * dxi;
@@ -320,7 +325,8 @@ namespace alesph
         };
         // exact data on the faces; with the kernel pseudo-area vectors also
         // on a layer of two supports, where they spread the boundary area
-        const double layer = prm.boundary_consistent ?
+        // (the FV median dual keeps it on the face nodes, doc/fv.md)
+        const double layer = prm.boundary_consistent || prm.method == "fv" ?
                                0.25 * s.lattice.dx :
                                4. * prm.h_over_dx * s.lattice.dx * (1. + 1e-9);
         if (dummies)
