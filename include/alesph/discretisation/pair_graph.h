@@ -29,7 +29,9 @@ namespace alesph
    * owned-owned pair once (writing a and b) and each owned-ghost pair on both
    * ranks (each writing only its owned node). For each pair k = (a, b) the
    * pseudo-area vectors of (49) are stored, C_ab = 2 Omega_a Omega_b
-   * grad~W_b(chi_a) and C_ba = 2 Omega_a Omega_b grad~W_a(chi_b).
+   * grad~W_b(chi_a) and C_ba = 2 Omega_a Omega_b grad~W_a(chi_b); from the
+   * FV builder (build_fv_graph()), the median-dual face area vector of the
+   * mesh edge ab, C_ab = S_ab = -C_ba.
    */
   struct PairGraph
   {
