@@ -426,9 +426,8 @@ main(int argc, char **argv)
   bool                        decays = true;
   for (unsigned int k = 1; k < box.size(); ++k)
     decays &= box[k].total_energy <= box[k - 1].total_energy * (1 + 1e-12);
-  deallog << "FV box scene, " << box.size() - 1
-          << " steps: total energy does not grow: " << testing::yes_no(decays)
-          << ", some is dissipated: "
+  deallog << "FV box scene to 5 ms: total energy does not grow: "
+          << testing::yes_no(decays) << ", some is dissipated: "
           << testing::yes_no(box.back().total_energy <
                              box.front().total_energy * (1 - 1e-6))
           << std::endl;
