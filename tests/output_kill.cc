@@ -395,8 +395,8 @@ namespace
   }
 
   /**
-   * A write that fails, as on a full disk: with a file size limit of 20 KiB
-   * parameters.prm (17 kB) and the first VTU file (9 kB) fit, a later one
+   * A write that fails, as on a full disk: with a file size limit of 24 KiB
+   * parameters.prm (18 kB) and the first VTU file (9 kB) fit, a later one
    * (26 kB) does not.
    */
   /**
@@ -467,7 +467,7 @@ namespace
     const pid_t pid =
       start({"--set", "G - Output/Directory=" + directory.string()},
             "full-run.log",
-            20480);
+            24576);
     int        status = 0;
     const bool exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)

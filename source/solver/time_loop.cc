@@ -62,7 +62,8 @@ namespace alesph
           monitors.open(prm.output_directory + "/monitors.csv",
                         names,
                         static_cast<bool>(the_scene.exact),
-                        static_cast<bool>(the_scene.error_region));
+                        static_cast<bool>(the_scene.error_region),
+                        extra_monitor_names());
       }
     if (!resumed)
       {
@@ -162,6 +163,11 @@ namespace alesph
                           .count();
     pout << "alesph: reached t = " << t << " s in " << step_number << " steps, "
          << wall << " s wall; output in " << prm.output_directory << std::endl;
+    pout << "alesph: smallest neighbour distance |x_b - x_a| / |chi_b - "
+            "chi_a| = "
+         << smallest_ratio
+         << " (H - Stability/Clumping fraction = " << prm.clumping_fraction
+         << ")" << std::endl;
     computing_timer.print_summary();
   }
 } // namespace alesph

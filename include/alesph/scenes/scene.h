@@ -21,7 +21,12 @@ namespace alesph
       free,
       clamped,
       roller,
-      velocity
+      velocity,
+      /** Frictionless unilateral contact with the rigid plane where the
+       * face starts: its nodes may leave the plane, and their normal
+       * velocity is removed only while they are on or beyond it and move
+       * into it (the bilateral roller removes it always). */
+      contact
     } type = Type::free;
     /** For Type::velocity: v(chi, t), three components. */
     std::shared_ptr<dealii::Function<3>> velocity;
@@ -41,6 +46,10 @@ namespace alesph
     /** Twist is the rotation of (x - axis_point) about axis_direction. */
     dealii::Point<3>     axis_point;
     dealii::Tensor<1, 3> axis_direction;
+    /** For a probe the user gave (A - Scene/Probes): that parameter's
+     * item, for the message if the point lies outside the body; empty for
+     * the scene's own probes. */
+    std::string given_as;
   };
 
   /**

@@ -7,6 +7,7 @@
 #include <alesph/io/parameters.h>
 #include <alesph/io/probes.h>
 #include <alesph/operators/boundary_conditions.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/operators/momentum_projection.h>
 #include <alesph/operators/upwinding.h>
 #include <alesph/physics/material.h>
@@ -17,6 +18,7 @@
 #include <alesph/time/cfl.h>
 
 #include <functional>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -43,6 +45,9 @@ namespace alesph
     bool thermal = false;
     /** Hencky von Mises plasticity: C_p^{-1} and eps_p per particle. */
     bool plastic = false;
+    /** ALE with the material motion solved by (41), (47f): p_W evolved,
+     * W = p_W / (J_Psi rho_X). */
+    bool solved_motion = false;
   };
 
   /**
@@ -98,6 +103,10 @@ namespace alesph
     double
     step();
 
+    /** Names of the formulation's extra monitor columns (Monitors::extra). */
+    std::vector<std::string>
+    extra_monitor_names() const;
+
     /** Global monitors of the current state. */
     Monitors
     compute_monitors() const;
@@ -140,6 +149,18 @@ namespace alesph
     n_steps() const
     {
       return step_number;
+    }
+    /**
+     * Smallest ratio |x_b - x_a| / |chi_b - chi_a| of current to
+     * referential distance over the neighbour pairs, at the starts of the
+     * steps taken so far by this object (global; infinity before the first
+     * step). The particle clumping guard compares it with
+     * H - Stability/Clumping fraction.
+     */
+    double
+    smallest_neighbour_ratio() const
+    {
+      return smallest_ratio;
     }
     /** Rate of numerical dissipation (64) of the last step (global) [W]. */
     double
@@ -249,6 +270,24 @@ namespace alesph
       const ExactSolution                                 &exact,
       const std::function<bool(const dealii::Point<3> &)> &region = {}) const;
 
+    /**
+     * ALE plasticity, the remap of Algorithm 1 step 12: the corrected
+     * gradients (72) of the plastic state at t^n (called at the start of a
+     * step), and the corrector (74) over @p dt with the material velocity
+     * of the current state (called after the stages). Public for the tests
+     * (a uniform plastic state stays unchanged); step() calls both.
+     */
+    void
+    plastic_gradients_at_start_of_step();
+    void
+    convect_plastic_state(const double dt);
+    /** The plastic state of owned node @p a, writable (for the tests). */
+    HenckyPlasticity::State &
+    plastic_state(const unsigned int a)
+    {
+      return fields.plastic[a];
+    }
+
     /** Evaluate the internal forces of the current state (for tests). */
     void
     evaluate_forces(std::vector<double> &forces);
@@ -279,14 +318,29 @@ namespace alesph
      * conditions, the stress. */
     void
     dispatch_derived();
+    /** The material-motion entries (MaterialLayout) of a node from its F,
+     * F_Psi and rho_chi: P_hat_W of (45) with (46) and F-bar, the spring
+     * factor of (50). */
+    void
+    material_stress(const double *F,
+                    const double *F_psi,
+                    const double  rho_chi,
+                    double       *out) const;
     /** Strong velocities at time @p time on the constrained nodes. */
     void
     apply_velocity_conditions(const double time);
 
     // the instability guard (instability_guard.cc)
-    /** Stop if the time step (70) collapsed below 1e-9 of the first. */
+    /** Stop if the time step (70) collapsed below H - Stability/Time step
+     * collapse fraction of the first. */
     void
     check_time_step(const double dt);
+    /** Stop if a pair of neighbours came closer than H - Stability/Clumping
+     * fraction of its referential distance (state at the start of the
+     * step, ghosts up to date): the state is written, and InstabilityError
+     * says when, where and what. Keeps the run's smallest ratio. */
+    void
+    check_clumping();
     /** Stop on NaN, J <= 0, J_Psi <= 0 or energy growth: the state at the
      * start of the step is restored and written, and InstabilityError says
      * when, where and what. */
@@ -315,6 +369,9 @@ namespace alesph
     double wave_speed = 0;
     /** The first time step, against which a collapse of (70) is judged. */
     double dt_first = 0;
+    /** Smallest |x_b - x_a| / |chi_b - chi_a| over the pairs seen by
+     * check_clumping() in this process (global). */
+    double smallest_ratio = std::numeric_limits<double>::infinity();
     /** The return mapping's step: the stage's time since t^n. */
     double plastic_stage_dt = 0;
     /** What the last evaluate_rhs() found on this rank: the dissipation
@@ -323,6 +380,20 @@ namespace alesph
     double rhs_body_power  = 0;
     /** Tabulated spatial modes of a separable prescribed W. */
     std::vector<double> ale_modes;
+    /** Solved ALE motion: the constants of (50), (68), and alpha, mu_hat
+     * and the F-bar axis of (42)-(46) (-1: identity, 3: full F). */
+    MaterialMotionCoefficients material_motion;
+    double                     motion_alpha  = 1;
+    double                     motion_mu_hat = 0;
+    int                        motion_f_bar  = -1;
+    /** Some face is a unilateral contact. */
+    bool has_contact = false;
+    /** The remap (74) convects b_e instead of C_p^{-1}. */
+    bool remap_elastic_strain = false;
+    /** Dissipation of the material motion's upwinding, this rank, last
+     * stage (not part of the physical energy). */
+    double rhs_material_dissipation      = 0;
+    double stage_material_dissipation[3] = {0, 0, 0};
 
     double       t                           = 0;
     unsigned int step_number                 = 0;
