@@ -159,6 +159,18 @@ main(int argc, char **argv)
              "--set",
              "C - Discretisation/Formulation=ale_without_J"},
             {"C - Discretisation/Formulation", "ale_without_J", "ale or"});
+  bad_input("a plastic model at or above its melting temperature",
+            {"--set",
+             "B - Material/Model=thermo_plasticity",
+             "--set",
+             "B - Material/Reference temperature=1400"},
+            {"B - Material/Reference temperature", "1400", "below"});
+  bad_input("thermo-plasticity with a reduced ALE system",
+            {"--set",
+             "B - Material/Model=thermo_plasticity",
+             "--set",
+             "C - Discretisation/Formulation=ale_without_F_J"},
+            {"C - Discretisation/Formulation", "ale_without_F_J", "ale or"});
   bad_input("ALE motion parameter out of [0, 1]",
             {"--set", "I - ALE motion/Zeta=1.5"},
             {"I - ALE motion/Zeta", "1.5", "1"});

@@ -11,12 +11,18 @@
 //   summed over 200 increments tends to the integral of tau_y d eps_p;
 // - the Johnson-Cook derivative used by Newton equals a finite difference;
 // - Johnson-Cook: faster straining raises the flow stress, heating lowers
-//   it, and above the melting temperature the deviatoric stress vanishes.
+//   it, and above the melting temperature the deviatoric stress vanishes;
+// - thermo-plasticity (Hencky deviatoric + Mie-Gruneisen volumetric and
+//   thermal parts, §11.6): P = d E / dF and theta = d E / d eta at a plastic
+//   state away from the reference temperature, the deviatoric stress is
+//   Hencky's, free heating gives the linear thermal stress -3 kappa alpha
+//   d theta, and the entropy increment of a dissipation D adds exactly D.
 
 #include <deal.II/base/mpi.h>
 
 #include <alesph/base/tensor_ops.h>
 #include <alesph/physics/hencky_plasticity.h>
+#include <alesph/physics/thermo_plasticity.h>
 
 #include <random>
 
@@ -269,5 +275,70 @@ main(int argc, char **argv)
             << ", heating softens: " << testing::yes_no(hot < 0.7 * fast)
             << ", molten: no deviatoric stress (< 1e-9 of the cold one): "
             << testing::yes_no(molten < 1e-9 * fast) << std::endl;
+  }
+
+  // thermo-plasticity, Table 6 (copper, Johnson-Cook, heat)
+  {
+    JohnsonCook jc;
+    jc.tau_y0           = 90e6;
+    jc.H                = 292e6;
+    jc.N                = 0.31;
+    jc.C                = 0.025;
+    jc.M                = 1.09;
+    jc.theta_transition = 298.15;
+    jc.theta_melting    = 1356.;
+    const ThermoPlasticity tp = ThermoPlasticity::from_parameters(
+      8960., 124e9, 0.34, jc, 383., 5e-5, 573.15, 386.);
+    // a plastic state from a large uniaxial stretch
+    double F[9];
+    uniaxial(1.3, F);
+    HenckyPlasticity::State s0, s1;
+    double                  P[9], theta;
+    tp.stress(F, 0., s0, 1e-6, 573.15, s1, P, theta);
+    const bool flowed = s1.eps_p > 0.1;
+    // elastic trial from there, with heat: P = dE/dF, theta = dE/deta
+    double G[9];
+    for (unsigned int i = 0; i < 9; ++i)
+      G[i] = F[i] + (i == 1 ? 2e-4 : 0.) - (i == 0 ? 1e-3 : 0.); // unloading
+    const double            eta = 1500.; // about 30 K above theta_R
+    HenckyPlasticity::State s2;
+    HenckyPlasticity::Update info;
+    tp.stress(G, eta, s1, 1e-6, 573.15, s2, P, theta, &info);
+    const double err_P = testing::stress_fd_error(
+      [&](const double *H) { return tp.energy(H, s1, eta); }, G, P, 1e-7);
+    const double theta_G = theta, h_eta = 1.;
+    const double fd_theta =
+      (tp.energy(G, s1, eta + h_eta) - tp.energy(G, s1, eta - h_eta)) /
+      (2. * h_eta);
+    // the deviatoric Kirchhoff stress is Hencky's
+    double Ph[9], tau[9], tau_h[9];
+    HenckyPlasticity::State s3;
+    tp.plastic.stress(G, s1, 1e-6, 573.15, s3, Ph);
+    kirchhoff(P, G, tau);
+    kirchhoff(Ph, G, tau_h);
+    const double dev_diff = std::abs(von_mises(tau) - von_mises(tau_h));
+    // free heating by d theta at F = I: Cauchy stress -3 kappa alpha d theta
+    const double            I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    HenckyPlasticity::State r0, r1;
+    const double            dtheta = 0.01;
+    tp.stress(I, tp.entropy(1., 573.15 + dtheta), r0, 0., 573.15, r1, P, theta);
+    const double expected = -3. * tp.thermal.kappa * 5e-5 * dtheta;
+    // the entropy increment of a dissipation D adds D to the energy
+    const double D = 2e7, th = tp.temperature(tensor::det(G), eta);
+    const double d_eta = tp.entropy_increment(D, th);
+    const double added = tp.energy(G, s1, eta + d_eta) - tp.energy(G, s1, eta);
+    deallog << "thermo-plasticity: the stretch flows: " << testing::yes_no(flowed)
+            << ", P = dE/dF to 1e-6: " << testing::yes_no(err_P < 1e-6)
+            << ", theta = dE/deta to 1e-8: "
+            << testing::yes_no(std::abs(fd_theta - theta_G) < 1e-8 * theta_G)
+            << ", elastic trial: " << testing::yes_no(info.delta_gamma == 0.)
+            << ", deviatoric stress Hencky's to 1e-12: "
+            << testing::yes_no(dev_diff < 1e-12 * von_mises(tau_h))
+            << ", free heating: -3 kappa alpha dtheta to 1e-4: "
+            << testing::yes_no(std::abs(P[0] - expected) <
+                               1e-4 * std::abs(expected) &&
+                               std::abs(P[1]) < 1e-9 * std::abs(expected))
+            << ", entropy increment adds D to 1e-9: "
+            << testing::yes_no(std::abs(added - D) < 1e-9 * D) << std::endl;
   }
 }

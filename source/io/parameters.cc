@@ -66,9 +66,13 @@ namespace alesph
             "entropy, temperature and heat conduction are "
             "modelled) | hencky_plasticity (Hencky von Mises "
             "elasto-plasticity of §5 with the Johnson-Cook yield "
-            "stress (24), isothermal at the reference temperature; "
-            "total Lagrangian only).",
-            Patterns::Selection("neo_hookean|mie_gruneisen|hencky_plasticity"));
+            "stress (24), isothermal at the reference temperature) | "
+            "thermo_plasticity (the same with heat: Hencky's deviatoric "
+            "part, the volumetric and thermal parts of mie_gruneisen, the "
+            "plastic dissipation as the heat source of (47e) and the "
+            "temperature in Johnson-Cook (25); doc/ale_plasticity.md).",
+            Patterns::Selection(
+              "neo_hookean|mie_gruneisen|hencky_plasticity|thermo_plasticity"));
       s.add("Density",
             density,
             "1100",
@@ -91,26 +95,29 @@ namespace alesph
       s.add("Thermal conductivity",
             conductivity,
             "10",
-            "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen).",
+            "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen, thermo_plasticity).",
             Patterns::Double(),
             non_negative());
       s.add("Specific heat",
             specific_heat,
             "1",
-            "C_v per unit mass [J/(kg K)], > 0 (mie_gruneisen).",
+            "C_v per unit mass [J/(kg K)], > 0 (mie_gruneisen, thermo_plasticity).",
             Patterns::Double(),
             positive());
       s.add("Thermal expansion",
             expansion,
             "2.223e-4",
-            "Linear thermal expansion alpha [1/K] (mie_gruneisen); "
+            "Linear thermal expansion alpha [1/K] (mie_gruneisen, thermo_plasticity); "
             "Gamma_0 = 3 kappa alpha / (rho C_v).",
             Patterns::Double());
       s.add("Reference temperature",
             theta_R,
             "293.15",
-            "theta_R [K], > 0 (mie_gruneisen); also the initial "
-            "temperature.",
+            "theta_R [K], > 0: the stress-free temperature of "
+            "mie_gruneisen and thermo_plasticity, also their initial "
+            "temperature; the temperature of the isothermal "
+            "hencky_plasticity. Below the melting temperature for the "
+            "plastic models.",
             Patterns::Double(),
             positive());
       s.add("Mie-Gruneisen q",
@@ -380,6 +387,21 @@ namespace alesph
                          "temperature (" +
                            transition.str() + " K)");
       }
+    if (is_plastic() && !(theta_R < melting_temperature))
+      {
+        // above theta_melting (25) makes the yield stress zero: a fluid,
+        // which the Hencky solid does not model
+        std::ostringstream value, melting;
+        value << theta_R;
+        melting << melting_temperature;
+        throw InputError("B - Material/Reference temperature",
+                         value.str(),
+                         "a temperature below B - Material/Melting "
+                         "temperature (" +
+                           melting.str() +
+                           " K) with a plastic model (the Johnson-Cook yield "
+                           "stress (24)-(25) vanishes at melting)");
+      }
     if (ale_motion && ale_motion->is_solved())
       {
         if (!is_ale())
@@ -399,9 +421,9 @@ namespace alesph
     if (is_plastic() && is_ale() && formulation != "ale")
       throw InputError("C - Discretisation/Formulation",
                        formulation,
-                       "ale or total_lagrangian with B - Material/Model = "
-                       "hencky_plasticity (the plastic remap (74) uses J_Psi "
-                       "of (47d))");
+                       "ale or total_lagrangian with B - Material/Model = " +
+                         material +
+                         " (the plastic remap (74) uses J_Psi of (47d))");
     if (method == "fv" && boundary_consistent)
       throw InputError("C - Discretisation/Boundary-consistent pairs",
                        "true",
@@ -497,8 +519,13 @@ namespace alesph
     components.give_to(parameters);
     parameters.check();
     // the prescribed ALE motion means nothing to a total Lagrangian run: a
-    // value given for it is a mistake (the formulation, or the motion)
-    if (!parameters.is_ale())
+    // value given for it is a mistake (the formulation, or the motion),
+    // unless the run says Motion = none, which turns the section off (the
+    // total Lagrangian twin of an ALE prm file: --set Formulation =
+    // total_lagrangian --set Motion = none)
+    const bool motion_off = parameters.ale_motion &&
+                            parameters.ale_motion->motion == "none";
+    if (!parameters.is_ale() && !motion_off)
       for (const auto &path : declarations.changed())
         if (path.rfind("I - ALE motion/", 0) == 0)
           throw InputError(path,

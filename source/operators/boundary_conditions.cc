@@ -34,7 +34,11 @@ namespace alesph
         bool is_driven = scene->dirichlet_velocity && in_dirichlet_layer[a];
         for (unsigned int f = 0; f < scene->faces.size(); ++f)
           if ((graph->faces[a] & (1u << f)) &&
-              scene->faces[f].type == FaceCondition::Type::velocity)
+              scene->faces[f].type == FaceCondition::Type::velocity &&
+              (!scene->faces[f].region ||
+               scene->faces[f].region(Point<3>(graph->chi[3 * a],
+                                               graph->chi[3 * a + 1],
+                                               graph->chi[3 * a + 2]))))
             is_driven = true;
         if (is_driven)
           driven.push_back(a);
@@ -59,7 +63,9 @@ namespace alesph
     const auto &faces = scene->faces;
     bool        clamp = false, full = false;
     for (unsigned int f = 0; f < faces.size(); ++f)
-      if ((mask & (1u << f)) && faces[f].type == FaceCondition::Type::velocity)
+      if ((mask & (1u << f)) &&
+          faces[f].type == FaceCondition::Type::velocity &&
+          (!faces[f].region || faces[f].region(X)))
         {
           faces[f].velocity->set_time(time);
           for (unsigned int i = 0; i < 3; ++i)

@@ -43,16 +43,17 @@ namespace alesph
   JohnsonCook::yield_stress_derivative(const double eps_p0,
                                        const double dg,
                                        const double dt,
-                                       const double theta) const
+                                       const double theta,
+                                       const double rate_floor) const
   {
     const double eps = std::max(eps_p0 + dg, 0.);
     // N < 1 makes d(eps^N)/d eps infinite at eps = 0: evaluate just above
     const double d_hard =
       H == 0. ? 0. : H * N * std::pow(std::max(eps, 1e-12), N - 1.);
     const double hard   = tau_y0 + (H != 0. ? H * std::pow(eps, N) : 0.);
-    const double rate   = dg / dt;
+    const double rate   = std::max(dg / dt, rate_floor);
     double       d_rate = 0.;
-    if (C != 0. && rate > rate0)
+    if (C != 0. && rate > rate0 && dg / dt > rate_floor)
       d_rate = C / std::max(dg, 1e-300);
     return (d_hard * rate_factor(rate) + hard * d_rate) * thermal_factor(theta);
   }
@@ -379,7 +380,8 @@ namespace alesph
                            const double  theta,
                            State        &updated,
                            double       *P,
-                           Update       *info) const
+                           Update       *info,
+                           const double  rate_floor) const
   {
     double       Finv[9];
     const double J = tensor::invert(F, Finv);
@@ -398,7 +400,8 @@ namespace alesph
     const double tau_bar_trial = 2. * mu * std::sqrt(1.5 * S.dev2);
     const auto  &hd            = hardening;
     double       dg            = 0.;
-    double       ty = hd.yield_stress(old.eps_p, 0., theta); // rate 0 below
+    // rate 0 below (or the floor the caller gives)
+    double ty = hd.yield_stress(old.eps_p, rate_floor, theta);
     if (tau_bar_trial > ty)
       {
         // yield condition r(dg) = tau_bar_trial - 3 mu dg - tau_y = 0; r is
@@ -415,20 +418,25 @@ namespace alesph
               {
                 const double r =
                   tau_bar_trial - 3. * mu * dg -
-                  hd.yield_stress(old.eps_p + dg, dg / step, theta);
+                  hd.yield_stress(old.eps_p + dg,
+                                  std::max(dg / step, rate_floor),
+                                  theta);
                 if (std::abs(r) <= 1e-13 * tau_bar_trial)
                   break;
                 (r > 0. ? lo : hi) = dg;
                 const double drdg =
                   -3. * mu -
-                  hd.yield_stress_derivative(old.eps_p, dg, step, theta);
+                  hd.yield_stress_derivative(
+                    old.eps_p, dg, step, theta, rate_floor);
                 double next = dg - r / drdg;
                 if (!(next > lo && next <= hi)) // safeguard: bisect
                   next = 0.5 * (lo + hi);
                 dg = next;
               }
           }
-        ty = hd.yield_stress(old.eps_p + dg, dg / step, theta);
+        ty = hd.yield_stress(old.eps_p + dg,
+                             std::max(dg / step, rate_floor),
+                             theta);
       }
     const double tau_bar = tau_bar_trial - 3. * mu * dg;
     // radial return: e'^{n+1} = scale e'^trial, the flow direction (27)

@@ -268,4 +268,21 @@ namespace alesph::scene_tools
                         Point<3>(0.5, y0 + 6., 0.5),
                         n.data());
   }
+
+  Lattice
+  copper_bar(const std::string &resolution)
+  {
+    // R / n_r = L / (n_a - 1), L / R = 10.125
+    std::array<unsigned int, 2> n;
+    if (resolution == "M1")
+      n = {{5, 51}};
+    else if (resolution == "M2")
+      n = {{7, 71}};
+    else if (resolution == "M3")
+      n = {{9, 91}};
+    else
+      throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+    return Lattice::cylinder(
+      copper_bar_radius, copper_bar_length, n[0], n[1], true);
+  }
 } // namespace alesph::scene_tools

@@ -43,9 +43,9 @@ namespace alesph
       create(const RunParameters &prm) const override
       {
         Scene        s;
-        const double R = 3.2e-3, L = 32.4e-3;
-        const auto   n = particles(prm.resolution);
-        s.lattice      = Lattice::cylinder(R, L, n[0], n[1], true);
+        const double R = scene_tools::copper_bar_radius;
+        const double L = scene_tools::copper_bar_length;
+        s.lattice      = scene_tools::copper_bar(prm.resolution);
         s.faces.assign(5, FaceCondition());
         s.faces[1].type    = wall == "contact" ? // the wall
                             FaceCondition::Type::contact :
@@ -65,21 +65,6 @@ namespace alesph
       }
 
     private:
-      /** Radial rings and axial layers of the quarter bar at M1 | M2 | M3
-       * (close to the paper's 1560 / 3744 / 7280 particles): about equal
-       * radial and axial spacing, R / n_r = L / (n_a - 1), L / R = 10.125. */
-      static std::array<unsigned int, 2>
-      particles(const std::string &resolution)
-      {
-        if (resolution == "M1")
-          return {{5, 51}};
-        if (resolution == "M2")
-          return {{7, 71}};
-        if (resolution == "M3")
-          return {{9, 91}};
-        throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
-      }
-
       double      impact_velocity;
       std::string wall;
     };

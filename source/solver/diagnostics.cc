@@ -3,6 +3,7 @@
 #include <alesph/base/tensor_ops.h>
 #include <alesph/solver/solver.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -74,6 +75,8 @@ namespace alesph
       names.emplace_back("material_motion_dissipation");
     if (form.plastic)
       names.emplace_back("min_neighbour_distance_ratio");
+    if (form.plastic && form.thermal)
+      names.emplace_back("max_temperature");
     return names;
   }
 
@@ -136,6 +139,14 @@ namespace alesph
       m.extra.push_back(budget.material_dissipation());
     if (form.plastic)
       m.extra.push_back(current_ratio);
+    if (form.plastic && form.thermal)
+      {
+        double theta_max = 0.;
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a))
+            theta_max = std::max(theta_max, temperature(a));
+        m.extra.push_back(Utilities::MPI::max(theta_max, comm));
+      }
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

@@ -192,8 +192,8 @@ namespace alesph
           the_scene.initial_deformation(X, &fields.F_phi[9 * a]); // F_Psi = I
         if (form.thermal && the_scene.initial_temperature)
           fields.entropy[a] =
-            model.get<MieGruneisen>().entropy(tensor::det(&fields.F_phi[9 * a]),
-                                              the_scene.initial_temperature(X));
+            model.entropy(tensor::det(&fields.F_phi[9 * a]),
+                          the_scene.initial_temperature(X));
       }
     double kinetic_free = 0.; // before the essential conditions act
     for (unsigned int a = 0; a < n; ++a)
@@ -209,6 +209,19 @@ namespace alesph
       }
     kinetic_free = Utilities::MPI::sum(kinetic_free, comm);
     t            = 0;
+    if (form.thermal && form.plastic)
+      {
+        // Johnson-Cook's temperature (t^n) for the first step: the initial
+        // temperature
+        yield_temperature.assign(n, prm.theta_R);
+        if (the_scene.initial_temperature)
+          for (unsigned int a = 0; a < n; ++a)
+            {
+              const double *chi    = &pair_graph.chi[3 * a];
+              yield_temperature[a] = the_scene.initial_temperature(
+                Point<3>(chi[0], chi[1], chi[2]));
+            }
+      }
     dispatch_derived();
     if (form.plastic) // an initial deformation beyond yield returns at once
       fields.plastic = fields.plastic_trial;
@@ -273,6 +286,9 @@ namespace alesph
     budget.save();
     if (form.ale && form.plastic)
       plastic_gradients_at_start_of_step();
+    if (form.thermal && form.plastic) // Johnson-Cook's temperature, t^n
+      for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+        yield_temperature[a] = temperature(a);
     if (prm.projection)
       projection.record_velocity(0, fields);
 
@@ -323,11 +339,16 @@ namespace alesph
           d += dt * SspRk3::weight[k] * stage_material_dissipation[k];
         budget.add_material_dissipation(Utilities::MPI::sum(d, comm));
       }
-    bool rederive = false;
+    bool       rederive = false;
+    const bool heat     = form.thermal && form.plastic;
     if (form.plastic)
       {
         // the last stage's return mapping (at t^n + dt) is the step's (73),
         // the predictor of (73)-(74); with ALE the remap (74) follows
+        step_rate.resize(pair_graph.n_owned);
+        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+          step_rate[a] =
+            (fields.plastic_trial[a].eps_p - fields.plastic[a].eps_p) / dt;
         fields.plastic = fields.plastic_trial;
         double d       = 0.;
         for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
@@ -335,6 +356,8 @@ namespace alesph
             d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
                  fields.plastic_step_dissipation[a];
         budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+        if (heat)
+          step_heat = fields.plastic_step_dissipation;
         if (form.ale)
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
@@ -361,8 +384,40 @@ namespace alesph
             // the return the remap made necessary dissipates too (without
             // it the Taylor bar's balance misses 3% of E(0) by 20 us)
             budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+            if (heat)
+              for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+                step_heat[a] += fields.plastic_step_dissipation[a];
           }
       }
+    if (heat)
+      {
+        // Algorithm 1 step 11: the plastic dissipation of the step is the
+        // entropy source J_Psi D_phys / theta of (47e), added as the
+        // increment that puts exactly that energy into the thermal part
+        // (ThermoPlasticity::entropy_increment); then theta and P again
+        TimerOutput::Scope scope(computing_timer, "update");
+        model.visit([&](const auto &m) {
+          using Model = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<Model, ThermoPlasticity>)
+            for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+              if (!boundary.is_dummy(a) && step_heat[a] > 0.)
+                fields.entropy[a] +=
+                  (form.ale ? fields.J_psi[a] : 1.) *
+                  m.entropy_increment(step_heat[a], temperature(a));
+        });
+        plastic_stage_dt = 0.;
+        dispatch_derived();
+        // the state already satisfies the yield condition at the yield
+        // temperature of t^n: this return is elastic up to round-off
+        fields.plastic = fields.plastic_trial;
+        double d       = 0.;
+        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+          if (!boundary.is_dummy(a))
+            d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
+                 fields.plastic_step_dissipation[a];
+        budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+      }
+    step_rate.clear(); // the stages of the next step have none
     budget.finish_step(dt, SspRk3::weight, comm);
 
     check_state();
@@ -407,7 +462,11 @@ namespace alesph
     // on a uniform plastic state, which the remap leaves unchanged.
     const unsigned int      n            = pair_graph.n_owned;
     const unsigned int      w            = fields.layout().material_velocity;
-    const HenckyPlasticity &m            = model.get<HenckyPlasticity>();
+    // the remap changes only the deviatoric (Hencky) part of the energy
+    const HenckyPlasticity &m =
+      std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
+        model.get<ThermoPlasticity>().plastic :
+        model.get<HenckyPlasticity>();
     double                  remap_energy = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {

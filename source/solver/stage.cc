@@ -116,7 +116,7 @@ namespace alesph
             {{N::temperature}},
             {{{fields.temperature_gradient.data(), 3}}});
           pair_loops::heat_flux(n,
-                                model.get<MieGruneisen>().conductivity,
+                                model.conductivity(),
                                 fields.F_phi.data(),
                                 fields.temperature_gradient.data(),
                                 g + G::heat_flux,
@@ -435,23 +435,27 @@ namespace alesph
           }
         // the return mapping (73) runs from the state at t^n over the
         // stage's time since t^n, at the reference temperature (isothermal)
+        // or, with heat, at the temperature of t^n
         const MaterialResponse r =
           response(m,
                    &fields.F[9 * a],
                    eta_X,
                    fields.plastic.empty() ? nullptr : &fields.plastic[a],
                    plastic_stage_dt,
-                   prm.theta_R,
+                   yield_temperature.empty() ? prm.theta_R :
+                                               yield_temperature[a],
                    fields.plastic_trial.empty() ? nullptr :
                                                   &fields.plastic_trial[a],
-                   P);
+                   P,
+                   step_rate.empty() ? 0. : step_rate[a]);
         fields.J[a] = r.J;
         if constexpr (THERMAL)
           {
             node[N::temperature] = r.theta;
             node[N::entropy]     = eta_X;
           }
-        if constexpr (std::is_same_v<Model, HenckyPlasticity>)
+        if constexpr (std::is_same_v<Model, HenckyPlasticity> ||
+                      std::is_same_v<Model, ThermoPlasticity>)
           fields.plastic_step_dissipation[a] = r.dissipation;
         if constexpr (ALE)
           {
@@ -496,7 +500,8 @@ namespace alesph
     // loops exist for the thermal model only
     model.visit([&](const auto &m) {
       using Model = std::decay_t<decltype(m)>;
-      if constexpr (std::is_same_v<Model, MieGruneisen>)
+      if constexpr (std::is_same_v<Model, MieGruneisen> ||
+                    std::is_same_v<Model, ThermoPlasticity>)
         form.ale ? update_derived<true, true>(m) :
                    update_derived<false, true>(m);
       else

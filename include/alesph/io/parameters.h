@@ -124,17 +124,18 @@ namespace alesph
     {
       return formulation != "total_lagrangian";
     }
-    /** Hencky von Mises elasto-plasticity (isothermal). */
+    /** Hencky von Mises elasto-plasticity (isothermal or with heat). */
     bool
     is_plastic() const
     {
-      return material == "hencky_plasticity";
+      return material == "hencky_plasticity" ||
+             material == "thermo_plasticity";
     }
     /** Thermal effects (entropy, temperature, conduction) are modelled. */
     bool
     is_thermal() const
     {
-      return material == "mie_gruneisen";
+      return material == "mie_gruneisen" || material == "thermo_plasticity";
     }
 
     /** Declare the general entries (A - Scene/Scene, B, C, D, G, H), bound

@@ -44,12 +44,14 @@ namespace alesph
     yield_stress(const double eps_p,
                  const double rate,
                  const double theta) const;
-    /** d tau_y / d delta_gamma along eps_p = eps_p0 + dg, rate = dg / dt. */
+    /** d tau_y / d delta_gamma along eps_p = eps_p0 + dg, rate =
+     * max(dg / dt, @p rate_floor). */
     double
     yield_stress_derivative(const double eps_p0,
                             const double dg,
                             const double dt,
-                            const double theta) const;
+                            const double theta,
+                            const double rate_floor = 0.) const;
   };
 
   /**
@@ -137,7 +139,12 @@ namespace alesph
      * step @p dt at temperature @p theta: writes the first Piola-Kirchhoff
      * stress into @p P and the state after the step into @p updated;
      * returns J = det F. For J <= 0, P is zero, @p updated = @p old and the
-     * caller stops the run.
+     * caller stops the run. The plastic rate in Johnson-Cook's rate factor
+     * is max(Delta gamma / dt, @p rate_floor): a state returned over a step
+     * and evaluated again with no time passing (dt = 0, after the remap or
+     * the heat of the step) keeps the step's rate as its floor, so that it
+     * stays on the yield surface it was returned to (with the rate-free
+     * surface, C > 0 would make it flow again at once).
      */
     double
     stress(const double *F,
@@ -146,7 +153,8 @@ namespace alesph
            const double  theta,
            State        &updated,
            double       *P,
-           Update       *info = nullptr) const;
+           Update       *info       = nullptr,
+           const double  rate_floor = 0.) const;
 
     /** Elastic (Hencky) stored energy per unit material volume at F with
      * plastic state @p state: psi(b_e), b_e = F C_p^{-1} F^T. */

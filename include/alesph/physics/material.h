@@ -3,6 +3,7 @@
 #include <alesph/physics/hencky_plasticity.h>
 #include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
+#include <alesph/physics/thermo_plasticity.h>
 
 #include <string>
 #include <variant>
@@ -45,7 +46,8 @@ namespace alesph
   class Material
   {
   public:
-    using Model = std::variant<NeoHookean, MieGruneisen, HenckyPlasticity>;
+    using Model = std::
+      variant<NeoHookean, MieGruneisen, HenckyPlasticity, ThermoPlasticity>;
 
     Material() = default;
     explicit Material(const Model &model)
@@ -57,18 +59,28 @@ namespace alesph
     static Material
     from_parameters(const RunParameters &prm);
 
-    /** Entropy, temperature and conduction are modelled (Mie-Gruneisen). */
+    /** Entropy, temperature and conduction are modelled (Mie-Gruneisen,
+     * thermo-plasticity). */
     bool
     is_thermal() const
     {
-      return std::holds_alternative<MieGruneisen>(model);
+      return std::holds_alternative<MieGruneisen>(model) ||
+             std::holds_alternative<ThermoPlasticity>(model);
     }
     /** The model carries a plastic history per particle. */
     bool
     has_history() const
     {
-      return std::holds_alternative<HenckyPlasticity>(model);
+      return std::holds_alternative<HenckyPlasticity>(model) ||
+             std::holds_alternative<ThermoPlasticity>(model);
     }
+    /** Thermal models: h of (16) [W/(m K)]; 0 otherwise. */
+    double
+    conductivity() const;
+    /** Thermal models: the entropy per unit material volume at J and
+     * temperature @p theta (inverse of (17)). */
+    double
+    entropy(const double J, const double theta) const;
 
     /** Referential density rho_X. */
     double
@@ -89,6 +101,12 @@ namespace alesph
     visit(Function &&f) const
     {
       return std::visit(std::forward<Function>(f), model);
+    }
+
+    const Model &
+    model_variant() const
+    {
+      return model;
     }
 
     template <typename M>
@@ -114,7 +132,8 @@ namespace alesph
            const double /*dt*/,
            const double /*theta_R*/,
            HenckyPlasticity::State * /*updated*/,
-           double *P)
+           double *P,
+           const double /*rate_floor*/ = 0.)
   {
     MaterialResponse r;
     r.J = m.stress(F, P);
@@ -129,7 +148,8 @@ namespace alesph
            const double /*dt*/,
            const double /*theta_R*/,
            HenckyPlasticity::State * /*updated*/,
-           double *P)
+           double *P,
+           const double /*rate_floor*/ = 0.)
   {
     MaterialResponse r;
     r.J = m.stress(F, eta_X, P, r.theta);
@@ -146,12 +166,36 @@ namespace alesph
            const double                   dt,
            const double                   theta,
            HenckyPlasticity::State       *updated,
-           double                        *P)
+           double                        *P,
+           const double                   rate_floor = 0.)
   {
     MaterialResponse         r;
     HenckyPlasticity::Update info;
-    r.J           = m.stress(F, *old, dt, theta, *updated, P, &info);
+    r.J = m.stress(F, *old, dt, theta, *updated, P, &info, rate_floor);
     r.theta       = theta;
+    r.dissipation = info.dissipation;
+    return r;
+  }
+
+  /** Thermo-plasticity: the return mapping (73) at the Johnson-Cook
+   * temperature @p theta_yield (the temperature at t^n: the heat of a step
+   * enters after it, Algorithm 1 step 11, and softens the next), the
+   * temperature (17) from (F, eta_X). */
+  inline MaterialResponse
+  response(const ThermoPlasticity        &m,
+           const double                  *F,
+           const double                   eta_X,
+           const HenckyPlasticity::State *old,
+           const double                   dt,
+           const double                   theta_yield,
+           HenckyPlasticity::State       *updated,
+           double                        *P,
+           const double                   rate_floor = 0.)
+  {
+    MaterialResponse         r;
+    HenckyPlasticity::Update info;
+    r.J = m.stress(
+      F, eta_X, *old, dt, theta_yield, *updated, P, r.theta, &info, rate_floor);
     r.dissipation = info.dissipation;
     return r;
   }
@@ -181,6 +225,15 @@ namespace alesph
                 const HenckyPlasticity::State *history)
   {
     return m.energy(F, *history);
+  }
+
+  inline double
+  stored_energy(const ThermoPlasticity        &m,
+                const double                  *F,
+                const double                   eta_X,
+                const HenckyPlasticity::State *history)
+  {
+    return m.energy(F, *history, eta_X);
   }
   /** @} */
 } // namespace alesph

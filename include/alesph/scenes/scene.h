@@ -30,6 +30,10 @@ namespace alesph
     } type = Type::free;
     /** For Type::velocity: v(chi, t), three components. */
     std::shared_ptr<dealii::Function<3>> velocity;
+    /** For Type::velocity: the part of the face it acts on, a predicate on
+     * the material point X of a node (Psi_a with ALE, chi_a otherwise);
+     * empty: the whole face. The rest of the face is free. */
+    std::function<bool(const dealii::Point<3> &)> region;
     /** Thermal scenes: prescribe the temperature strongly on this face. */
     bool   prescribed_temperature = false;
     double temperature            = 293.15;

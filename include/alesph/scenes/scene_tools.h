@@ -115,4 +115,14 @@ namespace alesph::scene_tools
    * its cross-section centred on the y axis, y from @p y0 to y0 + 6. */
   Lattice
   column(const std::string &resolution, const double y0);
+
+  /** The quarter copper bar of §11.5-11.6 (x, y >= 0, axis z from z = 0),
+   * R = 3.2 mm, L = 32.4 mm, at M1 | M2 | M3: radial rings and axial
+   * layers 5 x 51, 7 x 71, 9 x 91 (close to the paper's 1560 / 3744 /
+   * 7280 particles), about equal radial and axial spacing. */
+  Lattice
+  copper_bar(const std::string &resolution);
+  /** Radius and length of copper_bar() [m]. */
+  constexpr double copper_bar_radius = 3.2e-3;
+  constexpr double copper_bar_length = 32.4e-3;
 } // namespace alesph::scene_tools

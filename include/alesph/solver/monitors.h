@@ -42,7 +42,8 @@ namespace alesph
      * (67) of (41) took from the material motion, accumulated [J]; not
      * part of the physical energy); plasticity: min_neighbour_distance_ratio
      * (the particle regularity: smallest |x_b - x_a| / |chi_b - chi_a| over
-     * the neighbour pairs at the start of the last step). */
+     * the neighbour pairs at the start of the last step); thermo-plasticity:
+     * max_temperature (the hottest particle [K]). */
     std::vector<double> extra;
   };
 

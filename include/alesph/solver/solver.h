@@ -377,6 +377,18 @@ namespace alesph
     double current_ratio = 1.;
     /** The return mapping's step: the stage's time since t^n. */
     double plastic_stage_dt = 0;
+    /** Thermo-plasticity: the temperature at t^n of each owned node, at
+     * which the return mappings of a step evaluate Johnson-Cook (24)-(25)
+     * (empty for the other models: the reference temperature). */
+    std::vector<double> yield_temperature;
+    /** Thermo-plasticity: the plastic dissipation of the step per unit
+     * material volume of each owned node, the heat of (47e). */
+    std::vector<double> step_heat;
+    /** Plasticity, while the state of t^n+1 is evaluated again with no
+     * time passing (after the remap or the heat): each owned node's plastic
+     * rate over the step, the floor of Johnson-Cook's rate factor; empty
+     * otherwise. */
+    std::vector<double> step_rate;
     /** What the last evaluate_rhs() found on this rank: the dissipation
      * rate (64) and the power of the body forces. */
     double rhs_dissipation = 0;

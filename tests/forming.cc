@@ -1,0 +1,177 @@
+// The forming benchmarks of issue 8 at coarse resolution.
+// - The rapid stretching of a bar (§11.6, Table 6) with thermo-plasticity
+//   (Hencky deviatoric, Mie-Gruneisen volumetric and thermal parts,
+//   Johnson-Cook at the temperature, the plastic dissipation as the heat
+//   source of (47e)), M1 to 8 us, total Lagrangian and ALE (solved motion,
+//   F-bar (91)): the bar yields (the plastic dissipation is several % of
+//   E(0)), and because that dissipation is heat the total energy closes
+//   without it, E + D_num - W_ext = E(0) to 0.3% (an isothermal
+//   bookkeeping would be off by the plastic dissipation); the Ballistic
+//   energy (31) never grows (Fig. 23a); the neck heats; the neck radius of
+//   ALE lies within 3% of TL's.
+// - Coining (§11.7, Table 7), M1, total Lagrangian, to 100 us: the nodes of
+//   the top face under the tool (X <= 0.01) follow it exactly, those beside
+//   it do not, and E + D_num + D_plastic - W_ext = E(0) to 1% of the work
+//   of the tool (W_ext > 0; at CFL 0.3: 0.05%, at 0.9 with its eight
+//   steps 3%).
+
+#include <alesph/solver/solver.h>
+
+#include "tests.h"
+
+using namespace alesph;
+using namespace dealii;
+
+namespace
+{
+  std::vector<std::string>
+  stretching_bar(const bool ale)
+  {
+    std::vector<std::string> s = {
+      "A - Scene/Scene=stretching_bar",
+      "A - Scene/Resolution=M1",
+      "B - Material/Model=thermo_plasticity",
+      "B - Material/Density=8960",
+      "B - Material/Young's modulus=124e9",
+      "B - Material/Poisson's ratio=0.34",
+      "B - Material/Yield stress=90e6",
+      "B - Material/Hardening modulus=292e6",
+      "B - Material/Hardening exponent=0.31",
+      "B - Material/Strain rate coefficient=0.025",
+      "B - Material/Softening exponent=1.09",
+      "B - Material/Transition temperature=298.15",
+      "B - Material/Melting temperature=1356",
+      "B - Material/Thermal conductivity=386",
+      "B - Material/Specific heat=383",
+      "B - Material/Thermal expansion=5e-5",
+      "B - Material/Reference temperature=573.15",
+      "D - Time/End time=8e-6",
+      "G - Output/Write VTU=false"};
+    if (ale)
+      for (const char *x : {"C - Discretisation/Formulation=ale",
+                            "I - ALE motion/Motion=solved",
+                            "I - ALE motion/Gamma=0.005",
+                            "I - ALE motion/Zeta=0.005",
+                            "I - ALE motion/F bar=axial_z"})
+        s.emplace_back(x);
+    return s;
+  }
+
+  struct Result
+  {
+    double E0 = 0, balance = 0, plastic = 0, ballistic_growth = 0;
+    double theta_max = 0, neck = 0;
+    bool   stable = true;
+  };
+
+  Result
+  run_stretching(const bool ale)
+  {
+    const RunParameters prm = testing::parameters(stretching_bar(ale));
+    std::ostream        quiet(nullptr);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    Result         r;
+    const Monitors m0 = solver.compute_monitors();
+    r.E0              = m0.total_energy - m0.external_work;
+    double B          = m0.ballistic_energy;
+    try
+      {
+        while (solver.time() < prm.end_time * (1 - 1e-12))
+          {
+            solver.step();
+            const Monitors m   = solver.compute_monitors();
+            r.ballistic_growth = std::max(r.ballistic_growth,
+                                          (m.ballistic_energy - B) / r.E0);
+            B                  = m.ballistic_energy;
+          }
+      }
+    catch (const std::exception &)
+      {
+        r.stable = false;
+      }
+    const Monitors m = solver.compute_monitors();
+    r.balance = (m.total_energy + m.accumulated_numerical_dissipation -
+                 m.external_work - r.E0) /
+                r.E0;
+    r.plastic   = m.plastic_dissipation / r.E0;
+    r.theta_max = m.extra.back();
+    r.neck      = 3.2e-3 + m.probes[4]; // R + u_x of probe "neck"
+    return r;
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  testing::initlog();
+
+  const Result tl = run_stretching(false), ale = run_stretching(true);
+  for (const auto &[name, r] : {std::pair{"TL", tl}, std::pair{"ALE", ale}})
+    deallog << "stretching bar " << name << ": stable: "
+            << testing::yes_no(r.stable) << ", plastic dissipation > 3% E(0): "
+            << testing::yes_no(r.plastic > 0.03)
+            << ", E + D_num - W_ext = E(0) to 0.3% (the heat): "
+            << testing::yes_no(std::abs(r.balance) < 3e-3)
+            << ", Ballistic energy never grows (1e-9 E(0)): "
+            << testing::yes_no(r.ballistic_growth < 1e-9)
+            << ", the neck heats by > 20 K: "
+            << testing::yes_no(r.theta_max > 573.15 + 20.) << std::endl;
+  deallog << "stretching bar: ALE neck radius within 3% of TL's: "
+          << testing::yes_no(std::abs(ale.neck - tl.neck) < 0.03 * tl.neck)
+          << ", the neck narrows (TL radius < 0.95 R): "
+          << testing::yes_no(tl.neck < 0.95 * 3.2e-3) << std::endl;
+
+  // coining, total Lagrangian, to 100 us
+  {
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=coining",
+                           "A - Scene/Resolution=M1",
+                           "B - Material/Model=hencky_plasticity",
+                           "B - Material/Density=8930",
+                           "B - Material/Young's modulus=1e6",
+                           "B - Material/Poisson's ratio=0.3",
+                           "B - Material/Yield stress=250",
+                           "B - Material/Hardening modulus=1000",
+                           "D - Time/End time=100e-6",
+                           "D - Time/CFL=0.3",
+                           "G - Output/Write VTU=false"});
+    std::ostream quiet(nullptr);
+    Solver       solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const Monitors m0 = solver.compute_monitors();
+    const double   E0 = m0.total_energy - m0.external_work;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    const Monitors   m = solver.compute_monitors();
+    const PairGraph &g = solver.graph();
+    double           tool_error = 0, beside = 1e300;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      if (g.chi[3 * a + 1] == 0.01)
+        {
+          const double uy = solver.position(a)[1] - 0.01;
+          if (g.chi[3 * a] <= 0.01 + 1e-12)
+            tool_error =
+              std::max(tool_error, std::abs(uy + 10. * solver.time()));
+          else if (g.chi[3 * a] >= 0.02)
+            beside = std::min(beside, std::abs(uy + 10. * solver.time()));
+        }
+    tool_error = Utilities::MPI::max(tool_error, MPI_COMM_WORLD);
+    beside     = Utilities::MPI::min(beside, MPI_COMM_WORLD);
+    const double balance =
+      (m.total_energy + m.accumulated_numerical_dissipation +
+       m.plastic_dissipation - m.external_work - E0) /
+      m.external_work;
+    deallog << "coining TL: the tool's nodes follow it to 1e-12 m: "
+            << testing::yes_no(tool_error < 1e-12)
+            << ", the nodes beside it do not (by > 0.1 mm): "
+            << testing::yes_no(beside > 1e-4)
+            << ", the tool does work: "
+            << testing::yes_no(m.external_work > 0.)
+            << ", E + D_num + D_plastic - W_ext = E(0) to 1% of W_ext: "
+            << testing::yes_no(std::abs(balance) < 1e-2)
+            << ", plastic: " << testing::yes_no(m.plastic_dissipation > 0.)
+            << std::endl;
+  }
+}
