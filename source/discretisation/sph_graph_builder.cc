@@ -1,19 +1,18 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/distributed/tria.h>
-#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
-#include <deal.II/particles/particle_handler.h>
 
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/consistent_pairs.h>
+#include <alesph/discretisation/huge_pages.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <set>
-#include <unordered_map>
+#include <limits>
+#include <utility>
 
 namespace alesph
 {
@@ -47,14 +46,6 @@ namespace alesph
       }
     };
 
-    // properties carried by each particle in the ParticleHandler
-    enum Property : unsigned int
-    {
-      prop_volume = 0,
-      prop_faces,
-      prop_global,
-      n_props
-    };
   } // namespace
 
   PairGraph
@@ -63,6 +54,8 @@ namespace alesph
                   MPI_Comm                  comm,
                   SphGraphDiagnostics      *diagnostics)
   {
+    SetupProfile profile;
+    profile.start();
     const double h = parameters.h_over_dx * lattice.dx;
     const Kernel kernel(parameters.kernel, h);
     const double support = kernel.support_radius();
@@ -109,42 +102,53 @@ namespace alesph
         return 10u * count[grid.linear(grid.cell_of(cell->center()))];
       });
     tria.repartition();
+    profile.phase("partitioning");
 
-    std::unordered_map<
-      std::size_t,
-      parallel::distributed::Triangulation<3>::active_cell_iterator>
-      owned_cells;
+    // Step 2: bin the lattice points of the owned cells (in the order of
+    // the active cells: the owned numbering) and of the ghost cells.
+    // Slots 0 .. n_owned-1 are the owned particles, in their local order.
+    AssertThrow(lattice.size() < std::numeric_limits<unsigned int>::max(),
+                ExcMessage("More than 2^32-1 lattice points"));
+    constexpr unsigned int invalid = numbers::invalid_unsigned_int;
+    std::vector<unsigned int> local_cell(n_cells, invalid); // linear -> local
+    std::vector<std::size_t>  cell_linear;                  // local -> linear
+    for (const bool owned : {true, false})
+      for (const auto &cell : tria.active_cell_iterators())
+        if (owned ? cell->is_locally_owned() : cell->is_ghost())
+          {
+            const std::size_t l = grid.linear(grid.cell_of(cell->center()));
+            local_cell[l]       = cell_linear.size();
+            cell_linear.push_back(l);
+          }
+    unsigned int n_owned_cells = 0;
     for (const auto &cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned())
-        owned_cells[grid.linear(grid.cell_of(cell->center()))] = cell;
-
-    // Step 2: insert the particles of owned cells.
-    MappingQ1<3>                  mapping;
-    Particles::ParticleHandler<3> handler(tria, mapping, n_props);
-    for (std::size_t i = 0; i < lattice.size(); ++i)
-      {
-        const Point<3> &p  = lattice.position[i];
-        auto            it = owned_cells.find(grid.linear(grid.cell_of(p)));
-        if (it == owned_cells.end())
-          continue;
-        const auto &cell = it->second;
-        Point<3>    ref;
-        for (unsigned int c = 0; c < 3; ++c)
-          ref[c] = (p[c] - cell->vertex(0)[c]) / grid.width[c];
-        const double props[n_props] = {lattice.volume[i],
-                                       static_cast<double>(lattice.faces[i]),
-                                       0.};
-        handler.insert_particle(
-          p, ref, i, cell, ArrayView<const double>(props, n_props));
-      }
-    handler.update_cached_numbers();
+      n_owned_cells += cell->is_locally_owned();
+    const unsigned int        n_local_cells = cell_linear.size();
+    std::vector<unsigned int> cell_start(n_local_cells + 1, 0);
+    for (unsigned int c = 0; c < n_local_cells; ++c)
+      cell_start[c + 1] = cell_start[c] + count[cell_linear[c]];
+    std::vector<unsigned int>().swap(count);
+    const unsigned int        n_slots = cell_start[n_local_cells];
+    std::vector<unsigned int> slot_lattice;
+    memory::reserve_huge(slot_lattice, n_slots);
+    slot_lattice.resize(n_slots);
+    {
+      std::vector<unsigned int> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < lattice.size(); ++i)
+        {
+          const unsigned int c =
+            local_cell[grid.linear(grid.cell_of(lattice.position[i]))];
+          if (c != invalid)
+            slot_lattice[fill[c]++] = i;
+        }
+    }
 
     PairGraph graph;
     graph.comm     = comm;
     graph.h        = h;
     graph.dx       = lattice.dx;
     graph.n_global = lattice.size();
-    graph.n_owned  = handler.n_locally_owned_particles();
+    graph.n_owned  = cell_start[n_owned_cells];
 
     // number owned particles in cell order (locality), contiguous per rank
     global_dof_index offset = 0;
@@ -155,144 +159,195 @@ namespace alesph
       if (Utilities::MPI::this_mpi_process(comm) > 0)
         offset = prefix;
     }
-    std::unordered_map<global_dof_index, unsigned int>
-      owned_local; // lattice id -> local
+    // first global number of the particles of each local cell: owned cells
+    // from the offset, ghost cells from their owners
+    std::vector<global_dof_index> cell_global(n_local_cells, 0);
+    for (unsigned int c = 0; c < n_owned_cells; ++c)
+      cell_global[c] = offset + cell_start[c];
     {
-      unsigned int local = 0;
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (auto &particle : handler.particles_in_cell(cell))
-            {
-              particle.get_properties()[prop_global] =
-                static_cast<double>(offset + local);
-              owned_local[particle.get_id()] = local;
-              graph.lattice_id.push_back(particle.get_id());
-              graph.global_index.push_back(offset + local);
-              for (unsigned int c = 0; c < 3; ++c)
-                graph.chi.push_back(particle.get_location()[c]);
-              graph.volume.push_back(particle.get_properties()[prop_volume]);
-              graph.faces.push_back(static_cast<std::uint32_t>(
-                particle.get_properties()[prop_faces]));
-              ++local;
-            }
-      AssertThrow(local == graph.n_owned, ExcInternalError());
+      using CellIterator =
+        parallel::distributed::Triangulation<3>::active_cell_iterator;
+      GridTools::exchange_cell_data_to_ghosts<
+        global_dof_index,
+        parallel::distributed::Triangulation<3>>(
+        tria,
+        [&](const CellIterator &cell) {
+          return std_cxx17::optional<global_dof_index>(
+            cell_global[local_cell[grid.linear(grid.cell_of(cell->center()))]]);
+        },
+        [&](const CellIterator &cell, const global_dof_index &g) {
+          cell_global[local_cell[grid.linear(grid.cell_of(cell->center()))]] =
+            g;
+        });
     }
+    profile.phase("binning");
 
-    handler.exchange_ghost_particles();
+    // the owned nodes (room for the ghosts: at most the ghost-cell slots)
+    memory::reserve_huge(graph.chi, 3 * std::size_t(n_slots));
+    memory::reserve_huge(graph.volume, n_slots);
+    memory::reserve_huge(graph.faces, n_slots);
+    memory::reserve_huge(graph.global_index, n_slots);
+    memory::reserve_huge(graph.lattice_id, n_slots);
+    graph.chi.resize(3 * graph.n_owned);
+    graph.volume.resize(graph.n_owned);
+    graph.faces.resize(graph.n_owned);
+    graph.global_index.resize(graph.n_owned);
+    graph.lattice_id.resize(graph.n_owned);
+    for (unsigned int a = 0; a < graph.n_owned; ++a)
+      {
+        const unsigned int i = slot_lattice[a];
+        graph.lattice_id[a]  = i;
+        graph.global_index[a] = offset + a;
+        for (unsigned int c = 0; c < 3; ++c)
+          graph.chi[3 * a + c] = lattice.position[i][c];
+        graph.volume[a] = lattice.volume[i];
+        graph.faces[a]  = lattice.faces[i];
+      }
 
-    // Step 3: candidate neighbours from the vertex patch of each cell.
-    const auto vertex_to_cells = GridTools::vertex_to_cell_map(tria);
-    struct Candidate
+    // Step 3: neighbours, in increasing global number: the cells of the
+    // 3x3x3 block sorted by their first global number (the particles of a
+    // cell are numbered consecutively). slot_node: local node of a slot
+    // (owned: itself; ghost cells: marked when some owned particle has it
+    // as a neighbour, numbered below).
+    std::vector<unsigned int> slot_node;
+    memory::reserve_huge(slot_node, n_slots);
+    slot_node.assign(n_slots, invalid);
+    for (unsigned int a = 0; a < graph.n_owned; ++a)
+      slot_node[a] = a;
+    std::vector<unsigned int> nbr_start(graph.n_owned + 1, 0);
+    std::vector<unsigned int> nbr; // slots, then local nodes
     {
-      global_dof_index global;
-      global_dof_index lattice;
-      Point<3>         chi;
-      double           volume;
-      std::uint32_t    faces;
-    };
-    std::vector<std::vector<Candidate>>   full(graph.n_owned);
-    std::map<global_dof_index, Candidate> ghost_data;
+      const double ratio = support / lattice.dx;
+      memory::reserve_huge(nbr,
+                           static_cast<std::size_t>(
+                             graph.n_owned *
+                             std::min(4.8 * ratio * ratio * ratio, 1000.)));
+    }
     {
-      unsigned int local = 0;
-      for (const auto &cell : tria.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            std::set<
-              parallel::distributed::Triangulation<3>::active_cell_iterator>
-              patch;
-            for (unsigned int v = 0; v < cell->n_vertices(); ++v)
-              for (const auto &n : vertex_to_cells[cell->vertex_index(v)])
-                if (!n->is_artificial())
-                  patch.insert(n);
-            std::vector<Candidate> candidates;
-            for (const auto &n : patch)
-              for (const auto &particle : handler.particles_in_cell(n))
+      std::vector<std::pair<global_dof_index, unsigned int>> block;
+      for (unsigned int c = 0; c < n_owned_cells; ++c)
+        {
+          const std::size_t l  = cell_linear[c];
+          const unsigned int i0 = l % grid.n[0];
+          const unsigned int j0 = (l / grid.n[0]) % grid.n[1];
+          const unsigned int k0 = l / (std::size_t(grid.n[0]) * grid.n[1]);
+          block.clear();
+          for (unsigned int k = (k0 > 0 ? k0 - 1 : 0);
+               k <= std::min(k0 + 1, grid.n[2] - 1);
+               ++k)
+            for (unsigned int j = (j0 > 0 ? j0 - 1 : 0);
+                 j <= std::min(j0 + 1, grid.n[1] - 1);
+                 ++j)
+              for (unsigned int i = (i0 > 0 ? i0 - 1 : 0);
+                   i <= std::min(i0 + 1, grid.n[0] - 1);
+                   ++i)
                 {
-                  Candidate c;
-                  c.global = static_cast<global_dof_index>(
-                    std::llround(particle.get_properties()[prop_global]));
-                  c.lattice = particle.get_id();
-                  c.chi     = particle.get_location();
-                  c.volume  = particle.get_properties()[prop_volume];
-                  c.faces   = static_cast<std::uint32_t>(
-                    particle.get_properties()[prop_faces]);
-                  candidates.push_back(c);
+                  const unsigned int n = local_cell[grid.linear({{i, j, k}})];
+                  AssertThrow(n != invalid,
+                              ExcMessage("A cell next to an owned cell is "
+                                         "neither owned nor ghost"));
+                  if (cell_start[n + 1] > cell_start[n])
+                    block.emplace_back(cell_global[n], n);
                 }
-            for (unsigned int k = 0; k < handler.n_particles_in_cell(cell);
-                 ++k, ++local)
-              {
-                const Point<3> xa(graph.chi[3 * local],
-                                  graph.chi[3 * local + 1],
-                                  graph.chi[3 * local + 2]);
-                for (const auto &c : candidates)
+          std::sort(block.begin(), block.end());
+          for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
+            {
+              const Point<3> xa(graph.chi[3 * a],
+                                graph.chi[3 * a + 1],
+                                graph.chi[3 * a + 2]);
+              for (const auto &cell : block)
+                for (unsigned int s = cell_start[cell.second];
+                     s < cell_start[cell.second + 1];
+                     ++s)
                   {
-                    if (c.global == offset + local)
+                    if (s == a)
                       continue;
-                    if (xa.distance(c.chi) < support)
+                    if (xa.distance(lattice.position[slot_lattice[s]]) <
+                        support)
                       {
-                        full[local].push_back(c);
-                        if (c.global < offset ||
-                            c.global >= offset + graph.n_owned)
-                          ghost_data[c.global] = c;
+                        nbr.push_back(s);
+                        if (s >= graph.n_owned)
+                          slot_node[s] = 0; // a ghost node, numbered below
                       }
                   }
-                std::sort(full[local].begin(),
-                          full[local].end(),
-                          [](const Candidate &x, const Candidate &y) {
-                            return x.global < y.global;
-                          });
-              }
-          }
+              nbr_start[a + 1] = nbr.size();
+            }
+        }
     }
+    profile.phase("neighbour search");
 
     // ghost numbering: the order of the scalar partitioner (sorted globals)
+    std::vector<std::pair<global_dof_index, unsigned int>> ghosts;
+    for (unsigned int c = n_owned_cells; c < n_local_cells; ++c)
+      for (unsigned int s = cell_start[c]; s < cell_start[c + 1]; ++s)
+        if (slot_node[s] != invalid)
+          ghosts.emplace_back(cell_global[c] + (s - cell_start[c]), s);
+    std::sort(ghosts.begin(), ghosts.end());
+    graph.n_ghost = ghosts.size();
     IndexSet owned_set(graph.n_global), ghost_set(graph.n_global);
     if (graph.n_owned > 0)
       owned_set.add_range(offset, offset + graph.n_owned);
-    for (const auto &g : ghost_data)
-      ghost_set.add_index(g.first);
+    {
+      std::vector<global_dof_index> g(ghosts.size());
+      for (std::size_t q = 0; q < ghosts.size(); ++q)
+        g[q] = ghosts[q].first;
+      ghost_set.add_indices(g.begin(), g.end());
+    }
     owned_set.compress();
     ghost_set.compress();
     graph.partitioner =
       std::make_shared<const Utilities::MPI::Partitioner>(owned_set,
                                                           ghost_set,
                                                           comm);
-    graph.n_ghost = ghost_data.size();
-    for (const auto &g : ghost_data)
+    const unsigned int n_total = graph.n_owned + graph.n_ghost;
+    graph.chi.resize(3 * n_total);
+    graph.volume.resize(n_total);
+    graph.faces.resize(n_total);
+    graph.global_index.resize(n_total);
+    graph.lattice_id.resize(n_total);
+    for (unsigned int q = 0; q < graph.n_ghost; ++q)
       {
-        graph.global_index.push_back(g.first);
-        graph.lattice_id.push_back(g.second.lattice);
+        const unsigned int b = graph.n_owned + q;
+        const unsigned int s = ghosts[q].second;
+        const unsigned int i = slot_lattice[s];
+        slot_node[s]         = b;
+        graph.global_index[b] = ghosts[q].first;
+        graph.lattice_id[b]   = i;
         for (unsigned int c = 0; c < 3; ++c)
-          graph.chi.push_back(g.second.chi[c]);
-        graph.volume.push_back(g.second.volume);
-        graph.faces.push_back(g.second.faces);
+          graph.chi[3 * b + c] = lattice.position[i][c];
+        graph.volume[b] = lattice.volume[i];
+        graph.faces[b]  = lattice.faces[i];
       }
-    const auto to_local = [&](const global_dof_index g) -> unsigned int {
-      if (g >= offset && g < offset + graph.n_owned)
-        return static_cast<unsigned int>(g - offset);
-      return graph.partitioner->global_to_local(g);
-    };
+    std::vector<std::pair<global_dof_index, unsigned int>>().swap(ghosts);
+    for (auto &b : nbr)
+      b = slot_node[b];
+    std::vector<unsigned int>().swap(slot_node);
+    std::vector<unsigned int>().swap(slot_lattice);
+    std::vector<unsigned int>().swap(local_cell);
 
-    if (diagnostics)
+    if (diagnostics && diagnostics->collect_neighbours)
       {
         diagnostics->neighbours.assign(graph.n_owned, {});
         for (unsigned int a = 0; a < graph.n_owned; ++a)
           {
-            for (const auto &c : full[a])
-              diagnostics->neighbours[a].push_back(c.lattice);
-            std::sort(diagnostics->neighbours[a].begin(),
-                      diagnostics->neighbours[a].end());
+            auto &list = diagnostics->neighbours[a];
+            list.reserve(nbr_start[a + 1] - nbr_start[a]);
+            for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
+              list.push_back(graph.lattice_id[nbr[k]]);
+            std::sort(list.begin(), list.end());
           }
-        for (unsigned int c = 0; c < 3; ++c)
-          diagnostics->background_cells[c] = grid.n[c];
       }
+    if (diagnostics)
+      for (unsigned int c = 0; c < 3; ++c)
+        diagnostics->background_cells[c] = grid.n[c];
+    profile.phase("ghost pattern");
 
     // Step 4: corrections at owned particles. Per node: Shepard sum S,
     // G = sum_b Omega_b grad W_b, and L = M^{-T} with
     // M = sum_b Omega_b (chi_b - chi_a) (x) grad Wbar_b(chi_a).
     const unsigned int                         nc = 13;
-    LinearAlgebra::distributed::Vector<double> corr;
-    graph.reinit_vector(corr, nc);
+    LinearAlgebra::distributed::Vector<double> corr(
+      graph.make_partitioner(nc));
     double *const cr = corr.begin();
     const bool    shepard =
       parameters.correction == SphGraphParameters::Correction::mixed;
@@ -303,19 +358,21 @@ namespace alesph
         const double *xa   = &graph.chi[3 * a];
         double        S    = graph.volume[a] * kernel.value(0.);
         double        G[3] = {0, 0, 0};
-        for (const auto &c : full[a])
+        for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
           {
-            double d[3], r2 = 0;
+            const double *xb = &graph.chi[3 * nbr[k]];
+            double        d[3], r2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                d[i] = xa[i] - c.chi[i];
+                d[i] = xa[i] - xb[i];
                 r2 += d[i] * d[i];
               }
-            const double r = std::sqrt(r2);
-            S += c.volume * kernel.value(r);
+            const double r  = std::sqrt(r2);
+            const double vb = graph.volume[nbr[k]];
+            S += vb * kernel.value(r);
             const double dw = kernel.derivative(r) / r;
             for (unsigned int i = 0; i < 3; ++i)
-              G[i] += c.volume * dw * d[i];
+              G[i] += vb * dw * d[i];
           }
         if (!shepard)
           {
@@ -323,12 +380,13 @@ namespace alesph
             G[0] = G[1] = G[2] = 0;
           }
         double M[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-        for (const auto &c : full[a])
+        for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
           {
-            double d[3], r2 = 0;
+            const double *xb = &graph.chi[3 * nbr[k]];
+            double        d[3], r2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                d[i] = xa[i] - c.chi[i];
+                d[i] = xa[i] - xb[i];
                 r2 += d[i] * d[i];
               }
             const double r    = std::sqrt(r2);
@@ -337,9 +395,10 @@ namespace alesph
             double       gbar[3];
             for (unsigned int i = 0; i < 3; ++i)
               gbar[i] = (dw * d[i] - wbar * G[i]) / S;
+            const double vb = graph.volume[nbr[k]];
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int j = 0; j < 3; ++j)
-                M[3 * i + j] += c.volume * (-d[i]) * gbar[j];
+                M[3 * i + j] += vb * (-d[i]) * gbar[j];
           }
         double L[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         if (gradient)
@@ -362,56 +421,173 @@ namespace alesph
           out[4 + i] = L[i];
       }
     corr.update_ghost_values();
+    profile.phase("corrections");
 
     // Step 5: the pairs (half list for owned-owned, all owned-ghost) with
     // C_ab = 2 Omega_a Omega_b L_a grad Wbar_b(chi_a) and
     // C_ba = 2 Omega_a Omega_b L_b grad Wbar_a(chi_b).
-    graph.row_start.assign(graph.n_owned + 1, 0);
-    for (unsigned int a = 0; a < graph.n_owned; ++a)
+    const auto pair_vectors = [&](const unsigned int a,
+                                  const unsigned int b,
+                                  double            *c_ab,
+                                  double            *c_ba) {
+      const double *xa = &graph.chi[3 * a];
+      const double *xb = &graph.chi[3 * b];
+      const double *ca = cr + nc * a;
+      const double *cb = cr + nc * b;
+      double        d[3], r2 = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          d[i] = xa[i] - xb[i]; // chi_a - chi_b
+          r2 += d[i] * d[i];
+        }
+      const double r   = std::sqrt(r2);
+      const double w   = kernel.value(r);
+      const double dw  = kernel.derivative(r) / r;
+      const double fac = 2. * graph.volume[a] * graph.volume[b];
+      double       ga[3], gb[3]; // grad Wbar_b(chi_a), grad Wbar_a(chi_b)
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          ga[i] = (dw * d[i] - (w / ca[0]) * ca[1 + i]) / ca[0];
+          gb[i] = (-dw * d[i] - (w / cb[0]) * cb[1 + i]) / cb[0];
+        }
+      double cab[3], cba[3];
+      tensor::vmult(ca + 4, ga, cab);
+      tensor::vmult(cb + 4, gb, cba);
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          c_ab[i] = fac * cab[i];
+          c_ba[i] = fac * cba[i];
+        }
+    };
+    const unsigned int n_owned = graph.n_owned;
+    graph.row_start.assign(n_owned + 1, 0);
+    for (unsigned int a = 0; a < n_owned; ++a)
       {
-        const double *xa = &graph.chi[3 * a];
-        const double *ca = cr + nc * a;
-        for (const auto &c : full[a])
-          {
-            const unsigned int b = to_local(c.global);
-            if (b < graph.n_owned && b < a)
-              continue;
-            const double *cb = cr + nc * b;
-            double        d[3], r2 = 0;
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                d[i] = xa[i] - c.chi[i]; // chi_a - chi_b
-                r2 += d[i] * d[i];
-              }
-            const double r   = std::sqrt(r2);
-            const double w   = kernel.value(r);
-            const double dw  = kernel.derivative(r) / r;
-            const double fac = 2. * graph.volume[a] * graph.volume[b];
-            double       ga[3], gb[3]; // grad Wbar_b(chi_a), grad Wbar_a(chi_b)
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                ga[i] = (dw * d[i] - (w / ca[0]) * ca[1 + i]) / ca[0];
-                gb[i] = (-dw * d[i] - (w / cb[0]) * cb[1 + i]) / cb[0];
-              }
-            double cab[3], cba[3];
-            tensor::vmult(ca + 4, ga, cab);
-            tensor::vmult(cb + 4, gb, cba);
-            graph.col.push_back(b);
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                graph.c_ab.push_back(fac * cab[i]);
-                graph.c_ba.push_back(fac * cba[i]);
-              }
-          }
-        graph.row_start[a + 1] = graph.col.size();
+        unsigned int n_half = 0;
+        for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
+          n_half += !(nbr[k] < n_owned && nbr[k] < a);
+        graph.row_start[a + 1] = graph.row_start[a] + n_half;
       }
-    graph.finalise_pairs();
+    const std::size_t n_half = graph.row_start[n_owned];
+    memory::reserve_huge(graph.col, n_half);
+    graph.col.resize(n_half);
+    const bool keep = parameters.all_pair_vectors ||
+                      parameters.boundary_consistent;
+    if (keep)
+      {
+        // every pair vector, then the lists from them (finalise_pairs())
+        memory::reserve_huge(graph.c_ab, 3 * n_half);
+        memory::reserve_huge(graph.c_ba, 3 * n_half);
+        graph.c_ab.resize(3 * n_half);
+        graph.c_ba.resize(3 * n_half);
+        std::size_t q = 0;
+        for (unsigned int a = 0; a < n_owned; ++a)
+          for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
+            {
+              const unsigned int b = nbr[k];
+              if (b < n_owned && b < a)
+                continue;
+              graph.col[q] = b;
+              pair_vectors(a, b, &graph.c_ab[3 * q], &graph.c_ba[3 * q]);
+              ++q;
+            }
+        std::vector<unsigned int>().swap(nbr);
+        std::vector<unsigned int>().swap(nbr_start);
+        corr.reinit(0);
+        profile.phase("pair vectors");
+        graph.finalise_pairs();
+      }
+    else
+      {
+        // the force loop's lists straight from the pair vectors, which are
+        // not kept: the same values as finalise_pairs() gives
+        graph.full_row_start = nbr_start; // row a holds every neighbour
+        memory::reserve_huge(graph.full_col, nbr.size());
+        memory::reserve_huge(graph.full_c, 3 * nbr.size());
+        graph.full_col.resize(nbr.size());
+        graph.full_c.resize(3 * nbr.size());
+        graph.boundary_area.assign(3 * n_owned, 0.);
+        graph.sym_row_start.assign(n_owned + 1, 0);
+        graph.asym_row_start.assign(n_owned + 1, 0);
+        // (room for all pairs; the part the asymmetric ones leave is never
+        // touched, so it is not resident)
+        memory::reserve_huge(graph.sym_col, n_half);
+        memory::reserve_huge(graph.sym_normal, 3 * n_half);
+        memory::reserve_huge(graph.sym_area, n_half);
+        std::vector<unsigned int> fill(nbr_start.begin(), nbr_start.end() - 1);
+        std::size_t               q = 0;
+        for (unsigned int a = 0; a < n_owned; ++a)
+          {
+            for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
+              {
+                const unsigned int b = nbr[k];
+                if (b < n_owned && b < a)
+                  continue;
+                graph.col[q] = b;
+                double cab[3], cba[3], n[3];
+                pair_vectors(a, b, cab, cba);
+                const double area =
+                  pair_geometry::symmetric_normal(cab, cba, n);
+                if (pair_geometry::is_symmetric(cab, cba, area))
+                  {
+                    graph.sym_col.push_back(b);
+                    for (unsigned int i = 0; i < 3; ++i)
+                      graph.sym_normal.push_back(n[i]);
+                    graph.sym_area.push_back(area);
+                  }
+                else
+                  {
+                    graph.asym_pair.push_back(q);
+                    graph.asym_col.push_back(b);
+                    for (unsigned int i = 0; i < 3; ++i)
+                      {
+                        graph.asym_c_ab.push_back(cab[i]);
+                        graph.asym_c_ba.push_back(cba[i]);
+                        graph.asym_normal.push_back(n[i]);
+                      }
+                    graph.asym_area.push_back(area);
+                  }
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    const double d = 0.5 * (cab[i] - cba[i]);
+                    graph.boundary_area[3 * a + i] -= d;
+                    if (b < n_owned)
+                      graph.boundary_area[3 * b + i] += d;
+                  }
+                // full list: rows are visited in increasing a, so the
+                // entries (b -> a) with a < b land in row b before its own
+                unsigned int j = fill[a]++;
+                graph.full_col[j] = b;
+                for (unsigned int i = 0; i < 3; ++i)
+                  graph.full_c[3 * j + i] = cab[i];
+                if (b < n_owned)
+                  {
+                    j                 = fill[b]++;
+                    graph.full_col[j] = a;
+                    for (unsigned int i = 0; i < 3; ++i)
+                      graph.full_c[3 * j + i] = cba[i];
+                  }
+                ++q;
+              }
+            graph.sym_row_start[a + 1]  = graph.sym_col.size();
+            graph.asym_row_start[a + 1] = graph.asym_pair.size();
+          }
+        std::vector<unsigned int>().swap(fill);
+        std::vector<unsigned int>().swap(nbr);
+        std::vector<unsigned int>().swap(nbr_start);
+        corr.reinit(0);
+        profile.phase("pair vectors");
+      }
     if (parameters.boundary_consistent)
       {
         const auto report = make_pairs_consistent(graph);
         if (diagnostics)
           diagnostics->consistency = report;
       }
+    if (!parameters.all_pair_vectors)
+      graph.release_pair_vectors();
+    profile.phase("pair lists");
+    graph.setup_profile = std::move(profile);
     return graph;
   }
 } // namespace alesph

@@ -66,12 +66,14 @@ namespace alesph
     gp.kernel              = Kernel::parse(prm.kernel);
     gp.h_over_dx           = prm.h_over_dx;
     gp.boundary_consistent = prm.boundary_consistent;
+    gp.all_pair_vectors    = form.ale || form.thermal; // issue 12
     gp.correction          = prm.correction == "mixed" ?
                                SphGraphParameters::Correction::mixed :
                                (prm.correction == "gradient" ?
                                   SphGraphParameters::Correction::gradient :
                                   SphGraphParameters::Correction::none);
     SphGraphDiagnostics diagnostics;
+    diagnostics.collect_neighbours = false;
     if (prm.method == "fv")
       {
         if (the_scene.lattice.shape != Lattice::Shape::box)

@@ -1,3 +1,4 @@
+#include <alesph/discretisation/huge_pages.h>
 #include <alesph/state/state.h>
 
 #include <cstring>
@@ -27,7 +28,10 @@ namespace alesph
                            const bool           exists,
                            const double         value = 0.) {
       if (exists)
-        v.assign(components * n, value);
+        {
+          memory::reserve_huge(v, components * n);
+          v.assign(components * n, value);
+        }
       else
         v.clear();
     };
@@ -71,6 +75,7 @@ namespace alesph
       if (!layout.has_field(f.name))
         throw std::logic_error("alesph: State and FieldLayout disagree on '" +
                                f.name + "'");
+    memory::reserve_huge(position_base, 3 * n);
     position_base.assign(3 * n, 0.);
   }
 
@@ -227,5 +232,35 @@ namespace alesph
         pos = read_field(in, pos, "J", J.data(), J.size() * sizeof(double));
       }
     return pos;
+  }
+  std::vector<std::pair<std::string, std::size_t>>
+  State::memory_breakdown() const
+  {
+    const auto bytes = [](const auto &v) { return v.size() * sizeof(v[0]); };
+    // the vectors' values (owned and ghost) and their import buffers;
+    // the partitioners are the graph's and counted there
+    const auto ghosted = [](const Vector &v) -> std::size_t {
+      const auto &p = v.get_partitioner();
+      if (!p || v.size() == 0)
+        return 0;
+      return sizeof(double) * (std::size_t(p->locally_owned_size()) +
+                               p->n_ghost_indices() + p->n_import_indices());
+    };
+    std::size_t owned = bytes(momentum) + bytes(F_phi) + bytes(F_psi) +
+                        bytes(J_psi) + bytes(material_position) +
+                        bytes(entropy) + bytes(material_momentum) + bytes(F) +
+                        bytes(J) + bytes(plastic) + bytes(plastic_trial) +
+                        bytes(plastic_step_dissipation) + bytes(force) +
+                        bytes(rate_J_psi) + bytes(rate_entropy) +
+                        bytes(ale_gradients) + bytes(temperature_gradient) +
+                        bytes(material_force) + bytes(plastic_gradient);
+    std::size_t base = bytes(position_base) + bytes(plastic_base);
+    for (const auto &f : owned_evolved)
+      base += bytes(f.base);
+    return {{"ghosted_vectors",
+             ghosted(nodes) + ghosted(gradients) + ghosted(material) +
+               ghosted(plastic_ghosted)},
+            {"owned_fields", owned},
+            {"base_state", base}};
   }
 } // namespace alesph

@@ -5,9 +5,14 @@
 #include <deal.II/base/types.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <alesph/discretisation/setup_profile.h>
+
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace alesph
@@ -33,6 +38,42 @@ namespace alesph
    * FV builder (build_fv_graph()), the median-dual face area vector of the
    * mesh edge ab, C_ab = S_ab = -C_ba.
    */
+  namespace pair_geometry
+  {
+    /**
+     * Unit normal @p n and norm of C = (C_ab - C_ba) / 2 of one pair (the
+     * upwinding's (66)); the one place this is computed, so that every
+     * builder path gives the same bits.
+     */
+    inline double
+    symmetric_normal(const double *cab, const double *cba, double *n)
+    {
+      double c[3], norm2 = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          c[i] = 0.5 * (cab[i] - cba[i]);
+          norm2 += c[i] * c[i];
+        }
+      const double norm = std::sqrt(norm2);
+      for (unsigned int i = 0; i < 3; ++i)
+        n[i] = norm > 0 ? c[i] / norm : 0.;
+      return norm;
+    }
+
+    /** Whether C_ba = -C_ab to 1e-12 relative to ||C|| = @p area. */
+    inline bool
+    is_symmetric(const double *cab, const double *cba, const double area)
+    {
+      double sum2 = 0;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          const double d = cab[i] + cba[i];
+          sum2 += d * d;
+        }
+      return std::sqrt(sum2) <= 1e-12 * area;
+    }
+  } // namespace pair_geometry
+
   struct PairGraph
   {
     MPI_Comm     comm    = MPI_COMM_SELF;
@@ -63,13 +104,18 @@ namespace alesph
 
     std::vector<unsigned int> row_start;
     std::vector<unsigned int> col;
-    /** C_ab and C_ba, 3 per pair. */
+    /**
+     * C_ab and C_ba, 3 per pair. Empty when the graph was built for the
+     * force loop only (has_pair_vectors() false: the total Lagrangian,
+     * isothermal time loop reads the symmetric and asymmetric lists and
+     * the full list, never these).
+     */
     std::vector<double> c_ab;
     std::vector<double> c_ba;
     /**
      * Unit normal n and norm ||C|| of the symmetric pair vector
      * C = (C_ab - C_ba) / 2 used by the upwinding (66), 3 + 1 per pair
-     * (precomputed by finalise_pairs()).
+     * (precomputed by finalise_pairs(); empty with c_ab).
      */
     std::vector<double> normal;
     std::vector<double> area;
@@ -78,11 +124,15 @@ namespace alesph
      * -C_ab to 1e-12 relative (the interior, where the corrections of a and
      * b agree) need only n and ||C|| (sym_*, 36 B per pair instead of 84 B:
      * the force loop streams less than half the data); the others keep the
-     * general form and are listed by their index k in the half list.
+     * general form, listed by their index k in the half list (asym_pair)
+     * and with their own copies of b, C_ab, C_ba, n and ||C|| (asym_*,
+     * indexed like asym_pair), so that the force loop needs nothing of the
+     * per-pair arrays above.
      */
     std::vector<unsigned int> sym_row_start, sym_col;
     std::vector<double>       sym_normal, sym_area;
-    std::vector<unsigned int> asym_row_start, asym_pair;
+    std::vector<unsigned int> asym_row_start, asym_pair, asym_col;
+    std::vector<double>       asym_c_ab, asym_c_ba, asym_normal, asym_area;
 
     /**
      * Boundary area vector of each owned node, B_a = -1/2 sum_b (C_ab -
@@ -101,9 +151,36 @@ namespace alesph
     std::vector<unsigned int> full_col;
     std::vector<double>       full_c;
 
-    /** Fill normal, area and the full directed list from the half list. */
+    /**
+     * Fill normal, area, the symmetric/asymmetric split, the boundary
+     * areas and the full directed list from the half list (col, c_ab,
+     * c_ba). With @p keep_pair_vectors false, c_ab, c_ba, normal and area
+     * are released afterwards (what a total Lagrangian isothermal time loop
+     * does not read).
+     */
     void
-    finalise_pairs();
+    finalise_pairs(const bool keep_pair_vectors = true);
+
+    /** Whether c_ab, c_ba, normal and area are held for every pair. */
+    bool
+    has_pair_vectors() const
+    {
+      return c_ab.size() == 3 * col.size();
+    }
+
+    /** Release c_ab, c_ba, normal and area (their memory included). */
+    void
+    release_pair_vectors();
+
+    /**
+     * Bytes held by each array of the graph (capacities), by name, and by
+     * the partitioners; the builder's set-up profile is not counted.
+     */
+    std::vector<std::pair<std::string, std::size_t>>
+    memory_breakdown() const;
+
+    /** Time and memory of the set-up phases of the builder that made it. */
+    SetupProfile setup_profile;
 
     /** Smoothing length and nominal spacing. */
     double           h        = 0;
@@ -118,6 +195,13 @@ namespace alesph
      */
     std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
     partitioner_for(const unsigned int n_components) const;
+
+    /**
+     * A new partitioner like partitioner_for() that is not kept by the
+     * graph (for set-up data such as the builder's corrections).
+     */
+    std::shared_ptr<const dealii::Utilities::MPI::Partitioner>
+    make_partitioner(const unsigned int n_components) const;
 
     /** Ghosted vector of n_components per node. */
     void

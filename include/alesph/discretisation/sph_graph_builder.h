@@ -33,11 +33,20 @@ namespace alesph
      * (make_pairs_consistent()).
      */
     bool boundary_consistent = false;
+    /**
+     * Keep C_ab, C_ba, n and ||C|| of every half-list pair (PairGraph::c_ab
+     * and the others; what the ALE and thermal loops read). False: the
+     * force loop's lists only, 84 B per half-list pair less (the total
+     * Lagrangian isothermal time loop).
+     */
+    bool all_pair_vectors = true;
   };
 
   /** Optional output of the builder, used by tests. */
   struct SphGraphDiagnostics
   {
+    /** Fill neighbours (8 B per directed pair; off for large runs). */
+    bool collect_neighbours = true;
     /** Full neighbour list (lattice ids, sorted, self excluded) per owned node.
      */
     std::vector<std::vector<global_dof_index>> neighbours;
@@ -53,11 +62,15 @@ namespace alesph
    * 1. a parallel::distributed::Triangulation background grid of cells at
    *    least one support radius wide covers the body; cells are weighted by
    *    their particle count and p4est partitions them;
-   * 2. every rank inserts the lattice particles of its owned cells into a
-   *    Particles::ParticleHandler, numbers them in cell order (memory
-   *    locality) and exchanges ghost particles;
-   * 3. neighbours of a particle are searched in the cells that share a vertex
-   *    with its cell (owned and ghost), once, in the referential configuration;
+   * 2. every rank bins the lattice points of its owned and ghost cells
+   *    (counting sort by cell), numbers the owned ones in cell order
+   *    (memory locality), contiguous per rank, and learns the first
+   *    global number of each ghost cell from its owner
+   *    (GridTools::exchange_cell_data_to_ghosts);
+   * 3. neighbours of a particle are searched in the 3x3x3 block of cells
+   *    around its cell (owned and ghost), once, in the referential
+   *    configuration, in increasing global number; the ghost nodes are
+   *    the ghost-cell particles that are some owned particle's neighbour;
    * 4. the kernel and gradient corrections are evaluated at owned particles
    *    and sent to ghosts, and the pseudo-area vectors C_ab, C_ba of every
    *    pair are stored.

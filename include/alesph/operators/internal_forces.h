@@ -34,12 +34,7 @@ namespace alesph
       const unsigned int n           = graph.n_owned;
       for (unsigned int i = 0; i < 3 * n; ++i)
         force[i] = 0.;
-      const unsigned int *col         = graph.col.data();
-      const double       *cab_        = graph.c_ab.data();
-      const double       *cba_        = graph.c_ba.data();
       const double       *chi         = graph.chi.data();
-      const double       *normal      = graph.normal.data();
-      const double       *area        = graph.area.data();
       const double        s0          = 0.5 * stab.factor * stab.rho;
       const double        cs          = stab.c_s;
       const double        cpcs        = stab.c_p - stab.c_s;
@@ -51,7 +46,11 @@ namespace alesph
       const double       *sym_n    = graph.sym_normal.data();
       const double       *sym_area = graph.sym_area.data();
       const unsigned int *asym_row = graph.asym_row_start.data();
-      const unsigned int *asym_k   = graph.asym_pair.data();
+      const unsigned int *asym_col = graph.asym_col.data();
+      const double       *asym_cab = graph.asym_c_ab.data();
+      const double       *asym_cba = graph.asym_c_ba.data();
+      const double       *asym_n   = graph.asym_normal.data();
+      const double       *asym_ar  = graph.asym_area.data();
 
       for (unsigned int a = 0; a < n; ++a)
         {
@@ -109,12 +108,11 @@ namespace alesph
           // the other pairs (next to the boundary)
           for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
             {
-              const unsigned int k   = asym_k[q];
-              const unsigned int b   = col[k];
+              const unsigned int b   = asym_col[q];
               const double      *vb  = vp + vp_stride * b;
               const double      *Pb  = vb + 3;
-              const double      *cab = cab_ + 3 * k;
-              const double      *cba = cba_ + 3 * k;
+              const double      *cab = asym_cab + 3 * q;
+              const double      *cba = asym_cba + 3 * q;
               double             f[3];
               for (unsigned int i = 0; i < 3; ++i)
                 f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
@@ -129,8 +127,8 @@ namespace alesph
                                                 grad + grad_stride * b,
                                                 xa,
                                                 chi + 3 * b,
-                                                normal + 3 * k,
-                                                s0 * area[k],
+                                                asym_n + 3 * q,
+                                                s0 * asym_ar[q],
                                                 cs,
                                                 cpcs,
                                                 f);

@@ -7,6 +7,7 @@
 #include <alesph/state/field_layout.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace alesph
@@ -130,6 +131,13 @@ namespace alesph
     deserialize(const std::vector<char> &in,
                 std::size_t              position = 0,
                 const bool               derived  = false);
+
+    /**
+     * Bytes held (capacities) by the ghosted vectors, the owned fields and
+     * the RK base state, by name (benchmarks/large_runs.cc).
+     */
+    std::vector<std::pair<std::string, std::size_t>>
+    memory_breakdown() const;
 
   private:
     struct OwnedField
