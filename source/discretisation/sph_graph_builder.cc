@@ -514,6 +514,12 @@ namespace alesph
         memory::reserve_huge(graph.sym_col, n_half);
         memory::reserve_huge(graph.sym_normal, 3 * n_half);
         memory::reserve_huge(graph.sym_area, n_half);
+        memory::reserve_huge(graph.asym_pair, n_half);
+        memory::reserve_huge(graph.asym_col, n_half);
+        memory::reserve_huge(graph.asym_c_ab, 3 * n_half);
+        memory::reserve_huge(graph.asym_c_ba, 3 * n_half);
+        memory::reserve_huge(graph.asym_normal, 3 * n_half);
+        memory::reserve_huge(graph.asym_area, n_half);
         std::vector<unsigned int> fill(nbr_start.begin(), nbr_start.end() - 1);
         std::size_t               q = 0;
         for (unsigned int a = 0; a < n_owned; ++a)
