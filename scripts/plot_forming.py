@@ -69,7 +69,12 @@ for d in runs:
     log = open(d + ".log").read()
     wall = float(open(d + ".wall").read())
     particles = re.search(r"(\d+) particles on", log)
-    stop = re.search(r"Error: (.*?)(?: The last good state|$)", log)
+    stop = re.search(r"Error: (.*)", log)
+    # W_ext is not tracked with ALE (NaN): the balance is then that of a
+    # closed body, or not available where work enters
+    W = [0.0 if x != x else x for x in m["external_work"]]
+    tracked = not any(x != x for x in m["external_work"])
+    m["external_work"] = W
     E0 = m["total_energy"][0] - m["external_work"][0]
     thermal = "max_temperature" in m
     bal = (
@@ -89,9 +94,17 @@ for d in runs:
         "end_time_s": "%.4g" % m["time"][-1],
         "steps": int(m["step"][-1]),
         "wall_s": "%.1f" % wall,
-        "stopped_by_guard": (stop.group(1)[:160].replace(",", ";") if stop else ""),
-        "energy_balance_error": "%.3g" % (bal / scale),
-        "ballistic_max_increase_over_E0": "%.2g" % (growth / scale),
+        "stopped_by_guard": (
+            stop.group(1).split(" The last good state")[0][:160].replace(",", ";")
+            if stop
+            else ""
+        ),
+        "energy_balance_error": ("%.3g" % (bal / scale))
+        if (tracked or not name.startswith("coining"))
+        else "n/a (W_ext not tracked with ALE)",
+        "ballistic_max_increase_over_E0": ("%.2g" % (growth / scale))
+        if not name.startswith("coining")
+        else "n/a (driven)",
         "plastic_dissipation_J": "%.4g" % m["plastic_dissipation"][-1],
         "numerical_dissipation_J": "%.4g" % m["accumulated_numerical_dissipation"][-1],
     }
