@@ -9,7 +9,8 @@
 # Writes doc/results/forming_*.csv (monitors, thinned), forming.csv (the
 # summary: end time reached, neck radius, elongation, hottest particle,
 # particles in the neck band, energy balance, steps, wall time) and
-# forming_*.png (scripts/plot_forming.py).
+# forming_*.png (scripts/plot_forming.py; snapshots of the last outputs by
+# scripts/render_forming.py when pvbatch and xvfb-run are installed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${B:-build}
@@ -41,3 +42,7 @@ done
 run coining_ale_M1 prm/coining.prm M1
 run coining_tl_M1 prm/coining.prm M1 "${tl[@]}"
 /usr/bin/python3 scripts/plot_forming.py $W $OUT $NP
+# snapshots (Debian's paraview + xvfb)
+if command -v pvbatch > /dev/null && command -v xvfb-run > /dev/null; then
+  xvfb-run -a pvbatch scripts/render_forming.py $W $OUT
+fi
