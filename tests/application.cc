@@ -171,6 +171,28 @@ main(int argc, char **argv)
              "--set",
              "C - Discretisation/Formulation=ale_without_F_J"},
             {"C - Discretisation/Formulation", "ale_without_F_J", "ale or"});
+  bad_input("a traction face on a geometry that lacks it",
+            {"--set",
+             "A - Scene/Scene=cylinder",
+             "--set",
+             "F - Cylinder/Quarter=false",
+             "--set",
+             "F - Cylinder/Face symmetry x/Condition=traction"},
+            {"F - Cylinder/Face symmetry x/Condition", "traction", "default"});
+  bad_input("a heat-flux face with an isothermal material",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Face x+/Thermal condition=heat_flux"},
+            {"E - Box/Face x+/Thermal condition", "heat_flux", "insulated"});
+  bad_input("a traction that does not parse",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Face x+/Condition=traction",
+             "--set",
+             "E - Box/Face x+/Traction=1e4; sin(; 0"},
+            {"E - Box/Face x+/Traction", "1e4; sin(; 0", "muParser"});
   bad_input("ALE motion parameter out of [0, 1]",
             {"--set", "I - ALE motion/Zeta=1.5"},
             {"I - ALE motion/Zeta", "1.5", "1"});

@@ -14,6 +14,11 @@
 //   it do not, and E + D_num + D_plastic - W_ext = E(0) to 1% of the work
 //   of the tool (W_ext > 0; at CFL 0.3: 0.05%, at 0.9 with its eight
 //   steps 3%).
+// - The weak face loads of (47a) and (47e) on a box: a traction t_B on one
+//   face gives the body the momentum t_B A t (A the face's area: the nodes'
+//   shares of the discrete boundary area sum to it), and its work is the
+//   W_ext of the balance; an inward heat flux Q_B on one face of a thermal
+//   box raises E + D_num by -Q_B A t (to 1e-8; measured 4e-10).
 
 #include <alesph/solver/solver.h>
 
@@ -123,6 +128,74 @@ main(int argc, char **argv)
           << ", the neck narrows (TL radius < 0.95 R): "
           << testing::yes_no(tl.neck < 0.95 * 3.2e-3) << std::endl;
 
+  // face loads on a 1 x 2 x 1 m box of the column's neo-Hookean solid
+  {
+    const std::vector<std::string> box = {
+      "A - Scene/Scene=box",
+      "E - Box/Lower corner=0, 0, 0",
+      "E - Box/Upper corner=1, 2, 1",
+      "E - Box/Particles per direction=5, 9, 5",
+      "D - Time/End time=2e-2",
+      "D - Time/CFL=0.3",
+      "G - Output/Write VTU=false"};
+    std::vector<std::string> traction = box;
+    traction.emplace_back("E - Box/Face x+/Condition=traction");
+    traction.emplace_back("E - Box/Face x+/Traction=1e4; 2e3*(1+100*t); 0");
+    {
+      const RunParameters prm = testing::parameters(traction);
+      std::ostream        quiet(nullptr);
+      Solver              solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        solver.step();
+      const Monitors m = solver.compute_monitors();
+      const double   T = solver.time(), A = 2.;
+      // p = A int t_B dt
+      const double px = 1e4 * A * T, py = 2e3 * A * (T + 50. * T * T);
+      const double err =
+        std::max(std::abs(m.linear_momentum[0] - px) / px,
+                 std::abs(m.linear_momentum[1] - py) / py);
+      const double balance =
+        (m.total_energy + m.accumulated_numerical_dissipation -
+         m.external_work) /
+        m.external_work;
+      deallog << "traction face: momentum = A int t_B dt to 1e-10: "
+              << testing::yes_no(err < 1e-10) << ", the traction works ("
+              << "W_ext > 0): " << testing::yes_no(m.external_work > 0.)
+              << ", E + D_num = W_ext to 1e-3: "
+              << testing::yes_no(std::abs(balance) < 1e-3) << std::endl;
+    }
+    std::vector<std::string> heat = box;
+    for (const char *x : {"B - Material/Model=mie_gruneisen",
+                          "B - Material/Thermal conductivity=10",
+                          "B - Material/Specific heat=1000",
+                          "E - Box/Face x+/Thermal condition=heat_flux",
+                          "E - Box/Face x+/Heat flux=-1e7"})
+      heat.emplace_back(x);
+    {
+      const RunParameters prm = testing::parameters(heat);
+      std::ostream        quiet(nullptr);
+      Solver              solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      const double E0 = solver.compute_monitors().total_energy;
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        solver.step();
+      const Monitors m     = solver.compute_monitors();
+      const double   gain  = 1e7 * 2. * solver.time();
+      double         hottest = 0.;
+      for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+        hottest = std::max(hottest, solver.temperature(a));
+      hottest = Utilities::MPI::max(hottest, MPI_COMM_WORLD);
+      const double   error =
+        (m.total_energy + m.accumulated_numerical_dissipation - E0 - gain) /
+        gain;
+      deallog << "heat-flux face: E + D_num - E(0) = -Q_B A t to 1e-8: "
+              << testing::yes_no(std::abs(error) < 1e-8)
+              << ", the face heats up (> 1 K): "
+              << testing::yes_no(hottest > prm.theta_R + 1.) << std::endl;
+    }
+  }
+
   // coining, total Lagrangian, to 100 us
   {
     const RunParameters prm =
@@ -175,3 +248,4 @@ main(int argc, char **argv)
             << std::endl;
   }
 }
+

@@ -395,9 +395,9 @@ namespace
   }
 
   /**
-   * A write that fails, as on a full disk: with a file size limit of 24 KiB
-   * parameters.prm (18 kB) and the first VTU file (9 kB) fit, a later one
-   * (26 kB) does not.
+   * A write that fails, as on a full disk: with a file size limit of 30 kB
+   * at M2, parameters.prm (27 kB) and the first VTU file (23 kB) fit, a
+   * later one (73 kB) does not.
    */
   /**
    * SIGTERM mid-run (issue 11): the run writes a checkpoint and stops with
@@ -465,9 +465,12 @@ namespace
     const fs::path directory = "full-output";
     fs::remove_all(directory);
     const pid_t pid =
-      start({"--set", "G - Output/Directory=" + directory.string()},
+      start({"--set",
+             "G - Output/Directory=" + directory.string(),
+             "--set",
+             "A - Scene/Resolution=M2"},
             "full-run.log",
-            24576);
+            30000);
     int        status = 0;
     const bool exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)

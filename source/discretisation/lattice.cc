@@ -48,6 +48,9 @@ namespace alesph
     Lattice l;
     l.shape   = Shape::box;
     l.n_faces = 6;
+    for (unsigned int f = 0; f < 6; ++f)
+      l.face_area.push_back((hi[(f / 2 + 1) % 3] - lo[(f / 2 + 1) % 3]) *
+                            (hi[(f / 2 + 2) % 3] - lo[(f / 2 + 2) % 3]));
     double d[3];
     for (unsigned int i = 0; i < 3; ++i)
       {
@@ -104,6 +107,13 @@ namespace alesph
     const double dz     = H / (n_axial - 1);
     l.dx                = std::max(dr, dz);
     const double sector = quarter ? 0.5 * M_PI : 2. * M_PI;
+    // lateral, bottom, top (and the two symmetry planes)
+    l.face_area = {sector * R * H, 0.5 * sector * R * R, 0.5 * sector * R * R};
+    if (quarter)
+      {
+        l.face_area.push_back(R * H);
+        l.face_area.push_back(R * H);
+      }
     for (unsigned int kz = 0; kz < n_axial; ++kz)
       {
         const double  z  = (kz == n_axial - 1) ? H : kz * dz;

@@ -64,6 +64,8 @@ namespace alesph
         // a full cylinder has no symmetry planes
         if (!quarter)
           for (unsigned int f = 3; f < 5; ++f)
+            // (a traction or heat flux on a face the geometry lacks
+            // included)
             if (faces[f].type != "free" || faces[f].thermal != "insulated")
               throw InputError(
                 "F - Cylinder/Face " + cylinder_faces[f] +

@@ -46,12 +46,17 @@ namespace alesph::scene_tools
   parse_vector_function(const std::string           &parameter,
                         const std::string           &expressions,
                         const bool                   time_dependent,
-                        const std::vector<Point<3>> &samples)
+                        const std::vector<Point<3>> &samples,
+                        const unsigned int           n_components)
   {
-    const std::string allowed = "three muParser expressions in x, y, z" +
-                                std::string(time_dependent ? ", t" : "") +
-                                " separated by ';'";
-    auto f = std::make_shared<FunctionParser<3>>(3);
+    const std::string allowed =
+      (n_components == 1 ? std::string("one muParser expression") :
+                           (n_components == 3 ? std::string("three") :
+                                                std::to_string(n_components)) +
+                             " muParser expressions") +
+      " in x, y, z" + std::string(time_dependent ? ", t" : "") +
+      (n_components > 1 ? " separated by ';'" : "");
+    auto f = std::make_shared<FunctionParser<3>>(n_components);
     // deal.II prints muParser's report to std::cerr before it throws: keep
     // it out of the output, and its gist in the one message
     std::ostringstream report;
@@ -101,7 +106,7 @@ namespace alesph::scene_tools
     // rather than as a NaN in the first step
     f->set_time(0.);
     for (const auto &X : samples)
-      for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int c = 0; c < n_components; ++c)
         {
           double value;
           try
@@ -146,10 +151,11 @@ namespace alesph::scene_tools
         s.add("Condition",
               faces[f].type,
               "free",
-              "Strong condition on the particles of this face: free "
+              "Condition on the particles of this face: free "
               "(traction-free) | clamped (v = 0) | roller (zero normal "
-              "velocity) | velocity (prescribed).",
-              Patterns::Selection("free|clamped|roller|velocity"));
+              "velocity) | velocity (prescribed, strong) | traction (the "
+              "boundary traction t_B of (47a), weak).",
+              Patterns::Selection("free|clamped|roller|velocity|traction"));
         s.add("Velocity",
               faces[f].velocity,
               "0; 0; 0",
@@ -157,12 +163,27 @@ namespace alesph::scene_tools
               "muParser expressions in x, y, z (referential position) and t, "
               "separated by ';'.",
               Patterns::Anything());
+        s.add("Traction",
+              faces[f].traction,
+              "0; 0; 0",
+              "Boundary traction t_B [Pa] per unit referential area for "
+              "Condition = traction: three muParser expressions in x, y, z "
+              "(material point) and t, separated by ';'.",
+              Patterns::Anything());
         s.add("Thermal condition",
               faces[f].thermal,
               "insulated",
               "Thermal scenes: insulated (no heat flux) | temperature "
-              "(prescribed, strong).",
-              Patterns::Selection("insulated|temperature"));
+              "(prescribed, strong) | heat_flux (the outward boundary heat "
+              "flux Q_B of (47e), weak).",
+              Patterns::Selection("insulated|temperature|heat_flux"));
+        s.add("Heat flux",
+              faces[f].heat_flux,
+              "0",
+              "Outward heat flux Q_B [W/m^2] for Thermal condition = "
+              "heat_flux (negative: heat flows in): one muParser expression "
+              "in x, y, z (material point) and t.",
+              Patterns::Anything());
         s.add("Temperature",
               faces[f].temperature,
               "293.15",
@@ -186,17 +207,19 @@ namespace alesph::scene_tools
       {
         const auto       &p    = params[f];
         const std::string face = section + "/Face " + names[f];
-        if (p.thermal == "temperature" && !prm.is_thermal())
+        if (p.thermal != "insulated" && !prm.is_thermal())
           throw InputError(face + "/Thermal condition",
                            p.thermal,
                            "insulated with the isothermal B - Material/Model "
                            "= " +
                              prm.material +
-                             " (a prescribed temperature needs the thermal "
-                             "model mie_gruneisen)");
+                             " (a prescribed temperature or heat flux needs "
+                             "a thermal model: mie_gruneisen or "
+                             "thermo_plasticity)");
         // the face's particles, where a prescribed velocity must be finite
         std::vector<Point<3>> on_face;
-        if (p.type == "velocity")
+        if (p.type == "velocity" || p.type == "traction" ||
+            p.thermal == "heat_flux")
           for (unsigned int a = 0; a < lattice.size(); ++a)
             if (lattice.faces[a] & (1u << f))
               on_face.push_back(lattice.position[a]);
@@ -206,6 +229,14 @@ namespace alesph::scene_tools
           faces[f].type = FaceCondition::Type::clamped;
         else if (p.type == "roller")
           faces[f].type = FaceCondition::Type::roller;
+        else if (p.type == "traction")
+          {
+            faces[f].type     = FaceCondition::Type::free;
+            faces[f].traction = parse_vector_function(face + "/Traction",
+                                                      p.traction,
+                                                      true,
+                                                      on_face);
+          }
         else
           {
             faces[f].type     = FaceCondition::Type::velocity;
@@ -216,6 +247,9 @@ namespace alesph::scene_tools
           }
         faces[f].prescribed_temperature = p.thermal == "temperature";
         faces[f].temperature            = p.temperature;
+        if (p.thermal == "heat_flux")
+          faces[f].heat_flux = parse_vector_function(
+            face + "/Heat flux", p.heat_flux, true, on_face, 1);
       }
     return faces;
   }

@@ -11,16 +11,22 @@ namespace alesph
   EnergyBudget::classify(const Scene &scene, const bool ale, const bool thermal)
   {
     bool thermal_input = static_cast<bool>(scene.entropy_source);
+    bool traction      = false;
     for (const auto &f : scene.faces)
-      if (f.prescribed_temperature && thermal)
-        thermal_input = true;
+      {
+        if ((f.prescribed_temperature || f.heat_flux) && thermal)
+          thermal_input = true;
+        if (f.traction)
+          traction = true;
+      }
     if (scene.dirichlet_temperature && thermal)
       thermal_input = true;
     // prescribed strains (dirichlet_deformation) change the stored energy
     // by what W_ext does not count
     if (scene.dirichlet_deformation)
       thermal_input = true;
-    if (!scene.has_prescribed_velocity() && !scene.body_force && !thermal_input)
+    if (!scene.has_prescribed_velocity() && !scene.body_force &&
+        !thermal_input && !traction)
       mode = Accounting::closed;
     else if (!ale && !thermal_input && !scene.dummy_region)
       mode = Accounting::work_tracked;

@@ -149,6 +149,47 @@ namespace alesph
     const FieldLayout &layout = fields.layout();
     const unsigned int n      = pair_graph.n_owned;
     boundary.reinit(the_scene, pair_graph);
+    // the weak face loads: each node's share of its discrete boundary area
+    // B_a (PairGraph::boundary_area) along the face's normal, so that the
+    // forces of a uniform t_B = P N balance the pair forces of P
+    for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+      if (const std::uint32_t mask = pair_graph.faces[a])
+        for (unsigned int f = 0; f < the_scene.faces.size(); ++f)
+          if (mask & (1u << f))
+            {
+              const auto &face = the_scene.faces[f];
+              if (!face.traction && !(face.heat_flux && form.thermal))
+                continue;
+              const double *chi = &pair_graph.chi[3 * a];
+              const auto    nrm =
+                the_scene.lattice.normal(f, Point<3>(chi[0], chi[1], chi[2]));
+              double area = 0.;
+              for (unsigned int i = 0; i < 3; ++i)
+                area += pair_graph.boundary_area[3 * a + i] * nrm[i];
+              if (!(area > 0.))
+                continue;
+              if (face.traction)
+                traction_loads.push_back({a, f, area});
+              if (face.heat_flux && form.thermal)
+                heat_flux_loads.push_back({a, f, area});
+            }
+    {
+      // the shares sum to the discrete boundary area of the face, which
+      // differs from the geometric one by O(dx) (16% on a 5 x 9 x 5 box
+      // with the kernel pairs, 4% with boundary-consistent ones): scale
+      // them so that a uniform t_B or Q_B acts on the face's true area
+      const unsigned int  nf = the_scene.faces.size();
+      std::vector<double> sums(2 * nf, 0.);
+      for (const FaceLoad &l : traction_loads)
+        sums[l.face] += l.area;
+      for (const FaceLoad &l : heat_flux_loads)
+        sums[nf + l.face] += l.area;
+      Utilities::MPI::sum(sums, comm, sums);
+      for (FaceLoad &l : traction_loads)
+        l.area *= the_scene.lattice.face_area[l.face] / sums[l.face];
+      for (FaceLoad &l : heat_flux_loads)
+        l.area *= the_scene.lattice.face_area[l.face] / sums[nf + l.face];
+    }
     if (prm.projection)
       projection.reinit(n);
     if (form.ale && the_scene.ale_space)

@@ -172,6 +172,24 @@ namespace alesph
                 }
             }
       }
+    if (!traction_loads.empty())
+      {
+        // (47a): A_a t_B at the node's material point, and its power
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (const FaceLoad &l : traction_loads)
+          {
+            const double *X = material_point(l.node);
+            auto         &tB = *the_scene.faces[l.face].traction;
+            tB.set_time(t);
+            const Point<3> p(X[0], X[1], X[2]);
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                const double f = l.area * tB.value(p, i);
+                fields.force[3 * l.node + i] += f;
+                rhs_body_power += f * s[N::size * l.node + N::velocity + i];
+              }
+          }
+      }
     if constexpr (ALE || THERMAL)
       {
         TimerOutput::Scope scope(computing_timer, "pair loop: transport");
@@ -200,6 +218,21 @@ namespace alesph
                   the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
                   s[N::size * a + N::temperature];
               }
+        }
+    if constexpr (THERMAL)
+      if (!heat_flux_loads.empty())
+        {
+          // (47e): - A_a Q_B / theta_a (outward flux: the entropy leaves)
+          TimerOutput::Scope scope(computing_timer, "scene sources");
+          for (const FaceLoad &l : heat_flux_loads)
+            {
+              const double *X  = material_point(l.node);
+              auto         &qB = *the_scene.faces[l.face].heat_flux;
+              qB.set_time(t);
+              fields.rate_entropy[l.node] -=
+                l.area * qB.value(Point<3>(X[0], X[1], X[2]), 0) /
+                s[N::size * l.node + N::temperature];
+            }
         }
   }
 

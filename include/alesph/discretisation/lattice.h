@@ -30,6 +30,8 @@ namespace alesph
     /** Number of faces the geometry has (6 for a box, 3 or 5 for a cylinder).
      */
     unsigned int n_faces = 0;
+    /** Area of each face of the geometry (referential) [m^2]. */
+    std::vector<double> face_area;
 
     std::size_t
     size() const

@@ -34,6 +34,14 @@ namespace alesph
      * the material point X of a node (Psi_a with ALE, chi_a otherwise);
      * empty: the whole face. The rest of the face is free. */
     std::function<bool(const dealii::Point<3> &)> region;
+    /** If set, the boundary traction t_B(X, t) of (47a) [Pa] per unit
+     * referential area on this face (three components; weak: the force
+     * A_a t_B on each of its nodes, A_a the part of the node's discrete
+     * boundary area PairGraph::boundary_area along the face's normal). */
+    std::shared_ptr<dealii::Function<3>> traction;
+    /** If set (thermal scenes), the outward boundary heat flux Q_B(X, t) of
+     * (47e) [W/m^2] on this face (one component; weak). */
+    std::shared_ptr<dealii::Function<3>> heat_flux;
     /** Thermal scenes: prescribe the temperature strongly on this face. */
     bool   prescribed_temperature = false;
     double temperature            = 293.15;

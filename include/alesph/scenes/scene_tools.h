@@ -44,7 +44,8 @@ namespace alesph::scene_tools
   };
 
   /**
-   * Three muParser expressions in x, y, z (and t if @p time_dependent);
+   * @p n_components (three by default) muParser expressions in x, y, z (and
+   * t if @p time_dependent);
    * InputError naming @p parameter if they do not parse, or if their value
    * at t = 0 at one of the points @p samples (the body's particles where
    * the field acts) is not finite (1/0, sqrt(-1), ...).
@@ -53,7 +54,8 @@ namespace alesph::scene_tools
   parse_vector_function(const std::string                   &parameter,
                         const std::string                   &expressions,
                         const bool                           time_dependent,
-                        const std::vector<dealii::Point<3>> &samples = {});
+                        const std::vector<dealii::Point<3>> &samples = {},
+                        const unsigned int                   n_components = 3);
 
   /** v0(X) from three muParser expressions in x, y, z, checked finite at
    * @p samples (the particles). */
@@ -66,15 +68,21 @@ namespace alesph::scene_tools
    * parameters (subsection "Face NAME"). */
   struct FaceConditionParameters
   {
-    /** free | clamped | roller | velocity */
+    /** free | clamped | roller | velocity | traction */
     std::string type;
     /** Three muParser expressions in x, y, z, t (referential position), for
      * type = velocity. */
     std::string velocity;
-    /** insulated | temperature (thermal scenes only). */
+    /** Three muParser expressions in x, y, z, t for type = traction: t_B of
+     * (47a) per unit referential area [Pa]. */
+    std::string traction;
+    /** insulated | temperature | heat_flux (thermal scenes only). */
     std::string thermal;
     /** Prescribed temperature [K] for thermal = temperature. */
     double temperature;
+    /** One muParser expression in x, y, z, t for thermal = heat_flux: the
+     * outward heat flux Q_B of (47e) [W/m^2] (negative: heat flows in). */
+    std::string heat_flux;
   };
 
   /** Declare subsection "Face NAME" of @p section for each of @p names,

@@ -401,6 +401,17 @@ namespace alesph
     double                     motion_alpha  = 1;
     double                     motion_mu_hat = 0;
     int                        motion_f_bar  = -1;
+    /** A weak face load on one owned node: the traction t_B of (47a) or
+     * the heat flux Q_B of (47e) of face @p face, acting on the part
+     * @p area of the node's discrete boundary area along the face's
+     * normal. */
+    struct FaceLoad
+    {
+      unsigned int node;
+      unsigned int face;
+      double       area;
+    };
+    std::vector<FaceLoad> traction_loads, heat_flux_loads;
     /** Some face is a unilateral contact. */
     bool has_contact = false;
     /** The remap (74) convects b_e instead of C_p^{-1}. */
