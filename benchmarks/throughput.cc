@@ -5,8 +5,15 @@
 //   mpirun -np R alesph_throughput twisting M3 STEPS [FORMULATION]
 //
 // FORMULATION: tl (default), ale (prescribed motion (79), beta = 0.02 m),
-// ale-thermal (the same with Mie-Gruneisen thermo-elasticity).
+// ale-thermal (the same with Mie-Gruneisen thermo-elasticity), and with the
+// Taylor bar's copper (Table 5) and a box velocity of 200 sin(pi y),
+// 200 sin(pi z), 200 sin(pi x) m/s that drives most particles plastic within
+// a few steps: tl-copper (neo-Hookean, the elastic reference of the plastic
+// stage), tl-plastic (Hencky von Mises, linear hardening), ale-plastic (the
+// same with the prescribed motion (79) and the plastic remap (74)).
 // Prints one CSV line: scene,ranks,particles,pairs,steps,wall_s,updates_per_s
+// then setup_s and, for the plastic forms, the share of particles that
+// flowed in the last step.
 
 #include <deal.II/base/mpi.h>
 
@@ -33,6 +40,9 @@ main(int argc, char **argv)
 
   std::vector<std::string> sets = {"G - Output/Write VTU=false",
                                    "D - Time/End time=1e9"};
+  const bool copper =
+    form == "tl-copper" || form == "tl-plastic" || form == "ale-plastic";
+  const bool plastic = form == "tl-plastic" || form == "ale-plastic";
   if (what == "box")
     sets.insert(sets.end(),
                 {"A - Scene/Scene=box",
@@ -40,12 +50,24 @@ main(int argc, char **argv)
                  "E - Box/Upper corner=1, 1, 1",
                  "E - Box/Particles per direction=" + size + ", " + size +
                    ", " + size,
-                 "E - Box/Initial velocity=sin(pi*y); sin(pi*z); sin(pi*x)"});
+                 copper ? "E - Box/Initial velocity=200*sin(pi*y); "
+                          "200*sin(pi*z); 200*sin(pi*x)" :
+                          "E - Box/Initial velocity=sin(pi*y); sin(pi*z); "
+                          "sin(pi*x)"});
   else
     sets.insert(sets.end(),
                 {"A - Scene/Scene=twisting_column",
                  "A - Scene/Resolution=" + size});
-  if (form != "tl")
+  if (copper)
+    sets.insert(sets.end(),
+                {"B - Material/Density=8930",
+                 "B - Material/Young's modulus=117e9",
+                 "B - Material/Poisson's ratio=0.35",
+                 "B - Material/Yield stress=0.4e9",
+                 "B - Material/Hardening modulus=0.1e9"});
+  if (plastic)
+    sets.push_back("B - Material/Model=hencky_plasticity");
+  if (form.substr(0, 3) == "ale")
     sets.insert(sets.end(),
                 {"C - Discretisation/Formulation=ale",
                  "I - ALE motion/Amplitude=0.02",
@@ -69,9 +91,16 @@ main(int argc, char **argv)
   const double setup = std::chrono::duration<double>(t1 - t0).count();
   const auto   np    = solver.graph().n_global;
   const auto   pairs = Utilities::MPI::sum(solver.graph().n_pairs(), comm);
+  // share of the particles that flowed in the last step
+  const auto  &dissipation = solver.state().plastic_step_dissipation;
+  unsigned int flowed      = 0;
+  for (unsigned int a = 0; a < solver.graph().n_owned && plastic; ++a)
+    flowed += a < dissipation.size() && dissipation[a] > 0.;
+  const double share = double(Utilities::MPI::sum(flowed, comm)) / np;
   if (Utilities::MPI::this_mpi_process(comm) == 0)
     std::cout << what << " " << size << " " << form << ","
               << Utilities::MPI::n_mpi_processes(comm) << "," << np << ","
               << pairs << "," << steps << "," << wall << ","
-              << 3. * np * steps / wall << ",setup_s=" << setup << std::endl;
+              << 3. * np * steps / wall << ",setup_s=" << setup
+              << ",plastic_share=" << share << std::endl;
 }
