@@ -80,13 +80,12 @@ namespace alesph
     return names;
   }
 
-  Monitors
-  Solver::compute_monitors() const
+  void
+  Solver::monitor_sums(double *sums) const
   {
-    Monitors           m;
-    const unsigned int n       = pair_graph.n_owned;
-    const FieldLayout &layout  = fields.layout();
-    double             sums[9] = {};
+    const unsigned int n = pair_graph.n_owned;
+    for (unsigned int k = 0; k < n_monitor_sums; ++k)
+      sums[k] = 0.;
     model.visit([&](const auto &mat) {
       for (unsigned int a = 0; a < n; ++a)
         {
@@ -115,9 +114,28 @@ namespace alesph
             }
         }
     });
-    Utilities::MPI::sum(ArrayView<const double>(sums, 9),
+    Utilities::MPI::sum(ArrayView<const double>(sums, n_monitor_sums),
                         comm,
-                        ArrayView<double>(sums, 9));
+                        ArrayView<double>(sums, n_monitor_sums));
+  }
+
+  Monitors
+  Solver::compute_monitors() const
+  {
+    return compute_monitors(nullptr);
+  }
+
+  Monitors
+  Solver::compute_monitors(const double *known_sums) const
+  {
+    Monitors           m;
+    const unsigned int n      = pair_graph.n_owned;
+    const FieldLayout &layout = fields.layout();
+    double             sums[n_monitor_sums];
+    if (known_sums)
+      std::copy(known_sums, known_sums + n_monitor_sums, sums);
+    else
+      monitor_sums(sums);
     m.time            = t;
     m.step            = step_number;
     m.dt              = dt_last;

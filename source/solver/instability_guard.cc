@@ -212,13 +212,20 @@ namespace alesph
       {
         // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
         // the time discretisation error; the tolerance is relative to the
-        // larger of E(0) and the work put in so far
-        const Monitors m     = compute_monitors();
-        const double   work  = budget.external_work();
-        const double   E0    = budget.initial_energy;
-        const double   scale = std::max(E0, budget.max_external_work());
-        if (scale > 0. &&
-            !(m.total_energy - work - E0 <= prm.energy_tolerance * scale))
+        // larger of E(0) and the work put in so far. Only the energy sums
+        // (no probes, no error norms); the monitor row of this step reuses
+        // them (time_loop.cc)
+        {
+          TimerOutput::Scope scope(computing_timer, "energy check");
+          monitor_sums(check_sums);
+        }
+        check_sums_valid   = true;
+        check_sums_step    = step_number;
+        const double total = check_sums[0] + check_sums[1];
+        const double work  = budget.external_work();
+        const double E0    = budget.initial_energy;
+        const double scale = std::max(E0, budget.max_external_work());
+        if (scale > 0. && !(total - work - E0 <= prm.energy_tolerance * scale))
           {
             // where: the fastest particle
             double       vmax = -1;
@@ -247,7 +254,7 @@ namespace alesph
               from_owner(where.str(), mine, comm, owner);
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
-                << ": total energy " << m.total_energy << " J";
+                << ": total energy " << total << " J";
             if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
               msg << " minus the external work " << work << " J";
             msg << " exceeds the initial " << E0 << " J by more "

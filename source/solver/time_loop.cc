@@ -97,11 +97,16 @@ namespace alesph
     while (t < prm.end_time - eps &&
            (prm.max_steps == 0 || step_number < prm.max_steps))
       {
+        check_sums_valid = false;
         step();
         wrote_last = false;
         if (step_number % prm.monitor_interval == 0)
           {
-            monitors.write(compute_monitors());
+            // the energy check of step() summed this state already
+            TimerOutput::Scope scope(computing_timer, "monitors");
+            const bool         reuse =
+              check_sums_valid && check_sums_step == step_number;
+            monitors.write(compute_monitors(reuse ? check_sums : nullptr));
             wrote_last = true;
           }
         if (prm.write_vtu && t >= next_output - eps)
@@ -155,7 +160,9 @@ namespace alesph
           }
       }
     if (!wrote_last)
-      monitors.write(compute_monitors());
+      monitors.write(compute_monitors(
+        check_sums_valid && check_sums_step == step_number ? check_sums :
+                                                             nullptr));
     if (prm.write_vtu && last_output_time < t)
       write_output();
     const double wall = std::chrono::duration<double>(

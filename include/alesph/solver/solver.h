@@ -419,6 +419,26 @@ namespace alesph
     /** Set by resume(): run() continues monitors.csv and the .pvd. */
     bool resumed = false;
 
+    // monitor sums shared by the energy check and the monitor row
+    // (diagnostics.cc)
+    /** Number of the global sums of compute_monitors(). */
+    static constexpr unsigned int n_monitor_sums = 9;
+    /** The global sums of the current state (over the ranks): kinetic
+     * energy, internal energy, linear momentum, angular momentum, entropy. */
+    void
+    monitor_sums(double *sums) const;
+    /** compute_monitors() with the global sums given (@p sums, from
+     * monitor_sums() of the same state) or computed (nullptr). */
+    Monitors
+    compute_monitors(const double *sums) const;
+    /** The sums of the energy check of the step just taken (check_state());
+     * the time loop's monitor row right after step() reuses them
+     * (time_loop.cc) instead of summing again. */
+    double check_sums[n_monitor_sums] = {};
+    /** check_sums holds the sums of the state after step check_sums_step. */
+    bool         check_sums_valid = false;
+    unsigned int check_sums_step  = 0;
+
     // output bookkeeping
     unsigned int                                output_number    = 0;
     double                                      last_output_time = -1;
