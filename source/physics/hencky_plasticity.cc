@@ -163,18 +163,20 @@ namespace alesph
      * d = det Y, from k = k0 on, with the powers reduced by Cayley-Hamilton,
      * Y^3 = s2 Y + d I: if Y^k = a I + b Y + c Y^2 then
      * Y^{k+1} = c d I + (a + c s2) Y + b Y^2. The sum stops when
-     * rho^k |w_k|, rho = 2 sqrt(s2 / 3) >= |eigenvalues of Y|, falls below
-     * 1e-17 of @p scale.
+     * rho^k |w_k| falls below 1e-17 of @p scale, where the caller gives
+     * @p rho = 2 sqrt(s2 / 3) >= |eigenvalues of Y| (it has the square root
+     * already).
      */
     void
     power_series(const double  s2,
                  const double  d,
+                 const double  rho,
                  const double *w,
                  const bool    from_zero,
                  const double  scale,
                  double       *coef)
     {
-      const double rho = 2. * std::sqrt(s2 / 3.), tol = 1e-17 * scale;
+      const double tol = 1e-17 * scale;
       double a = from_zero, b = !from_zero, c = 0, rk = from_zero ? 1. : rho;
       coef[0] = coef[1] = coef[2] = 0.;
       for (unsigned int k = from_zero ? 0 : 1; k < 40; ++k)
@@ -235,15 +237,28 @@ namespace alesph
     ElasticStretch
     elastic_stretch(const double *F, const double *Cp_inv)
     {
-      ElasticStretch S;
-      double         FC[9], b[6];
-      tensor::mult(F, Cp_inv, FC);
+      ElasticStretch                S;
+      double                        b[6];
       static constexpr unsigned int row[6] = {0, 1, 2, 0, 0, 1};
       static constexpr unsigned int col[6] = {0, 1, 2, 1, 2, 2};
+      // a virgin particle (C_p^{-1} = I, never yielded) has b_e = F F^T:
+      // F I is F exactly (products with 1 and 0, sums with 0), so this
+      // spares 27 multiply-adds and gives the same bits
+      const bool virgin = Cp_inv[0] == 1. && Cp_inv[4] == 1. &&
+                          Cp_inv[8] == 1. && Cp_inv[1] == 0. &&
+                          Cp_inv[2] == 0. && Cp_inv[3] == 0. &&
+                          Cp_inv[5] == 0. && Cp_inv[6] == 0. && Cp_inv[7] == 0.;
+      double        FC[9];
+      const double *G = F;
+      if (!virgin)
+        {
+          tensor::mult(F, Cp_inv, FC);
+          G = FC;
+        }
       for (unsigned int k = 0; k < 6; ++k)
-        b[k] = FC[3 * row[k]] * F[3 * col[k]] +
-               FC[3 * row[k] + 1] * F[3 * col[k] + 1] +
-               FC[3 * row[k] + 2] * F[3 * col[k] + 2];
+        b[k] = G[3 * row[k]] * F[3 * col[k]] +
+               G[3 * row[k] + 1] * F[3 * col[k] + 1] +
+               G[3 * row[k] + 2] * F[3 * col[k] + 2];
       // b_e = q I + B: the differences b_ii - q are exact; removing their
       // mean (the rounding of q) leaves B traceless to round-off of B
       const double q = (b[0] + b[1] + b[2]) / 3.;
@@ -284,14 +299,12 @@ namespace alesph
       S.series = p2 <= 6.25e-4 * q * q;
       if (S.series)
         {
+          // rho = 2 sqrt(s2 / 3) = 2 sqrt(p2) / q: one square root
           const double iq = 1. / q, s2 = 3. * p2 * iq * iq;
+          const double rho = 2. * std::sqrt(p2) * iq;
           double       c[3];
-          power_series(s2,
-                       detB * iq * iq * iq,
-                       series_weights.log,
-                       false,
-                       2. * std::sqrt(p2) * iq,
-                       c);
+          power_series(
+            s2, detB * iq * iq * iq, rho, series_weights.log, false, rho, c);
           // dev(ln b_e) / 2 = (beta X + gamma dev(X^2)) / 2,
           // dev(X^2) = (B^2 - 2 p2 I) / q^2
           const double u = 0.5 * c[1] * iq, v = 0.5 * c[2] * iq * iq;
@@ -471,10 +484,12 @@ namespace alesph
         const double detD = D[0] * (D[1] * D[2] - D[5] * D[5]) -
                             D[3] * (D[3] * D[2] - D[5] * D[4]) +
                             D[4] * (D[3] * D[5] - D[1] * D[4]);
-        const double y = 2. * scale;
+        const double y  = 2. * scale;
+        const double s2 = 0.5 * y * y * (D2[0] + D2[1] + D2[2]);
         double       c[3];
-        power_series(0.5 * y * y * (D2[0] + D2[1] + D2[2]),
+        power_series(s2,
                      y * y * y * detD,
+                     2. * std::sqrt(s2 / 3.),
                      series_weights.exp,
                      true,
                      1.,
