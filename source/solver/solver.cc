@@ -392,13 +392,7 @@ namespace alesph
         for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
           step_rate[a] =
             (fields.plastic_trial[a].eps_p - fields.plastic[a].eps_p) / dt;
-        fields.plastic = fields.plastic_trial;
-        double d       = 0.;
-        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-          if (!boundary.is_dummy(a))
-            d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
-                 fields.plastic_step_dissipation[a];
-        budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+        commit_plastic_state();
         if (heat)
           step_heat = fields.plastic_step_dissipation;
         if (form.ale)
@@ -418,15 +412,9 @@ namespace alesph
         dispatch_derived();
         if (form.plastic)
           {
-            fields.plastic = fields.plastic_trial;
-            double d       = 0.;
-            for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-              if (!boundary.is_dummy(a))
-                d += pair_graph.volume[a] * fields.J_psi[a] *
-                     fields.plastic_step_dissipation[a];
             // the return the remap made necessary dissipates too (without
             // it the Taylor bar's balance misses 3% of E(0) by 20 us)
-            budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+            commit_plastic_state();
             if (heat)
               for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
                 step_heat[a] += fields.plastic_step_dissipation[a];
@@ -452,13 +440,7 @@ namespace alesph
         dispatch_derived();
         // the state already satisfies the yield condition at the yield
         // temperature of t^n: this return is elastic up to round-off
-        fields.plastic = fields.plastic_trial;
-        double d       = 0.;
-        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-          if (!boundary.is_dummy(a))
-            d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
-                 fields.plastic_step_dissipation[a];
-        budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+        commit_plastic_state();
       }
     step_rate.clear(); // the stages of the next step have none
     budget.finish_step(dt, SspRk3::weight, comm);
@@ -468,6 +450,18 @@ namespace alesph
                  fields.layout().node_size,
                  false);
     return dt;
+  }
+
+  void
+  Solver::commit_plastic_state()
+  {
+    fields.plastic = fields.plastic_trial;
+    double d       = 0.;
+    for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+      if (!boundary.is_dummy(a))
+        d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
+             fields.plastic_step_dissipation[a];
+    budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
   }
 
   void

@@ -348,6 +348,11 @@ namespace alesph
     check_state();
     void
     restore_base_state();
+    /** Keep the last return mapping's state (plastic_trial) as the plastic
+     * state and add its dissipation, sum_a Omega_a J_Psi D_a, to the
+     * budget. */
+    void
+    commit_plastic_state();
 
     RunParameters              prm;
     MPI_Comm                   comm;
