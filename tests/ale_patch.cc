@@ -32,6 +32,8 @@
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/solver/solver.h>
 
+#include <array>
+
 #include "tests.h"
 
 using namespace alesph;
@@ -313,6 +315,60 @@ namespace
   }
 
   /**
+   * The discrete GCL under the solved material motion (41) with W != 0:
+   * the rigid translation with an initial material velocity
+   * W(chi, 0) = 0.5 (sin(pi x) sin(pi y / 6), sin(pi y / 6) sin(pi z),
+   * sin(pi z) sin(pi x)) m/s (tangential on every face of the 1 x 6 x 1
+   * column), which the solved motion then evolves by its own stresses
+   * (42)-(46) and spring (43) and damps by its upwinding (67)-(68)
+   * (measured at M1, 0.1 s: |W| <= 0.0105 m/s at the end, material points
+   * moved by up to 1.55e-3 m, errors of v, P, theta 8e-15, 1.1e-14,
+   * 9e-15). The physical fields must stay the uniform
+   * translation to round-off while the referential map moves. Returns the
+   * largest relative errors of v, P and theta over the steps, the largest
+   * |W| at the end and the largest |Psi - chi|.
+   */
+  std::array<double, 5>
+  solved_motion_gcl()
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm = testing::parameters(
+      {"A - Scene/Scene=translation_patch",
+       "B - Material/Model=mie_gruneisen",
+       "B - Material/Poisson's ratio=0.3",
+       "C - Discretisation/Formulation=ale",
+       "I - ALE motion/Motion=solved",
+       "I - ALE motion/Gamma=0.5",
+       "I - ALE motion/Velocity=0.5*sin(pi*x)*sin(pi*y/6); "
+       "0.5*sin(pi*y/6)*sin(pi*z); 0.5*sin(pi*z)*sin(pi*x)",
+       "D - Time/End time=0.1",
+       "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    std::array<double, 5> r{{0, 0, 0, 0, 0}};
+    const unsigned int    w = solver.state().layout().material_velocity;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        const Monitors m = solver.compute_monitors();
+        for (unsigned int k = 0; k < 3; ++k)
+          r[k] = std::max(r[k], m.errors[k]);
+      }
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        const double *W = solver.state().node(a) + w;
+        r[3] = std::max(r[3], std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
+        for (unsigned int i = 0; i < 3; ++i)
+          r[4] = std::max(r[4],
+                          std::abs(solver.material_position(a)[i] -
+                                   solver.graph().chi[3 * a + i]));
+      }
+    r[3] = Utilities::MPI::max(r[3], MPI_COMM_WORLD);
+    r[4] = Utilities::MPI::max(r[4], MPI_COMM_WORLD);
+    return r;
+  }
+
+  /**
    * Total Lagrangian, neo-Hookean (85): a unit block in uniaxial strain,
    * v = (2 x, 0, 0) m/s prescribed on every face and initially inside, to
    * F_11 = 1.05 (J = 1.05; next to the faces a little more). Returns the
@@ -432,6 +488,17 @@ main(int argc, char **argv)
                "exactly and Psi = chi to 1e-14 m (the round-off of the RK "
                "combinations): "
             << testing::yes_no(W_max == 0. && moved < 1e-14) << std::endl;
+  }
+  {
+    const auto r = solved_motion_gcl();
+    deallog << "solved material motion (41) with an initial W: velocity, "
+               "stress and temperature errors below 1e-10 at every step: "
+            << testing::yes_no(r[0] < 1e-10 && r[1] < 1e-10 && r[2] < 1e-10)
+            << ", |W| still above 0.005 m/s (1% of its initial largest) at "
+               "the end: "
+            << testing::yes_no(r[3] > 0.005)
+            << ", material points moved by more than 5e-4 m: "
+            << testing::yes_no(r[4] > 5e-4) << std::endl;
   }
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "

@@ -147,19 +147,22 @@ namespace alesph
     s.add("Velocity",
           velocity,
           "0; 0; 0",
-          "W [m/s] for Motion = expression: three muParser expressions in x, "
-          "y, z (referential position) and t. Its normal component is "
-          "removed on the boundary particles (W tangential, Algorithm 1 step "
-          "9), so give a W that is tangential there for a smooth motion.",
+          "W [m/s] for Motion = expression, and the initial W (at t = 0) "
+          "of p_W = rho_chi W for Motion = solved: three muParser "
+          "expressions in x, y, z (referential position) and t. Its normal "
+          "component is removed on the boundary particles (W tangential, "
+          "Algorithm 1 step 9), so give a W that is tangential there for a "
+          "smooth motion.",
           Patterns::Anything());
   }
 
   void
   AleMotion::apply(Scene &s) const
   {
-    if (motion == "none" || motion == "solved")
+    if (motion == "none" || (motion == "solved" && velocity == "0; 0; 0"))
       {
-        // W = 0 (none), or W from p_W, which the solver integrates (solved)
+        // W = 0 (none), or W from p_W, which the solver integrates from
+        // p_W = 0 (solved)
         s.ale_velocity = [](const Point<3> &, const double) {
           return Tensor<1, 3>();
         };
@@ -169,6 +172,7 @@ namespace alesph
       sinusoidal_motion(s, beta, period);
     else
       {
+        // expression: W(chi, t); solved: the initial W(chi, 0) of p_W
         auto w = scene_tools::parse_vector_function("I - ALE motion/Velocity",
                                                     velocity,
                                                     true,

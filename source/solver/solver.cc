@@ -225,6 +225,14 @@ namespace alesph
                 fields.material_position[3 * a + i] = chi[i];
               }
           }
+        if (form.solved_motion && !boundary.is_dummy(a))
+          {
+            // p_W(0) = rho_chi W(chi, 0), rho_chi = rho_X (J_Psi = 1); W = 0
+            // unless `I - ALE motion/Velocity` gives an initial W
+            const auto W0 = the_scene.ale_velocity(X, 0.);
+            for (unsigned int i = 0; i < 3; ++i)
+              fields.material_momentum[3 * a + i] = rho * W0[i];
+          }
         if (the_scene.initial_position)
           {
             const Point<3> x = the_scene.initial_position(X);

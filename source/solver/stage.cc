@@ -129,7 +129,10 @@ namespace alesph
     }
     {
       TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-      rhs_dissipation = pair_loops::internal_forces<N::size, G::size>(
+      // (66): ALE with the pair averages of rho_chi and of the referential
+      // speeds (18); total Lagrangian with rho_X, c_p, c_s
+      constexpr unsigned int um = ALE ? N::upwind_metric : 0;
+      rhs_dissipation = pair_loops::internal_forces<N::size, G::size, um>(
         pair_graph, s, N::size, g, G::size, stabilisation, fields.force.data());
     }
     if constexpr (ALE)
@@ -504,6 +507,11 @@ namespace alesph
               for (unsigned int j = 0; j < 3; ++j)
                 g[i] += H[3 * j + i] * W[j];
             // P_chi = P H_Psi + p_X (x) g, p_X = rho v
+            pair_loops::upwind_metric(&fields.F_psi[9 * a],
+                                      fields.J_psi[a],
+                                      W,
+                                      rho,
+                                      node + N::upwind_metric);
             double PH[9];
             tensor::mult(P, H, PH);
             for (unsigned int i = 0; i < 3; ++i)

@@ -22,6 +22,7 @@ namespace alesph
       l.v_hat             = ALE ? N::v_hat : no;
       l.material_velocity = ALE ? N::material_velocity : no;
       l.transport         = ALE ? N::transport : no;
+      l.upwind_metric     = ALE ? N::upwind_metric : no;
       l.temperature       = THERMAL ? N::temperature : no;
       l.entropy           = THERMAL ? N::entropy : no;
       l.heat_flux         = THERMAL ? G::heat_flux : no;
@@ -92,6 +93,7 @@ namespace alesph
         node("v_hat", 3, K::derived, v_hat);
         node("material_velocity", 3, K::derived, material_velocity);
         node("transport", 3, K::derived, transport);
+        node("upwind_metric", 10, K::derived, upwind_metric);
       }
     if (thermal)
       {

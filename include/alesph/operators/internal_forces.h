@@ -16,10 +16,16 @@ namespace alesph
      * @p vp: per node v (3 doubles) at offset 0 and P (9, row-major) at
      * offset 3, stride @p vp_stride; @p grad: grad v per node (ghosts
      * included) at offset 0, stride @p grad_stride.
+     *
+     * S_ab of (66): with @p UM = 0 (total Lagrangian) rho, c_p, c_s of
+     * @p stab for every pair; otherwise (ALE) the pair averages of
+     * rho_chi = J_Psi rho_X and of the referential speeds (18) of each node,
+     * from the node data at offset @p UM of @p vp (referential_speeds()).
      */
     template <Stabilisation::Reconstruction RECONSTRUCTION,
               unsigned int                  VS = 0,
-              unsigned int                  GS = 0>
+              unsigned int                  GS = 0,
+              unsigned int                  UM = 0>
     inline double
     internal_forces_with(const PairGraph     &graph,
                          const double        *vp,
@@ -40,6 +46,22 @@ namespace alesph
       const double        cpcs        = stab.c_p - stab.c_s;
       const bool          upwind      = stab.factor > 0.;
       double              dissipation = 0.;
+      // (66) with the ALE pair averages: s = 1/2 factor rho_chi^Ave ||C||,
+      // c_s^Ave and c_p^Ave - c_s^Ave
+      [[maybe_unused]] const auto local_speeds = [&](const double *va,
+                                                     const double *vb,
+                                                     const double *nv,
+                                                     const double  area,
+                                                     double       &s,
+                                                     double       &c1,
+                                                     double       &c2) {
+        double rho, cp_ave, cs_ave;
+        referential_speeds(
+          va + UM, vb + UM, nv, stab.c_p, stab.c_s, rho, cp_ave, cs_ave);
+        s  = 0.5 * stab.factor * rho * area;
+        c1 = cs_ave;
+        c2 = cp_ave - cs_ave;
+      };
 
       const unsigned int *sym_row  = graph.sym_row_start.data();
       const unsigned int *sym_col  = graph.sym_col.data();
@@ -89,6 +111,9 @@ namespace alesph
                        (Pa[3 * i + 2] + Pb[3 * i + 2]) * c[2];
               if (upwind)
                 {
+                  double s = s0 * sym_area[q], c1 = cs, c2 = cpcs;
+                  if constexpr (UM != 0)
+                    local_speeds(va, vb, nv, sym_area[q], s, c1, c2);
                   const double d_ab =
                     upwind_term<RECONSTRUCTION>(va,
                                                 vb,
@@ -97,9 +122,9 @@ namespace alesph
                                                 xa,
                                                 chi + 3 * b,
                                                 nv,
-                                                s0 * sym_area[q],
-                                                cs,
-                                                cpcs,
+                                                s,
+                                                c1,
+                                                c2,
                                                 f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
@@ -120,6 +145,10 @@ namespace alesph
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
               if (upwind)
                 {
+                  double s = s0 * asym_ar[q], c1 = cs, c2 = cpcs;
+                  if constexpr (UM != 0)
+                    local_speeds(
+                      va, vb, asym_n + 3 * q, asym_ar[q], s, c1, c2);
                   const double d_ab =
                     upwind_term<RECONSTRUCTION>(va,
                                                 vb,
@@ -128,9 +157,9 @@ namespace alesph
                                                 xa,
                                                 chi + 3 * b,
                                                 asym_n + 3 * q,
-                                                s0 * asym_ar[q],
-                                                cs,
-                                                cpcs,
+                                                s,
+                                                c1,
+                                                c2,
                                                 f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
@@ -144,7 +173,7 @@ namespace alesph
     }
     /** internal_forces_with() for the reconstruction of @p stab (one
      * dispatch per loop). */
-    template <unsigned int VS = 0, unsigned int GS = 0>
+    template <unsigned int VS = 0, unsigned int GS = 0, unsigned int UM = 0>
     inline double
     internal_forces(const PairGraph     &graph,
                     const double        *vp,
@@ -158,13 +187,13 @@ namespace alesph
       switch (stab.reconstruction)
         {
           case R::linear:
-            return internal_forces_with<R::linear, VS, GS>(
+            return internal_forces_with<R::linear, VS, GS, UM>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
           case R::linear_limited:
-            return internal_forces_with<R::linear_limited, VS, GS>(
+            return internal_forces_with<R::linear_limited, VS, GS, UM>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
           default:
-            return internal_forces_with<R::constant, VS, GS>(
+            return internal_forces_with<R::constant, VS, GS, UM>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
         }
     }

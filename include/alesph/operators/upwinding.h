@@ -1,5 +1,7 @@
 #pragma once
 
+#include <alesph/base/tensor_ops.h>
+
 #include <cmath>
 
 namespace alesph
@@ -28,6 +30,87 @@ namespace alesph
 
   namespace pair_loops
   {
+    /**
+     * The referential wave speeds of one pair for the ALE upwinding (66),
+     * from (18): a wave that moves at the material speed U_X (c_p or c_s of
+     * the reference state, the speeds of the total Lagrangian upwinding)
+     * relative to the material, whose referential particles move at W
+     * relative to it, crosses the referential configuration along the
+     * pair direction n at
+     *
+     *   U_chi = (Lambda_H / J_Psi) (U_X + |W . N_X|),  Lambda_H N_X = H_Psi n
+     *
+     * (the sign of W . N_X taken for the faster of the two waves along
+     * +-n; the PDF prints "Lambda_{H_Psi} N_X = H_Psi N_X", which we read
+     * as Nanson's map of the referential normal n to the material N_X).
+     * With m = H_Psi n / J_Psi = F_Psi^-T n, Lambda_H / J_Psi = |m| and
+     * (Lambda_H / J_Psi) W . N_X = W . m = (F_Psi^-1 W) . n, so per node
+     * only B = F_Psi^-1 F_Psi^-T (|m|^2 = n . B n) and w = F_Psi^-1 W are
+     * needed: U_chi = U_X sqrt(n . B n) + |w . n|.
+     *
+     * @p ua, @p ub: per node B (6: xx, yy, zz, xy, xz, yz), w (3) and
+     * rho_chi = J_Psi rho_X (1). Writes the pair averages
+     * [.]^Ave = ([.]_a + [.]_b) / 2 of (66): @p rho, @p c_p, @p c_s. With
+     * F_Psi = I and W = 0 they are rho_X, c_p and c_s.
+     */
+    inline void
+    referential_speeds(const double *ua,
+                       const double *ub,
+                       const double *nv,
+                       const double  c_p,
+                       const double  c_s,
+                       double       &rho,
+                       double       &cp_ave,
+                       double       &cs_ave)
+    {
+      const auto stretch = [nv](const double *B) {
+        return std::sqrt(B[0] * nv[0] * nv[0] + B[1] * nv[1] * nv[1] +
+                         B[2] * nv[2] * nv[2] +
+                         2. * (B[3] * nv[0] * nv[1] + B[4] * nv[0] * nv[2] +
+                               B[5] * nv[1] * nv[2]));
+      };
+      const double la = stretch(ua), lb = stretch(ub);
+      const double wa =
+        std::abs(ua[6] * nv[0] + ua[7] * nv[1] + ua[8] * nv[2]);
+      const double wb =
+        std::abs(ub[6] * nv[0] + ub[7] * nv[1] + ub[8] * nv[2]);
+      const double l = 0.5 * (la + lb), w = 0.5 * (wa + wb);
+      rho            = 0.5 * (ua[9] + ub[9]);
+      cp_ave         = c_p * l + w;
+      cs_ave         = c_s * l + w;
+    }
+
+    /** The node data referential_speeds() reads, from F_Psi, J_Psi, W and
+     * rho_X: @p u = B (6), w (3), rho_chi (1). */
+    inline void
+    upwind_metric(const double *F_psi,
+                  const double  J_psi,
+                  const double *W,
+                  const double  rho_X,
+                  double       *u)
+    {
+      // F_Psi^-T = H_Psi / det F_Psi (3), so B = F_Psi^-1 F_Psi^-T =
+      // H^T H / det^2 and w = F_Psi^-1 W = H^T W / det (the geometric
+      // determinant; the evolved J_Psi of (47d) gives rho_chi)
+      double h[9];
+      tensor::cofactor(F_psi, h);
+      const double det = F_psi[0] * h[0] + F_psi[1] * h[1] + F_psi[2] * h[2];
+      const double inv = 1. / det;
+      const auto   hth = [&](const unsigned int i, const unsigned int j) {
+        return (h[i] * h[j] + h[3 + i] * h[3 + j] + h[6 + i] * h[6 + j]) *
+               inv * inv;
+      };
+      u[0] = hth(0, 0);
+      u[1] = hth(1, 1);
+      u[2] = hth(2, 2);
+      u[3] = hth(0, 1);
+      u[4] = hth(0, 2);
+      u[5] = hth(1, 2);
+      for (unsigned int i = 0; i < 3; ++i)
+        u[6 + i] = (h[i] * W[0] + h[3 + i] * W[1] + h[6 + i] * W[2]) * inv;
+      u[9] = J_psi * rho_X;
+    }
+
     /**
      * The upwind term of one pair, (54a), (65)-(66): D_ab = S_ab [[v]] with
      * S x = s (c_s x + (c_p - c_s) (n . x) n), s = 1/2 factor rho ||C||,

@@ -61,8 +61,9 @@ namespace alesph
   /**
    * Offsets in the ghosted node vector (node-major, NodeLayout::size doubles
    * per node) for a formulation, as compile-time constants for the pair
-   * loops. Total Lagrangian: v, P, Phi. ALE adds v_hat = v + F W, W and
-   * g = H_Psi^T W (the J_Psi flux of (47d)); thermal adds theta and eta_X.
+   * loops. Total Lagrangian: v, P, Phi. ALE adds v_hat = v + F W, W,
+   * g = H_Psi^T W (the J_Psi flux of (47d)) and the upwinding's metric
+   * (B, w, rho_chi); thermal adds theta and eta_X.
    * In the ALE form the flux slot holds P_chi = P H_Psi + p_X (x) g.
    */
   template <bool ALE, bool THERMAL>
@@ -74,9 +75,14 @@ namespace alesph
     static constexpr unsigned int v_hat             = 15;
     static constexpr unsigned int material_velocity = 18;
     static constexpr unsigned int transport         = 21;
-    static constexpr unsigned int temperature       = ALE ? 24 : 15;
+    /** ALE: the data of the upwinding's referential wave speeds (18),
+     * (66) (pair_loops::referential_speeds()): the symmetric
+     * B = F_Psi^-1 F_Psi^-T (6: xx, yy, zz, xy, xz, yz), w = F_Psi^-1 W (3)
+     * and rho_chi = J_Psi rho_X (1). */
+    static constexpr unsigned int upwind_metric     = 24;
+    static constexpr unsigned int temperature       = ALE ? 34 : 15;
     static constexpr unsigned int entropy           = temperature + 1;
-    static constexpr unsigned int size = (ALE ? 24 : 15) + (THERMAL ? 2 : 0);
+    static constexpr unsigned int size = (ALE ? 34 : 15) + (THERMAL ? 2 : 0);
   };
 
   /** Offsets in the ghosted gradient vector: grad v (9, row-major) and,
@@ -137,6 +143,7 @@ namespace alesph
     unsigned int                  v_hat             = invalid_offset;
     unsigned int                  material_velocity = invalid_offset;
     unsigned int                  transport         = invalid_offset;
+    unsigned int                  upwind_metric     = invalid_offset;
     unsigned int                  temperature       = invalid_offset;
     unsigned int                  entropy           = invalid_offset;
     /** Gradient-vector offsets. */
