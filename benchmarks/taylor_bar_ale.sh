@@ -3,6 +3,8 @@
 # material motion (prm/taylor_bar_ale.prm) against total Lagrangian
 # (prm/taylor_bar.prm), M1-M3 to 80 us, on NP ranks (default 1).
 #   benchmarks/taylor_bar_ale.sh [M1 M2 M3]        NP=2 benchmarks/...
+# METHODS=ale reruns ALE only, against the TL runs a previous call left in
+# /tmp/alesph-bench (e.g. after a change that leaves TL bit-identical).
 # Writes doc/results/taylor_bar_{tl,ale}_M*.csv (monitors, thinned),
 # doc/results/taylor_bar_ale.csv (summary) and taylor_bar_ale_*.png.
 set -euo pipefail
@@ -17,7 +19,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 summary=$OUT/taylor_bar_ale.csv
 [ -f $summary ] || echo "method,resolution,ranks,particles,steps,wall_s,foot_radius_mm,length_mm,initial_energy_J,numerical_dissipation_J,plastic_dissipation_J,wall_work_J,energy_balance_error,dt_ratio_min_20_80us,dt_ratio_mean_20_80us" > $summary
 for M in $levels; do
-  for method in tl ale; do
+  for method in ${METHODS:-tl ale}; do
     prm=prm/taylor_bar.prm
     [ $method = ale ] && prm=prm/taylor_bar_ale.prm
     d=$W/taylor_bar_${method}_$M
@@ -36,9 +38,9 @@ open(sys.argv[2], "w").write("\n".join([head] + keep) + "\n")
 PY
     echo "$d/monitors.csv $start $end $(grep -o "[0-9]* particles on" $d.log | cut -d' ' -f1)" > $d.info
   done
-  /usr/bin/python3 - $M $NP $W/taylor_bar_tl_$M $W/taylor_bar_ale_$M >> $summary <<'PY'
+  /usr/bin/python3 - $M $NP $W/taylor_bar_tl_$M $W/taylor_bar_ale_$M "${METHODS:-tl ale}" >> $summary <<'PY'
 import csv, sys, bisect
-M, NP, tl, ale = sys.argv[1:]
+M, NP, tl, ale, methods = sys.argv[1:]
 def load(d):
     path, t0, t1, n = open(d + ".info").read().split()
     r = list(csv.DictReader(open(path), skipinitialspace=True))
@@ -46,6 +48,8 @@ def load(d):
 T, wt, nt = load(tl)
 tt = [x["time"] for x in T]
 for name, d in (("tl", tl), ("ale", ale)):
+    if name not in methods.split():
+        continue
     R, wall, n = load(d)
     x = R[-1]
     E0 = R[0]["total_energy"] - R[0]["external_work"]
@@ -65,6 +69,6 @@ for name, d in (("tl", tl), ("ale", ale)):
           f"{x['plastic_dissipation']:.4f},{x['external_work']:.4f},{bal:.2e},"
           f"{min(ratios):.3f},{sum(ratios) / len(ratios):.3f}")
 PY
-  tail -2 $summary
+  tail -2 $summary >&2
 done
 /usr/bin/python3 scripts/plot_taylor_bar_ale.py $OUT
