@@ -146,7 +146,13 @@ main(int argc, char **argv)
             {"A - Scene/Scene", "pancake", "twisting_column"});
   bad_input("unknown resolution",
             {"--set", "A - Scene/Resolution=M7"},
-            {"Resolution", "M7", "M1 | M2 | M3"});
+            {"Resolution", "M7", "M1 | M2 | M3 | M4 | M5"});
+  bad_input("a column-only resolution for the Taylor bar",
+            {"--set",
+             "A - Scene/Scene=taylor_bar",
+             "--set",
+             "A - Scene/Resolution=M4"},
+            {"A - Scene/Resolution", "M4", "M1 | M2 | M3 for the copper bar"});
   bad_input("non-integer monitor interval",
             {"--set", "G - Output/Monitor interval=1e-5"},
             {"Monitor interval", "1e-5", "Integer range 1..."});

@@ -32,9 +32,10 @@ namespace alesph
             resolution,
             "M1",
             "Particle count of the paper's scenes: the columns M1 = 625, "
-            "M2 = 1715, M3 = 3969 particles; the quarter Taylor bar 1530, "
+            "M2 = 1715, M3 = 3969 particles, and finer than the paper M4 = "
+            "12337, M5 = 28033 (columns only); the quarter Taylor bar 1530, "
             "3692, 7371 (the paper's 1560, 3744, 7280).",
-            Patterns::Selection("M1|M2|M3"));
+            Patterns::Selection("M1|M2|M3|M4|M5"));
       s.add("Gravity",
             gravity,
             "0, 0, 0",

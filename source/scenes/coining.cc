@@ -99,7 +99,9 @@ namespace alesph
           return {{145, 49, 4}};
         if (resolution == "M3")
           return {{193, 65, 5}};
-        throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+        throw InputError("A - Scene/Resolution",
+                         resolution,
+                         "M1 | M2 | M3 for the coining scene");
       }
 
       double tool_velocity;

@@ -291,7 +291,15 @@ namespace alesph::scene_tools
       return {{7, 35, 7}};
     if (resolution == "M3")
       return {{9, 49, 9}};
-    throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+    // finer than the paper, for convergence and work-precision studies
+    // (spacing 1/12 and 1/16 m)
+    if (resolution == "M4")
+      return {{13, 73, 13}};
+    if (resolution == "M5")
+      return {{17, 97, 17}};
+    throw InputError("A - Scene/Resolution",
+                     resolution,
+                     "M1 | M2 | M3 | M4 | M5 for the column scenes");
   }
 
   Lattice
@@ -315,7 +323,9 @@ namespace alesph::scene_tools
     else if (resolution == "M3")
       n = {{9, 91}};
     else
-      throw InputError("A - Scene/Resolution", resolution, "M1 | M2 | M3");
+      throw InputError("A - Scene/Resolution",
+                       resolution,
+                       "M1 | M2 | M3 for the copper bar scenes");
     return Lattice::cylinder(
       copper_bar_radius, copper_bar_length, n[0], n[1], true);
   }
