@@ -201,9 +201,15 @@ namespace alesph
             "subsection I, unknowns p, F_Phi, F_Psi, J_Psi | "
             "ale_without_J: J_Psi = det F_Psi instead of (47d) | "
             "ale_without_F_J: F_Psi = I, J_Psi = 1 (the reduced "
-            "systems of the paper's Fig. 3).",
-            Patterns::Selection(
-              "total_lagrangian|ale|ale_without_J|ale_without_F_J"));
+            "systems of the paper's Fig. 3) | classical_total_lagrangian: "
+            "the classical displacement-based total Lagrangian SPH (the "
+            "paper's CTLF, ref. [86], a comparison method), unknowns x and "
+            "p, F the corrected gradient of the current positions, no "
+            "upwinding (Stabilisation factor and Reconstruction do not "
+            "apply); isothermal models and Method = sph only "
+            "(doc/ctlf.md).",
+            Patterns::Selection("total_lagrangian|ale|ale_without_J|"
+                                "ale_without_F_J|classical_total_lagrangian"));
       s.add("Kernel",
             kernel,
             "wendland_c2",
@@ -408,9 +414,10 @@ namespace alesph
           throw InputError("I - ALE motion/Motion",
                            ale_motion->motion,
                            "none, sinusoidal or expression (ignored) with "
-                           "C - Discretisation/Formulation = "
-                           "total_lagrangian; a solved material motion needs "
-                           "Formulation = ale");
+                           "C - Discretisation/Formulation = " +
+                             formulation +
+                             "; a solved material motion needs "
+                             "Formulation = ale");
         if (formulation != "ale")
           throw InputError("C - Discretisation/Formulation",
                            formulation,
@@ -424,6 +431,23 @@ namespace alesph
                        "ale or total_lagrangian with B - Material/Model = " +
                          material +
                          " (the plastic remap (74) uses J_Psi of (47d))");
+    if (is_classical() && is_thermal())
+      throw InputError("B - Material/Model",
+                       material,
+                       "neo_hookean or hencky_plasticity with "
+                       "C - Discretisation/Formulation = "
+                       "classical_total_lagrangian (the classical "
+                       "comparison method is built isothermal: no entropy "
+                       "law (47e), no heat flux)");
+    if (is_classical() && method != "sph")
+      throw InputError("C - Discretisation/Formulation",
+                       formulation,
+                       "total_lagrangian or ale with C - Discretisation/"
+                       "Method = " +
+                         method +
+                         " (the classical displacement-based form is an "
+                         "SPH comparison method, the paper's CTLF; the FV "
+                         "comparison method is the Godunov one)");
     if (method == "fv" && boundary_consistent)
       throw InputError("C - Discretisation/Boundary-consistent pairs",
                        "true",
@@ -531,9 +555,26 @@ namespace alesph
           throw InputError(path,
                            declarations.values().at(path),
                            "its default (" + declarations.default_value(path) +
+                             ") with C - Discretisation/Formulation = " +
+                             parameters.formulation +
+                             ": the ALE motion is used by the ale "
+                             "formulations only");
+    // the classical form has no upwinding: a stabilisation entry set for it
+    // would silently do nothing
+    if (parameters.is_classical())
+      for (const auto &path : declarations.changed())
+        if ((path == "C - Discretisation/Stabilisation factor" &&
+             parameters.stabilisation != 0.) ||
+            path == "C - Discretisation/Reconstruction")
+          throw InputError(path,
+                           declarations.values().at(path),
+                           "its default (" + declarations.default_value(path) +
+                             (path == "C - Discretisation/Reconstruction" ?
+                                "" :
+                                ", or 0") +
                              ") with C - Discretisation/Formulation = "
-                             "total_lagrangian: the ALE motion is used by the "
-                             "ale formulations only");
+                             "classical_total_lagrangian: the classical form "
+                             "has no upwinding stabilisation (54a)");
     for (const auto &m : components.scene_models)
       m.second->check();
     parameters.used_parameters = print(prm);

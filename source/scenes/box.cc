@@ -43,6 +43,16 @@ namespace alesph
               "Initial velocity [m/s] of the box scene: three muParser "
               "expressions in x, y, z separated by ';'.",
               Patterns::Anything());
+        s.add("Initial deformation",
+              initial_deformation,
+              "1, 0, 0, 0, 1, 0, 0, 0, 1",
+              "A homogeneous initial deformation F_0 [-], nine "
+              "comma-separated numbers, row-major (F_0,11, F_0,12, ..., "
+              "F_0,33), det F_0 > 0: the box starts at x = F_0 X with "
+              "F(X, 0) = F_0 (the identity: undeformed).",
+              Patterns::List(Patterns::Double(), 9, 9),
+              Range(),
+              "nine comma-separated numbers");
         scene_tools::declare_faces(s, box_faces, faces.data());
       }
 
@@ -59,6 +69,19 @@ namespace alesph
                                "each coordinate larger than the lower "
                                "corner's");
             }
+        const std::vector<double> &F = initial_deformation;
+        const double det = F[0] * (F[4] * F[8] - F[5] * F[7]) -
+                           F[1] * (F[3] * F[8] - F[5] * F[6]) +
+                           F[2] * (F[3] * F[7] - F[4] * F[6]);
+        if (!(det > 0.))
+          {
+            std::ostringstream value;
+            for (unsigned int i = 0; i < 9; ++i)
+              value << (i ? ", " : "") << F[i];
+            throw InputError("E - Box/Initial deformation",
+                             value.str(),
+                             "nine numbers whose matrix has det F_0 > 0");
+          }
       }
 
       Scene
@@ -72,6 +95,25 @@ namespace alesph
           scene_tools::initial_velocity("E - Box/Initial velocity",
                                         initial_velocity,
                                         s.lattice.position);
+        bool identity = true;
+        for (unsigned int i = 0; i < 9; ++i)
+          identity =
+            identity && initial_deformation[i] == (i % 4 == 0 ? 1. : 0.);
+        if (!identity) // x = F_0 X, F = F_0
+          {
+            const std::vector<double> F0 = initial_deformation;
+            s.initial_position           = [F0](const Point<3> &X) {
+              Point<3> x;
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  x[i] += F0[3 * i + j] * X[j];
+              return x;
+            };
+            s.initial_deformation = [F0](const Point<3> &, double *F) {
+              for (unsigned int i = 0; i < 9; ++i)
+                F[i] = F0[i];
+            };
+          }
         Point<3> c = 0.5 * (lower + upper);
         s.probes.push_back(scene_tools::probe("corner", upper, c, 2));
         return s;
@@ -81,6 +123,7 @@ namespace alesph
       Point<3>                                            lower, upper;
       std::array<unsigned int, 3>                         particles;
       std::string                                         initial_velocity;
+      std::vector<double>                                 initial_deformation;
       std::array<scene_tools::FaceConditionParameters, 6> faces;
     };
 

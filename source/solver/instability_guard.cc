@@ -77,7 +77,8 @@ namespace alesph
       from_owner(where.str(), smin == gmin && n > 0, comm, owner);
     std::ostringstream msg;
     msg << "Instability at t = " << t << " s, step " << step_number
-        << ": the time step (70) fell to " << dt << " s, below "
+        << " (cause: time step collapse): the time step (70) fell to " << dt
+        << " s, below "
         << "H - Stability/Time step collapse fraction = "
         << prm.dt_collapse_fraction << " of the first one (" << dt_first
         << " s): " << where_text
@@ -86,7 +87,8 @@ namespace alesph
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
     throw InstabilityError(msg.str() + " The last good state was written to " +
-                           prm.output_directory + ".");
+                             prm.output_directory + ".",
+                           InstabilityError::Cause::time_step_collapse);
   }
 
   void
@@ -158,7 +160,7 @@ namespace alesph
     const std::string  where_text = from_owner(where.str(), mine, comm, owner);
     std::ostringstream msg;
     msg << "Instability at t = " << t << " s, step " << step_number
-        << ": particle clumping: " << where_text
+        << " (cause: clumping): particle clumping: " << where_text
         << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
         << ".";
     const bool written =
@@ -167,8 +169,9 @@ namespace alesph
       write_output();
     throw InstabilityError(
       msg.str() + " This state (t = " + std::to_string(t) + " s) " +
-      (written ? "was written to " + prm.output_directory + "." :
-                 "was not written (G - Output/Write VTU = false)."));
+        (written ? "was written to " + prm.output_directory + "." :
+                   "was not written (G - Output/Write VTU = false)."),
+      InstabilityError::Cause::clumping);
   }
 
   void
@@ -176,7 +179,9 @@ namespace alesph
   {
     const unsigned int n      = pair_graph.n_owned;
     const FieldLayout &layout = fields.layout();
-    std::string        local;
+    using Cause               = InstabilityError::Cause;
+    std::string local;
+    Cause       local_cause = Cause::unspecified;
     for (unsigned int a = 0; a < n && local.empty(); ++a)
       {
         const double *node   = fields.node(a);
@@ -184,19 +189,31 @@ namespace alesph
         for (unsigned int i = 0; i < layout.node_size; ++i)
           finite = finite && std::isfinite(node[i]);
         std::string what;
+        Cause       cause = Cause::unspecified;
         if (!finite)
-          what = "a value that is not a number (NaN or inf) in v, P or x";
+          {
+            what  = "a value that is not a number (NaN or inf) in v, P or x";
+            cause = Cause::not_a_number;
+          }
         else if (!(fields.J[a] > 0.))
-          what = "J = det F = " + std::to_string(fields.J[a]) +
-                 " <= 0 (inverted particle)";
+          {
+            what = "J = det F = " + std::to_string(fields.J[a]) +
+                   " <= 0 (inverted particle)";
+            cause = Cause::inverted;
+          }
         else if (form.ale && !(fields.J_psi[a] > 0.))
-          what = "J_Psi = " + std::to_string(fields.J_psi[a]) +
-                 " <= 0 (the ALE motion inverted the material map)";
+          {
+            what = "J_Psi = " + std::to_string(fields.J_psi[a]) +
+                   " <= 0 (the ALE motion inverted the material map)";
+            cause = Cause::inverted_material;
+          }
         if (!what.empty())
           {
+            local_cause = cause;
             std::ostringstream m;
             m << "Instability at t = " << t << " s, step " << step_number
-              << ": particle " << pair_graph.lattice_id[a] << " (referential "
+              << " (cause: " << InstabilityError::cause_name(cause)
+              << "): particle " << pair_graph.lattice_id[a] << " (referential "
               << format_point(&pair_graph.chi[3 * a]) << ", current "
               << format_point(position(a)) << ") has " << what << ".";
             local = m.str();
@@ -206,8 +223,13 @@ namespace alesph
     const unsigned int first =
       Utilities::MPI::min(local.empty() ? (1u << 30) : rank, comm);
     std::string message;
+    Cause       cause = Cause::unspecified;
     if (first != (1u << 30))
-      message = Utilities::MPI::broadcast(comm, local, first);
+      {
+        message = Utilities::MPI::broadcast(comm, local, first);
+        cause   = static_cast<Cause>(Utilities::MPI::broadcast(
+          comm, static_cast<int>(local_cause), first));
+      }
     else if (budget.accounting() != EnergyBudget::Accounting::unchecked)
       {
         // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
@@ -254,7 +276,7 @@ namespace alesph
               from_owner(where.str(), mine, comm, owner);
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
-                << ": total energy " << total << " J";
+                << " (cause: energy growth): total energy " << total << " J";
             if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
               msg << " minus the external work " << work << " J";
             msg << " exceeds the initial " << E0 << " J by more "
@@ -262,6 +284,7 @@ namespace alesph
                 << prm.energy_tolerance << " (relative to " << scale << " J)"
                 << where_text << ".";
             message = msg.str();
+            cause   = Cause::energy_growth;
           }
       }
     if (message.empty())
@@ -272,7 +295,8 @@ namespace alesph
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
     throw InstabilityError(message +
-                           " The last good state (t = " + std::to_string(t) +
-                           " s) was written to " + prm.output_directory + ".");
+                             " The last good state (t = " + std::to_string(t) +
+                             " s) was written to " + prm.output_directory + ".",
+                           cause);
   }
 } // namespace alesph

@@ -37,6 +37,7 @@ namespace alesph
     form.thermal       = prm.is_thermal();
     form.plastic       = prm.is_plastic();
     form.solved_motion = form.ale && prm.ale_motion->is_solved();
+    form.classical     = prm.is_classical();
     remap_elastic_strain =
       form.ale && prm.ale_motion->plastic_remap == "elastic_strain";
     form.variant = prm.formulation == "ale_without_J" ?
@@ -104,7 +105,8 @@ namespace alesph
     stabilisation.rho    = speeds.rho;
     stabilisation.c_p    = speeds.c_p;
     stabilisation.c_s    = speeds.c_s;
-    stabilisation.factor = prm.stabilisation;
+    // the classical form has no upwinding (54a): S_ab = 0
+    stabilisation.factor = form.classical ? 0. : prm.stabilisation;
     stabilisation.reconstruction =
       prm.reconstruction == "linear_limited" ?
         Stabilisation::Reconstruction::linear_limited :
@@ -113,9 +115,12 @@ namespace alesph
            Stabilisation::Reconstruction::constant);
 
     // only the fields the formulation needs
-    fields.reinit(
-      pair_graph,
-      FieldLayout(form.ale, form.thermal, form.plastic, form.solved_motion));
+    fields.reinit(pair_graph,
+                  FieldLayout(form.ale,
+                              form.thermal,
+                              form.plastic,
+                              form.solved_motion,
+                              form.classical));
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
@@ -206,7 +211,8 @@ namespace alesph
 
     // initial conditions: v0(X), Phi = chi (or the scene's phi(X, 0)),
     // F_Phi = I (or the scene's F(X, 0)), F_Psi = I, Psi = chi, theta_R
-    // (or the scene's theta(X, 0))
+    // (or the scene's theta(X, 0)); the classical form has no F_Phi (its F
+    // is the gradient of the initial positions, dispatch_derived() below)
     const double rho = model.density();
     for (unsigned int a = 0; a < n; ++a)
       {
@@ -218,7 +224,8 @@ namespace alesph
           {
             node[layout.velocity + i]   = v0[i];
             node[layout.position + i]   = chi[i];
-            fields.F_phi[9 * a + 4 * i] = 1.;
+            if (!form.classical)
+              fields.F_phi[9 * a + 4 * i] = 1.;
             if (form.ale)
               {
                 fields.F_psi[9 * a + 4 * i]         = 1.;
@@ -231,7 +238,7 @@ namespace alesph
             for (unsigned int i = 0; i < 3; ++i)
               node[layout.position + i] = x[i];
           }
-        if (the_scene.initial_deformation)
+        if (the_scene.initial_deformation && !form.classical)
           the_scene.initial_deformation(X, &fields.F_phi[9 * a]); // F_Psi = I
         if (form.thermal && the_scene.initial_temperature)
           fields.entropy[a] =

@@ -13,7 +13,9 @@
 // One stage of Algorithm 1 (doc/architecture.md, "One time step"): the
 // right-hand sides of (47a)-(47e), the SSP-RK3 update (69) and the derived
 // fields with the strong conditions and the stress. Instantiated per
-// formulation (ALE, THERMAL) and, for the stress, per material model.
+// formulation (ALE, THERMAL; CLASSICAL: the classical displacement-based
+// form of doc/ctlf.md, total Lagrangian and isothermal) and, for the
+// stress, per material model.
 
 namespace alesph
 {
@@ -79,59 +81,86 @@ namespace alesph
     out[MaterialLayout::density] = rho_chi;
   }
 
-  template <bool ALE, bool THERMAL>
+  template <bool ALE, bool THERMAL, bool CLASSICAL>
   void
   Solver::evaluate_rhs(const unsigned int stage)
   {
     (void)stage;
+    static_assert(!CLASSICAL || (!ALE && !THERMAL),
+                  "the classical form is total Lagrangian and isothermal");
     using N = NodeLayout<ALE, THERMAL>;
     using G = GradientLayout<THERMAL>;
     Assert(N::size == fields.layout().node_size &&
-             G::size == fields.layout().gradient_size,
+             (CLASSICAL ? 0 : G::size) == fields.layout().gradient_size,
            ExcInternalError());
     const unsigned int n = pair_graph.n_owned;
     const double      *s = fields.nodes.begin();
     double            *g = fields.gradients.begin();
-    {
-      TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
-      if constexpr (ALE)
-        // grad v, grad v_hat and grad W of (47b)-(47c) in one gather
-        pair_loops::gradient_gather<3, 3, N::size>(
-          pair_graph,
-          s,
-          N::size,
-          {{N::velocity, N::v_hat, N::material_velocity}},
-          {{{g + G::velocity_gradient, G::size},
-            {fields.ale_gradients.data(), 18},
-            {fields.ale_gradients.data() + 9, 18}}});
-      else
-        pair_loops::gradient_gather<1, 3, N::size>(
-          pair_graph, s, N::size, {{N::velocity}}, {{{g, G::size}}});
-      if constexpr (THERMAL)
+    if constexpr (CLASSICAL)
+      {
+        // (48) without upwinding (the stabilisation factor is 0, so the
+        // loop reads no gradient): T_ab = 1/2 (P_a C_ab - P_b C_ba), with
+        // P = P(F) of the positions' gradient (update_derived)
+        TimerOutput::Scope scope(computing_timer, "pair loop: forces");
+        Assert(stabilisation.factor == 0., ExcInternalError());
+        rhs_dissipation =
+          pair_loops::internal_forces<N::size, 0>(pair_graph,
+                                                  s,
+                                                  N::size,
+                                                  nullptr,
+                                                  0,
+                                                  stabilisation,
+                                                  fields.force.data());
+      }
+    else
+      {
         {
-          pair_loops::gradient_gather<1, 1>(
-            pair_graph,
-            s,
-            N::size,
-            {{N::temperature}},
-            {{{fields.temperature_gradient.data(), 3}}});
-          pair_loops::heat_flux(n,
-                                model.conductivity(),
-                                fields.F_phi.data(),
-                                fields.temperature_gradient.data(),
-                                g + G::heat_flux,
-                                G::size);
+          TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
+          if constexpr (ALE)
+            // grad v, grad v_hat and grad W of (47b)-(47c) in one gather
+            pair_loops::gradient_gather<3, 3, N::size>(
+              pair_graph,
+              s,
+              N::size,
+              {{N::velocity, N::v_hat, N::material_velocity}},
+              {{{g + G::velocity_gradient, G::size},
+                {fields.ale_gradients.data(), 18},
+                {fields.ale_gradients.data() + 9, 18}}});
+          else
+            pair_loops::gradient_gather<1, 3, N::size>(
+              pair_graph, s, N::size, {{N::velocity}}, {{{g, G::size}}});
+          if constexpr (THERMAL)
+            {
+              pair_loops::gradient_gather<1, 1>(
+                pair_graph,
+                s,
+                N::size,
+                {{N::temperature}},
+                {{{fields.temperature_gradient.data(), 3}}});
+              pair_loops::heat_flux(n,
+                                    model.conductivity(),
+                                    fields.F_phi.data(),
+                                    fields.temperature_gradient.data(),
+                                    g + G::heat_flux,
+                                    G::size);
+            }
         }
-    }
-    {
-      TimerOutput::Scope scope(computing_timer, "ghost exchange");
-      fields.gradients.update_ghost_values();
-    }
-    {
-      TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-      rhs_dissipation = pair_loops::internal_forces<N::size, G::size>(
-        pair_graph, s, N::size, g, G::size, stabilisation, fields.force.data());
-    }
+        {
+          TimerOutput::Scope scope(computing_timer, "ghost exchange");
+          fields.gradients.update_ghost_values();
+        }
+        {
+          TimerOutput::Scope scope(computing_timer, "pair loop: forces");
+          rhs_dissipation =
+            pair_loops::internal_forces<N::size, G::size>(pair_graph,
+                                                          s,
+                                                          N::size,
+                                                          g,
+                                                          G::size,
+                                                          stabilisation,
+                                                          fields.force.data());
+        }
+      }
     if constexpr (ALE)
       if (form.solved_motion)
         {
@@ -239,15 +268,17 @@ namespace alesph
   void
   Solver::dispatch_rhs(const unsigned int stage)
   {
-    if (form.ale)
-      form.thermal ? evaluate_rhs<true, true>(stage) :
-                     evaluate_rhs<true, false>(stage);
+    if (form.classical)
+      evaluate_rhs<false, false, true>(stage);
+    else if (form.ale)
+      form.thermal ? evaluate_rhs<true, true, false>(stage) :
+                     evaluate_rhs<true, false, false>(stage);
     else
-      form.thermal ? evaluate_rhs<false, true>(stage) :
-                     evaluate_rhs<false, false>(stage);
+      form.thermal ? evaluate_rhs<false, true, false>(stage) :
+                     evaluate_rhs<false, false, false>(stage);
   }
 
-  template <bool ALE, bool THERMAL>
+  template <bool ALE, bool THERMAL, bool CLASSICAL>
   void
   Solver::rk_update(const unsigned int stage, const double dt)
   {
@@ -262,7 +293,8 @@ namespace alesph
     double    *p            = fields.momentum.data();
     double    *F_phi        = fields.F_phi.data();
     const double *p0        = fields.base("momentum").data();
-    const double *F0        = fields.base("F_phi").data();
+    // (the classical form has no F_Phi law: F follows from the positions)
+    const double *F0        = CLASSICAL ? nullptr : fields.base("F_phi").data();
     const double *x0        = fields.base("position").data();
     const double *vw        = ALE ? fields.ale_gradients.data() : nullptr;
     double       *psi       = ALE ? fields.material_position.data() : nullptr;
@@ -290,10 +322,13 @@ namespace alesph
             x         = ac * x0[3 * a + i] + bc * (x + dt * rate);
           }
         // (47b): F_Phi from grad v_hat (ALE) or grad v
-        const double *gphi = ALE ? vw + 18 * a : g + G::size * a;
-        for (unsigned int i = 0; i < 9; ++i)
-          F_phi[9 * a + i] =
-            ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
+        if constexpr (!CLASSICAL)
+          {
+            const double *gphi = ALE ? vw + 18 * a : g + G::size * a;
+            for (unsigned int i = 0; i < 9; ++i)
+              F_phi[9 * a + i] =
+                ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
+          }
         if constexpr (ALE)
           {
             for (unsigned int i = 0; i < 3; ++i)
@@ -327,12 +362,14 @@ namespace alesph
   void
   Solver::dispatch_update(const unsigned int stage, const double dt)
   {
-    if (form.ale)
-      form.thermal ? rk_update<true, true>(stage, dt) :
-                     rk_update<true, false>(stage, dt);
+    if (form.classical)
+      rk_update<false, false, true>(stage, dt);
+    else if (form.ale)
+      form.thermal ? rk_update<true, true, false>(stage, dt) :
+                     rk_update<true, false, false>(stage, dt);
     else
-      form.thermal ? rk_update<false, true>(stage, dt) :
-                     rk_update<false, false>(stage, dt);
+      form.thermal ? rk_update<false, true, false>(stage, dt) :
+                     rk_update<false, false, false>(stage, dt);
   }
 
   void
@@ -353,13 +390,15 @@ namespace alesph
         }
   }
 
-  template <bool ALE, bool THERMAL, typename Model>
+  template <bool ALE, bool THERMAL, bool CLASSICAL, typename Model>
   void
   Solver::update_derived(const Model &m)
   {
     // Algorithm 1 steps 8-10 at time t: W, F = F_Phi F_Psi^{-1},
     // v = p / (J_Psi rho), strong conditions, v_hat = v + F W, theta, P and
-    // the ALE flux P_chi = (P + p_X (x) W) H_Psi, g = H_Psi^T W.
+    // the ALE flux P_chi = (P + p_X (x) W) H_Psi, g = H_Psi^T W. The
+    // classical form: v = p / rho, the strong conditions (which may move
+    // a contact node), then F = grad x of the current positions, P(F).
     using N                  = NodeLayout<ALE, THERMAL>;
     const unsigned int n     = pair_graph.n_owned;
     double            *s     = fields.nodes.begin();
@@ -374,6 +413,13 @@ namespace alesph
       {
         double *Fa = &fields.F[9 * a];
         double  Jp = 1.;
+        if constexpr (CLASSICAL)
+          {
+            (void)Fa;
+            for (unsigned int i = 0; i < 3; ++i)
+              s[N::size * a + N::velocity + i] = p[3 * a + i] / rho;
+            continue;
+          }
         if (the_scene.dirichlet_deformation && boundary.in_dirichlet(a))
           {
             // exact strain on the Dirichlet nodes: F_Phi = F(Psi_a, t) F_Psi
@@ -445,6 +491,26 @@ namespace alesph
           s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
       }
     apply_velocity_conditions(t);
+    if constexpr (CLASSICAL)
+      {
+        // F_a = (1/Omega_a) sum_b 1/2 (x_b - x_a) (x) C_ab, the corrected
+        // gradient (47b) applied to the current positions (exact for a
+        // linear displacement), with the neighbours' positions of this
+        // stage; the scene's exact strain on the Dirichlet nodes, as in
+        // the other forms
+        fields.nodes.update_ghost_values();
+        pair_loops::gradient_gather<1, 3, N::size>(
+          pair_graph, s, N::size, {{N::position}}, {{{fields.F.data(), 9}}});
+        if (the_scene.dirichlet_deformation)
+          for (unsigned int a = 0; a < n; ++a)
+            if (boundary.in_dirichlet(a))
+              {
+                const double *X = material_point(a);
+                the_scene.dirichlet_deformation(Point<3>(X[0], X[1], X[2]),
+                                                t,
+                                                &fields.F[9 * a]);
+              }
+      }
     for (unsigned int a = 0; a < n; ++a)
       {
         double      *node = s + N::size * a;
@@ -535,11 +601,13 @@ namespace alesph
       using Model = std::decay_t<decltype(m)>;
       if constexpr (std::is_same_v<Model, MieGruneisen> ||
                     std::is_same_v<Model, ThermoPlasticity>)
-        form.ale ? update_derived<true, true>(m) :
-                   update_derived<false, true>(m);
+        form.ale ? update_derived<true, true, false>(m) :
+                   update_derived<false, true, false>(m);
+      else if (form.classical)
+        update_derived<false, false, true>(m);
       else
-        form.ale ? update_derived<true, false>(m) :
-                   update_derived<false, false>(m);
+        form.ale ? update_derived<true, false, false>(m) :
+                   update_derived<false, false, false>(m);
     });
   }
 } // namespace alesph

@@ -31,12 +31,18 @@ namespace alesph
   FieldLayout::FieldLayout(const bool ale,
                            const bool thermal,
                            const bool plastic,
-                           const bool solved_motion)
+                           const bool solved_motion,
+                           const bool classical)
       : ale(ale)
       , thermal(thermal)
       , plastic(plastic)
       , solved_motion(ale && solved_motion)
+      , classical(classical)
   {
+    if (classical && (ale || thermal))
+      throw std::logic_error(
+        "alesph: the classical formulation is total Lagrangian and "
+        "isothermal");
     if (ale)
       thermal ? set_offsets<true, true>(*this) :
                 set_offsets<true, false>(*this);
@@ -67,7 +73,8 @@ namespace alesph
     };
     // the unknowns of (47), then what the stages derive from them
     owned("momentum", 3, K::evolved);
-    owned("F_phi", 9, K::evolved);
+    if (!classical) // the classical form derives F from the positions
+      owned("F_phi", 9, K::evolved);
     node("position", 3, K::evolved, position);
     if (ale)
       {
@@ -100,13 +107,20 @@ namespace alesph
       }
     owned("F", 9, K::derived);
     owned("J", 1, K::derived);
-    field_list.push_back({"velocity_gradient",
-                          9,
-                          K::rate,
-                          B::gradients,
-                          velocity_gradient,
-                          false,
-                          false});
+    if (classical)
+      {
+        // no upwinding, so no grad v and no gradient block
+        gradient_size     = 0;
+        velocity_gradient = invalid_offset;
+      }
+    else
+      field_list.push_back({"velocity_gradient",
+                            9,
+                            K::rate,
+                            B::gradients,
+                            velocity_gradient,
+                            false,
+                            false});
     if (thermal)
       field_list.push_back(
         {"heat_flux", 3, K::rate, B::gradients, heat_flux, false, false});

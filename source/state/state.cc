@@ -13,7 +13,10 @@ namespace alesph
     n_owned_nodes        = graph.n_owned;
     const unsigned int n = n_owned_nodes;
     graph.reinit_vector(nodes, layout.node_size);
-    graph.reinit_vector(gradients, layout.gradient_size);
+    if (layout.gradient_size > 0)
+      graph.reinit_vector(gradients, layout.gradient_size);
+    else
+      gradients.reinit(0);
     if (layout.solved_motion)
       graph.reinit_vector(material, layout.material_size);
     else
@@ -36,7 +39,7 @@ namespace alesph
         v.clear();
     };
     sized(momentum, 3, true);
-    sized(F_phi, 9, true);
+    sized(F_phi, 9, !layout.classical);
     sized(F, 9, true);
     sized(J, 1, true, 1.);
     sized(force, 3, true);
@@ -60,7 +63,8 @@ namespace alesph
       owned_evolved.push_back({name, &v, {}});
     };
     add("momentum", momentum);
-    add("F_phi", F_phi);
+    if (!layout.classical)
+      add("F_phi", F_phi);
     if (layout.ale)
       {
         add("F_psi", F_psi);

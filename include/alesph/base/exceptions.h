@@ -28,17 +28,57 @@ namespace alesph
   };
 
   /**
-   * A run that became unstable (NaN, J <= 0, energy growth). The message says
-   * when, where and which quantity; the solver writes a last output before
-   * throwing it.
+   * A run that became unstable (NaN, J <= 0, energy growth, clumping, a
+   * collapsed time step). The message says when, where and which quantity,
+   * and names the cause ("(cause: ...)"); the solver writes a last output
+   * before throwing it.
    */
   class InstabilityError : public std::runtime_error
   {
   public:
-    explicit InstabilityError(const std::string &what)
+    /** What the instability guard (instability_guard.cc) detected. */
+    enum class Cause
+    {
+      unspecified,
+      not_a_number,      ///< NaN or inf in v, P, x or J
+      inverted,          ///< J = det F <= 0
+      inverted_material, ///< J_Psi <= 0 (ALE)
+      energy_growth,     ///< E - W_ext > E(0) beyond the tolerance
+      clumping,          ///< two neighbours closer than the fraction
+      time_step_collapse ///< the step (70) collapsed
+    };
+
+    explicit InstabilityError(const std::string &what,
+                              const Cause        cause = Cause::unspecified)
         : std::runtime_error(what)
+        , cause(cause)
     {
     }
+
+    /** The short name of @p c, as the messages print it after "cause: ". */
+    static const char *
+    cause_name(const Cause c)
+    {
+      switch (c)
+        {
+          case Cause::not_a_number:
+            return "NaN";
+          case Cause::inverted:
+            return "J <= 0";
+          case Cause::inverted_material:
+            return "J_Psi <= 0";
+          case Cause::energy_growth:
+            return "energy growth";
+          case Cause::clumping:
+            return "clumping";
+          case Cause::time_step_collapse:
+            return "time step collapse";
+          default:
+            return "unspecified";
+        }
+    }
+
+    Cause cause;
   };
 
   /**

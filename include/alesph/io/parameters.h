@@ -118,11 +118,19 @@ namespace alesph
     const std::string &
     value(const std::string &path) const;
 
-    /** The formulation: W = 0 (total Lagrangian) or prescribed ALE motion. */
+    /** The formulation: W = 0 (total Lagrangian, Godunov or classical) or
+     * prescribed ALE motion. */
     bool
     is_ale() const
     {
-      return formulation != "total_lagrangian";
+      return formulation != "total_lagrangian" && !is_classical();
+    }
+    /** The classical displacement-based total Lagrangian SPH (the paper's
+     * CTLF, ref. [86]): F from the positions, no upwinding (doc/ctlf.md). */
+    bool
+    is_classical() const
+    {
+      return formulation == "classical_total_lagrangian";
     }
     /** Hencky von Mises elasto-plasticity (isothermal or with heat). */
     bool

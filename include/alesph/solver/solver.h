@@ -48,6 +48,11 @@ namespace alesph
     /** ALE with the material motion solved by (41), (47f): p_W evolved,
      * W = p_W / (J_Psi rho_X). */
     bool solved_motion = false;
+    /** The classical displacement-based total Lagrangian SPH (the paper's
+     * CTLF, ref. [86]; doc/ctlf.md): unknowns x and p, F the corrected
+     * gradient of the current positions (no F law), the pair force (48)
+     * without upwinding. Never with ale or thermal. */
+    bool classical = false;
   };
 
   /**
@@ -301,13 +306,14 @@ namespace alesph
 
   private:
     // the stage (stage.cc), instantiated per formulation
-    template <bool ALE, bool THERMAL>
+    // (CLASSICAL: the classical form, with ALE = THERMAL = false)
+    template <bool ALE, bool THERMAL, bool CLASSICAL>
     void
     evaluate_rhs(const unsigned int stage);
-    template <bool ALE, bool THERMAL>
+    template <bool ALE, bool THERMAL, bool CLASSICAL>
     void
     rk_update(const unsigned int stage, const double dt);
-    template <bool ALE, bool THERMAL, typename Model>
+    template <bool ALE, bool THERMAL, bool CLASSICAL, typename Model>
     void
     update_derived(const Model &m);
     void

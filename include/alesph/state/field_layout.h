@@ -115,13 +115,19 @@ namespace alesph
     FieldLayout(const bool ale,
                 const bool thermal,
                 const bool plastic,
-                const bool solved_motion = false);
+                const bool solved_motion = false,
+                const bool classical     = false);
 
     bool ale     = false;
     bool thermal = false;
     bool plastic = false;
     /** The material motion is solved by (41) (p_W evolved). */
     bool solved_motion = false;
+    /** The classical displacement-based form (doc/ctlf.md): the node
+     * vector of the total Lagrangian one, but F_Phi is not evolved (F is
+     * derived from the positions) and there is no gradient block (no
+     * upwinding, so no grad v). Never with ale or thermal. */
+    bool classical = false;
 
     /** Doubles per node in the node, gradient and material vectors. */
     unsigned int node_size     = 0;
