@@ -372,6 +372,57 @@ main(int argc, char **argv)
              "'roller'",
              "Quarter = false"});
 
+  // the classical displacement-based form (doc/ctlf.md) and what it lacks
+  const std::string ctlf =
+    "C - Discretisation/Formulation=classical_total_lagrangian";
+  bad_input("the classical form with a thermal model",
+            {"--set", ctlf, "--set", "B - Material/Model=mie_gruneisen"},
+            {"B - Material/Model",
+             "mie_gruneisen",
+             "neo_hookean or hencky_plasticity",
+             "isothermal"});
+  bad_input("the classical form with thermo-plasticity",
+            {"--set", ctlf, "--set", "B - Material/Model=thermo_plasticity"},
+            {"B - Material/Model", "thermo_plasticity", "isothermal"});
+  bad_input("the classical form with the FV method",
+            {"--set", ctlf, "--set", "C - Discretisation/Method=fv"},
+            {"C - Discretisation/Formulation",
+             "classical_total_lagrangian",
+             "Method = fv",
+             "SPH comparison method"});
+  bad_input("the classical form with upwinding",
+            {"--set",
+             ctlf,
+             "--set",
+             "C - Discretisation/Stabilisation factor=0.5"},
+            {"C - Discretisation/Stabilisation factor",
+             "0.5",
+             "no upwinding"});
+  bad_input("the classical form with a reconstruction",
+            {"--set", ctlf, "--set", "C - Discretisation/Reconstruction=constant"},
+            {"C - Discretisation/Reconstruction", "constant", "no upwinding"});
+  bad_input("the classical form with ALE motion parameters",
+            {"--set", ctlf, "--set", "I - ALE motion/Amplitude=0.01"},
+            {"I - ALE motion/Amplitude",
+             "0.01",
+             "classical_total_lagrangian",
+             "ale formulations only"});
+  bad_input("the classical form with a solved material motion",
+            {"--set", ctlf, "--set", "I - ALE motion/Motion=solved"},
+            {"I - ALE motion/Motion", "solved", "Formulation = ale"});
+  bad_input("an inverted initial deformation of the box",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Initial deformation=1, 0, 0, 0, 1, 0, 0, 0, -1"},
+            {"E - Box/Initial deformation", "-1", "det F_0 > 0"});
+  bad_input("an initial deformation of eight numbers",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Initial deformation=1, 0, 0, 0, 1, 0, 0, 0"},
+            {"E - Box/Initial deformation", "nine comma-separated"});
+
   // expressions
   bad_input("a malformed expression",
             {"--set",

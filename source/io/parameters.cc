@@ -569,12 +569,14 @@ namespace alesph
           throw InputError(path,
                            declarations.values().at(path),
                            "its default (" + declarations.default_value(path) +
+                             ")" +
                              (path == "C - Discretisation/Reconstruction" ?
                                 "" :
-                                ", or 0") +
-                             ") with C - Discretisation/Formulation = "
+                                " or 0") +
+                             " with C - Discretisation/Formulation = "
                              "classical_total_lagrangian: the classical form "
-                             "has no upwinding stabilisation (54a)");
+                             "has no upwinding stabilisation (54a), so the "
+                             "entry is not used");
     for (const auto &m : components.scene_models)
       m.second->check();
     parameters.used_parameters = print(prm);
