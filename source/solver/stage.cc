@@ -98,19 +98,21 @@ namespace alesph
     double            *g = fields.gradients.begin();
     if constexpr (CLASSICAL)
       {
-        // (48) without upwinding (the stabilisation factor is 0, so the
-        // loop reads no gradient): T_ab = 1/2 (P_a C_ab - P_b C_ba), with
-        // P = P(F) of the positions' gradient (update_derived)
+        // (48) without upwinding (the loop reads no gradient):
+        // T_ab = 1/2 (P_a C_ab - P_b C_ba), with P = P(F) of the
+        // positions' gradient (update_derived)
         TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-        Assert(stabilisation.factor == 0., ExcInternalError());
-        rhs_dissipation =
-          pair_loops::internal_forces<N::size, 0>(pair_graph,
-                                                  s,
-                                                  N::size,
-                                                  nullptr,
-                                                  0,
-                                                  stabilisation,
-                                                  fields.force.data());
+        rhs_dissipation = pair_loops::internal_forces_with<
+          Stabilisation::Reconstruction::constant,
+          N::size,
+          0,
+          false>(pair_graph,
+                 s,
+                 N::size,
+                 nullptr,
+                 0,
+                 stabilisation,
+                 fields.force.data());
       }
     else
       {
@@ -498,8 +500,10 @@ namespace alesph
         // linear displacement), with the neighbours' positions of this
         // stage; the scene's exact strain on the Dirichlet nodes, as in
         // the other forms
+        // (an instance of its own, the stride a run-time argument, so that
+        // the total Lagrangian stage's grad v gather compiles as before)
         fields.nodes.update_ghost_values();
-        pair_loops::gradient_gather<1, 3, N::size>(
+        pair_loops::gradient_gather<1, 3>(
           pair_graph, s, N::size, {{N::position}}, {{{fields.F.data(), 9}}});
         if (the_scene.dirichlet_deformation)
           for (unsigned int a = 0; a < n; ++a)

@@ -16,10 +16,15 @@ namespace alesph
      * @p vp: per node v (3 doubles) at offset 0 and P (9, row-major) at
      * offset 3, stride @p vp_stride; @p grad: grad v per node (ghosts
      * included) at offset 0, stride @p grad_stride.
+     *
+     * UPWIND = false: (48) alone, T_ab = 1/2 (P_a C_ab - P_b C_ba), the
+     * classical form's force (doc/ctlf.md); @p grad and @p stab are not
+     * read (null and anything), and the dissipation returned is 0.
      */
     template <Stabilisation::Reconstruction RECONSTRUCTION,
-              unsigned int                  VS = 0,
-              unsigned int                  GS = 0>
+              unsigned int                  VS     = 0,
+              unsigned int                  GS     = 0,
+              bool                          UPWIND = true>
     inline double
     internal_forces_with(const PairGraph     &graph,
                          const double        *vp,
@@ -87,22 +92,23 @@ namespace alesph
                 f[i] = (Pa[3 * i] + Pb[3 * i]) * c[0] +
                        (Pa[3 * i + 1] + Pb[3 * i + 1]) * c[1] +
                        (Pa[3 * i + 2] + Pb[3 * i + 2]) * c[2];
-              if (upwind)
-                {
-                  const double d_ab =
-                    upwind_term<RECONSTRUCTION>(va,
-                                                vb,
-                                                Ga,
-                                                grad + grad_stride * b,
-                                                xa,
-                                                chi + 3 * b,
-                                                nv,
-                                                s0 * sym_area[q],
-                                                cs,
-                                                cpcs,
-                                                f);
-                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
-                }
+              if constexpr (UPWIND)
+                if (upwind)
+                  {
+                    const double d_ab =
+                      upwind_term<RECONSTRUCTION>(va,
+                                                  vb,
+                                                  Ga,
+                                                  grad + grad_stride * b,
+                                                  xa,
+                                                  chi + 3 * b,
+                                                  nv,
+                                                  s0 * sym_area[q],
+                                                  cs,
+                                                  cpcs,
+                                                  f);
+                    dissipation += (b < n) ? d_ab : 0.5 * d_ab;
+                  }
               add_pair(f, b);
             }
           // the other pairs (next to the boundary)
@@ -118,22 +124,23 @@ namespace alesph
                 f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
                               Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
-              if (upwind)
-                {
-                  const double d_ab =
-                    upwind_term<RECONSTRUCTION>(va,
-                                                vb,
-                                                Ga,
-                                                grad + grad_stride * b,
-                                                xa,
-                                                chi + 3 * b,
-                                                asym_n + 3 * q,
-                                                s0 * asym_ar[q],
-                                                cs,
-                                                cpcs,
-                                                f);
-                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
-                }
+              if constexpr (UPWIND)
+                if (upwind)
+                  {
+                    const double d_ab =
+                      upwind_term<RECONSTRUCTION>(va,
+                                                  vb,
+                                                  Ga,
+                                                  grad + grad_stride * b,
+                                                  xa,
+                                                  chi + 3 * b,
+                                                  asym_n + 3 * q,
+                                                  s0 * asym_ar[q],
+                                                  cs,
+                                                  cpcs,
+                                                  f);
+                    dissipation += (b < n) ? d_ab : 0.5 * d_ab;
+                  }
               add_pair(f, b);
             }
           force[3 * a] += fa0;
