@@ -82,11 +82,14 @@ run() { # scene method parameter value prm sets...
        read -r time step cause < <(/usr/bin/python3 - "$d.log" <<'PY'
 import re, sys
 text = open(sys.argv[1]).read()
-m = re.search(r"Instability at t = (\S+) s, step (\d+): (.*)", text)
+m = re.search(r"Instability at t = (\S+) s, step (\d+)(?: \(cause: ([^)]*)\))?: (.*)", text)
 if not m:
     print("nan 0 unknown")
     sys.exit()
-c = m.group(3)
+if m.group(3):
+    print(m.group(1), m.group(2), m.group(3).replace(" ", "_").replace(",", ";"))
+    sys.exit()
+c = m.group(4)
 cause = ("clumping" if "particle clumping" in c else
          "dt_collapse" if "time step (70) fell" in c else
          "energy_growth" if "total energy" in c else

@@ -21,11 +21,16 @@ namespace alesph
      * @p stab for every pair; otherwise (ALE) the pair averages of
      * rho_chi = J_Psi rho_X and of the referential speeds (18) of each node,
      * from the node data at offset @p UM of @p vp (referential_speeds()).
+     *
+     * UPWIND = false: (48) alone, T_ab = 1/2 (P_a C_ab - P_b C_ba), the
+     * classical form's force (doc/ctlf.md); @p grad and @p stab are not
+     * read (null and anything), and the dissipation returned is 0.
      */
     template <Stabilisation::Reconstruction RECONSTRUCTION,
-              unsigned int                  VS = 0,
-              unsigned int                  GS = 0,
-              unsigned int                  UM = 0>
+              unsigned int                  VS     = 0,
+              unsigned int                  GS     = 0,
+              unsigned int                  UM     = 0,
+              bool                          UPWIND = true>
     inline double
     internal_forces_with(const PairGraph     &graph,
                          const double        *vp,
@@ -109,6 +114,7 @@ namespace alesph
                 f[i] = (Pa[3 * i] + Pb[3 * i]) * c[0] +
                        (Pa[3 * i + 1] + Pb[3 * i + 1]) * c[1] +
                        (Pa[3 * i + 2] + Pb[3 * i + 2]) * c[2];
+              if constexpr (UPWIND)
               if (upwind)
                 {
                   double s = s0 * sym_area[q], c1 = cs, c2 = cpcs;
@@ -143,6 +149,7 @@ namespace alesph
                 f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
                               Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
+              if constexpr (UPWIND)
               if (upwind)
                 {
                   double s = s0 * asym_ar[q], c1 = cs, c2 = cpcs;
