@@ -116,7 +116,12 @@ main(int argc, char **argv)
   out.emplace_back("ranks", Utilities::MPI::n_mpi_processes(comm));
   out.emplace_back("particles", np);
   out.emplace_back("half_pairs", sum_over(g.n_pairs()));
-  out.emplace_back("directed_pairs", sum_over(g.full_col.size()));
+  {
+    double directed = 0; // owned-owned pairs twice, owned-ghost once
+    for (const unsigned int b : g.col)
+      directed += b < g.n_owned ? 2 : 1;
+    out.emplace_back("directed_pairs", sum_over(directed));
+  }
   for (const auto &p : g.setup_profile.phases)
     out.emplace_back("phase." + p.name, max_over(p.seconds));
   for (const auto &p : g.setup_profile.phases)

@@ -7,6 +7,9 @@
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>
 
+#include <cstdlib>
+#include <iostream>
+
 #include "tests.h"
 
 using namespace alesph;
@@ -45,6 +48,41 @@ namespace
       }
     return {Utilities::MPI::max(err_interior, comm),
             Utilities::MPI::max(err_boundary, comm)};
+  }
+
+  /**
+   * Largest difference, relative to the largest entry, between the
+   * gradients of the nonlinear field f = (sin, cos, sin)(chi . k) on two
+   * graphs of the same lattice and numbering (global).
+   */
+  double
+  gradient_difference(const PairGraph &g1, const PairGraph &g2, MPI_Comm comm)
+  {
+    std::vector<std::vector<double>> grads;
+    for (const PairGraph *g : {&g1, &g2})
+      {
+        LinearAlgebra::distributed::Vector<double> f;
+        g->reinit_vector(f, 3);
+        for (unsigned int a = 0; a < g->n_owned; ++a)
+          {
+            const double *x = &g->chi[3 * a];
+            const double  s = 1.3 * x[0] - 0.7 * x[1] + 2.1 * x[2];
+            f.local_element(3 * a)     = std::sin(s);
+            f.local_element(3 * a + 1) = std::cos(2. * s);
+            f.local_element(3 * a + 2) = std::sin(s) * x[1];
+          }
+        f.update_ghost_values();
+        grads.emplace_back(9 * g->n_owned);
+        pair_loops::velocity_gradient(
+          *g, f.begin(), 3, grads.back().data(), 9);
+      }
+    double diff = 0, scale = 0;
+    for (std::size_t i = 0; i < grads[0].size(); ++i)
+      {
+        diff  = std::max(diff, std::abs(grads[0][i] - grads[1][i]));
+        scale = std::max(scale, std::abs(grads[0][i]));
+      }
+    return Utilities::MPI::max(diff, comm) / Utilities::MPI::max(scale, comm);
   }
 
   void
@@ -127,6 +165,28 @@ namespace
                 << testing::yes_no(err_interior < 1e-12)
                 << ", at boundary particles: "
                 << testing::yes_no(err_boundary < 1e-12) << std::endl;
+
+        // a lean graph (no per-pair vectors, no full list): the gradient
+        // over the force loop's lists equals the full list's to round-off
+        gp.all_pair_vectors = false;
+        const PairGraph lean = build_sph_graph(lattice, gp, comm);
+        const auto [lean_interior, lean_boundary] =
+          linear_gradient_error(lean, comm);
+        const double diff = gradient_difference(g, lean, comm);
+        deallog << name << ", correction " << cname
+                << ", lean graph: no full list: "
+                << testing::yes_no(!lean.has_full_list() && g.has_full_list())
+                << ", gradient equals the full list's to 1e-13: "
+                << testing::yes_no(diff < 1e-13)
+                << ", linear exactness as with the full list: "
+                << testing::yes_no((lean_interior < 1e-12) ==
+                                     (err_interior < 1e-12) &&
+                                   (lean_boundary < 1e-12) ==
+                                     (err_boundary < 1e-12))
+                << std::endl;
+        if (std::getenv("ALESPH_TEST_VERBOSE"))
+          std::cerr << name << " " << cname << " lean diff " << diff
+                    << std::endl;
       }
   }
 } // namespace

@@ -500,12 +500,9 @@ namespace alesph
     else
       {
         // the force loop's lists straight from the pair vectors, which are
-        // not kept: the same values as finalise_pairs() gives
-        graph.full_row_start = nbr_start; // row a holds every neighbour
-        memory::reserve_huge(graph.full_col, nbr.size());
-        memory::reserve_huge(graph.full_c, 3 * nbr.size());
-        graph.full_col.resize(nbr.size());
-        graph.full_c.resize(3 * nbr.size());
+        // not kept: the same values as finalise_pairs() gives; no full
+        // directed list (the gradient runs over these lists,
+        // pair_loops::gradient_half_list())
         graph.boundary_area.assign(3 * n_owned, 0.);
         graph.sym_row_start.assign(n_owned + 1, 0);
         graph.asym_row_start.assign(n_owned + 1, 0);
@@ -520,8 +517,7 @@ namespace alesph
         memory::reserve_huge(graph.asym_c_ba, 3 * n_half);
         memory::reserve_huge(graph.asym_normal, 3 * n_half);
         memory::reserve_huge(graph.asym_area, n_half);
-        std::vector<unsigned int> fill(nbr_start.begin(), nbr_start.end() - 1);
-        std::size_t               q = 0;
+        std::size_t q = 0;
         for (unsigned int a = 0; a < n_owned; ++a)
           {
             for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
@@ -560,25 +556,11 @@ namespace alesph
                     if (b < n_owned)
                       graph.boundary_area[3 * b + i] += d;
                   }
-                // full list: rows are visited in increasing a, so the
-                // entries (b -> a) with a < b land in row b before its own
-                unsigned int j = fill[a]++;
-                graph.full_col[j] = b;
-                for (unsigned int i = 0; i < 3; ++i)
-                  graph.full_c[3 * j + i] = cab[i];
-                if (b < n_owned)
-                  {
-                    j                 = fill[b]++;
-                    graph.full_col[j] = a;
-                    for (unsigned int i = 0; i < 3; ++i)
-                      graph.full_c[3 * j + i] = cba[i];
-                  }
                 ++q;
               }
             graph.sym_row_start[a + 1]  = graph.sym_col.size();
             graph.asym_row_start[a + 1] = graph.asym_pair.size();
           }
-        std::vector<unsigned int>().swap(fill);
         std::vector<unsigned int>().swap(nbr);
         std::vector<unsigned int>().swap(nbr_start);
         corr.reinit(0);

@@ -107,8 +107,8 @@ namespace alesph
     /**
      * C_ab and C_ba, 3 per pair. Empty when the graph was built for the
      * force loop only (has_pair_vectors() false: the total Lagrangian,
-     * isothermal time loop reads the symmetric and asymmetric lists and
-     * the full list, never these).
+     * isothermal time loop reads the symmetric and asymmetric lists,
+     * never these, nor the full list).
      */
     std::vector<double> c_ab;
     std::vector<double> c_ba;
@@ -146,10 +146,21 @@ namespace alesph
      * The same pairs as a full directed list over owned rows (each owned
      * neighbour appears in both rows): row a holds every neighbour b with
      * C_ab. Gather-only loops (gradients) use it: no scattered writes.
+     * Empty in a lean graph (has_full_list() false: the total Lagrangian
+     * isothermal time loop, issue 12), whose gradient is summed over the
+     * symmetric and asymmetric lists instead
+     * (pair_loops::gradient_half_list(); 28 B per directed pair less).
      */
     std::vector<unsigned int> full_row_start;
     std::vector<unsigned int> full_col;
     std::vector<double>       full_c;
+
+    /** Whether the full directed list is held (see full_col). */
+    bool
+    has_full_list() const
+    {
+      return full_row_start.size() == n_owned + 1;
+    }
 
     /**
      * Fill normal, area, the symmetric/asymmetric split, the boundary

@@ -36,8 +36,11 @@ namespace alesph
     /**
      * Keep C_ab, C_ba, n and ||C|| of every half-list pair (PairGraph::c_ab
      * and the others; what the ALE and thermal loops read). False: the
-     * force loop's lists only, 84 B per half-list pair less (the total
-     * Lagrangian isothermal time loop).
+     * force loop's lists only, 84 B per half-list pair less, and no full
+     * directed list, 28 B per directed pair less (a lean graph,
+     * PairGraph::has_full_list(); the total Lagrangian isothermal time
+     * loop, whose gradient then runs over the force loop's lists). With
+     * boundary_consistent the full list is kept.
      */
     bool all_pair_vectors = true;
   };

@@ -25,8 +25,17 @@ namespace alesph
      * layouts, known at compile time). One pass over the pairs serves all
      * NG fields: grad v (NG = 1, NC = 3), grad theta (NC = 1), and the ALE
      * stage's grad v, grad v_hat, grad W (NG = 3). Exact for linear f
-     * (test `sph_graph`).
+     * (test `sph_graph`). A lean graph without the full list (the total
+     * Lagrangian isothermal time loop) is served by gradient_half_list().
      */
+    template <unsigned int NG, unsigned int NC, unsigned int STRIDE = 0>
+    inline void
+    gradient_half_list(const PairGraph                      &graph,
+                       const double                         *nodes,
+                       const unsigned int                    stride_,
+                       const std::array<unsigned int, NG>   &offsets,
+                       const std::array<GradientTarget, NG> &targets);
+
     template <unsigned int NG, unsigned int NC, unsigned int STRIDE = 0>
     inline void
     gradient_gather(const PairGraph                      &graph,
@@ -35,6 +44,14 @@ namespace alesph
                     const std::array<unsigned int, NG>   &offsets,
                     const std::array<GradientTarget, NG> &targets)
     {
+      if (!graph.has_full_list())
+        {
+          // a lean graph (PairGraph::has_full_list()): the same sum from
+          // the force loop's lists
+          gradient_half_list<NG, NC, STRIDE>(
+            graph, nodes, stride_, offsets, targets);
+          return;
+        }
       const unsigned int     stride = STRIDE ? STRIDE : stride_;
       const unsigned int     n      = graph.n_owned;
       const unsigned int    *col    = graph.full_col.data();
@@ -71,6 +88,120 @@ namespace alesph
               double *out = targets[g].data + targets[g].stride * a;
               for (unsigned int i = 0; i < 3 * NC; ++i)
                 out[i] = s * sum[3 * NC * g + i];
+            }
+        }
+    }
+
+    /**
+     * The gradient of gradient_gather() over the half list of a lean graph
+     * (no full directed list: the total Lagrangian isothermal time loop,
+     * PairGraph::has_full_list()), from the force loop's lists: each
+     * owned-owned pair once, written to both ends. A pair of the symmetric
+     * list has C_ba = -C_ab to 1e-12 relative (PairGraph::sym_col), and its
+     * C_ab is taken as C = ||C|| n; then both ends receive the same
+     * 1/2 (f_b - f_a) (x) C (node b: 1/2 (f_a - f_b) (x) C_ba). A pair of
+     * the asymmetric list uses its own C_ab and C_ba. An owned-ghost pair
+     * writes its owned end only, as in the gather. The sums are those of the
+     * gather but in another order and with C for C_ab: equal to round-off,
+     * still exact for linear f (test `sph_graph`). A node's gradient is
+     * complete when its own row is done (the rows of its owned neighbours
+     * b < a come first), so it is scaled by 1/(2 Omega_a) there.
+     */
+    template <unsigned int NG, unsigned int NC, unsigned int STRIDE>
+    inline void
+    gradient_half_list(const PairGraph                      &graph,
+                       const double                         *nodes,
+                       const unsigned int                    stride_,
+                       const std::array<unsigned int, NG>   &offsets,
+                       const std::array<GradientTarget, NG> &targets)
+    {
+      const unsigned int     stride = STRIDE ? STRIDE : stride_;
+      const unsigned int     n      = graph.n_owned;
+      constexpr unsigned int NV     = NG * NC;
+      for (unsigned int g = 0; g < NG; ++g)
+        for (unsigned int a = 0; a < n; ++a)
+          for (unsigned int i = 0; i < 3 * NC; ++i)
+            targets[g].data[targets[g].stride * a + i] = 0.;
+      const unsigned int *sym_row  = graph.sym_row_start.data();
+      const unsigned int *sym_col  = graph.sym_col.data();
+      const double       *sym_n    = graph.sym_normal.data();
+      const double       *sym_area = graph.sym_area.data();
+      const unsigned int *asym_row = graph.asym_row_start.data();
+      const unsigned int *asym_col = graph.asym_col.data();
+      const double       *asym_cab = graph.asym_c_ab.data();
+      const double       *asym_cba = graph.asym_c_ba.data();
+      // out[g] += sign * d (x) c at node b (component-major, 3 NC per field)
+      const auto add_to = [&](const unsigned int b,
+                              const double      *d,
+                              const double      *c,
+                              const double       sign) {
+        for (unsigned int g = 0; g < NG; ++g)
+          {
+            double *out = targets[g].data + targets[g].stride * b;
+            for (unsigned int i = 0; i < NC; ++i)
+              {
+                const double di = sign * d[NC * g + i];
+                out[3 * i] += di * c[0];
+                out[3 * i + 1] += di * c[1];
+                out[3 * i + 2] += di * c[2];
+              }
+          }
+      };
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *na = nodes + stride * a;
+          double        fa[NV];
+          for (unsigned int g = 0; g < NG; ++g)
+            for (unsigned int i = 0; i < NC; ++i)
+              fa[NC * g + i] = na[offsets[g] + i];
+          double sum[3 * NV] = {};
+          for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
+            {
+              const unsigned int b  = sym_col[q];
+              const double      *nb = nodes + stride * b;
+              const double      *nv = sym_n + 3 * q;
+              const double       c[3] = {sym_area[q] * nv[0],
+                                         sym_area[q] * nv[1],
+                                         sym_area[q] * nv[2]};
+              double             d[NV];
+              for (unsigned int g = 0; g < NG; ++g)
+                for (unsigned int i = 0; i < NC; ++i)
+                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
+#pragma GCC unroll 9
+              for (unsigned int i = 0; i < NV; ++i)
+                {
+                  sum[3 * i] += d[i] * c[0];
+                  sum[3 * i + 1] += d[i] * c[1];
+                  sum[3 * i + 2] += d[i] * c[2];
+                }
+              if (b < n)
+                add_to(b, d, c, 1.);
+            }
+          for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
+            {
+              const unsigned int b   = asym_col[q];
+              const double      *nb  = nodes + stride * b;
+              const double      *cab = asym_cab + 3 * q;
+              double             d[NV];
+              for (unsigned int g = 0; g < NG; ++g)
+                for (unsigned int i = 0; i < NC; ++i)
+                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
+#pragma GCC unroll 9
+              for (unsigned int i = 0; i < NV; ++i)
+                {
+                  sum[3 * i] += d[i] * cab[0];
+                  sum[3 * i + 1] += d[i] * cab[1];
+                  sum[3 * i + 2] += d[i] * cab[2];
+                }
+              if (b < n)
+                add_to(b, d, asym_cba + 3 * q, -1.);
+            }
+          const double s = 0.5 / graph.volume[a];
+          for (unsigned int g = 0; g < NG; ++g)
+            {
+              double *out = targets[g].data + targets[g].stride * a;
+              for (unsigned int i = 0; i < 3 * NC; ++i)
+                out[i] = s * (out[i] + sum[3 * NC * g + i]);
             }
         }
     }
