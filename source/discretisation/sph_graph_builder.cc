@@ -1,7 +1,6 @@
-#include <deal.II/base/bounding_box.h>
-#include <deal.II/distributed/tria.h>
-#include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/grid_tools.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/point.h>
 
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/consistent_pairs.h>
@@ -11,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 
@@ -87,47 +87,100 @@ namespace alesph
       }
     grid.lo = lo;
 
-    parallel::distributed::Triangulation<3> tria(comm);
-    GridGenerator::subdivided_hyper_rectangle(tria, reps, lo, hi);
-
-    // particle count per background cell: the weight of the partition
+    // Partition (no triangulation: the grid is structured and every rank
+    // holds the whole lattice, so each rank computes the same partition
+    // without communication). The cells along a Morton curve (bits of the
+    // cell indices i, j, k interleaved) are cut into one contiguous piece
+    // per rank of equal particle count: a cell goes to the rank whose
+    // share [r N / R, (r + 1) N / R) holds its middle particle. Compact
+    // pieces, so few ghosts (doc/large_runs.md).
     const std::size_t n_cells =
       static_cast<std::size_t>(reps[0]) * reps[1] * reps[2];
     std::vector<unsigned int> count(n_cells, 0u);
     for (const auto &p : lattice.position)
       ++count[grid.linear(grid.cell_of(p))];
-    tria.signals.weight.connect(
-      [&](const parallel::distributed::Triangulation<3>::cell_iterator &cell,
-          const parallel::distributed::Triangulation<3>::CellStatus) {
-        return 10u * count[grid.linear(grid.cell_of(cell->center()))];
-      });
-    tria.repartition();
+    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+    std::vector<unsigned int> owner(n_cells, 0u);
+    if (n_ranks > 1)
+      {
+        const auto spread = [](std::uint64_t x) { // bit b to bit 3 b
+          x &= 0x1fffff;
+          x = (x | x << 32) & 0x1f00000000ffffULL;
+          x = (x | x << 16) & 0x1f0000ff0000ffULL;
+          x = (x | x << 8) & 0x100f00f00f00f00fULL;
+          x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+          x = (x | x << 2) & 0x1249249249249249ULL;
+          return x;
+        };
+        AssertThrow(std::max({reps[0], reps[1], reps[2]}) < (1u << 21),
+                    ExcMessage("More than 2^21 background cells per direction"));
+        std::vector<std::pair<std::uint64_t, std::size_t>> curve(n_cells);
+        for (std::size_t l = 0; l < n_cells; ++l)
+          {
+            const std::uint64_t i = l % reps[0], j = (l / reps[0]) % reps[1],
+                                k = l / (std::size_t(reps[0]) * reps[1]);
+            curve[l] = {spread(i) | spread(j) << 1 | spread(k) << 2, l};
+          }
+        std::sort(curve.begin(), curve.end());
+        const std::uint64_t n_total = lattice.size();
+        std::uint64_t       before  = 0;
+        for (const auto &c : curve)
+          {
+            const std::uint64_t n = count[c.second];
+            owner[c.second]       = static_cast<unsigned int>(std::min<
+                    std::uint64_t>(n_ranks - 1,
+                             (2 * before + n) * n_ranks /
+                               std::max<std::uint64_t>(2 * n_total, 1)));
+            before += n;
+          }
+      }
     profile.phase("partitioning");
 
-    // Step 2: bin the lattice points of the owned cells (in the order of
-    // the active cells: the owned numbering) and of the ghost cells.
-    // Slots 0 .. n_owned-1 are the owned particles, in their local order.
+    // Step 2: bin the lattice points of the owned cells (in lexicographic
+    // order of the cells, x fastest: the owned numbering) and of the ghost
+    // cells (the cells of the 3x3x3 blocks around owned cells that other
+    // ranks own). Slots 0 .. n_owned-1 are the owned particles, in their
+    // local order.
     AssertThrow(lattice.size() < std::numeric_limits<unsigned int>::max(),
                 ExcMessage("More than 2^32-1 lattice points"));
     constexpr unsigned int invalid = numbers::invalid_unsigned_int;
     std::vector<unsigned int> local_cell(n_cells, invalid); // linear -> local
     std::vector<std::size_t>  cell_linear;                  // local -> linear
-    for (const bool owned : {true, false})
-      for (const auto &cell : tria.active_cell_iterators())
-        if (owned ? cell->is_locally_owned() : cell->is_ghost())
+    for (std::size_t l = 0; l < n_cells; ++l)
+      if (owner[l] == rank)
+        {
+          local_cell[l] = cell_linear.size();
+          cell_linear.push_back(l);
+        }
+    const unsigned int n_owned_cells = cell_linear.size();
+    const auto         for_block     = [&](const std::size_t l, auto &&f) {
+      const unsigned int i0 = l % grid.n[0];
+      const unsigned int j0 = (l / grid.n[0]) % grid.n[1];
+      const unsigned int k0 = l / (std::size_t(grid.n[0]) * grid.n[1]);
+      for (unsigned int k = (k0 > 0 ? k0 - 1 : 0);
+           k <= std::min(k0 + 1, grid.n[2] - 1);
+           ++k)
+        for (unsigned int j = (j0 > 0 ? j0 - 1 : 0);
+             j <= std::min(j0 + 1, grid.n[1] - 1);
+             ++j)
+          for (unsigned int i = (i0 > 0 ? i0 - 1 : 0);
+               i <= std::min(i0 + 1, grid.n[0] - 1);
+               ++i)
+            f(grid.linear({{i, j, k}}));
+    };
+    for (unsigned int c = 0; c < n_owned_cells; ++c)
+      for_block(cell_linear[c], [&](const std::size_t m) {
+        if (local_cell[m] == invalid)
           {
-            const std::size_t l = grid.linear(grid.cell_of(cell->center()));
-            local_cell[l]       = cell_linear.size();
-            cell_linear.push_back(l);
+            local_cell[m] = cell_linear.size();
+            cell_linear.push_back(m);
           }
-    unsigned int n_owned_cells = 0;
-    for (const auto &cell : tria.active_cell_iterators())
-      n_owned_cells += cell->is_locally_owned();
+      });
     const unsigned int        n_local_cells = cell_linear.size();
     std::vector<unsigned int> cell_start(n_local_cells + 1, 0);
     for (unsigned int c = 0; c < n_local_cells; ++c)
       cell_start[c + 1] = cell_start[c] + count[cell_linear[c]];
-    std::vector<unsigned int>().swap(count);
     const unsigned int        n_slots = cell_start[n_local_cells];
     std::vector<unsigned int> slot_lattice;
     memory::reserve_huge(slot_lattice, n_slots);
@@ -150,36 +203,28 @@ namespace alesph
     graph.n_global = lattice.size();
     graph.n_owned  = cell_start[n_owned_cells];
 
-    // number owned particles in cell order (locality), contiguous per rank
-    global_dof_index offset = 0;
-    {
-      const unsigned long long mine   = graph.n_owned;
-      unsigned long long       prefix = 0;
-      MPI_Exscan(&mine, &prefix, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-      if (Utilities::MPI::this_mpi_process(comm) > 0)
-        offset = prefix;
-    }
-    // first global number of the particles of each local cell: owned cells
-    // from the offset, ghost cells from their owners
+    // the owned particles are numbered in cell order (locality),
+    // contiguous per rank, in rank order: the first global number of the
+    // particles of a cell is its owner's offset plus the particles of the
+    // owner's cells before it (every rank has the counts of all cells)
+    std::vector<global_dof_index> next(n_ranks + 1, 0);
+    for (std::size_t l = 0; l < n_cells; ++l)
+      next[owner[l] + 1] += count[l];
+    for (unsigned int r = 0; r < n_ranks; ++r)
+      next[r + 1] += next[r];
+    const global_dof_index        offset = next[rank];
     std::vector<global_dof_index> cell_global(n_local_cells, 0);
-    for (unsigned int c = 0; c < n_owned_cells; ++c)
-      cell_global[c] = offset + cell_start[c];
-    {
-      using CellIterator =
-        parallel::distributed::Triangulation<3>::active_cell_iterator;
-      GridTools::exchange_cell_data_to_ghosts<
-        global_dof_index,
-        parallel::distributed::Triangulation<3>>(
-        tria,
-        [&](const CellIterator &cell) {
-          return std_cxx17::optional<global_dof_index>(
-            cell_global[local_cell[grid.linear(grid.cell_of(cell->center()))]]);
-        },
-        [&](const CellIterator &cell, const global_dof_index &g) {
-          cell_global[local_cell[grid.linear(grid.cell_of(cell->center()))]] =
-            g;
-        });
-    }
+    for (std::size_t l = 0; l < n_cells; ++l)
+      {
+        if (local_cell[l] != invalid)
+          cell_global[local_cell[l]] = next[owner[l]];
+        next[owner[l]] += count[l];
+      }
+    AssertThrow(cell_global.empty() || n_owned_cells == 0 ||
+                  cell_global[0] == offset,
+                ExcInternalError());
+    std::vector<unsigned int>().swap(count);
+    std::vector<unsigned int>().swap(owner);
     profile.phase("binning");
 
     // the owned nodes (room for the ghosts: at most the ghost-cell slots)
@@ -227,28 +272,15 @@ namespace alesph
       std::vector<std::pair<global_dof_index, unsigned int>> block;
       for (unsigned int c = 0; c < n_owned_cells; ++c)
         {
-          const std::size_t l  = cell_linear[c];
-          const unsigned int i0 = l % grid.n[0];
-          const unsigned int j0 = (l / grid.n[0]) % grid.n[1];
-          const unsigned int k0 = l / (std::size_t(grid.n[0]) * grid.n[1]);
           block.clear();
-          for (unsigned int k = (k0 > 0 ? k0 - 1 : 0);
-               k <= std::min(k0 + 1, grid.n[2] - 1);
-               ++k)
-            for (unsigned int j = (j0 > 0 ? j0 - 1 : 0);
-                 j <= std::min(j0 + 1, grid.n[1] - 1);
-                 ++j)
-              for (unsigned int i = (i0 > 0 ? i0 - 1 : 0);
-                   i <= std::min(i0 + 1, grid.n[0] - 1);
-                   ++i)
-                {
-                  const unsigned int n = local_cell[grid.linear({{i, j, k}})];
-                  AssertThrow(n != invalid,
-                              ExcMessage("A cell next to an owned cell is "
-                                         "neither owned nor ghost"));
-                  if (cell_start[n + 1] > cell_start[n])
-                    block.emplace_back(cell_global[n], n);
-                }
+          for_block(cell_linear[c], [&](const std::size_t m) {
+            const unsigned int n = local_cell[m];
+            AssertThrow(n != invalid,
+                        ExcMessage("A cell next to an owned cell is "
+                                   "neither owned nor ghost"));
+            if (cell_start[n + 1] > cell_start[n])
+              block.emplace_back(cell_global[n], n);
+          });
           std::sort(block.begin(), block.end());
           for (unsigned int a = cell_start[c]; a < cell_start[c + 1]; ++a)
             {

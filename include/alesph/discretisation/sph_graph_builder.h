@@ -62,14 +62,17 @@ namespace alesph
   /**
    * Build the SPH pair graph of a lattice (DESIGN §1, paper (49)):
    *
-   * 1. a parallel::distributed::Triangulation background grid of cells at
-   *    least one support radius wide covers the body; cells are weighted by
-   *    their particle count and p4est partitions them;
-   * 2. every rank bins the lattice points of its owned and ghost cells
-   *    (counting sort by cell), numbers the owned ones in cell order
-   *    (memory locality), contiguous per rank, and learns the first
-   *    global number of each ghost cell from its owner
-   *    (GridTools::exchange_cell_data_to_ghosts);
+   * 1. a structured background grid of cells at least one support radius
+   *    wide covers the body; the cells, ordered along a Morton curve, are
+   *    cut into one piece per rank of equal particle count (every rank
+   *    holds the whole lattice and computes the same partition, without
+   *    communication and without a triangulation);
+   * 2. every rank bins the lattice points of its owned cells and of the
+   *    ghost cells (the other ranks' cells in the 3x3x3 blocks around its
+   *    own; counting sort by cell), numbers the owned ones in cell order
+   *    (lexicographic, memory locality), contiguous per rank in rank
+   *    order; the first global number of every cell follows from the
+   *    counts, which every rank has;
    * 3. neighbours of a particle are searched in the 3x3x3 block of cells
    *    around its cell (owned and ghost), once, in the referential
    *    configuration, in increasing global number; the ghost nodes are
