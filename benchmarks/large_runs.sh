@@ -62,7 +62,7 @@ for run in "${runs[@]}"; do
 done
 
 machine="$(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB"
-python3 - "$tmp" "$i" "$csv" "$out" "$machine" "benchmarks/large_runs.sh $*" <<'EOF'
+"${PYTHON:-/usr/bin/python3}" - "$tmp" "$i" "$csv" "$out" "$machine" "benchmarks/large_runs.sh $*" <<'EOF'
 import sys, datetime
 tmp, n, csv, out, machine, command = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5], sys.argv[6]
 rows = []
