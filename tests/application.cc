@@ -432,6 +432,14 @@ main(int argc, char **argv)
   bad_input("resume from a directory that is not a checkpoint",
             {"--resume", "not-a-checkpoint"},
             {"--resume", "not-a-checkpoint", "cannot be read"});
+  bad_input("fv on a cylinder of one ring",
+            {"--set",
+             "A - Scene/Scene=cylinder",
+             "--set",
+             "F - Cylinder/Radial particles=1",
+             "--set",
+             "C - Discretisation/Method=fv"},
+            {"F - Cylinder/Radial particles", "1", ">= 2"});
   deallog << "distinct bad-input cases: " << n_cases << std::endl;
 
   // instability, two ways: the reduced ALE system without F_Psi and J_Psi

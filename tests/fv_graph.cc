@@ -39,6 +39,9 @@ namespace
   }
 
   void
+  check_forces(const PairGraph &g, const std::string &name, MPI_Comm comm);
+
+  void
   check_geometry(const Lattice &lattice, const std::string &name, MPI_Comm comm)
   {
     FvGraphDiagnostics diag;
@@ -182,6 +185,14 @@ namespace
                 << " face " << err[1] << " edge " << err[2] << " corner "
                 << err[3] << std::endl;
 
+    check_forces(g, name, comm);
+  }
+
+  /** Pair forces of a random stress and velocity field on @p g: they sum to
+   * zero, and sum v.T + sum Omega P : grad v = -D (the power balance). */
+  void
+  check_forces(const PairGraph &g, const std::string &name, MPI_Comm comm)
+  {
     // pair forces of a random stress and velocity field: sum zero, and
     // sum v.T + sum Omega P : grad v = -D (the power balance)
     const NeoHookean m = NeoHookean::from_young_poisson(1100., 17e6, 0.45);
@@ -246,6 +257,232 @@ namespace
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       std::cout << name << ": force sum " << force_sum << ", power imbalance "
                 << imbalance << std::endl;
+  }
+
+  /** Largest gradient error of a linear field per node kind (number of
+   * faces the node lies on: 0, 1, 2, >= 3), relative to max |A|. */
+  std::array<double, 4>
+  linear_gradient_errors(const PairGraph &g, MPI_Comm comm)
+  {
+    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
+    LinearAlgebra::distributed::Vector<double> f;
+    g.reinit_vector(f, 3);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double y[3];
+        tensor::vmult(A, &g.chi[3 * a], y);
+        for (unsigned int i = 0; i < 3; ++i)
+          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
+      }
+    f.update_ghost_values();
+    std::vector<double> grad(9 * g.n_owned);
+    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
+    std::array<double, 4> err = {{0, 0, 0, 0}};
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        double e = 0;
+        for (unsigned int i = 0; i < 9; ++i)
+          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
+        const unsigned int kind =
+          std::min<std::size_t>(3, std::bitset<32>(g.faces[a]).count());
+        err[kind] = std::max(err[kind], e);
+      }
+    for (auto &e : err)
+      e = Utilities::MPI::max(e, comm);
+    return err;
+  }
+
+  /** The FV graph of a lattice with its own cells (Lattice::cylinder_mesh):
+   * closure, volumes, the discrete divergence theorem the correction needs,
+   * the defect of the plain median dual and the corrected gradient. */
+  void
+  check_mesh(const Lattice &lattice, const std::string &name, MPI_Comm comm)
+  {
+    FvGraphDiagnostics diag;
+    const PairGraph    g = build_fv_graph(lattice, comm, &diag);
+    double             V = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      V += g.volume[a];
+    V                       = Utilities::MPI::sum(V, comm);
+    const double area_scale = std::pow(V / g.n_global, 2. / 3.);
+
+    // closure: sum_b C_ab = 0 at interior nodes, and the graph's B_a =
+    // -sum_b C_ab against the geometric boundary facets; the divergence
+    // theorem at the nodes, sum_a B_a = 0 and sum_a chi_a (x) B_a = V I,
+    // with the geometric B_a (which the builder's closure relies on) and
+    // with the graph's (which linear exactness and antisymmetry imply)
+    double closure = 0, boundary_change = 0, boundary_scale = 0,
+           antisymmetry = 0;
+    double gauss[2][12] = {};
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double *B[2] = {&diag.dual_boundary_area[3 * a],
+                              &g.boundary_area[3 * a]};
+        double        s[3] = {0, 0, 0}, e[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            e[i] = B[1][i] - B[0][i];
+            for (unsigned int m = 0; m < 2; ++m)
+              {
+                gauss[m][9 + i] += B[m][i];
+                for (unsigned int j = 0; j < 3; ++j)
+                  gauss[m][3 * i + j] += g.chi[3 * a + i] * B[m][j];
+              }
+          }
+        for (unsigned int k = g.full_row_start[a]; k < g.full_row_start[a + 1];
+             ++k)
+          for (unsigned int i = 0; i < 3; ++i)
+            s[i] += g.full_c[3 * k + i];
+        if (g.faces[a] == 0)
+          closure = std::max(closure, norm(s) / area_scale);
+        else
+          {
+            boundary_change = std::max(boundary_change, norm(e));
+            boundary_scale  = std::max(boundary_scale, norm(B[0]));
+          }
+      }
+    for (std::size_t k = 0; k < g.n_pairs(); ++k)
+      for (unsigned int i = 0; i < 3; ++i)
+        antisymmetry =
+          std::max(antisymmetry,
+                   std::abs(g.c_ab[3 * k + i] + g.c_ba[3 * k + i]));
+    closure         = Utilities::MPI::max(closure, comm);
+    boundary_change = Utilities::MPI::max(boundary_change, comm) /
+                      Utilities::MPI::max(boundary_scale, comm);
+    antisymmetry    = Utilities::MPI::max(antisymmetry, comm);
+    double gauss_error[2] = {0, 0};
+    for (unsigned int m = 0; m < 2; ++m)
+      {
+        Utilities::MPI::sum(gauss[m], comm, gauss[m]);
+        for (unsigned int i = 0; i < 12; ++i)
+          gauss_error[m] = std::max(
+            gauss_error[m],
+            std::abs(gauss[m][i] - (i < 9 && i % 4 == 0 ? V : 0.)) /
+              (i < 9 ? V :
+                       area_scale * std::pow(double(g.n_global), 2. / 3.)));
+      }
+
+    // volumes: sum = mesh volume = the lattice's (right prisms, exact)
+    double lattice_volume = 0;
+    for (const double v : lattice.volume)
+      lattice_volume += v;
+    bool same_nodes = true;
+    for (unsigned int a = 0; a < g.n_total(); ++a)
+      {
+        const auto id = g.lattice_id[a];
+        for (unsigned int i = 0; i < 3; ++i)
+          same_nodes &= g.chi[3 * a + i] == lattice.position[id][i];
+        same_nodes &= g.faces[a] == lattice.faces[id];
+      }
+    same_nodes = Utilities::MPI::min(int(same_nodes), comm);
+    const double volume_error = std::abs(V - diag.mesh_volume) / V;
+    const double mesh_error =
+      std::abs(diag.mesh_volume - lattice_volume) / lattice_volume;
+
+    // the plain median dual's defect: max_a |sum_b 1/2 d_ab (x) S_ab -
+    // Omega_a I| / Omega_a, with S the geometric dual faces
+    std::vector<double> M(9 * g.n_owned, 0.);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+        {
+          const unsigned int b = g.col[k];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                const double m = 0.5 * (g.chi[3 * b + i] - g.chi[3 * a + i]) *
+                                 diag.dual_face[3 * k + j];
+                M[9 * a + 3 * i + j] += m;
+                if (b < g.n_owned)
+                  M[9 * b + 3 * i + j] += m;
+              }
+        }
+    double defect = 0;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      for (unsigned int i = 0; i < 9; ++i)
+        defect = std::max(defect,
+                          std::abs(M[9 * a + i] -
+                                   (i % 4 == 0 ? g.volume[a] : 0.)) /
+                            g.volume[a]);
+    defect = Utilities::MPI::max(defect, comm);
+
+    const auto         err     = linear_gradient_errors(g, comm);
+    const unsigned int n_pairs = Utilities::MPI::sum(g.n_pairs(), comm);
+    deallog << name << ": " << g.n_global << " nodes, " << diag.cells[0]
+            << " cells, every interior dual cell closes to 1e-12: "
+            << testing::yes_no(closure < 1e-12)
+            << ", C_ba = -C_ab for every pair: "
+            << testing::yes_no(antisymmetry == 0.)
+            << ", sum B_a = 0 and sum chi_a (x) B_a = V I to 1e-12 with the "
+               "boundary facets: "
+            << testing::yes_no(gauss_error[0] < 1e-12)
+            << ", with the graph's boundary area: "
+            << testing::yes_no(gauss_error[1] < 1e-12) << std::endl;
+    deallog << name << ": dual volumes sum to the mesh volume to 1e-13: "
+            << testing::yes_no(volume_error < 1e-13)
+            << ", mesh volume = the lattice's to 1e-13: "
+            << testing::yes_no(mesh_error < 1e-13)
+            << ", nodes and face bits are the lattice's: "
+            << testing::yes_no(same_nodes) << std::endl;
+    deallog << name
+            << ": plain median dual not linearly exact (defect > 1e-2): "
+            << testing::yes_no(defect > 1e-2) << ", correction converged: "
+            << testing::yes_no(diag.consistency.final_residual < 1e-12)
+            << ", corrected gradient of a linear field exact to 1e-12 at "
+               "interior nodes: "
+            << testing::yes_no(err[0] < 1e-12)
+            << ", face nodes: " << testing::yes_no(err[1] < 1e-12)
+            << ", edge-line nodes: " << testing::yes_no(err[2] < 1e-12)
+            << ", corners: " << testing::yes_no(err[3] < 1e-12) << std::endl;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      std::cout << name << ": pairs " << n_pairs << ", CG "
+                << diag.consistency.iterations << " iterations, residual "
+                << diag.consistency.final_residual << ", interior closure "
+                << closure << ", graph B_a - facets B_a (relative to max "
+                << "|B_a|) " << boundary_change << ", Gauss facets "
+                << gauss_error[0] << " graph " << gauss_error[1]
+                << ", volume error "
+                << volume_error << " (mesh " << mesh_error
+                << "), plain-dual defect " << defect
+                << ", gradient error interior " << err[0] << " face "
+                << err[1] << " edge " << err[2] << " corner " << err[3]
+                << std::endl;
+    check_forces(g, name, comm);
+  }
+
+  /** Largest |v - v0| / |v0| and |F - I| over the nodes after a rigid
+   * translation of the FV cylinder scene to 20 us. */
+  std::array<double, 2>
+  cylinder_translation(const std::vector<std::string> &extra, MPI_Comm comm)
+  {
+    std::ostream             quiet(nullptr);
+    std::vector<std::string> sets = {"A - Scene/Scene=cylinder",
+                                     "C - Discretisation/Method=fv",
+                                     "D - Time/End time=2e-5",
+                                     "G - Output/Write VTU=false"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    const RunParameters prm = testing::parameters(sets);
+    Solver              solver(prm, comm, quiet);
+    solver.setup();
+    std::vector<double> v0(3 * solver.graph().n_owned);
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        v0[3 * a + i] = solver.velocity(a)[i];
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    std::array<double, 2> e = {{0, 0}};
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        double dv[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          dv[i] = solver.velocity(a)[i] - v0[3 * a + i];
+        e[0] = std::max(e[0], norm(dv) / norm(&v0[3 * a]));
+        const double *F = solver.deformation_gradient(a);
+        for (unsigned int i = 0; i < 9; ++i)
+          e[1] = std::max(e[1], std::abs(F[i] - (i % 4 == 0 ? 1. : 0.)));
+      }
+    e[0] = Utilities::MPI::max(e[0], comm);
+    e[1] = Utilities::MPI::max(e[1], comm);
+    return e;
   }
 
   /** Largest relative L2 errors of v, P, theta over a translation run. */
@@ -324,6 +561,46 @@ namespace
   }
 
   std::vector<Monitors>
+  run(const std::vector<std::string> &sets, MPI_Comm comm)
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm = testing::parameters(sets);
+    Solver              solver(prm, comm, quiet);
+    solver.setup();
+    std::vector<Monitors> history{solver.compute_monitors()};
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        history.push_back(solver.compute_monitors());
+      }
+    return history;
+  }
+
+  /** Largest relative difference of two monitor histories. */
+  double
+  difference(const std::vector<Monitors> &a, const std::vector<Monitors> &b)
+  {
+    double diff = a.size() == b.size() ? 0 : 1e300;
+    for (unsigned int k = 0; k < std::min(a.size(), b.size()); ++k)
+      {
+        const auto  &x = a[k], &y = b[k];
+        const double E = std::abs(x.total_energy);
+        diff           = std::max(
+          {diff,
+           std::abs(x.time - y.time) / (x.time + 1e-300),
+           std::abs(x.kinetic_energy - y.kinetic_energy) / E,
+           std::abs(x.internal_energy - y.internal_energy) / E,
+           std::abs(x.numerical_dissipation - y.numerical_dissipation) /
+             (std::abs(x.numerical_dissipation) + 1e-300)});
+        for (unsigned int i = 0; i < x.probes.size(); ++i)
+          diff = std::max(diff,
+                          std::abs(x.probes[i] - y.probes[i]) /
+                            (std::abs(x.probes[i]) + 1e-3));
+      }
+    return diff;
+  }
+
+  std::vector<Monitors>
   run_box(MPI_Comm comm)
   {
     std::ostream        quiet(nullptr);
@@ -370,6 +647,38 @@ main(int argc, char **argv)
                  "column 5x25x5",
                  comm);
 
+  // the cylinder meshes: the copper bar's quarter at M1, a full cylinder
+  check_mesh(Lattice::cylinder_mesh(0.0032, 0.0324, 5, 51, true),
+             "quarter cylinder M1",
+             comm);
+  check_mesh(Lattice::cylinder_mesh(1., 2., 4, 9, false),
+             "full cylinder 4 rings x 9 layers",
+             comm);
+
+  // rigid translation on the cylinder meshes: a free full cylinder (total
+  // Lagrangian), the quarter with rollers on its symmetry planes moving
+  // along its axis (ALE with the solved motion)
+  {
+    const auto tl = cylinder_translation(
+      {"F - Cylinder/Quarter=false", "F - Cylinder/Initial velocity=1; 2; -3"},
+      comm);
+    const auto ale = cylinder_translation(
+      {"F - Cylinder/Face symmetry x/Condition=roller",
+       "F - Cylinder/Face symmetry y/Condition=roller",
+       "F - Cylinder/Initial velocity=0; 0; 5",
+       "C - Discretisation/Formulation=ale",
+       "I - ALE motion/Motion=solved"},
+      comm);
+    deallog << "FV rigid translation of a cylinder, total Lagrangian: v and "
+               "F at round-off (1e-12): "
+            << testing::yes_no(tl[0] < 1e-12 && tl[1] < 1e-12)
+            << "; quarter on rollers, ALE with the solved motion: "
+            << testing::yes_no(ale[0] < 1e-12 && ale[1] < 1e-12) << std::endl;
+    if (root)
+      std::cout << "cylinder translation: tl " << tl[0] << " " << tl[1]
+                << ", ale " << ale[0] << " " << ale[1] << std::endl;
+  }
+
   for (const std::string formulation : {"total_lagrangian", "ale"})
     {
       const auto e = translation(formulation, comm);
@@ -412,9 +721,10 @@ main(int argc, char **argv)
         }
     }
 
-  deallog << "refused: fv on the Taylor bar: "
-          << refusal(
-               {"A - Scene/Scene=taylor_bar", "C - Discretisation/Method=fv"})
+  deallog << "refused: fv on a cylinder of one ring: "
+          << refusal({"A - Scene/Scene=cylinder",
+                      "F - Cylinder/Radial particles=1",
+                      "C - Discretisation/Method=fv"})
           << "; fv with boundary-consistent pairs: "
           << refusal({"C - Discretisation/Method=fv",
                       "C - Discretisation/Boundary-consistent pairs=true"})
@@ -434,23 +744,33 @@ main(int argc, char **argv)
   if (n_proc > 1)
     {
       const std::vector<Monitors> single = run_box(MPI_COMM_SELF);
-      double diff = single.size() == box.size() ? 0 : 1e300;
-      for (unsigned int k = 0; k < std::min(box.size(), single.size()); ++k)
-        {
-          const auto  &x = box[k], &y = single[k];
-          const double E = std::abs(x.total_energy);
-          diff           = std::max(
-            {diff,
-                       std::abs(x.time - y.time) / (x.time + 1e-300),
-                       std::abs(x.kinetic_energy - y.kinetic_energy) / E,
-                       std::abs(x.internal_energy - y.internal_energy) / E,
-                       std::abs(x.numerical_dissipation - y.numerical_dissipation) /
-                         (std::abs(x.numerical_dissipation) + 1e-300)});
-          for (unsigned int i = 0; i < x.probes.size(); ++i)
-            diff = std::max(diff,
-                            std::abs(x.probes[i] - y.probes[i]) /
-                              (std::abs(x.probes[i]) + 1e-3));
-        }
+      const double                diff   = difference(box, single);
+      std::vector<std::string> bar = {"A - Scene/Scene=taylor_bar",
+                                      "A - Scene/Resolution=M1",
+                                      "C - Discretisation/Method=fv",
+                                      "B - Material/Model=hencky_plasticity",
+                                      "B - Material/Density=8930",
+                                      "B - Material/Young's modulus=117e9",
+                                      "B - Material/Poisson's ratio=0.35",
+                                      "B - Material/Yield stress=0.4e9",
+                                      "B - Material/Hardening modulus=0.1e9",
+                                      "D - Time/End time=2e-6",
+                                      "G - Output/Write VTU=false"};
+      const double bar_tl =
+        difference(run(bar, comm), run(bar, MPI_COMM_SELF));
+      for (const char *a : {"C - Discretisation/Formulation=ale",
+                            "I - ALE motion/Motion=solved",
+                            "I - ALE motion/F bar=axial_z"})
+        bar.push_back(a);
+      const double bar_ale =
+        difference(run(bar, comm), run(bar, MPI_COMM_SELF));
+      deallog << "FV Taylor bar M1 to 2 us, total Lagrangian and ALE: "
+              << n_proc << " ranks equal 1 rank to 1e-10 relative at every "
+              << "step: " << testing::yes_no(bar_tl < 1e-10 && bar_ale < 1e-10)
+              << std::endl;
+      if (root)
+        std::cout << "Taylor bar np" << n_proc << " - np1: tl " << bar_tl
+                  << " ale " << bar_ale << std::endl;
       deallog << "FV box scene: " << n_proc
               << " ranks equal 1 rank to 1e-10 relative at every step: "
               << testing::yes_no(diff < 1e-10) << std::endl;

@@ -186,6 +186,14 @@ namespace alesph
     // stop at the tolerance, or when 2000 iterations did not halve the
     // residual (the round-off floor of a large system)
     double check_rr = rr;
+    // a singular system (the FV cylinder meshes: pairs between adjacent
+    // layers only, so the z rows of alternate layers are dependent) is
+    // consistent only to round-off, and CG diverges beyond that floor:
+    // keep the iterate of the smallest residual and return it when the
+    // residual has grown a thousandfold from there
+    double              best_rr = rr;
+    std::vector<double> best_y(NY * n, 0.);
+    bool                diverged = false;
     for (; it < max_iter && std::sqrt(rr) > tolerance * vol_scale; ++it)
       {
         if (it > 0 && it % 2000 == 0)
@@ -193,6 +201,17 @@ namespace alesph
             if (rr > 0.25 * check_rr)
               break;
             check_rr = rr;
+          }
+        if (rr < best_rr)
+          {
+            best_rr = rr;
+            for (unsigned int i = 0; i < NY * n; ++i)
+              best_y[i] = y.local_element(i);
+          }
+        else if (rr > 1e6 * best_rr)
+          {
+            diverged = true;
+            break;
           }
         apply_K(pdir, Ap);
         const double alpha = rz / dot(Ap, pdir.begin());
@@ -208,6 +227,12 @@ namespace alesph
         rz                  = rz_new;
         for (unsigned int i = 0; i < NY * n; ++i)
           pdir.local_element(i) = zvec[i] + beta * pdir.local_element(i);
+      }
+    if (diverged)
+      {
+        for (unsigned int i = 0; i < NY * n; ++i)
+          y.local_element(i) = best_y[i];
+        rr = best_rr;
       }
     report.iterations     = it;
     report.final_residual = std::sqrt(rr) / vol_scale;

@@ -3,13 +3,17 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria_description.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/fv_graph_builder.h>
 
 #include <algorithm>
 #include <array>
+#include <bitset>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -98,52 +102,99 @@ namespace alesph
                  MPI_Comm            comm,
                  FvGraphDiagnostics *diagnostics)
   {
-    if (lattice.shape != Lattice::Shape::box)
+    // a lattice with its own hexahedra (Lattice::cylinder_mesh), or a box
+    // lattice meshed by index arithmetic
+    const bool meshed = !lattice.cells.empty();
+    if (!meshed && lattice.shape != Lattice::Shape::box)
       throw InputError("C - Discretisation/Method",
                        "fv",
-                       "sph for a cylinder lattice (the FV builder meshes "
-                       "box lattices only)");
-    const std::array<unsigned int, 3> n  = box_points(lattice);
-    const Point<3>                   &lo = lattice.position.front();
-    const Point<3>                   &hi = lattice.position.back();
-    double                            d[3];
-    std::vector<unsigned int>         reps(3);
-    for (unsigned int c = 0; c < 3; ++c)
-      {
-        reps[c] = n[c] - 1;
-        d[c]    = (hi[c] - lo[c]) / reps[c];
-      }
-
-    // The mesh: one hexahedron per lattice cell, boundary ids 0..5 = the
-    // lattice's face bits; p4est partitions it, one ghost layer of cells.
+                       "sph for a cylinder particle lattice (the FV builder "
+                       "meshes box lattices and the vertex lattices of "
+                       "Lattice::cylinder_mesh)");
     parallel::distributed::Triangulation<3> tria(comm);
-    GridGenerator::subdivided_hyper_rectangle(tria, reps, lo, hi, true);
+    std::vector<unsigned int>               reps(3, 1);
+    std::vector<global_dof_index>           lattice_of_vertex;
+    std::vector<Vec>                        X;
+    if (meshed)
+      {
+        // the lattice's cells; each face of the boundary lies on the one
+        // geometric face its four vertices share (boundary id = its bit)
+        std::vector<CellData<3>> cells(lattice.cells.size());
+        for (unsigned int c = 0; c < cells.size(); ++c)
+          cells[c].vertices.assign(lattice.cells[c].begin(),
+                                   lattice.cells[c].end());
+        GridTools::consistently_order_cells(cells);
+        tria.create_triangulation(lattice.position, cells, SubCellData());
+        reps[0] = cells.size();
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                std::uint32_t common = ~0u;
+                for (unsigned int i = 0; i < cell->face(f)->n_vertices(); ++i)
+                  common &= lattice.faces[cell->face(f)->vertex_index(i)];
+                AssertThrow(std::bitset<32>(common).count() == 1,
+                            ExcMessage("build_fv_graph: a boundary face of "
+                                       "the mesh is not on exactly one face "
+                                       "of the lattice"));
+                cell->face(f)->set_boundary_id(
+                  static_cast<types::boundary_id>(__builtin_ctz(common)));
+              }
+        const auto &vertices = tria.get_vertices();
+        AssertThrow(vertices.size() == lattice.size(), ExcInternalError());
+        lattice_of_vertex.resize(vertices.size());
+        X.resize(vertices.size());
+        for (unsigned int v = 0; v < vertices.size(); ++v)
+          {
+            AssertThrow(vertices[v] == lattice.position[v], ExcInternalError());
+            lattice_of_vertex[v] = v;
+            for (unsigned int c = 0; c < 3; ++c)
+              X[v][c] = lattice.position[v][c];
+          }
+      }
+    else
+      {
+        const std::array<unsigned int, 3> n  = box_points(lattice);
+        const Point<3>                   &lo = lattice.position.front();
+        const Point<3>                   &hi = lattice.position.back();
+        double                            d[3];
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            reps[c] = n[c] - 1;
+            d[c]    = (hi[c] - lo[c]) / reps[c];
+          }
+
+        // the mesh: one hexahedron per lattice cell, boundary ids 0..5 =
+        // the lattice's face bits; p4est partitions it, one ghost layer
+        GridGenerator::subdivided_hyper_rectangle(tria, reps, lo, hi, true);
+
+        // each vertex of the mesh is a lattice point: its index by
+        // arithmetic, its position the lattice's own (bit for bit the SPH
+        // nodes)
+        const auto &vertices = tria.get_vertices();
+        lattice_of_vertex.resize(vertices.size());
+        X.resize(vertices.size());
+        for (unsigned int v = 0; v < vertices.size(); ++v)
+          {
+            global_dof_index id = 0, stride = 1;
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                const long i = std::lround((vertices[v][c] - lo[c]) / d[c]);
+                AssertThrow(i >= 0 && i < long(n[c]), ExcInternalError());
+                id += stride * i;
+                stride *= n[c];
+              }
+            AssertThrow(vertices[v].distance(lattice.position[id]) <
+                          1e-9 * lattice.dx,
+                        ExcInternalError());
+            lattice_of_vertex[v] = id;
+            for (unsigned int c = 0; c < 3; ++c)
+              X[v][c] = lattice.position[id][c];
+          }
+      }
     const FE_Q<3> fe(1);
     DoFHandler<3> dof_handler(tria);
     dof_handler.distribute_dofs(fe);
-
-    // each vertex of the mesh is a lattice point: its index by arithmetic,
-    // its position the lattice's own (bit for bit the SPH nodes)
-    const auto                   &vertices = tria.get_vertices();
-    std::vector<global_dof_index> lattice_of_vertex(vertices.size());
-    std::vector<Vec>              X(vertices.size());
-    for (unsigned int v = 0; v < vertices.size(); ++v)
-      {
-        global_dof_index id = 0, stride = 1;
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            const long i = std::lround((vertices[v][c] - lo[c]) / d[c]);
-            AssertThrow(i >= 0 && i < long(n[c]), ExcInternalError());
-            id += stride * i;
-            stride *= n[c];
-          }
-        AssertThrow(vertices[v].distance(lattice.position[id]) <
-                      1e-9 * lattice.dx,
-                    ExcInternalError());
-        lattice_of_vertex[v] = id;
-        for (unsigned int c = 0; c < 3; ++c)
-          X[v][c] = lattice.position[id][c];
-      }
 
     const IndexSet &owned_dofs = dof_handler.locally_owned_dofs();
     AssertThrow(owned_dofs.is_contiguous(), ExcInternalError());
@@ -257,6 +308,17 @@ namespace alesph
             for (unsigned int i = 0; i < 3; ++i)
               S[i] += forward ? s.area[i] : -s.area[i];
           }
+
+        // on a mesh of its own (distorted hexahedra), every other vertex
+        // pair of the cell is a pair too, with S = 0 before the correction
+        // to linear exactness below
+        if (meshed)
+          for (unsigned int p = 0; p < nv; ++p)
+            for (unsigned int q = p + 1; q < nv; ++q)
+              if (is_owned(g[p]) || is_owned(g[q]))
+                edges.try_emplace(g[p] < g[q] ? key(g[p], g[q]) :
+                                                key(g[q], g[p]),
+                                  Vec{{0., 0., 0.}});
 
         // the quarters (a, m_1, f, m_2) of the cell's faces, outward: the
         // rest of each sub-cell's surface, and on the boundary the boundary
@@ -377,10 +439,28 @@ namespace alesph
         graph.row_start[a + 1] = graph.col.size();
       }
     graph.finalise_pairs();
+    std::vector<double> dual_face;
+    if (diagnostics)
+      dual_face = graph.c_ab;
+
+    // distorted cells: the smallest antisymmetric correction that makes
+    // the pair vectors linearly exact with every interior dual cell still
+    // closed (header)
+    ConsistencyReport consistency;
+    if (meshed)
+      {
+        // once more from the corrected vectors (iterative refinement: the
+        // first solve stops at its round-off floor)
+        consistency                    = make_pairs_consistent(graph);
+        const ConsistencyReport second = make_pairs_consistent(graph);
+        consistency.iterations += second.iterations;
+        consistency.final_residual = second.final_residual;
+      }
 
     if (diagnostics)
       {
-        diagnostics->dual_face          = graph.c_ab;
+        diagnostics->dual_face          = std::move(dual_face);
+        diagnostics->consistency        = consistency;
         diagnostics->dual_boundary_area = boundary;
         for (unsigned int c = 0; c < 3; ++c)
           diagnostics->cells[c] = reps[c];

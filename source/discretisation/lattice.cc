@@ -1,6 +1,8 @@
+#include <alesph/base/exceptions.h>
 #include <alesph/discretisation/lattice.h>
 
 #include <cmath>
+#include <string>
 
 namespace alesph
 {
@@ -106,6 +108,10 @@ namespace alesph
     const double dr     = R / n_radial;
     const double dz     = H / (n_axial - 1);
     l.dx                = std::max(dr, dz);
+    l.radius            = R;
+    l.height            = H;
+    l.n_radial          = n_radial;
+    l.n_axial           = n_axial;
     const double sector = quarter ? 0.5 * M_PI : 2. * M_PI;
     // lateral, bottom, top (and the two symmetry planes)
     l.face_area = {sector * R * H, 0.5 * sector * R * R, 0.5 * sector * R * R};
@@ -172,6 +178,212 @@ namespace alesph
                 l.faces.push_back(f);
               }
           }
+      }
+    return l;
+  }
+
+  Lattice
+  Lattice::cylinder_mesh(const double       R,
+                         const double       H,
+                         const unsigned int n_radial,
+                         const unsigned int n_axial,
+                         const bool         quarter)
+  {
+    if (n_radial < 2)
+      throw InputError("F - Cylinder/Radial particles",
+                       std::to_string(n_radial),
+                       ">= 2 with C - Discretisation/Method = fv (the FV "
+                       "disc mesh has a central block and an outer ring)");
+    using P2                  = std::array<double, 2>;
+    const unsigned int nc     = (n_radial + 1) / 2;
+    const unsigned int no     = n_radial - nc;
+    const double       a      = 0.5 * R;
+    const double       mu     = 0.3; // bulge of the central block's sides
+    const double       tol    = 1e-9 * R;
+    const double       quart  = 0.25 * M_PI;
+    std::vector<P2>    points; // of the disc
+    const auto         add    = [&](P2 p) -> unsigned int {
+      for (auto &c : p)
+        if (std::abs(c) < 1e-12 * R)
+          c = 0.;
+      for (unsigned int i = 0; i < points.size(); ++i)
+        if (std::abs(points[i][0] - p[0]) < tol &&
+            std::abs(points[i][1] - p[1]) < tol)
+          return i;
+      points.push_back(p);
+      return points.size() - 1;
+    };
+    // the side of the central block from (a, 0) to its corner, s in [0, 1]
+    const auto side = [&](const double s) -> P2 {
+      return {{(1. - mu) * a + mu * a * std::cos(quart * s),
+               (1. - mu) * a * s + mu * a * std::sin(quart * s)}};
+    };
+    const auto swap = [](const P2 &p) -> P2 { return {{p[1], p[0]}}; };
+    // the quarter disc, as points (central block, outer blocks) and quads
+    std::vector<P2>                          qpoints;
+    std::vector<std::array<unsigned int, 4>> qquads;
+    {
+      std::vector<std::vector<P2>> c(nc + 1, std::vector<P2>(nc + 1));
+      const P2 c11 = side(1.);
+      for (unsigned int i = 0; i <= nc; ++i)
+        for (unsigned int j = 0; j <= nc; ++j)
+          {
+            const double xi = double(i) / nc, eta = double(j) / nc;
+            P2           p;
+            if (j == 0)
+              p = {{a * xi, 0.}};
+            else if (i == 0)
+              p = {{0., a * eta}};
+            else if (i == nc)
+              p = side(eta);
+            else if (j == nc)
+              p = swap(side(xi));
+            else // transfinite (Coons) interpolation of the four sides
+              {
+                const P2 r = side(eta), t = swap(side(xi));
+                for (unsigned int d = 0; d < 2; ++d)
+                  p[d] = xi * r[d] + eta * t[d] + (d == 0 ? a * xi : 0.) * (1. - eta) +
+                         (d == 1 ? a * eta : 0.) * (1. - xi) -
+                         (xi * (1. - eta) * (d == 0 ? a : 0.) +
+                          (1. - xi) * eta * (d == 1 ? a : 0.) +
+                          xi * eta * c11[d]);
+              }
+            c[i][j] = p;
+          }
+      std::vector<std::vector<P2>> o(nc + 1, std::vector<P2>(no + 1));
+      for (unsigned int j = 0; j <= nc; ++j)
+        for (unsigned int k = 0; k <= no; ++k)
+          {
+            const double t = double(k) / no, phi = quart * j / nc;
+            const P2     rim = {{R * std::cos(phi), R * std::sin(phi)}};
+            o[j][k]          = k == 0  ? c[nc][j] :
+                               k == no ? rim :
+                                         P2{{(1. - t) * c[nc][j][0] + t * rim[0],
+                                    (1. - t) * c[nc][j][1] + t * rim[1]}};
+          }
+      const auto quad = [&](const P2 &p0, const P2 &p1, const P2 &p2,
+                            const P2 &p3) {
+        std::array<P2, 4> v = {{p0, p1, p2, p3}};
+        // positive orientation (counter-clockwise polygon v0 v1 v3 v2)
+        const double area2 = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) -
+                             (v[1][1] - v[0][1]) * (v[2][0] - v[0][0]) +
+                             (v[3][0] - v[1][0]) * (v[2][1] - v[1][1]) -
+                             (v[3][1] - v[1][1]) * (v[2][0] - v[1][0]);
+        if (area2 < 0)
+          std::swap(v[1], v[2]);
+        std::array<unsigned int, 4> q;
+        for (unsigned int i = 0; i < 4; ++i)
+          {
+            unsigned int k = 0;
+            while (k < qpoints.size() &&
+                   !(std::abs(qpoints[k][0] - v[i][0]) < tol &&
+                     std::abs(qpoints[k][1] - v[i][1]) < tol))
+              ++k;
+            if (k == qpoints.size())
+              qpoints.push_back(v[i]);
+            q[i] = k;
+          }
+        qquads.push_back(q);
+      };
+      for (unsigned int j = 0; j < nc; ++j)
+        for (unsigned int i = 0; i < nc; ++i)
+          quad(c[i][j], c[i + 1][j], c[i][j + 1], c[i + 1][j + 1]);
+      for (unsigned int j = 0; j < nc; ++j)
+        for (unsigned int k = 0; k < no; ++k)
+          quad(o[j][k], o[j][k + 1], o[j + 1][k], o[j + 1][k + 1]);
+      for (unsigned int j = 0; j < nc; ++j)
+        for (unsigned int k = 0; k < no; ++k)
+          quad(swap(o[j][k]),
+               swap(o[j][k + 1]),
+               swap(o[j + 1][k]),
+               swap(o[j + 1][k + 1]));
+    }
+
+    // the disc: the quarter, or the quarter turned four times
+    std::vector<std::array<unsigned int, 4>> quads;
+    for (unsigned int turn = 0; turn < (quarter ? 1u : 4u); ++turn)
+      {
+        std::vector<unsigned int> index(qpoints.size());
+        for (unsigned int i = 0; i < qpoints.size(); ++i)
+          {
+            P2 p = qpoints[i];
+            for (unsigned int t = 0; t < turn; ++t)
+              p = {{-p[1], p[0]}};
+            index[i] = add(p);
+          }
+        for (const auto &q : qquads)
+          quads.push_back({{index[q[0]], index[q[1]], index[q[2]], index[q[3]]}});
+      }
+
+    Lattice l;
+    l.shape    = quarter ? Shape::quarter_cylinder : Shape::cylinder;
+    l.n_faces  = quarter ? 5 : 3;
+    l.radius   = R;
+    l.height   = H;
+    l.n_radial = n_radial;
+    l.n_axial  = n_axial;
+    const double dz = H / (n_axial - 1);
+    l.dx            = std::max(R / n_radial, dz);
+    const unsigned int n2 = points.size();
+    for (unsigned int k = 0; k < n_axial; ++k)
+      {
+        const double  z  = (k == n_axial - 1) ? H : k * dz;
+        std::uint32_t zf = (k == 0 ? 1u << 1 : 0u) |
+                           (k == n_axial - 1 ? 1u << 2 : 0u);
+        for (const P2 &p : points)
+          {
+            std::uint32_t f = zf;
+            if (std::abs(std::hypot(p[0], p[1]) - R) < tol)
+              f |= 1u;
+            if (quarter && p[0] == 0.)
+              f |= 1u << 3;
+            if (quarter && p[1] == 0.)
+              f |= 1u << 4;
+            l.position.emplace_back(p[0], p[1], z);
+            l.faces.push_back(f);
+          }
+      }
+    // right prisms: the volume is the quad's area times the layer's height
+    l.volume.assign(l.position.size(), 0.);
+    double disc_area = 0;
+    for (const auto &q : quads)
+      {
+        const P2    &p0 = points[q[0]], &p1 = points[q[1]], &p2 = points[q[2]],
+                 &p3 = points[q[3]];
+        const double A =
+          0.5 * ((p3[0] - p0[0]) * (p2[1] - p1[1]) -
+                 (p3[1] - p0[1]) * (p2[0] - p1[0]));
+        disc_area += A;
+        for (unsigned int k = 0; k + 1 < n_axial; ++k)
+          {
+            const double       h = l.position[(k + 1) * n2][2] -
+                             l.position[k * n2][2];
+            std::array<unsigned int, 8> cell;
+            for (unsigned int i = 0; i < 4; ++i)
+              {
+                cell[i]     = k * n2 + q[i];
+                cell[i + 4] = (k + 1) * n2 + q[i];
+              }
+            for (const unsigned int v : cell)
+              l.volume[v] += A * h / 8.;
+            l.cells.push_back(cell);
+          }
+      }
+    // the discrete faces: the rim's chords times H, the disc, the planes
+    double rim = 0;
+    for (const auto &q : quads)
+      for (const auto &e : {std::array<unsigned int, 2>{{q[0], q[1]}},
+                            std::array<unsigned int, 2>{{q[1], q[3]}},
+                            std::array<unsigned int, 2>{{q[3], q[2]}},
+                            std::array<unsigned int, 2>{{q[2], q[0]}}})
+        if (l.faces[e[0]] & l.faces[e[1]] & 1u)
+          rim += std::hypot(points[e[1]][0] - points[e[0]][0],
+                            points[e[1]][1] - points[e[0]][1]);
+    l.face_area = {rim * H, disc_area, disc_area};
+    if (quarter)
+      {
+        l.face_area.push_back(R * H);
+        l.face_area.push_back(R * H);
       }
     return l;
   }

@@ -188,9 +188,11 @@ namespace alesph
             "Spatial discretisation, the builder of the pair graph: sph "
             "(corrected SPH particles on the scene's lattice, (49)) | fv "
             "(the vertex-centred finite volume comparison method, the "
-            "paper's ref. [26]: the median dual of a hexahedral mesh whose "
-            "vertices are the same lattice points; box lattices only, "
-            "Kernel, h over dx and Correction do not apply; doc/fv.md).",
+            "paper's ref. [26]: the median dual of a hexahedral mesh; on a "
+            "box its vertices are the same lattice points, a cylinder is "
+            "meshed with as many rings and the same layers, with pair "
+            "vectors corrected to linear exactness; Kernel, h over dx and "
+            "Correction do not apply; doc/fv.md).",
             Patterns::Selection("sph|fv"));
       s.add("Formulation",
             formulation,

@@ -76,14 +76,18 @@ namespace alesph
     diagnostics.collect_neighbours = false;
     if (prm.method == "fv")
       {
-        if (the_scene.lattice.shape != Lattice::Shape::box)
-          throw InputError("C - Discretisation/Method",
-                           "fv",
-                           "sph for scene '" + the_scene.name +
-                             "' (the FV builder meshes box lattices only: "
-                             "scenes box, manufactured, translation_patch, "
-                             "twisting_column, rotating_column)");
-        pair_graph = build_fv_graph(the_scene.lattice, comm);
+        FvGraphDiagnostics fv;
+        pair_graph = build_fv_graph(the_scene.lattice, comm, &fv);
+        if (!the_scene.lattice.cells.empty())
+          pout << "alesph: FV pair vectors made linearly exact: "
+               << fv.consistency.iterations
+               << " CG iterations, relative residual "
+               << fv.consistency.final_residual
+               << (fv.consistency.final_residual > 1e-12 ?
+                     " (WARNING: not converged; linear exactness holds only "
+                     "to this level)" :
+                     "")
+               << std::endl;
       }
     else
       pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/lattice.h>
 #include <alesph/discretisation/pair_graph.h>
 
@@ -22,15 +23,19 @@ namespace alesph
      * interior). The dual cell closes when sum_b S_ab + B_a = 0.
      */
     std::vector<double> dual_boundary_area;
-    /** Number of mesh cells per direction. */
+    /** Number of mesh cells per direction (box), or {cells, 1, 1} (a
+     * lattice with its own cells). */
     unsigned int cells[3] = {0, 0, 0};
+    /** The correction to linear exactness (lattices with their own cells). */
+    ConsistencyReport consistency;
     /** Volume of the mesh (sum of the cell volumes, global). */
     double mesh_volume = 0;
   };
 
   /**
    * Build the vertex-centred finite volume pair graph (the paper's
-   * comparison method, its ref. [26]) of a box lattice: nodes are the
+   * comparison method, its ref. [26]) of a box lattice or of a lattice
+   * with its own hexahedra (Lattice::cylinder_mesh): nodes are the
    * vertices of a hexahedral mesh, Omega_a their median-dual volumes and the
    * pairs the mesh edges, in the same PairGraph the SPH builder fills, so
    * that every operator runs on it unchanged (DESIGN §1).
@@ -109,11 +114,52 @@ namespace alesph
    * e_z (x) e_y - dx dy^2 / 8 e_y (x) e_z for the x-directed edge line at
    * y-, z-, an O(1) relative error of the gradient): the off-centre dual
    * faces of the boundary edges and the boundary facets' moments cancel
-   * only together. On distorted meshes (the cylinders) D_a != 0 in general,
-   * at interior nodes too; there the pair vectors must be corrected to (E),
-   * e.g. by make_pairs_consistent() (antisymmetric, linearly exact, the
-   * interior closed: the FV dual already is), which is left for the
-   * cylinder meshes (doc/fv.md).
+   * only together.
+   *
+   * <h3>Distorted hexahedra (the cylinder meshes)</h3>
+   * A Lattice with `cells` (Lattice::cylinder_mesh) is meshed with exactly
+   * those cells (GridTools::consistently_order_cells, create_triangulation;
+   * vertex v is lattice point v; the boundary id of a boundary face is the
+   * one face bit its four vertices share). There the dual faces are not
+   * planar and not centred on the edge midpoints, and D_a != 0 at interior
+   * nodes as well (an O(1) relative error of the gradient at the nodes
+   * where three or five cells meet around the axis). The pair vectors are
+   * then corrected, C_ab = S_ab + delta_ab, with
+   *
+   *   (A)  delta_ba = -delta_ab            (antisymmetric: the pair forces
+   *                                          still cancel, momentum and the
+   *                                          power balance are kept),
+   *   (K)  sum_b delta_ab = 0 at every node (the dual cell stays closed by
+   *                                          its geometric boundary facets:
+   *                                          sum_b C_ab + B_a = 0),
+   *   (E)  sum_b 1/2 (chi_b - chi_a) (x) delta_ab = Omega_a I
+   *          - sum_b 1/2 (chi_b - chi_a) (x) S_ab = D_a   at every node,
+   *
+   * 12 conditions per node. The mesh edges alone cannot carry them: a
+   * hexahedral mesh has about 3 edges per node, 9 unknowns against 12
+   * conditions. So the pairs are all vertex pairs of the cells (edges,
+   * face and body diagonals: the stencil of the trilinear element, 13
+   * pairs per interior node of a structured region, 39 unknowns), the
+   * diagonals starting from S = 0, and delta is the smallest (least
+   * squares) correction satisfying (A), (K), (E): make_pairs_consistent()
+   * with closure imposed at every node against the geometric B_a,
+   * delta_ab = 1/2 (Y_a + Y_b)^T (chi_b - chi_a) + z_a - z_b from the
+   * multipliers (Y_a, z_a) solved by CG. (K) and (E) are dependent (the
+   * constant z and Y_a = Y, z_a = Y^T chi_a give A^T y = 0); they are
+   * solvable iff sum_a B_a = 0 and sum_a chi_a (x) B_a = V I, the
+   * divergence theorem with each boundary facet's integral taken at its
+   * node. The first holds for any closed dual. The second holds on an
+   * extruded mesh: its lateral boundary faces (the mantle's chords times a
+   * layer, the symmetry planes) are rectangles, on which the four quarter
+   * facets carry the face's first moment exactly at the vertices, and on
+   * the end faces z = 0 and z = H (planar quadrilaterals, where the vertex
+   * rule is not exact) the errors of the x (x) n_z, y (x) n_z moments are
+   * equal and opposite, the two ends being the same disc mesh. Without the
+   * correction the plain dual would be only first-order consistent there.
+   * The correction leaves the volumes, the boundary facets and B_a as they
+   * are (so PairGraph::boundary_area is still the geometric B_a); box
+   * lattices are not corrected (D_a = 0 already, bit for bit the graph of
+   * before).
    *
    * Filled as the SPH builder fills them: chi (the lattice positions),
    * volume, faces (the Lattice's bitmask of each vertex), global_index,
@@ -123,7 +169,8 @@ namespace alesph
    * the lattice spacing (there is no kernel).
    *
    * Throws InputError("C - Discretisation/Method", "fv", ...) for a lattice
-   * that is not a box.
+   * that is neither a box nor has cells of its own (the cylinder particle
+   * lattices: make_scene() replaces them by Lattice::cylinder_mesh with fv).
    */
   PairGraph
   build_fv_graph(const Lattice      &lattice,

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/point.h>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,18 @@ namespace alesph
     unsigned int n_faces = 0;
     /** Area of each face of the geometry (referential) [m^2]. */
     std::vector<double> face_area;
+    /**
+     * Hexahedra on the lattice points (8 point indices each, in deal.II's
+     * lexicographic vertex order, positively oriented): set by
+     * cylinder_mesh() only, whose points are the vertices of a mesh (the FV
+     * nodes), empty for the particle lattices. A box lattice is meshed by
+     * build_fv_graph() from its points alone.
+     */
+    std::vector<std::array<unsigned int, 8>> cells;
+    /** The cylinder's radius, height, rings and layers (cylinder lattices
+     * only), from which cylinder_mesh() makes the FV nodes. */
+    double       radius = 0, height = 0;
+    unsigned int n_radial = 0, n_axial = 0;
 
     std::size_t
     size() const
@@ -59,6 +72,33 @@ namespace alesph
              const unsigned int n_radial,
              const unsigned int n_axial,
              const bool         quarter);
+
+    /**
+     * The FV nodes of the cylinder of cylinder(R, H, n_radial, n_axial,
+     * quarter): the vertices of a hexahedral mesh, extruded along z from a
+     * disc (or quarter disc) mesh, with the cells in `cells`, the same face
+     * bits as the particle lattice (set from the mesh boundary: the
+     * lateral surface r = R, z = 0, z = H, x = 0, y = 0) and the same layers
+     * z_k. The quarter disc is the "butterfly" of three blocks: a central
+     * block over [0, R/2]^2 whose outer sides bulge towards the circle
+     * (blend 0.3 of the arc r = R/2), n_c x n_c cells, and two outer blocks
+     * of n_c x n_o cells from those sides to the arc r = R at equal
+     * angles, n_c = (n_radial + 1) / 2, n_o = n_radial - n_c: n_radial
+     * cells along the axes, as many rings as the particle lattice. The
+     * quarter discs of the copper bar's M1-M3 (n_radial = 5, 7, 9) have
+     * 30, 52, 80 nodes against the particle lattice's 30, 52, 81 per layer.
+     * The full disc is the quarter turned by 0, 90, 180 and 270 degrees.
+     * Volumes: each cell's volume lumped to its vertices
+     * (1/8 each; the FV builder computes the median-dual volumes); face
+     * areas: those of the discrete mesh. dx = max(R / n_radial, dz) as for
+     * the particles. Throws InputError for n_radial < 2.
+     */
+    static Lattice
+    cylinder_mesh(const double       R,
+                  const double       H,
+                  const unsigned int n_radial,
+                  const unsigned int n_axial,
+                  const bool         quarter);
 
     enum class Shape
     {
