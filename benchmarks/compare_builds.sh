@@ -50,6 +50,11 @@ cases=(
   "twisting_limited|1|prm/twisting_column.prm|C - Discretisation/Reconstruction=linear_limited"
   "twisting_constant|1|prm/twisting_column.prm|C - Discretisation/Reconstruction=constant"
   "twisting_ale|1|prm/twisting_column_ale.prm|"
+  "box_fv|1|prm/box.prm|C - Discretisation/Method=fv"
+  "patch_fv|1|prm/translation_patch.prm|C - Discretisation/Method=fv"
+  "twisting_fv|1|prm/twisting_column.prm|C - Discretisation/Method=fv"
+  "twisting_ale_fv|1|prm/twisting_column_ale.prm|C - Discretisation/Method=fv"
+  "twisting_fv_np2|2|prm/twisting_column.prm|C - Discretisation/Method=fv;A - Scene/Resolution=M2"
 )
 
 run_case() { # binary outdir ranks prm sets

@@ -10,6 +10,14 @@
 // refused; the FV manufactured solution converges (v at second order, P
 // and theta at >= 1.6 at these sizes, 1 rank); on 2 ranks, the FV box
 // scene gives the monitors of 1 rank.
+// On the cylinder meshes (Lattice::cylinder_mesh: the Taylor bar's quarter
+// at M1, a full cylinder): the plain median dual is not linearly exact,
+// the corrected pair vectors are (interior, face, edge-line and corner
+// nodes), antisymmetric, with every interior dual cell closed and the
+// discrete divergence theorem sum_a chi_a (x) B_a = V I; the dual volumes
+// sum to the mesh volume; rigid translation (total Lagrangian, and ALE
+// with the solved motion on rollers) leaves v and F unchanged; on 2 ranks
+// the FV Taylor bar (total Lagrangian and ALE) gives the monitors of 1.
 // Measured numbers go to stdout (not compared).
 
 #include <alesph/base/exceptions.h>
