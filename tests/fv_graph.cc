@@ -357,7 +357,7 @@ namespace
     closure         = Utilities::MPI::max(closure, comm);
     boundary_change = Utilities::MPI::max(boundary_change, comm) /
                       Utilities::MPI::max(boundary_scale, comm);
-    antisymmetry    = Utilities::MPI::max(antisymmetry, comm);
+    antisymmetry          = Utilities::MPI::max(antisymmetry, comm);
     double gauss_error[2] = {0, 0};
     for (unsigned int m = 0; m < 2; ++m)
       {
@@ -366,8 +366,7 @@ namespace
           gauss_error[m] = std::max(
             gauss_error[m],
             std::abs(gauss[m][i] - (i < 9 && i % 4 == 0 ? V : 0.)) /
-              (i < 9 ? V :
-                       area_scale * std::pow(double(g.n_global), 2. / 3.)));
+              (i < 9 ? V : area_scale * std::pow(double(g.n_global), 2. / 3.)));
       }
 
     // volumes: sum = mesh volume = the lattice's (right prisms, exact)
@@ -382,7 +381,7 @@ namespace
           same_nodes &= g.chi[3 * a + i] == lattice.position[id][i];
         same_nodes &= g.faces[a] == lattice.faces[id];
       }
-    same_nodes = Utilities::MPI::min(int(same_nodes), comm);
+    same_nodes                = Utilities::MPI::min(int(same_nodes), comm);
     const double volume_error = std::abs(V - diag.mesh_volume) / V;
     const double mesh_error =
       std::abs(diag.mesh_volume - lattice_volume) / lattice_volume;
@@ -407,10 +406,10 @@ namespace
     double defect = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       for (unsigned int i = 0; i < 9; ++i)
-        defect = std::max(defect,
-                          std::abs(M[9 * a + i] -
-                                   (i % 4 == 0 ? g.volume[a] : 0.)) /
-                            g.volume[a]);
+        defect =
+          std::max(defect,
+                   std::abs(M[9 * a + i] - (i % 4 == 0 ? g.volume[a] : 0.)) /
+                     g.volume[a]);
     defect = Utilities::MPI::max(defect, comm);
 
     const auto         err     = linear_gradient_errors(g, comm);
@@ -448,12 +447,10 @@ namespace
                 << closure << ", graph B_a - facets B_a (relative to max "
                 << "|B_a|) " << boundary_change << ", Gauss facets "
                 << gauss_error[0] << " graph " << gauss_error[1]
-                << ", volume error "
-                << volume_error << " (mesh " << mesh_error
+                << ", volume error " << volume_error << " (mesh " << mesh_error
                 << "), plain-dual defect " << defect
-                << ", gradient error interior " << err[0] << " face "
-                << err[1] << " edge " << err[2] << " corner " << err[3]
-                << std::endl;
+                << ", gradient error interior " << err[0] << " face " << err[1]
+                << " edge " << err[2] << " corner " << err[3] << std::endl;
     check_forces(g, name, comm);
   }
 
@@ -483,7 +480,7 @@ namespace
         double dv[3];
         for (unsigned int i = 0; i < 3; ++i)
           dv[i] = solver.velocity(a)[i] - v0[3 * a + i];
-        e[0] = std::max(e[0], norm(dv) / norm(&v0[3 * a]));
+        e[0]            = std::max(e[0], norm(dv) / norm(&v0[3 * a]));
         const double *F = solver.deformation_gradient(a);
         for (unsigned int i = 0; i < 9; ++i)
           e[1] = std::max(e[1], std::abs(F[i] - (i % 4 == 0 ? 1. : 0.)));
@@ -595,11 +592,11 @@ namespace
         const double E = std::abs(x.total_energy);
         diff           = std::max(
           {diff,
-           std::abs(x.time - y.time) / (x.time + 1e-300),
-           std::abs(x.kinetic_energy - y.kinetic_energy) / E,
-           std::abs(x.internal_energy - y.internal_energy) / E,
-           std::abs(x.numerical_dissipation - y.numerical_dissipation) /
-             (std::abs(x.numerical_dissipation) + 1e-300)});
+                     std::abs(x.time - y.time) / (x.time + 1e-300),
+                     std::abs(x.kinetic_energy - y.kinetic_energy) / E,
+                     std::abs(x.internal_energy - y.internal_energy) / E,
+                     std::abs(x.numerical_dissipation - y.numerical_dissipation) /
+                       (std::abs(x.numerical_dissipation) + 1e-300)});
         for (unsigned int i = 0; i < x.probes.size(); ++i)
           diff = std::max(diff,
                           std::abs(x.probes[i] - y.probes[i]) /
@@ -667,16 +664,17 @@ main(int argc, char **argv)
   // Lagrangian), the quarter with rollers on its symmetry planes moving
   // along its axis (ALE with the solved motion)
   {
-    const auto tl = cylinder_translation(
-      {"F - Cylinder/Quarter=false", "F - Cylinder/Initial velocity=1; 2; -3"},
-      comm);
-    const auto ale = cylinder_translation(
-      {"F - Cylinder/Face symmetry x/Condition=roller",
-       "F - Cylinder/Face symmetry y/Condition=roller",
-       "F - Cylinder/Initial velocity=0; 0; 5",
-       "C - Discretisation/Formulation=ale",
-       "I - ALE motion/Motion=solved"},
-      comm);
+    const auto tl =
+      cylinder_translation({"F - Cylinder/Quarter=false",
+                            "F - Cylinder/Initial velocity=1; 2; -3"},
+                           comm);
+    const auto ale =
+      cylinder_translation({"F - Cylinder/Face symmetry x/Condition=roller",
+                            "F - Cylinder/Face symmetry y/Condition=roller",
+                            "F - Cylinder/Initial velocity=0; 0; 5",
+                            "C - Discretisation/Formulation=ale",
+                            "I - ALE motion/Motion=solved"},
+                           comm);
     deallog << "FV rigid translation of a cylinder, total Lagrangian: v and "
                "F at round-off (1e-12): "
             << testing::yes_no(tl[0] < 1e-12 && tl[1] < 1e-12)
@@ -753,19 +751,18 @@ main(int argc, char **argv)
     {
       const std::vector<Monitors> single = run_box(MPI_COMM_SELF);
       const double                diff   = difference(box, single);
-      std::vector<std::string> bar = {"A - Scene/Scene=taylor_bar",
-                                      "A - Scene/Resolution=M1",
-                                      "C - Discretisation/Method=fv",
-                                      "B - Material/Model=hencky_plasticity",
-                                      "B - Material/Density=8930",
-                                      "B - Material/Young's modulus=117e9",
-                                      "B - Material/Poisson's ratio=0.35",
-                                      "B - Material/Yield stress=0.4e9",
-                                      "B - Material/Hardening modulus=0.1e9",
-                                      "D - Time/End time=2e-6",
-                                      "G - Output/Write VTU=false"};
-      const double bar_tl =
-        difference(run(bar, comm), run(bar, MPI_COMM_SELF));
+      std::vector<std::string>    bar    = {"A - Scene/Scene=taylor_bar",
+                                            "A - Scene/Resolution=M1",
+                                            "C - Discretisation/Method=fv",
+                                            "B - Material/Model=hencky_plasticity",
+                                            "B - Material/Density=8930",
+                                            "B - Material/Young's modulus=117e9",
+                                            "B - Material/Poisson's ratio=0.35",
+                                            "B - Material/Yield stress=0.4e9",
+                                            "B - Material/Hardening modulus=0.1e9",
+                                            "D - Time/End time=2e-6",
+                                            "G - Output/Write VTU=false"};
+      const double bar_tl = difference(run(bar, comm), run(bar, MPI_COMM_SELF));
       for (const char *a : {"C - Discretisation/Formulation=ale",
                             "I - ALE motion/Motion=solved",
                             "I - ALE motion/F bar=axial_z"})

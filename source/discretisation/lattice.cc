@@ -194,15 +194,15 @@ namespace alesph
                        std::to_string(n_radial),
                        ">= 2 with C - Discretisation/Method = fv (the FV "
                        "disc mesh has a central block and an outer ring)");
-    using P2                  = std::array<double, 2>;
-    const unsigned int nc     = (n_radial + 1) / 2;
-    const unsigned int no     = n_radial - nc;
-    const double       a      = 0.5 * R;
-    const double       mu     = 0.3; // bulge of the central block's sides
-    const double       tol    = 1e-9 * R;
-    const double       quart  = 0.25 * M_PI;
+    using P2                 = std::array<double, 2>;
+    const unsigned int nc    = (n_radial + 1) / 2;
+    const unsigned int no    = n_radial - nc;
+    const double       a     = 0.5 * R;
+    const double       mu    = 0.3; // bulge of the central block's sides
+    const double       tol   = 1e-9 * R;
+    const double       quart = 0.25 * M_PI;
     std::vector<P2>    points; // of the disc
-    const auto         add    = [&](P2 p) -> unsigned int {
+    const auto         add = [&](P2 p) -> unsigned int {
       for (auto &c : p)
         if (std::abs(c) < 1e-12 * R)
           c = 0.;
@@ -224,7 +224,7 @@ namespace alesph
     std::vector<std::array<unsigned int, 4>> qquads;
     {
       std::vector<std::vector<P2>> c(nc + 1, std::vector<P2>(nc + 1));
-      const P2 c11 = side(1.);
+      const P2                     c11 = side(1.);
       for (unsigned int i = 0; i <= nc; ++i)
         for (unsigned int j = 0; j <= nc; ++j)
           {
@@ -242,11 +242,12 @@ namespace alesph
               {
                 const P2 r = side(eta), t = swap(side(xi));
                 for (unsigned int d = 0; d < 2; ++d)
-                  p[d] = xi * r[d] + eta * t[d] + (d == 0 ? a * xi : 0.) * (1. - eta) +
-                         (d == 1 ? a * eta : 0.) * (1. - xi) -
-                         (xi * (1. - eta) * (d == 0 ? a : 0.) +
-                          (1. - xi) * eta * (d == 1 ? a : 0.) +
-                          xi * eta * c11[d]);
+                  p[d] =
+                    xi * r[d] + eta * t[d] +
+                    (d == 0 ? a * xi : 0.) * (1. - eta) +
+                    (d == 1 ? a * eta : 0.) * (1. - xi) -
+                    (xi * (1. - eta) * (d == 0 ? a : 0.) +
+                     (1. - xi) * eta * (d == 1 ? a : 0.) + xi * eta * c11[d]);
               }
             c[i][j] = p;
           }
@@ -259,32 +260,32 @@ namespace alesph
             o[j][k]          = k == 0  ? c[nc][j] :
                                k == no ? rim :
                                          P2{{(1. - t) * c[nc][j][0] + t * rim[0],
-                                    (1. - t) * c[nc][j][1] + t * rim[1]}};
+                                             (1. - t) * c[nc][j][1] + t * rim[1]}};
           }
-      const auto quad = [&](const P2 &p0, const P2 &p1, const P2 &p2,
-                            const P2 &p3) {
-        std::array<P2, 4> v = {{p0, p1, p2, p3}};
-        // positive orientation (counter-clockwise polygon v0 v1 v3 v2)
-        const double area2 = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) -
-                             (v[1][1] - v[0][1]) * (v[2][0] - v[0][0]) +
-                             (v[3][0] - v[1][0]) * (v[2][1] - v[1][1]) -
-                             (v[3][1] - v[1][1]) * (v[2][0] - v[1][0]);
-        if (area2 < 0)
-          std::swap(v[1], v[2]);
-        std::array<unsigned int, 4> q;
-        for (unsigned int i = 0; i < 4; ++i)
-          {
-            unsigned int k = 0;
-            while (k < qpoints.size() &&
-                   !(std::abs(qpoints[k][0] - v[i][0]) < tol &&
-                     std::abs(qpoints[k][1] - v[i][1]) < tol))
-              ++k;
-            if (k == qpoints.size())
-              qpoints.push_back(v[i]);
-            q[i] = k;
-          }
-        qquads.push_back(q);
-      };
+      const auto quad =
+        [&](const P2 &p0, const P2 &p1, const P2 &p2, const P2 &p3) {
+          std::array<P2, 4> v = {{p0, p1, p2, p3}};
+          // positive orientation (counter-clockwise polygon v0 v1 v3 v2)
+          const double area2 = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) -
+                               (v[1][1] - v[0][1]) * (v[2][0] - v[0][0]) +
+                               (v[3][0] - v[1][0]) * (v[2][1] - v[1][1]) -
+                               (v[3][1] - v[1][1]) * (v[2][0] - v[1][0]);
+          if (area2 < 0)
+            std::swap(v[1], v[2]);
+          std::array<unsigned int, 4> q;
+          for (unsigned int i = 0; i < 4; ++i)
+            {
+              unsigned int k = 0;
+              while (k < qpoints.size() &&
+                     !(std::abs(qpoints[k][0] - v[i][0]) < tol &&
+                       std::abs(qpoints[k][1] - v[i][1]) < tol))
+                ++k;
+              if (k == qpoints.size())
+                qpoints.push_back(v[i]);
+              q[i] = k;
+            }
+          qquads.push_back(q);
+        };
       for (unsigned int j = 0; j < nc; ++j)
         for (unsigned int i = 0; i < nc; ++i)
           quad(c[i][j], c[i + 1][j], c[i][j + 1], c[i + 1][j + 1]);
@@ -312,24 +313,25 @@ namespace alesph
             index[i] = add(p);
           }
         for (const auto &q : qquads)
-          quads.push_back({{index[q[0]], index[q[1]], index[q[2]], index[q[3]]}});
+          quads.push_back(
+            {{index[q[0]], index[q[1]], index[q[2]], index[q[3]]}});
       }
 
     Lattice l;
-    l.shape    = quarter ? Shape::quarter_cylinder : Shape::cylinder;
-    l.n_faces  = quarter ? 5 : 3;
-    l.radius   = R;
-    l.height   = H;
-    l.n_radial = n_radial;
-    l.n_axial  = n_axial;
-    const double dz = H / (n_axial - 1);
-    l.dx            = std::max(R / n_radial, dz);
+    l.shape               = quarter ? Shape::quarter_cylinder : Shape::cylinder;
+    l.n_faces             = quarter ? 5 : 3;
+    l.radius              = R;
+    l.height              = H;
+    l.n_radial            = n_radial;
+    l.n_axial             = n_axial;
+    const double dz       = H / (n_axial - 1);
+    l.dx                  = std::max(R / n_radial, dz);
     const unsigned int n2 = points.size();
     for (unsigned int k = 0; k < n_axial; ++k)
       {
-        const double  z  = (k == n_axial - 1) ? H : k * dz;
-        std::uint32_t zf = (k == 0 ? 1u << 1 : 0u) |
-                           (k == n_axial - 1 ? 1u << 2 : 0u);
+        const double  z = (k == n_axial - 1) ? H : k * dz;
+        std::uint32_t zf =
+          (k == 0 ? 1u << 1 : 0u) | (k == n_axial - 1 ? 1u << 2 : 0u);
         for (const P2 &p : points)
           {
             std::uint32_t f = zf;
@@ -348,16 +350,15 @@ namespace alesph
     double disc_area = 0;
     for (const auto &q : quads)
       {
-        const P2    &p0 = points[q[0]], &p1 = points[q[1]], &p2 = points[q[2]],
-                 &p3 = points[q[3]];
-        const double A =
-          0.5 * ((p3[0] - p0[0]) * (p2[1] - p1[1]) -
-                 (p3[1] - p0[1]) * (p2[0] - p1[0]));
+        const P2 &p0 = points[q[0]], &p1 = points[q[1]], &p2 = points[q[2]],
+                 &p3   = points[q[3]];
+        const double A = 0.5 * ((p3[0] - p0[0]) * (p2[1] - p1[1]) -
+                                (p3[1] - p0[1]) * (p2[0] - p1[0]));
         disc_area += A;
         for (unsigned int k = 0; k + 1 < n_axial; ++k)
           {
-            const double       h = l.position[(k + 1) * n2][2] -
-                             l.position[k * n2][2];
+            const double h =
+              l.position[(k + 1) * n2][2] - l.position[k * n2][2];
             std::array<unsigned int, 8> cell;
             for (unsigned int i = 0; i < 4; ++i)
               {

@@ -106,12 +106,12 @@ namespace alesph
     // with fv, the nodes of a cylinder are the vertices of its mesh
     // (Lattice::cylinder_mesh), with the particle lattice's faces and layers
     if (prm.method == "fv" && s.lattice.shape != Lattice::Shape::box)
-      s.lattice = Lattice::cylinder_mesh(
-        s.lattice.radius,
-        s.lattice.height,
-        s.lattice.n_radial,
-        s.lattice.n_axial,
-        s.lattice.shape == Lattice::Shape::quarter_cylinder);
+      s.lattice = Lattice::cylinder_mesh(s.lattice.radius,
+                                         s.lattice.height,
+                                         s.lattice.n_radial,
+                                         s.lattice.n_axial,
+                                         s.lattice.shape ==
+                                           Lattice::Shape::quarter_cylinder);
 
     // gravity: f_X = rho_X g per unit material volume
     if (prm.gravity.norm() > 0.)
