@@ -31,6 +31,12 @@ namespace alesph
    * conservation are kept, and traction-free faces stay natural. The
    * multipliers (12 per particle) solve A A^T y = r by conjugate gradients,
    * matrix-free with pair loops, in parallel with ghost updates.
+   *
+   * A singular system that is consistent only to round-off (the FV
+   * cylinder meshes of build_fv_graph(), whose pairs join adjacent layers
+   * only) makes CG diverge past its floor: the iterate of the smallest
+   * residual is kept and returned once the residual has grown by 1e6 from
+   * it (a solve that converges does the same arithmetic as without this).
    */
   ConsistencyReport
   make_pairs_consistent(PairGraph &graph, const double tolerance = 1e-14);

@@ -129,37 +129,46 @@ namespace alesph
    *   (A)  delta_ba = -delta_ab            (antisymmetric: the pair forces
    *                                          still cancel, momentum and the
    *                                          power balance are kept),
-   *   (K)  sum_b delta_ab = 0 at every node (the dual cell stays closed by
-   *                                          its geometric boundary facets:
-   *                                          sum_b C_ab + B_a = 0),
    *   (E)  sum_b 1/2 (chi_b - chi_a) (x) delta_ab = Omega_a I
    *          - sum_b 1/2 (chi_b - chi_a) (x) S_ab = D_a   at every node,
+   *   (K)  sum_b delta_ab = 0 at every interior node (its dual cell stays
+   *                                          closed: sum_b C_ab = 0),
    *
-   * 12 conditions per node. The mesh edges alone cannot carry them: a
-   * hexahedral mesh has about 3 edges per node, 9 unknowns against 12
-   * conditions. So the pairs are all vertex pairs of the cells (edges,
+   * 12 conditions per interior node. The mesh edges alone cannot carry
+   * them: a hexahedral mesh has about 3 edges per node, 9 unknowns against
+   * 12 conditions. So the pairs are all vertex pairs of the cells (edges,
    * face and body diagonals: the stencil of the trilinear element, 13
    * pairs per interior node of a structured region, 39 unknowns), the
    * diagonals starting from S = 0, and delta is the smallest (least
-   * squares) correction satisfying (A), (K), (E): make_pairs_consistent()
-   * with closure imposed at every node against the geometric B_a,
+   * squares) correction satisfying (A), (E), (K): make_pairs_consistent(),
    * delta_ab = 1/2 (Y_a + Y_b)^T (chi_b - chi_a) + z_a - z_b from the
-   * multipliers (Y_a, z_a) solved by CG. (K) and (E) are dependent (the
-   * constant z and Y_a = Y, z_a = Y^T chi_a give A^T y = 0); they are
-   * solvable iff sum_a B_a = 0 and sum_a chi_a (x) B_a = V I, the
-   * divergence theorem with each boundary facet's integral taken at its
-   * node. The first holds for any closed dual. The second holds on an
-   * extruded mesh: its lateral boundary faces (the mantle's chords times a
-   * layer, the symmetry planes) are rectangles, on which the four quarter
-   * facets carry the face's first moment exactly at the vertices, and on
-   * the end faces z = 0 and z = H (planar quadrilaterals, where the vertex
-   * rule is not exact) the errors of the x (x) n_z, y (x) n_z moments are
-   * equal and opposite, the two ends being the same disc mesh. Without the
-   * correction the plain dual would be only first-order consistent there.
-   * The correction leaves the volumes, the boundary facets and B_a as they
-   * are (so PairGraph::boundary_area is still the geometric B_a); box
-   * lattices are not corrected (D_a = 0 already, bit for bit the graph of
-   * before).
+   * multipliers (Y_a, z_a) solved by CG (z_a = 0 at boundary nodes),
+   * twice (iterative refinement).
+   *
+   * Closure cannot be kept at the boundary nodes too, against the
+   * geometric B_a: for every quadratic vector field z, Y_a = grad z(chi_a),
+   * z_a = z(chi_a) gives A^T y = 0 (the mid-point rule is exact for it),
+   * so with (K) at every node the conditions are solvable only if
+   * sum_a Omega_a div z(chi_a) = sum_a z(chi_a) . B_a for all quadratic z
+   * (the divergence theorem with nodal quadrature for quadratics; it needs,
+   * among others, sum_a Omega_a chi_a = the body's first moment), which
+   * distorted meshes do not satisfy: CG diverged. (For linear z it is
+   * sum_a B_a = 0 and sum_a chi_a (x) B_a = V I, which the extruded
+   * cylinder meshes satisfy: their lateral boundary faces are rectangles,
+   * whose quarter facets carry the first moment exactly at the vertices,
+   * and the vertex-rule errors of the two end faces, the same disc mesh,
+   * cancel.) So B_a = -sum_b C_ab (PairGraph::boundary_area) changes at
+   * the boundary nodes, by up to 30% of the largest |B_a| on the Taylor
+   * bar's M1 mesh, while sum_a B_a = 0 and sum_a chi_a (x) B_a = V I still
+   * hold (they follow from (A) and (E)). FvGraphDiagnostics keeps the
+   * geometric S_ab and B_a.
+   *
+   * The pairs join adjacent layers only, so the z rows of alternate layers
+   * are dependent (Y_a = (-1)^k e_z (x) w gives A^T y = 0) and the system
+   * is consistent only to round-off: CG reaches a floor and diverges
+   * beyond it, and make_pairs_consistent() returns its best iterate.
+   * The volumes and the boundary facets are not changed; box lattices are
+   * not corrected (D_a = 0 already: bit for bit the graph of before).
    *
    * Filled as the SPH builder fills them: chi (the lattice positions),
    * volume, faces (the Lattice's bitmask of each vertex), global_index,
