@@ -1,5 +1,6 @@
 #pragma once
 
+#include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/lattice.h>
 #include <alesph/discretisation/pair_graph.h>
 
@@ -22,15 +23,19 @@ namespace alesph
      * interior). The dual cell closes when sum_b S_ab + B_a = 0.
      */
     std::vector<double> dual_boundary_area;
-    /** Number of mesh cells per direction. */
+    /** Number of mesh cells per direction (box), or {cells, 1, 1} (a
+     * lattice with its own cells). */
     unsigned int cells[3] = {0, 0, 0};
+    /** The correction to linear exactness (lattices with their own cells). */
+    ConsistencyReport consistency;
     /** Volume of the mesh (sum of the cell volumes, global). */
     double mesh_volume = 0;
   };
 
   /**
    * Build the vertex-centred finite volume pair graph (the paper's
-   * comparison method, its ref. [26]) of a box lattice: nodes are the
+   * comparison method, its ref. [26]) of a box lattice or of a lattice
+   * with its own hexahedra (Lattice::cylinder_mesh): nodes are the
    * vertices of a hexahedral mesh, Omega_a their median-dual volumes and the
    * pairs the mesh edges, in the same PairGraph the SPH builder fills, so
    * that every operator runs on it unchanged (DESIGN §1).
@@ -109,11 +114,61 @@ namespace alesph
    * e_z (x) e_y - dx dy^2 / 8 e_y (x) e_z for the x-directed edge line at
    * y-, z-, an O(1) relative error of the gradient): the off-centre dual
    * faces of the boundary edges and the boundary facets' moments cancel
-   * only together. On distorted meshes (the cylinders) D_a != 0 in general,
-   * at interior nodes too; there the pair vectors must be corrected to (E),
-   * e.g. by make_pairs_consistent() (antisymmetric, linearly exact, the
-   * interior closed: the FV dual already is), which is left for the
-   * cylinder meshes (doc/fv.md).
+   * only together.
+   *
+   * <h3>Distorted hexahedra (the cylinder meshes)</h3>
+   * A Lattice with `cells` (Lattice::cylinder_mesh) is meshed with exactly
+   * those cells (GridTools::consistently_order_cells, create_triangulation;
+   * vertex v is lattice point v; the boundary id of a boundary face is the
+   * one face bit its four vertices share). There the dual faces are not
+   * planar and not centred on the edge midpoints, and D_a != 0 at interior
+   * nodes as well (an O(1) relative error of the gradient at the nodes
+   * where three or five cells meet around the axis). The pair vectors are
+   * then corrected, C_ab = S_ab + delta_ab, with
+   *
+   *   (A)  delta_ba = -delta_ab            (antisymmetric: the pair forces
+   *                                          still cancel, momentum and the
+   *                                          power balance are kept),
+   *   (E)  sum_b 1/2 (chi_b - chi_a) (x) delta_ab = Omega_a I
+   *          - sum_b 1/2 (chi_b - chi_a) (x) S_ab = D_a   at every node,
+   *   (K)  sum_b delta_ab = 0 at every interior node (its dual cell stays
+   *                                          closed: sum_b C_ab = 0),
+   *
+   * 12 conditions per interior node. The mesh edges alone cannot carry
+   * them: a hexahedral mesh has about 3 edges per node, 9 unknowns against
+   * 12 conditions. So the pairs are all vertex pairs of the cells (edges,
+   * face and body diagonals: the stencil of the trilinear element, 13
+   * pairs per interior node of a structured region, 39 unknowns), the
+   * diagonals starting from S = 0, and delta is the smallest (least
+   * squares) correction satisfying (A), (E), (K): make_pairs_consistent(),
+   * delta_ab = 1/2 (Y_a + Y_b)^T (chi_b - chi_a) + z_a - z_b from the
+   * multipliers (Y_a, z_a) solved by CG (z_a = 0 at boundary nodes),
+   * twice (iterative refinement).
+   *
+   * Closure cannot be kept at the boundary nodes too, against the
+   * geometric B_a: for every quadratic vector field z, Y_a = grad z(chi_a),
+   * z_a = z(chi_a) gives A^T y = 0 (the mid-point rule is exact for it),
+   * so with (K) at every node the conditions are solvable only if
+   * sum_a Omega_a div z(chi_a) = sum_a z(chi_a) . B_a for all quadratic z
+   * (the divergence theorem with nodal quadrature for quadratics; it needs,
+   * among others, sum_a Omega_a chi_a = the body's first moment), which
+   * distorted meshes do not satisfy: CG diverged. (For linear z it is
+   * sum_a B_a = 0 and sum_a chi_a (x) B_a = V I, which the extruded
+   * cylinder meshes satisfy: their lateral boundary faces are rectangles,
+   * whose quarter facets carry the first moment exactly at the vertices,
+   * and the vertex-rule errors of the two end faces, the same disc mesh,
+   * cancel.) So B_a = -sum_b C_ab (PairGraph::boundary_area) changes at
+   * the boundary nodes, by up to 30% of the largest |B_a| on the Taylor
+   * bar's M1 mesh, while sum_a B_a = 0 and sum_a chi_a (x) B_a = V I still
+   * hold (they follow from (A) and (E)). FvGraphDiagnostics keeps the
+   * geometric S_ab and B_a.
+   *
+   * The pairs join adjacent layers only, so the z rows of alternate layers
+   * are dependent (Y_a = (-1)^k e_z (x) w gives A^T y = 0) and the system
+   * is consistent only to round-off: CG reaches a floor and diverges
+   * beyond it, and make_pairs_consistent() returns its best iterate.
+   * The volumes and the boundary facets are not changed; box lattices are
+   * not corrected (D_a = 0 already: bit for bit the graph of before).
    *
    * Filled as the SPH builder fills them: chi (the lattice positions),
    * volume, faces (the Lattice's bitmask of each vertex), global_index,
@@ -123,7 +178,8 @@ namespace alesph
    * the lattice spacing (there is no kernel).
    *
    * Throws InputError("C - Discretisation/Method", "fv", ...) for a lattice
-   * that is not a box.
+   * that is neither a box nor has cells of its own (the cylinder particle
+   * lattices: make_scene() replaces them by Lattice::cylinder_mesh with fv).
    */
   PairGraph
   build_fv_graph(const Lattice      &lattice,
