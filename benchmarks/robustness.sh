@@ -87,7 +87,7 @@ if not m:
     print("nan 0 unknown")
     sys.exit()
 if m.group(3):
-    print(m.group(1), m.group(2), m.group(3).replace(" ", "_").replace(",", ";"))
+    print(m.group(1), m.group(2), m.group(3).replace(" <= ", "<=").replace(" ", "_").replace(",", ";"))
     sys.exit()
 c = m.group(4)
 cause = ("clumping" if "particle clumping" in c else
