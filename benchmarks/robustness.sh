@@ -7,6 +7,7 @@
 #
 #   benchmarks/robustness.sh [twisting] [taylor]     (default: both)
 #   B=build RES=M1 METHODS="tl_sph ale_sph" benchmarks/robustness.sh
+#   CSV=doc/results/robustness_taylor.csv benchmarks/robustness.sh taylor
 #
 # Methods: tl_sph (Godunov total Lagrangian SPH), ale_sph (ALE SPH: the
 # sinusoidal motion (79) on the twisting column, the solved motion on the
@@ -32,7 +33,9 @@ mkdir -p "$OUT" $W
 scenes=${*:-"twisting taylor"}
 methods=${METHODS:-"tl_sph ale_sph ctlf ale_fv"}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-csv=$OUT/robustness.csv
+# CSV=FILE writes the runs there instead (e.g. one sweep per file); the
+# chart is drawn from every doc/results/robustness*.csv
+csv=${CSV:-$OUT/robustness.csv}
 {
   echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), commit $(git rev-parse --short HEAD), command: RES=$RES METHODS=\"$methods\" benchmarks/robustness.sh $scenes"
   echo "scene,method,parameter,value,outcome,time_s,step,cause,wall_s"
@@ -132,4 +135,4 @@ for scene in $scenes; do
     done
   fi
 done
-/usr/bin/python3 scripts/plot_robustness.py $csv $OUT/robustness.png
+/usr/bin/python3 scripts/plot_robustness.py $OUT/robustness*.csv $OUT/robustness.png

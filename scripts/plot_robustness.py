@@ -4,7 +4,10 @@ swept parameter, methods x values, each cell completed (green), stopped by
 the instability guard (red, with the time and the cause), refused (grey:
 the method does not support the scene) or crashed (black).
 
-    scripts/plot_robustness.py doc/results/robustness.csv out.png
+    scripts/plot_robustness.py doc/results/robustness.csv [more.csv ...] out.png
+
+(several CSV files: their rows together, e.g. the twisting and the Taylor
+bar sweeps run separately)
 """
 import csv
 import sys
@@ -14,8 +17,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-rows = [r for r in csv.DictReader(
-    (l for l in open(sys.argv[1]) if not l.startswith("#")))]
+rows = []
+for name in sys.argv[1:-1]:
+    rows += [r for r in csv.DictReader(
+        (l for l in open(name) if not l.startswith("#")))]
 panels = []
 for r in rows:
     key = (r["scene"], r["parameter"])
@@ -67,5 +72,5 @@ for ax, (scene, par) in zip(axes[:, 0], panels):
         s.set_visible(False)
     ax.tick_params(length=0)
 fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=130)
-print("wrote", sys.argv[2])
+fig.savefig(sys.argv[-1], dpi=130)
+print("wrote", sys.argv[-1])
