@@ -129,7 +129,8 @@ for scene in $scenes; do
   else
     for m in $methods; do
       prm=prm/taylor_bar.prm
-      [ $m = ale_sph ] && prm=prm/taylor_bar_ale.prm
+      # the ALE methods run the solved motion of prm/taylor_bar_ale.prm
+      case $m in ale_sph | ale_fv) prm=prm/taylor_bar_ale.prm ;; esac
       for c in 0.3 0.9 1.2 1.5; do run taylor $m CFL $c $prm "D - Time/CFL=$c"; done
       for v in 100 200 300 400; do run taylor $m velocity $v $prm "A - Scene/Impact velocity=$v"; done
     done
