@@ -10,8 +10,12 @@
 // 0, read by benchmarks/large_runs.sh:
 // - phase.NAME: the builder's phases (PairGraph::setup_profile), largest
 //   time over the ranks [s];
+// - phase_cpu.NAME: the same phases' CPU time (user + system, page
+//   zeroing included), largest over the ranks [s];
 // - setup_s: Solver::setup() as a whole (scene, graph, state), largest
-//   over the ranks;
+//   over the ranks; setup_cpu_s its CPU time (user + system), largest
+//   over the ranks (on an idle machine about setup_s; on a shared one,
+//   what the set-up costs without the waiting);
 // - rss_base: VmRSS before the set-up (MPI and libraries), largest over
 //   the ranks; peak_setup, peak_run: VmHWM after the set-up and after the
 //   steps, largest over the ranks;
@@ -78,11 +82,13 @@ main(int argc, char **argv)
   const double rss_base = memory::resident_bytes();
   std::ostream quiet(nullptr);
   Solver       solver(prm, comm, quiet);
-  const auto   t0 = std::chrono::steady_clock::now();
+  const auto   t0   = std::chrono::steady_clock::now();
+  const double cpu0 = SetupProfile::process_cpu_seconds();
   solver.setup();
   const double setup =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
       .count();
+  const double setup_cpu = SetupProfile::process_cpu_seconds() - cpu0;
   const double peak_setup = memory::peak_resident_bytes();
 
   const PairGraph &g     = solver.graph();
@@ -125,9 +131,14 @@ main(int argc, char **argv)
   for (const auto &p : g.setup_profile.phases)
     out.emplace_back("phase." + p.name, max_over(p.seconds));
   for (const auto &p : g.setup_profile.phases)
+    out.emplace_back("phase_cpu." + p.name, max_over(p.cpu_seconds));
+  for (const auto &p : g.setup_profile.phases)
     out.emplace_back("phase_peak." + p.name, max_over(p.peak_resident));
   out.emplace_back("setup_s", max_over(setup));
   out.emplace_back("setup_us_per_particle", 1e6 * max_over(setup) / np);
+  out.emplace_back("setup_cpu_s", max_over(setup_cpu));
+  out.emplace_back("setup_cpu_us_per_particle",
+                   1e6 * max_over(setup_cpu) / np);
   out.emplace_back("rss_base", max_over(rss_base));
   out.emplace_back("peak_setup", max_over(peak_setup));
   out.emplace_back("peak_run", max_over(peak_run));

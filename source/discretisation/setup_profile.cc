@@ -1,5 +1,6 @@
 #include <alesph/discretisation/setup_profile.h>
 
+#include <ctime>
 #include <fstream>
 #include <sstream>
 
@@ -8,7 +9,17 @@ namespace alesph
   void
   SetupProfile::start()
   {
-    last = std::chrono::steady_clock::now();
+    last     = std::chrono::steady_clock::now();
+    last_cpu = process_cpu_seconds();
+  }
+
+  double
+  SetupProfile::process_cpu_seconds()
+  {
+    timespec t{};
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0)
+      return 0.;
+    return t.tv_sec + 1e-9 * t.tv_nsec;
   }
 
   void
@@ -18,10 +29,13 @@ namespace alesph
     Phase      p;
     p.name          = name;
     p.seconds       = std::chrono::duration<double>(now - last).count();
+    const double cpu = process_cpu_seconds();
+    p.cpu_seconds    = cpu - last_cpu;
     p.resident      = memory::resident_bytes();
     p.peak_resident = memory::peak_resident_bytes();
     phases.push_back(p);
-    last = std::chrono::steady_clock::now();
+    last     = std::chrono::steady_clock::now();
+    last_cpu = process_cpu_seconds();
   }
 
   namespace memory

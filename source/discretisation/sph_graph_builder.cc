@@ -269,6 +269,19 @@ namespace alesph
                              std::min(4.8 * ratio * ratio * ratio, 1000.)));
     }
     {
+      // the slots' positions, contiguous in slot order (the candidates of
+      // a cell are read in a row); a candidate is kept when its distance
+      // is below the support, as before: the squared distance only rejects
+      // the candidates that are surely outside (the test itself is
+      // unchanged, so the neighbour lists are the same)
+      std::vector<double> slot_x;
+      memory::reserve_huge(slot_x, 3 * std::size_t(n_slots));
+      slot_x.resize(3 * std::size_t(n_slots));
+      for (unsigned int s = 0; s < n_slots; ++s)
+        for (unsigned int c = 0; c < 3; ++c)
+          slot_x[3 * std::size_t(s) + c] =
+            lattice.position[slot_lattice[s]][c];
+      const double reject2 = support * support * (1. + 1e-12);
       std::vector<std::pair<global_dof_index, unsigned int>> block;
       for (unsigned int c = 0; c < n_owned_cells; ++c)
         {
@@ -292,10 +305,12 @@ namespace alesph
                      s < cell_start[cell.second + 1];
                      ++s)
                   {
-                    if (s == a)
+                    const double *xs = &slot_x[3 * std::size_t(s)];
+                    const double  d0 = xa[0] - xs[0], d1 = xa[1] - xs[1],
+                                 d2 = xa[2] - xs[2];
+                    if (d0 * d0 + d1 * d1 + d2 * d2 >= reject2 || s == a)
                       continue;
-                    if (xa.distance(lattice.position[slot_lattice[s]]) <
-                        support)
+                    if (xa.distance(Point<3>(xs[0], xs[1], xs[2])) < support)
                       {
                         nbr.push_back(s);
                         if (s >= graph.n_owned)
@@ -385,26 +400,34 @@ namespace alesph
       parameters.correction == SphGraphParameters::Correction::mixed;
     const bool gradient =
       parameters.correction != SphGraphParameters::Correction::none;
+    // per neighbour of the node at hand: d = chi_a - chi_b, W, dW/dr / r
+    // (computed once, read by both sums)
+    struct NeighbourTerms
+    {
+      double d[3], w, dw;
+    };
+    std::vector<NeighbourTerms> terms;
     for (unsigned int a = 0; a < graph.n_owned; ++a)
       {
         const double *xa   = &graph.chi[3 * a];
         double        S    = graph.volume[a] * kernel.value(0.);
         double        G[3] = {0, 0, 0};
+        terms.resize(nbr_start[a + 1] - nbr_start[a]);
         for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
           {
-            const double *xb = &graph.chi[3 * nbr[k]];
-            double        d[3], r2 = 0;
+            NeighbourTerms &t  = terms[k - nbr_start[a]];
+            const double   *xb = &graph.chi[3 * nbr[k]];
+            double          r2 = 0;
             for (unsigned int i = 0; i < 3; ++i)
               {
-                d[i] = xa[i] - xb[i];
-                r2 += d[i] * d[i];
+                t.d[i] = xa[i] - xb[i];
+                r2 += t.d[i] * t.d[i];
               }
-            const double r  = std::sqrt(r2);
+            kernel.value_and_gradient_factor(std::sqrt(r2), t.w, t.dw);
             const double vb = graph.volume[nbr[k]];
-            S += vb * kernel.value(r);
-            const double dw = kernel.derivative(r) / r;
+            S += vb * t.w;
             for (unsigned int i = 0; i < 3; ++i)
-              G[i] += vb * dw * d[i];
+              G[i] += vb * t.dw * t.d[i];
           }
         if (!shepard)
           {
@@ -414,17 +437,11 @@ namespace alesph
         double M[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
         for (unsigned int k = nbr_start[a]; k < nbr_start[a + 1]; ++k)
           {
-            const double *xb = &graph.chi[3 * nbr[k]];
-            double        d[3], r2 = 0;
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                d[i] = xa[i] - xb[i];
-                r2 += d[i] * d[i];
-              }
-            const double r    = std::sqrt(r2);
-            const double wbar = kernel.value(r) / S;
-            const double dw   = kernel.derivative(r) / r;
-            double       gbar[3];
+            const NeighbourTerms &t    = terms[k - nbr_start[a]];
+            const double         *d    = t.d;
+            const double          wbar = t.w / S;
+            const double          dw   = t.dw;
+            double                gbar[3];
             for (unsigned int i = 0; i < 3; ++i)
               gbar[i] = (dw * d[i] - wbar * G[i]) / S;
             const double vb = graph.volume[nbr[k]];
@@ -472,9 +489,8 @@ namespace alesph
           d[i] = xa[i] - xb[i]; // chi_a - chi_b
           r2 += d[i] * d[i];
         }
-      const double r   = std::sqrt(r2);
-      const double w   = kernel.value(r);
-      const double dw  = kernel.derivative(r) / r;
+      double w, dw;
+      kernel.value_and_gradient_factor(std::sqrt(r2), w, dw);
       const double fac = 2. * graph.volume[a] * graph.volume[b];
       double       ga[3], gb[3]; // grad Wbar_b(chi_a), grad Wbar_a(chi_b)
       for (unsigned int i = 0; i < 3; ++i)

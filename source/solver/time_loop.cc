@@ -85,6 +85,8 @@ namespace alesph
     } restore_signals{old_sigterm, old_sigint};
 
     const auto   wall_start      = std::chrono::steady_clock::now();
+    const double t_start         = t; // (a resumed run starts later)
+    const auto   step_start      = step_number;
     auto         last_report     = wall_start;
     const double eps             = 1e-12 * prm.end_time;
     double       next_output     = next_after(prm.output_interval, t, eps);
@@ -150,7 +152,16 @@ namespace alesph
             last_report = now;
             while (next_report <= t + eps)
               next_report += 0.1 * prm.end_time;
-            const double eta = wall * (prm.end_time - t) / std::max(t, 1e-300);
+            // what is left of the run: the end time, or the step limit
+            // when that comes first (a run capped by D - Time/Maximum
+            // steps with a far end time)
+            double eta =
+              wall * (prm.end_time - t) / std::max(t - t_start, 1e-300);
+            if (prm.max_steps > 0 && step_number > step_start)
+              eta = std::min(eta,
+                             wall *
+                               (double(prm.max_steps) - double(step_number)) /
+                               double(step_number - step_start));
             pout << "  t = " << std::setw(11) << std::scientific
                  << std::setprecision(4) << t << " s  step " << std::setw(7)
                  << step_number << "  dt = " << dt_last << " s  wall "

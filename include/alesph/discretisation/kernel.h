@@ -96,6 +96,44 @@ namespace alesph
       return 0.;
     }
 
+    /**
+     * W(r) and dW/dr / r together, with the same arithmetic as value() and
+     * derivative() (bit-identical results), for the set-up loops that need
+     * both; r > 0.
+     */
+    void
+    value_and_gradient_factor(const double r,
+                              double      &w,
+                              double      &dw_over_r) const
+    {
+      const double q = r / h;
+      if (q >= 2.)
+        {
+          w = dw_over_r = 0.;
+          return;
+        }
+      switch (type)
+        {
+          case Type::wendland_c2:
+            {
+              const double a = 1. - 0.5 * q;
+              w = 21. / (16. * M_PI * h * h * h) * a * a * a * a *
+                  (2. * q + 1.);
+              dw_over_r =
+                (-5. * 21. / (16. * M_PI * h * h * h * h) * q * a * a * a) /
+                r;
+              return;
+            }
+          case Type::cubic_spline:
+            {
+              w         = value(r);
+              dw_over_r = derivative(r) / r;
+              return;
+            }
+        }
+      w = dw_over_r = 0.;
+    }
+
     Type   type;
     double h;
   };

@@ -20,6 +20,10 @@ namespace alesph
     {
       std::string name;
       double      seconds = 0;
+      /** CPU time of the process in the phase (user + system, so the
+       * kernel's page zeroing counts) [s]: on a machine shared with other
+       * work, the wall time less the waiting. */
+      double cpu_seconds = 0;
       /** VmRSS at the end of the phase [bytes]. */
       std::size_t resident = 0;
       /** VmHWM (peak resident) at the end of the phase [bytes]. */
@@ -34,8 +38,13 @@ namespace alesph
     void
     phase(const std::string &name);
 
+    /** CPU time of this process (user + system) since it started [s]. */
+    static double
+    process_cpu_seconds();
+
   private:
     std::chrono::steady_clock::time_point last;
+    double                                last_cpu = 0;
   };
 
   namespace memory
