@@ -46,6 +46,11 @@ option(ALESPH_NATIVE "Optimise for the build machine (-march=native)" ON)
 # none, so that two builds of the same arithmetic agree to the last bit
 # wherever the code lives (benchmarks/compare_builds.sh)
 set(ALESPH_FP_CONTRACT "fast" CACHE STRING "-ffp-contract=fast|off")
+# deal_ii_setup_target() appends deal.II's release flags, which end in -O2:
+# our -O3 has to come after them, or the last -O wins and the library (the
+# pair loops) is compiled at -O2 (it was, up to session 6, while the
+# executables got -O3)
+deal_ii_setup_target(alesph_lib)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(alesph_lib PUBLIC -O3
     -ffp-contract=${ALESPH_FP_CONTRACT})
@@ -53,7 +58,6 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(alesph_lib PUBLIC -march=native)
   endif()
 endif()
-deal_ii_setup_target(alesph_lib)
 target_precompile_headers(alesph_lib PRIVATE
   ${CMAKE_SOURCE_DIR}/include/alesph/base/pch.h)
 
