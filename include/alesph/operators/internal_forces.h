@@ -3,6 +3,9 @@
 #include <alesph/discretisation/pair_graph.h>
 #include <alesph/operators/upwinding.h>
 
+#include <cstddef>
+#include <type_traits>
+
 namespace alesph
 {
   namespace pair_loops
@@ -40,44 +43,90 @@ namespace alesph
                          const Stabilisation &stab,
                          double              *force)
     {
-      const unsigned int vp_stride   = VS ? VS : vp_stride_;
-      const unsigned int grad_stride = GS ? GS : grad_stride_;
-      const unsigned int n           = graph.n_owned;
+      using simd::vdouble;
+      constexpr unsigned int W           = simd::width;
+      const unsigned int     vp_stride   = VS ? VS : vp_stride_;
+      const unsigned int     grad_stride = GS ? GS : grad_stride_;
+      const unsigned int     n           = graph.n_owned;
       for (unsigned int i = 0; i < 3 * n; ++i)
         force[i] = 0.;
-      const double       *chi         = graph.chi.data();
+      const double *const chi         = graph.chi.data();
       const double        s0          = 0.5 * stab.factor * stab.rho;
       const double        cs          = stab.c_s;
       const double        cpcs        = stab.c_p - stab.c_s;
-      const bool          upwind      = stab.factor > 0.;
       double              dissipation = 0.;
-      // (66) with the ALE pair averages: s = 1/2 factor rho_chi^Ave ||C||,
-      // c_s^Ave and c_p^Ave - c_s^Ave
-      [[maybe_unused]] const auto local_speeds = [&](const double *va,
-                                                     const double *vb,
-                                                     const double *nv,
-                                                     const double  area,
-                                                     double       &s,
-                                                     double       &c1,
-                                                     double       &c2) {
-        double rho, cp_ave, cs_ave;
-        referential_speeds(
-          va + UM, vb + UM, nv, stab.c_p, stab.c_s, rho, cp_ave, cs_ave);
-        s  = 0.5 * stab.factor * rho * area;
-        c1 = cs_ave;
-        c2 = cp_ave - cs_ave;
+
+      const unsigned int *const sym_row  = graph.sym_row_start.data();
+      const unsigned int *const sym_col  = graph.sym_col.data();
+      const double *const       sym_n    = graph.sym_normal.data();
+      const double *const       sym_area = graph.sym_area.data();
+      const unsigned int *const asym_row = graph.asym_row_start.data();
+      const unsigned int *const asym_col = graph.asym_col.data();
+      const double *const       asym_cab = graph.asym_c_ab.data();
+      const double *const       asym_cba = graph.asym_c_ba.data();
+      const double *const       asym_n   = graph.asym_normal.data();
+      const double *const       asym_ar  = graph.asym_area.data();
+
+      // The upwinding of one pair (or of W pairs side by side, Number =
+      // vdouble), added to f: ua, ub the node data at offset UM (ALE),
+      // returns (v_b - v_a) . D_ab
+      const auto upwind = [&](const auto *va,
+                              const auto *vb,
+                              const auto *ua,
+                              const auto *ub,
+                              const auto *Ga,
+                              const auto *Gb,
+                              const auto *xa,
+                              const auto *xb,
+                              const auto *nv,
+                              const auto  area,
+                              auto       *f) {
+        using Number =
+          std::remove_const_t<std::remove_reference_t<decltype(area)>>;
+        Number s  = s0 * area;
+        Number c1 = simd::constant_like(area, cs);
+        Number c2 = simd::constant_like(area, cpcs);
+        if constexpr (UM != 0)
+          {
+            // (66) with the ALE pair averages: s = 1/2 factor rho_chi^Ave
+            // ||C||, c_s^Ave and c_p^Ave - c_s^Ave
+            Number rho, cp_ave, cs_ave;
+            referential_speeds(
+              ua, ub, nv, stab.c_p, stab.c_s, rho, cp_ave, cs_ave);
+            s  = 0.5 * stab.factor * rho * area;
+            c1 = cs_ave;
+            c2 = cp_ave - cs_ave;
+          }
+        else
+          {
+            (void)ua;
+            (void)ub;
+          }
+        return upwind_term<RECONSTRUCTION, Number>(
+          va, vb, Ga, Gb, xa, xb, nv, s, c1, c2, f);
       };
 
-      const unsigned int *sym_row  = graph.sym_row_start.data();
-      const unsigned int *sym_col  = graph.sym_col.data();
-      const double       *sym_n    = graph.sym_normal.data();
-      const double       *sym_area = graph.sym_area.data();
-      const unsigned int *asym_row = graph.asym_row_start.data();
-      const unsigned int *asym_col = graph.asym_col.data();
-      const double       *asym_cab = graph.asym_c_ab.data();
-      const double       *asym_cba = graph.asym_c_ba.data();
-      const double       *asym_n   = graph.asym_normal.data();
-      const double       *asym_ar  = graph.asym_area.data();
+      // The symmetric pairs W at a time (pass 1: T_ab and the dissipation
+      // of W pairs side by side into the row's buffers, no scattered
+      // writes; the lanes past the row's end repeat its last pair), then
+      // the sums in the pair order of the one-pass loop (pass 2: the same
+      // additions in the same order, so that the results are those of the
+      // scalar loop). Rows longer than the buffers go in chunks.
+      constexpr unsigned int chunk   = 64;
+      const std::size_t      n_sym   = graph.sym_col.size();
+      const std::size_t      n_nodes = graph.chi.size() / 3;
+      alignas(64) double     t0[chunk], t1[chunk], t2[chunk], td[chunk];
+      // node a's data, and the neighbours' (v, P, the ALE data), gathered
+      constexpr unsigned int NA = UM != 0 ? 22 : 12;
+      const auto load_node = [&](const double *v, const double *u, auto *out) {
+        for (unsigned int i = 0; i < 12; ++i)
+          out[i] = v[i];
+        if constexpr (UM != 0)
+          for (unsigned int i = 0; i < 10; ++i)
+            out[12 + i] = u[i];
+        else
+          (void)u;
+      };
 
       for (unsigned int a = 0; a < n; ++a)
         {
@@ -87,56 +136,114 @@ namespace alesph
           const double *xa  = chi + 3 * a;
           double        fa0 = 0, fa1 = 0, fa2 = 0;
           // T_ab into a, -T_ab into b when b is owned (the half list)
-          const auto add_pair = [&](const double *f, const unsigned int b) {
-            fa0 += f[0];
-            fa1 += f[1];
-            fa2 += f[2];
+          const auto add_pair = [&](const double       f0,
+                                    const double       f1,
+                                    const double       f2,
+                                    const unsigned int b) {
+            fa0 += f0;
+            fa1 += f1;
+            fa2 += f2;
             if (b < n)
               {
                 double *fb = force + 3 * b;
-                fb[0] -= f[0];
-                fb[1] -= f[1];
-                fb[2] -= f[2];
+                fb[0] -= f0;
+                fb[1] -= f1;
+                fb[2] -= f2;
               }
           };
           // pairs with C_ba = -C_ab (to 1e-12 relative): C_ab = ||C|| n,
           // T_ab = 1/2 (P_a + P_b) C_ab
-          for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
+          const unsigned int q_end = sym_row[a + 1];
+          if (sym_row[a] < q_end)
             {
-              const unsigned int b    = sym_col[q];
-              const double      *vb   = vp + vp_stride * b;
-              const double      *Pb   = vb + 3;
-              const double      *nv   = sym_n + 3 * q;
-              const double       h    = 0.5 * sym_area[q];
-              const double       c[3] = {h * nv[0], h * nv[1], h * nv[2]};
-              double             f[3];
-              for (unsigned int i = 0; i < 3; ++i)
-                f[i] = (Pa[3 * i] + Pb[3 * i]) * c[0] +
-                       (Pa[3 * i + 1] + Pb[3 * i + 1]) * c[1] +
-                       (Pa[3 * i + 2] + Pb[3 * i + 2]) * c[2];
-              if constexpr (UPWIND)
-              if (upwind)
+              vdouble na_v[NA], Ga_v[9], xa_v[3];
+              {
+                double na_s[NA];
+                load_node(va, va + UM, na_s);
+                for (unsigned int i = 0; i < NA; ++i)
+                  na_v[i] = simd::broadcast(na_s[i]);
+                for (unsigned int i = 0; i < 9; ++i)
+                  Ga_v[i] = simd::broadcast(UPWIND ? Ga[i] : 0.);
+                for (unsigned int i = 0; i < 3; ++i)
+                  xa_v[i] = simd::broadcast(xa[i]);
+              }
+              for (unsigned int q0 = sym_row[a]; q0 < q_end; q0 += chunk)
                 {
-                  double s = s0 * sym_area[q], c1 = cs, c2 = cpcs;
-                  if constexpr (UM != 0)
-                    local_speeds(va, vb, nv, sym_area[q], s, c1, c2);
-                  const double d_ab =
-                    upwind_term<RECONSTRUCTION>(va,
-                                                vb,
-                                                Ga,
-                                                grad + grad_stride * b,
-                                                xa,
-                                                chi + 3 * b,
-                                                nv,
-                                                s,
-                                                c1,
-                                                c2,
-                                                f);
-                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
+                  const unsigned int m =
+                    q_end - q0 < chunk ? q_end - q0 : chunk;
+                  for (unsigned int k = 0; k < m; k += W)
+                    {
+                      const double *pb[W], *pu[W], *pg[W], *px[W], *pn[W];
+                      double        area[W];
+                      std::size_t   b_max = 0;
+                      for (unsigned int l = 0; l < W; ++l)
+                        {
+                          const unsigned int q =
+                            q0 + (k + l < m ? k + l : m - 1);
+                          const std::size_t b = sym_col[q];
+                          pb[l]               = vp + vp_stride * b;
+                          pu[l]               = pb[l] + UM;
+                          pg[l]               = grad + grad_stride * b;
+                          px[l]               = chi + 3 * b;
+                          pn[l]               = sym_n + 3 * std::size_t(q);
+                          area[l]             = sym_area[q];
+                          b_max               = b > b_max ? b : b_max;
+                        }
+                      vdouble nb_v[NA], nv[3];
+                      simd::gather_transpose<12>(pb, nb_v);
+                      if constexpr (UM != 0)
+                        simd::gather_transpose<10>(pu, nb_v + 12);
+                      // (the 4-value reads of the last pair or node would
+                      // pass the end of the arrays)
+                      if (q0 + m < n_sym)
+                        simd::gather3_overread(pn, nv);
+                      else
+                        simd::gather<3>(pn, nv);
+                      const vdouble  ar   = simd::load(area);
+                      const vdouble  h    = 0.5 * ar;
+                      const vdouble  c[3] = {h * nv[0], h * nv[1], h * nv[2]};
+                      const vdouble *Pa_v = na_v + 3, *Pb_v = nb_v + 3;
+                      vdouble        f[3];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        f[i] = (Pa_v[3 * i] + Pb_v[3 * i]) * c[0] +
+                               (Pa_v[3 * i + 1] + Pb_v[3 * i + 1]) * c[1] +
+                               (Pa_v[3 * i + 2] + Pb_v[3 * i + 2]) * c[2];
+                      vdouble d_ab = simd::broadcast(0.);
+                      if constexpr (UPWIND)
+                        {
+                          vdouble Gb_v[9], xb_v[3];
+                          simd::gather_transpose<9>(pg, Gb_v);
+                          if (b_max + 1 < n_nodes)
+                            simd::gather3_overread(px, xb_v);
+                          else
+                            simd::gather<3>(px, xb_v);
+                          d_ab = upwind(na_v,
+                                        nb_v,
+                                        na_v + 12,
+                                        nb_v + 12,
+                                        Ga_v,
+                                        Gb_v,
+                                        xa_v,
+                                        xb_v,
+                                        nv,
+                                        ar,
+                                        f);
+                        }
+                      simd::store(f[0], t0 + k);
+                      simd::store(f[1], t1 + k);
+                      simd::store(f[2], t2 + k);
+                      simd::store(d_ab, td + k);
+                    }
+                  for (unsigned int k = 0; k < m; ++k)
+                    {
+                      const unsigned int b = sym_col[q0 + k];
+                      if constexpr (UPWIND)
+                        dissipation += (b < n) ? td[k] : 0.5 * td[k];
+                      add_pair(t0[k], t1[k], t2[k], b);
+                    }
                 }
-              add_pair(f, b);
             }
-          // the other pairs (next to the boundary)
+          // the other pairs (next to the boundary), one at a time
           for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
             {
               const unsigned int b   = asym_col[q];
@@ -150,27 +257,21 @@ namespace alesph
                               Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
                               Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
               if constexpr (UPWIND)
-              if (upwind)
                 {
-                  double s = s0 * asym_ar[q], c1 = cs, c2 = cpcs;
-                  if constexpr (UM != 0)
-                    local_speeds(
-                      va, vb, asym_n + 3 * q, asym_ar[q], s, c1, c2);
-                  const double d_ab =
-                    upwind_term<RECONSTRUCTION>(va,
-                                                vb,
-                                                Ga,
-                                                grad + grad_stride * b,
-                                                xa,
-                                                chi + 3 * b,
-                                                asym_n + 3 * q,
-                                                s,
-                                                c1,
-                                                c2,
-                                                f);
+                  const double d_ab = upwind(va,
+                                             vb,
+                                             va + UM,
+                                             vb + UM,
+                                             Ga,
+                                             grad + grad_stride * b,
+                                             xa,
+                                             chi + 3 * b,
+                                             asym_n + 3 * q,
+                                             asym_ar[q],
+                                             f);
                   dissipation += (b < n) ? d_ab : 0.5 * d_ab;
                 }
-              add_pair(f, b);
+              add_pair(f[0], f[1], f[2], b);
             }
           force[3 * a] += fa0;
           force[3 * a + 1] += fa1;
@@ -191,6 +292,9 @@ namespace alesph
                     double              *force)
     {
       using R = Stabilisation::Reconstruction;
+      if (!(stab.factor > 0.)) // no upwinding: (48) alone, no dissipation
+        return internal_forces_with<R::constant, VS, GS, UM, false>(
+          graph, vp, vp_stride, grad, grad_stride, stab, force);
       switch (stab.reconstruction)
         {
           case R::linear:

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <alesph/base/simd.h>
 #include <alesph/base/tensor_ops.h>
 
 #include <cmath>
@@ -53,31 +54,32 @@ namespace alesph
      * [.]^Ave = ([.]_a + [.]_b) / 2 of (66): @p rho, @p c_p, @p c_s. With
      * F_Psi = I and W = 0 they are rho_X, c_p and c_s.
      */
-    inline void
-    referential_speeds(const double *ua,
-                       const double *ub,
-                       const double *nv,
+    template <typename Number>
+    ALESPH_PAIR_INLINE void
+    referential_speeds(const Number *ua,
+                       const Number *ub,
+                       const Number *nv,
                        const double  c_p,
                        const double  c_s,
-                       double       &rho,
-                       double       &cp_ave,
-                       double       &cs_ave)
+                       Number       &rho,
+                       Number       &cp_ave,
+                       Number       &cs_ave)
     {
-      const auto stretch = [nv](const double *B) {
-        return std::sqrt(B[0] * nv[0] * nv[0] + B[1] * nv[1] * nv[1] +
-                         B[2] * nv[2] * nv[2] +
-                         2. * (B[3] * nv[0] * nv[1] + B[4] * nv[0] * nv[2] +
-                               B[5] * nv[1] * nv[2]));
+      const auto stretch = [nv](const Number *B) {
+        return simd::sqrt(B[0] * nv[0] * nv[0] + B[1] * nv[1] * nv[1] +
+                          B[2] * nv[2] * nv[2] +
+                          2. * (B[3] * nv[0] * nv[1] + B[4] * nv[0] * nv[2] +
+                                B[5] * nv[1] * nv[2]));
       };
-      const double la = stretch(ua), lb = stretch(ub);
-      const double wa =
-        std::abs(ua[6] * nv[0] + ua[7] * nv[1] + ua[8] * nv[2]);
-      const double wb =
-        std::abs(ub[6] * nv[0] + ub[7] * nv[1] + ub[8] * nv[2]);
-      const double l = 0.5 * (la + lb), w = 0.5 * (wa + wb);
-      rho            = 0.5 * (ua[9] + ub[9]);
-      cp_ave         = c_p * l + w;
-      cs_ave         = c_s * l + w;
+      const Number la = stretch(ua), lb = stretch(ub);
+      const Number wa =
+        simd::abs(ua[6] * nv[0] + ua[7] * nv[1] + ua[8] * nv[2]);
+      const Number wb =
+        simd::abs(ub[6] * nv[0] + ub[7] * nv[1] + ub[8] * nv[2]);
+      const Number l = 0.5 * (la + lb), w = 0.5 * (wa + wb);
+      rho    = 0.5 * (ua[9] + ub[9]);
+      cp_ave = c_p * l + w;
+      cs_ave = c_s * l + w;
     }
 
     /** The node data referential_speeds() reads, from F_Psi, J_Psi, W and
@@ -121,59 +123,61 @@ namespace alesph
      * by pair (linear_limited) so that (v_b - v_a) . D_ab >= 0, or the plain
      * difference (constant). doc/architecture.md, "Reconstruction options".
      */
-    template <Stabilisation::Reconstruction RECONSTRUCTION>
-    inline double
-    upwind_term(const double *va,
-                const double *vb,
-                const double *Ga,
-                const double *Gb,
-                const double *xa,
-                const double *xb,
-                const double *nv,
-                const double  s,
-                const double  cs,
-                const double  cpcs,
-                double       *f)
+    template <Stabilisation::Reconstruction RECONSTRUCTION, typename Number>
+    ALESPH_PAIR_INLINE Number
+    upwind_term(const Number *va,
+                const Number *vb,
+                const Number *Ga,
+                const Number *Gb,
+                const Number *xa,
+                const Number *xb,
+                const Number *nv,
+                const Number  s,
+                const Number  cs,
+                const Number  cpcs,
+                Number       *f)
     {
       constexpr bool recon =
         RECONSTRUCTION != Stabilisation::Reconstruction::constant;
       constexpr bool limited =
         RECONSTRUCTION == Stabilisation::Reconstruction::linear_limited;
 
-      const double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
+      const Number dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
       // S x = s (c_s x + (c_p - c_s) (n . x) n)
-      double j[3] = {dv[0], dv[1], dv[2]};
+      Number j[3] = {dv[0], dv[1], dv[2]};
       if constexpr (recon)
         {
-          const double d[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
-          double       R[3];
+          const Number d[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+          Number       R[3];
           for (unsigned int i = 0; i < 3; ++i)
             R[i] = 0.5 * ((Ga[3 * i] + Gb[3 * i]) * d[0] +
                           (Ga[3 * i + 1] + Gb[3 * i + 1]) * d[1] +
                           (Ga[3 * i + 2] + Gb[3 * i + 2]) * d[2]);
-          double phi = 1.;
           if constexpr (limited)
             {
               // pair-wise entropy condition: (v_b - v_a) . S j >= 0
-              const double ndv = nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
-              const double nR  = nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
-              const double dSd =
+              const Number ndv = nv[0] * dv[0] + nv[1] * dv[1] + nv[2] * dv[2];
+              const Number nR  = nv[0] * R[0] + nv[1] * R[1] + nv[2] * R[2];
+              const Number dSd =
                 cs * (dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) +
                 cpcs * ndv * ndv;
-              const double dSR =
+              const Number dSR =
                 cs * (dv[0] * R[0] + dv[1] * R[1] + dv[2] * R[2]) +
                 cpcs * ndv * nR;
-              if (dSR > dSd)
-                phi = dSd / dSR;
+              const Number one = simd::constant_like(cs, 1.);
+              const Number phi = simd::select_greater(dSR, dSd, dSd / dSR, one);
+              for (unsigned int i = 0; i < 3; ++i)
+                j[i] -= phi * R[i];
             }
-          for (unsigned int i = 0; i < 3; ++i)
-            j[i] -= phi * R[i];
+          else
+            for (unsigned int i = 0; i < 3; ++i)
+              j[i] -= 1. * R[i];
         }
-      const double nj   = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
-      double       d_ab = 0;
+      const Number nj   = nv[0] * j[0] + nv[1] * j[1] + nv[2] * j[2];
+      Number       d_ab = simd::constant_like(cs, 0.);
       for (unsigned int i = 0; i < 3; ++i)
         {
-          const double D = s * (cs * j[i] + cpcs * nj * nv[i]);
+          const Number D = s * (cs * j[i] + cpcs * nj * nv[i]);
           f[i] += D;
           d_ab += dv[i] * D;
         }
