@@ -155,47 +155,39 @@ namespace alesph
             for (unsigned int i = 0; i < NC; ++i)
               fa[NC * g + i] = na[offsets[g] + i];
           double sum[3 * NV] = {};
+          // one pair: d = f_b - f_a, d (x) c_a into node a's sum and
+          // sign d (x) c_b into node b when b is owned
+          const auto pair = [&](const unsigned int b,
+                                const double      *c_a,
+                                const double      *c_b,
+                                const double       sign) {
+            const double *nb = nodes + stride * b;
+            double        d[NV];
+            for (unsigned int g = 0; g < NG; ++g)
+              for (unsigned int i = 0; i < NC; ++i)
+                d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
+#pragma GCC unroll 9
+            for (unsigned int i = 0; i < NV; ++i)
+              {
+                sum[3 * i] += d[i] * c_a[0];
+                sum[3 * i + 1] += d[i] * c_a[1];
+                sum[3 * i + 2] += d[i] * c_a[2];
+              }
+            if (b < n)
+              add_to(b, d, c_b, sign);
+          };
+          // symmetric pairs: C_ab = ||C|| n at both ends
           for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
             {
-              const unsigned int b  = sym_col[q];
-              const double      *nb = nodes + stride * b;
-              const double      *nv = sym_n + 3 * q;
-              const double       c[3] = {sym_area[q] * nv[0],
-                                         sym_area[q] * nv[1],
-                                         sym_area[q] * nv[2]};
-              double             d[NV];
-              for (unsigned int g = 0; g < NG; ++g)
-                for (unsigned int i = 0; i < NC; ++i)
-                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
-#pragma GCC unroll 9
-              for (unsigned int i = 0; i < NV; ++i)
-                {
-                  sum[3 * i] += d[i] * c[0];
-                  sum[3 * i + 1] += d[i] * c[1];
-                  sum[3 * i + 2] += d[i] * c[2];
-                }
-              if (b < n)
-                add_to(b, d, c, 1.);
+              const double *nv   = sym_n + 3 * q;
+              const double  c[3] = {sym_area[q] * nv[0],
+                                    sym_area[q] * nv[1],
+                                    sym_area[q] * nv[2]};
+              pair(sym_col[q], c, c, 1.);
             }
+          // the others: C_ab at a, -C_ba at b
           for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
-            {
-              const unsigned int b   = asym_col[q];
-              const double      *nb  = nodes + stride * b;
-              const double      *cab = asym_cab + 3 * q;
-              double             d[NV];
-              for (unsigned int g = 0; g < NG; ++g)
-                for (unsigned int i = 0; i < NC; ++i)
-                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
-#pragma GCC unroll 9
-              for (unsigned int i = 0; i < NV; ++i)
-                {
-                  sum[3 * i] += d[i] * cab[0];
-                  sum[3 * i + 1] += d[i] * cab[1];
-                  sum[3 * i + 2] += d[i] * cab[2];
-                }
-              if (b < n)
-                add_to(b, d, asym_cba + 3 * q, -1.);
-            }
+            pair(asym_col[q], asym_cab + 3 * q, asym_cba + 3 * q, -1.);
           const double s = 0.5 / graph.volume[a];
           for (unsigned int g = 0; g < NG; ++g)
             {
