@@ -119,27 +119,37 @@ namespace alesph
       {
         {
           TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
+          // grad theta of (47e) rides along in the same pass (thermal)
+          constexpr unsigned int nt = THERMAL ? 1 : 0;
+          std::array<unsigned int, nt>             t_off;
+          std::array<pair_loops::GradientTarget, nt> t_out;
+          if constexpr (THERMAL)
+            {
+              t_off = {{N::temperature}};
+              t_out = {{{fields.temperature_gradient.data(), 3}}};
+            }
           if constexpr (ALE)
             // grad v, grad v_hat and grad W of (47b)-(47c) in one gather
-            pair_loops::gradient_gather<3, 3, N::size>(
+            pair_loops::gradient_gather<3, 3, N::size, nt>(
               pair_graph,
               s,
               N::size,
               {{N::velocity, N::v_hat, N::material_velocity}},
               {{{g + G::velocity_gradient, G::size},
                 {fields.ale_gradients.data(), 18},
-                {fields.ale_gradients.data() + 9, 18}}});
+                {fields.ale_gradients.data() + 9, 18}}},
+              t_off,
+              t_out);
           else
-            pair_loops::gradient_gather<1, 3, N::size>(
-              pair_graph, s, N::size, {{N::velocity}}, {{{g, G::size}}});
+            pair_loops::gradient_gather<1, 3, N::size, nt>(pair_graph,
+                                                           s,
+                                                           N::size,
+                                                           {{N::velocity}},
+                                                           {{{g, G::size}}},
+                                                           t_off,
+                                                           t_out);
           if constexpr (THERMAL)
             {
-              pair_loops::gradient_gather<1, 1>(
-                pair_graph,
-                s,
-                N::size,
-                {{N::temperature}},
-                {{{fields.temperature_gradient.data(), 3}}});
               pair_loops::heat_flux(n,
                                     model.conductivity(),
                                     fields.F_phi.data(),

@@ -27,6 +27,12 @@ namespace alesph
      * stage's grad v, grad v_hat, grad W (NG = 3). Exact for linear f
      * (test `sph_graph`). A lean graph without the full list (the total
      * Lagrangian isothermal time loop) is served by gradient_half_list().
+     *
+     * NT scalar fields (one node value each, at @p scalar_offsets, 3
+     * values per node into @p scalar_targets) may ride along in the same
+     * pass: the thermal stage's grad theta with grad v (and grad v_hat,
+     * grad W). Every sum is the one of a gather of its own (the same pairs
+     * in the same order), so the fused pass gives the same bits.
      */
     template <unsigned int NG, unsigned int NC, unsigned int STRIDE = 0>
     inline void
@@ -36,13 +42,18 @@ namespace alesph
                        const std::array<unsigned int, NG>   &offsets,
                        const std::array<GradientTarget, NG> &targets);
 
-    template <unsigned int NG, unsigned int NC, unsigned int STRIDE = 0>
+    template <unsigned int NG,
+              unsigned int NC,
+              unsigned int STRIDE = 0,
+              unsigned int NT     = 0>
     inline void
     gradient_gather(const PairGraph                      &graph,
                     const double                         *nodes,
                     const unsigned int                    stride_,
                     const std::array<unsigned int, NG>   &offsets,
-                    const std::array<GradientTarget, NG> &targets)
+                    const std::array<GradientTarget, NG> &targets,
+                    const std::array<unsigned int, NT>   &scalar_offsets = {},
+                    const std::array<GradientTarget, NT> &scalar_targets = {})
     {
       if (!graph.has_full_list())
         {
@@ -50,6 +61,9 @@ namespace alesph
           // the force loop's lists
           gradient_half_list<NG, NC, STRIDE>(
             graph, nodes, stride_, offsets, targets);
+          for (unsigned int t = 0; t < NT; ++t)
+            gradient_half_list<1, 1, STRIDE>(
+              graph, nodes, stride_, {{scalar_offsets[t]}}, {{scalar_targets[t]}});
           return;
         }
       const unsigned int     stride = STRIDE ? STRIDE : stride_;
@@ -57,24 +71,30 @@ namespace alesph
       const unsigned int    *col    = graph.full_col.data();
       const double          *c      = graph.full_c.data();
       const unsigned int    *row    = graph.full_row_start.data();
-      constexpr unsigned int NV     = NG * NC;
+      constexpr unsigned int NF     = NG * NC;
+      constexpr unsigned int NV     = NF + NT;
+      // node values: NG fields of NC, then the NT scalars
+      const auto values = [&](const double *node, double *f) {
+        for (unsigned int g = 0; g < NG; ++g)
+          for (unsigned int i = 0; i < NC; ++i)
+            f[NC * g + i] = node[offsets[g] + i];
+        for (unsigned int t = 0; t < NT; ++t)
+          f[NF + t] = node[scalar_offsets[t]];
+      };
       for (unsigned int a = 0; a < n; ++a)
         {
-          const double *na = nodes + stride * a;
-          double        fa[NV];
-          for (unsigned int g = 0; g < NG; ++g)
-            for (unsigned int i = 0; i < NC; ++i)
-              fa[NC * g + i] = na[offsets[g] + i];
+          double fa[NV];
+          values(nodes + stride * a, fa);
           double sum[3 * NV] = {};
           for (unsigned int k = row[a]; k < row[a + 1]; ++k)
             {
               const double *nb = nodes + stride * col[k];
               const double  c0 = c[3 * k], c1 = c[3 * k + 1], c2 = c[3 * k + 2];
               double        d[NV];
-              for (unsigned int g = 0; g < NG; ++g)
-                for (unsigned int i = 0; i < NC; ++i)
-                  d[NC * g + i] = nb[offsets[g] + i] - fa[NC * g + i];
-#pragma GCC unroll 9
+              values(nb, d);
+              for (unsigned int i = 0; i < NV; ++i)
+                d[i] -= fa[i];
+#pragma GCC unroll 10
               for (unsigned int i = 0; i < NV; ++i)
                 {
                   sum[3 * i] += d[i] * c0;
@@ -88,6 +108,12 @@ namespace alesph
               double *out = targets[g].data + targets[g].stride * a;
               for (unsigned int i = 0; i < 3 * NC; ++i)
                 out[i] = s * sum[3 * NC * g + i];
+            }
+          for (unsigned int t = 0; t < NT; ++t)
+            {
+              double *out = scalar_targets[t].data + scalar_targets[t].stride * a;
+              for (unsigned int i = 0; i < 3; ++i)
+                out[i] = s * sum[3 * (NF + t) + i];
             }
         }
     }
