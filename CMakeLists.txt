@@ -74,6 +74,10 @@ add_executable(alesph_large_runs benchmarks/large_runs.cc)
 target_link_libraries(alesph_large_runs alesph_lib)
 deal_ii_setup_target(alesph_large_runs)
 
+add_executable(alesph_pair_loops benchmarks/pair_loops.cc)
+target_link_libraries(alesph_pair_loops alesph_lib)
+deal_ii_setup_target(alesph_pair_loops)
+
 add_executable(alesph_plastic_update benchmarks/plastic_update.cc)
 target_link_libraries(alesph_plastic_update alesph_lib)
 deal_ii_setup_target(alesph_plastic_update)
