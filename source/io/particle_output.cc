@@ -61,6 +61,12 @@ namespace alesph
                   5,
                   "velocity",
                   DataComponentInterpretation::component_is_part_of_vector}};
+    if (form.ale) // Psi - chi, the last three entries
+      vectors.emplace_back(
+        names.size() - 3,
+        names.size() - 1,
+        "material_displacement",
+        DataComponentInterpretation::component_is_part_of_vector);
 
     std::vector<DataOutBase::Patch<0, 3>> patches(n);
     for (unsigned int a = 0; a < n; ++a)

@@ -107,14 +107,31 @@ namespace alesph
           "zeta of (46) for Motion = solved: the fictitious shear modulus "
           "mu_hat = zeta mu, in [0, 1].",
           Patterns::Double(0., 1.));
+    s.add("Volumetric weight",
+          volumetric,
+          "0",
+          "delta of a volumetric term delta E / 2 (ln J_Psi)^2 added to the "
+          "potential (42) for Motion = solved, in [0, 1]. Not in the paper "
+          "(0, the default, is its potential): the isochoric (46) is "
+          "scale-free and the spring (43) holds the mean stretch only, so "
+          "nothing in (42) keeps J_Psi away from 0 (doc/ale_plasticity.md, "
+          "\"Necking\").",
+          Patterns::Double(0., 1.));
     s.add("F bar",
           f_bar,
           "identity",
           "F_bar(F) of (42) for Motion = solved: identity (F_bar_Phi = "
           "F_Psi) | axial_x | axial_y | axial_z (the selective (91): the "
-          "identity with the axis' diagonal entry of F, F_33 for axial_z) | "
-          "full (F_bar = F, F_bar_Phi = F_Phi).",
-          Patterns::Selection("identity|axial_x|axial_y|axial_z|full"));
+          "identity with the axis' diagonal entry of F, F_33 for axial_z; "
+          "F_bar_Phi is inverted where that entry is <= 0, which a "
+          "strongly sheared or rotated material reaches) | stretch_x | "
+          "stretch_y | stretch_z (the identity with the stretch |F e_i| of "
+          "the material fibre along the axis, > 0 always; = F_ii where F "
+          "does not shear that fibre) | full (F_bar = F, F_bar_Phi = "
+          "F_Phi).",
+          Patterns::Selection(
+            "identity|axial_x|axial_y|axial_z|stretch_x|stretch_y|stretch_z|"
+            "full"));
     s.add("Plastic remap",
           plastic_remap,
           "plastic_metric",
@@ -132,6 +149,20 @@ namespace alesph
           "printed (68) reads) | fictitious (those of the potential (42): "
           "rho c_s^2 = zeta mu, rho c_p^2 = 4/3 zeta mu + gamma E / 6).",
           Patterns::Selection("physical|fictitious"));
+    s.add("Spring stretch",
+          spring_stretch,
+          "node",
+          "The stretch lambda and direction N_ab of the spring term of (50) "
+          "for Motion = solved: node (lambda_Psi^2 = F_Psi : F_Psi / 3 of "
+          "(43) at both nodes, averaged, along the referential pair "
+          "direction; resists a change of the mean stretch only) | pair "
+          "(the pair's own stretch |X_b - X_a| / |chi_b - chi_a| of the "
+          "material points X = Psi at the two nodes, along the material "
+          "direction N_ab = (X_b - X_a) / |X_b - X_a| that (50) prints; "
+          "ln(lambda) / lambda grows without bound as two nodes' material "
+          "points approach, so the material map cannot fold). "
+          "doc/ale_plasticity.md compares them.",
+          Patterns::Selection("node|pair"));
     s.add("Amplitude",
           beta,
           "0.02",

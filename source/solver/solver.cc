@@ -131,13 +131,18 @@ namespace alesph
         const AleMotion &am    = *prm.ale_motion;
         motion_alpha           = am.alpha;
         motion_mu_hat          = am.zeta * model.shear_modulus();
+        motion_bulk            = am.volumetric * prm.young;
         motion_f_bar           = am.f_bar == "identity" ? -1 :
                                  am.f_bar == "axial_x"  ? 0 :
                                  am.f_bar == "axial_y"  ? 1 :
                                  am.f_bar == "axial_z"  ? 2 :
-                                                          3;
+                                 am.f_bar == "full"     ? 3 :
+                                 am.f_bar == "stretch_x" ? 4 :
+                                 am.f_bar == "stretch_y" ? 5 :
+                                                           6;
         material_motion.spring = am.gamma * prm.young;
         material_motion.factor = prm.stabilisation;
+        material_motion.pair_spring = am.spring_stretch == "pair";
         if (am.stabilisation_speeds == "physical")
           {
             material_motion.c_p = speeds.c_p;
@@ -151,7 +156,8 @@ namespace alesph
             // (tr eps)^2 / 12)
             material_motion.c_s = std::sqrt(motion_mu_hat / speeds.rho);
             material_motion.c_p =
-              std::sqrt((4. / 3. * motion_mu_hat + am.gamma * prm.young / 6.) /
+              std::sqrt((4. / 3. * motion_mu_hat + am.gamma * prm.young / 6. +
+                         motion_bulk) /
                         speeds.rho);
           }
       }
@@ -505,6 +511,23 @@ namespace alesph
       pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
   }
 
+  namespace
+  {
+    /** The leading principal minors of the symmetric part of @p A (row-major)
+     * are positive. */
+    bool
+    symmetric_positive_definite(const double *A)
+    {
+      const double a01 = 0.5 * (A[1] + A[3]), a02 = 0.5 * (A[2] + A[6]),
+                   a12 = 0.5 * (A[5] + A[7]);
+      const double m2  = A[0] * A[4] - a01 * a01;
+      const double m3  = A[0] * (A[4] * A[8] - a12 * a12) -
+                        a01 * (a01 * A[8] - a12 * a02) +
+                        a02 * (a01 * a12 - A[4] * a02);
+      return A[0] > 0. && m2 > 0. && m3 > 0.;
+    }
+  } // namespace
+
   void
   Solver::convect_plastic_state(const double dt)
   {
@@ -558,8 +581,35 @@ namespace alesph
             tensor::congruence(Finv, b, p.Cp_inv);
           }
         else
-          for (unsigned int i = 0; i < 9; ++i)
-            p.Cp_inv[i] += d[i];
+          {
+            // C^int + dt [grad C]^n g, which a centred difference can carry
+            // out of the positive definite cone where the plastic state
+            // varies by O(1) over a node spacing and dt g is a sizeable
+            // part of it (coining under the tool's edge with the solved
+            // motion): then the increment is halved until the result is
+            // positive definite (the return mapping takes the logarithm of
+            // its eigenvalues). Never acts where the full increment keeps
+            // C_p^{-1} positive definite.
+            double C0[9];
+            for (unsigned int i = 0; i < 9; ++i)
+              C0[i] = p.Cp_inv[i];
+            double theta = 1.;
+            for (unsigned int k = 0; k < 30; ++k, theta *= 0.5)
+              {
+                for (unsigned int i = 0; i < 9; ++i)
+                  p.Cp_inv[i] = C0[i] + theta * d[i];
+                if (symmetric_positive_definite(p.Cp_inv))
+                  break;
+              }
+            if (theta < 1.)
+              {
+                ++remap_limited;
+                if (!symmetric_positive_definite(p.Cp_inv))
+                  for (unsigned int i = 0; i < 9; ++i)
+                    p.Cp_inv[i] = C0[i];
+                d[9] *= theta;
+              }
+          }
         p.eps_p = std::max(p.eps_p + d[9], 0.);
         for (unsigned int i = 0; i < 3; ++i) // keep it symmetric
           for (unsigned int j = i + 1; j < 3; ++j)

@@ -44,7 +44,9 @@ namespace alesph
   void
   Solver::material_stress(const double *F,
                           const double *F_psi,
+                          const double  J_psi,
                           const double  rho_chi,
+                          const double *X,
                           double       *out) const
   {
     // (45) without the spring, P_hat_W = (1 - alpha) dPsi_hat(F_Psi)/dF_Psi
@@ -61,6 +63,14 @@ namespace alesph
         if (motion_f_bar == 3)
           for (unsigned int i = 0; i < 9; ++i)
             Fbar[i] = F[i];
+        else if (motion_f_bar >= 4)
+          {
+            // stretch_*: the stretch |F e_i| of the material fibre along
+            // the axis, > 0 however the material shears or rotates
+            const unsigned int c = motion_f_bar - 4;
+            Fbar[4 * c]          = std::sqrt(
+              F[c] * F[c] + F[3 + c] * F[3 + c] + F[6 + c] * F[6 + c]);
+          }
         else if (motion_f_bar >= 0)
           Fbar[4 * motion_f_bar] = F[4 * motion_f_bar];
         double A[9], dA[9] = {};
@@ -71,6 +81,17 @@ namespace alesph
             for (unsigned int k = 0; k < 3; ++k)
               P[3 * i + j] += Fbar[3 * k + i] * dA[3 * k + j];
       }
+    // the optional volumetric term delta E / 2 (ln J_Psi)^2 (not in the
+    // paper): delta E ln(J_Psi) F_Psi^{-T}, with the evolved J_Psi of (47d)
+    // (the one the referential density rho_chi = J_Psi rho_X uses)
+    if (motion_bulk > 0.)
+      {
+        double H[9];
+        tensor::cofactor(F_psi, H);
+        const double c = motion_bulk * std::log(J_psi) / tensor::det(F_psi);
+        for (unsigned int i = 0; i < 9; ++i)
+          P[i] += c * H[i];
+      }
     // the spring factor ln(lambda) / lambda of (50), lambda^2 = F_Psi :
     // F_Psi / 3 (43)
     double FF = 0.;
@@ -79,6 +100,8 @@ namespace alesph
     const double lambda          = std::sqrt(FF / 3.);
     out[MaterialLayout::spring]  = std::log(lambda) / lambda;
     out[MaterialLayout::density] = rho_chi;
+    for (unsigned int i = 0; i < 3; ++i)
+      out[MaterialLayout::position + i] = X[i];
   }
 
   template <bool ALE, bool THERMAL, bool CLASSICAL>
@@ -597,7 +620,9 @@ namespace alesph
             if (form.solved_motion)
               material_stress(&fields.F[9 * a],
                               &fields.F_psi[9 * a],
+                              fields.J_psi[a],
                               fields.J_psi[a] * rho,
+                              material_point(a),
                               fields.material.begin() +
                                 MaterialLayout::size * a);
           }

@@ -175,6 +175,11 @@ namespace alesph
          << smallest_ratio
          << " (H - Stability/Clumping fraction = " << prm.clumping_fraction
          << ")" << std::endl;
+    if (const auto limited = Utilities::MPI::sum(remap_limited, comm))
+      pout << "alesph: " << limited
+           << " plastic remaps (74) shortened to keep C_p^-1 positive "
+              "definite"
+           << std::endl;
     computing_timer.print_summary();
   }
 } // namespace alesph

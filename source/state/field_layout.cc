@@ -143,6 +143,7 @@ namespace alesph
             material("material_stress", 9, M::stress);
             material("spring_factor", 1, M::spring);
             material("referential_density", 1, M::density);
+            material("material_point", 3, M::position);
             owned("material_force", 3, K::rate);
           }
         if (plastic)

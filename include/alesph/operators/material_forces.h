@@ -20,6 +20,10 @@ namespace alesph
     double c_s = 0;
     /** The stabilisation factor (as for (66)). */
     double factor = 1;
+    /** The spring's stretch: the pair's own, |X_b - X_a| / |chi_b -
+     * chi_a| along N_ab = (X_b - X_a) / |X_b - X_a| (true), or the nodes'
+     * lambda_Psi along the referential direction (false). */
+    bool pair_spring = false;
   };
 
   namespace pair_loops
@@ -46,6 +50,16 @@ namespace alesph
      * and the factor is the pair average of the two nodes'
      * ln(lambda_Psi) / lambda_Psi, lambda_Psi^2 = F_Psi : F_Psi / 3 (43). A
      * compressed pair (lambda < 1) pushes its nodes apart.
+     *
+     * With @p coefficients.pair_spring the stretch is the pair's own,
+     * lambda_ab = |X_b - X_a| / |chi_b - chi_a| of the nodes' material
+     * points X = Psi (MaterialLayout::position), and the direction the
+     * material N_ab = (X_b - X_a) / |X_b - X_a| of (50): the force of the
+     * pair energy (d/4) E (ln lambda_ab)^2, a spring between the two nodes
+     * that, unlike the nodes' mean stretch, resists the folding of the
+     * material map in one direction (ln(lambda) / lambda -> -inf as
+     * lambda_ab -> 0). It equals the node form where F_Psi is a uniform
+     * isotropic stretch.
      *
      * The upwinding acts on the plain difference W_b - W_a as (67) prints
      * it (no reconstruction: the material motion is a smoothing, and its
@@ -104,8 +118,24 @@ namespace alesph
                 N[i] *= inv_d;
               const double area = graph.area[k];
               // spring: gamma E (||C|| / 2) (ln lambda / lambda)^Ave N
-              const double spring =
+              double spring =
                 half_gE * area * 0.5 * (ma[M::spring] + mb[M::spring]);
+              double Ns[3] = {N[0], N[1], N[2]};
+              if (coefficients.pair_spring)
+                {
+                  // the pair's stretch and material direction
+                  const double *Xa   = ma + M::position;
+                  const double *Xb   = mb + M::position;
+                  double        d[3] = {Xb[0] - Xa[0],
+                                        Xb[1] - Xa[1],
+                                        Xb[2] - Xa[2]};
+                  const double  l =
+                    std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                  const double lambda = l * inv_d;
+                  spring = half_gE * area * std::log(lambda) / lambda;
+                  for (unsigned int i = 0; i < 3; ++i)
+                    Ns[i] = d[i] / l;
+                }
               // upwinding (67)-(68) on W_b - W_a
               const double s = s0 * (ma[M::density] + mb[M::density]) * area;
               const double dW[3] = {Wb[0] - Wa[0],
@@ -116,7 +146,7 @@ namespace alesph
               for (unsigned int i = 0; i < 3; ++i)
                 {
                   const double D = s * (cs * dW[i] + cpcs * ndW * N[i]);
-                  f[i] += spring * N[i] + D;
+                  f[i] += spring * Ns[i] + D;
                   d_ab += dW[i] * D;
                 }
               dissipation += (b < n) ? d_ab : 0.5 * d_ab;

@@ -41,13 +41,24 @@ namespace alesph
     double gamma;
     /** zeta of (46): mu_hat = zeta mu, in [0, 1]. */
     double zeta;
+    /** delta of the volumetric term delta E / 2 (ln J_Psi)^2 added to (42)
+     * (not in the paper; 0 = the paper's potential), in [0, 1]. */
+    double volumetric;
     /** The function F-bar(F) of (42): identity | axial_x | axial_y |
-     * axial_z ((91) keeps F_zz, i.e. diag(1, 1, F_33)) | full (F). */
+     * axial_z ((91) keeps F_zz, i.e. diag(1, 1, F_33)) | stretch_x |
+     * stretch_y | stretch_z (the fibre stretch |F e_i| on the diagonal) |
+     * full (F). */
     std::string f_bar;
     /** The wave speeds of the upwinding (67)-(68) of (41): fictitious
      * (those of the potential (42) with mu_hat and the spring) or physical
      * (the material's, as the printed (68) reads). */
     std::string stabilisation_speeds;
+    /** The stretch of the spring term of (50): node (lambda_Psi of (43)
+     * at the two nodes, averaged, along the referential pair direction) or
+     * pair (the pair's own stretch |Psi_b - Psi_a| / |chi_b - chi_a|
+     * along the material pair direction N_ab = (X_b - X_a) / |X_b - X_a|
+     * that (50) prints). */
+    std::string spring_stretch;
     /** What the ALE remap (74) convects: plastic_metric (C_p^{-1} and
      * eps_p, as (71)-(74) print it) or elastic_strain (b_e = F C_p^{-1}
      * F^T and eps_p, C_p^{-1} recovered from the new F). */

@@ -325,12 +325,14 @@ namespace alesph
     void
     dispatch_derived();
     /** The material-motion entries (MaterialLayout) of a node from its F,
-     * F_Psi and rho_chi: P_hat_W of (45) with (46) and F-bar, the spring
-     * factor of (50). */
+     * F_Psi, rho_chi and material point X: P_hat_W of (45) with (46) and
+     * F-bar, the spring factor of (50), rho_chi and X. */
     void
     material_stress(const double *F,
                     const double *F_psi,
+                    const double  J_psi,
                     const double  rho_chi,
+                    const double *X,
                     double       *out) const;
     /** Strong velocities at time @p time on the constrained nodes. */
     void
@@ -411,6 +413,9 @@ namespace alesph
     MaterialMotionCoefficients material_motion;
     double                     motion_alpha  = 1;
     double                     motion_mu_hat = 0;
+    /** delta E of the optional volumetric term of the material potential
+     * (I - ALE motion/Volumetric weight). */
+    double motion_bulk = 0;
     int                        motion_f_bar  = -1;
     /** A weak face load on one owned node: the traction t_B of (47a) or
      * the heat flux Q_B of (47e) of face @p face, acting on the part
@@ -427,6 +432,9 @@ namespace alesph
     bool has_contact = false;
     /** The remap (74) convects b_e instead of C_p^{-1}. */
     bool remap_elastic_strain = false;
+    /** Remaps (74) whose increment was shortened to keep C_p^{-1} positive
+     * definite (this rank). */
+    unsigned long remap_limited = 0;
     /** Dissipation of the material motion's upwinding, this rank, last
      * stage (not part of the physical energy). */
     double rhs_material_dissipation      = 0;

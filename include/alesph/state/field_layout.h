@@ -97,14 +97,16 @@ namespace alesph
 
   /** Offsets in the ghosted material-motion vector of the solved ALE motion
    * (41): the non-spring stress P_hat_W of (45) (9, row-major), the spring
-   * factor ln(lambda_Psi) / lambda_Psi of (50) and rho_chi = J_Psi rho_X of
-   * the upwinding (68). */
+   * factor ln(lambda_Psi) / lambda_Psi of (50), rho_chi = J_Psi rho_X of
+   * the upwinding (68) and the material point Psi (the pair stretch of the
+   * spring, `Spring stretch = pair`). */
   struct MaterialLayout
   {
-    static constexpr unsigned int stress  = 0;
-    static constexpr unsigned int spring  = 9;
-    static constexpr unsigned int density = 10;
-    static constexpr unsigned int size    = 11;
+    static constexpr unsigned int stress   = 0;
+    static constexpr unsigned int spring   = 9;
+    static constexpr unsigned int density  = 10;
+    static constexpr unsigned int position = 11;
+    static constexpr unsigned int size     = 14;
   };
 
   /**
