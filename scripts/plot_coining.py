@@ -9,8 +9,11 @@ X = [0.0125, 0.01, 0.0003125] (or X Y Z given). Total Lagrangian: its
 displacement phi - X. ALE: the displacement of the ALE particle (the node),
 Phi - chi, and that of the material point at the node, Phi - Psi (the
 monitors' probe_coin_u*); both are written. Also the number of particles
-whose current x lies under the punch (x <= 0.01) and their smallest
-referential-relative spacing. Writes OUT_STEM.csv and OUT_STEM.png.
+whose current x lies under the punch (x <= 0.01). Writes OUT_STEM.csv,
+OUT_STEM.png and OUT_STEM_snapshots.png (the particles of the face z = 0 at
+their current positions coloured by the equivalent plastic strain: both
+runs at the last time the total Lagrangian one reached, and the ALE run at
+its last output).
 """
 import os
 import re
@@ -80,6 +83,34 @@ for a in ax:
     a.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(stem + ".png", dpi=110)
+
+
+def snapshot(ax, f, title):
+    v = read_vtu(f)
+    x = v["Points"]
+    chi_z = (x - v["displacement"])[:, 2]
+    md = v.get("material_displacement")
+    if md is not None and md.ndim == 2:
+        chi_z = chi_z - md[:, 2]
+    s = np.abs(chi_z) < 1e-9
+    sc = ax.scatter(1e3 * x[s, 0], 1e3 * x[s, 1], c=v["plastic_strain"][s], s=3, cmap="jet", vmin=0, vmax=3)
+    ax.set_aspect("equal")
+    ax.set_xlim(0, 32)
+    ax.set_title("%s, t = %.0f us" % (title, 1e6 * v["TIME"][0]))
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    return sc
+
+
+sa, st = series(ale_dir), series(tl_dir)
+t_tl = st[-1][0]
+same = min(sa, key=lambda p: abs(p[0] - t_tl))
+fig, ax = plt.subplots(3, 1, figsize=(9, 10))
+snapshot(ax[0], st[-1][1], "TL")
+snapshot(ax[1], same[1], "ALE")
+sc = snapshot(ax[2], sa[-1][1], "ALE")
+fig.colorbar(sc, ax=ax, label="equivalent plastic strain", shrink=0.6)
+fig.savefig(stem + "_snapshots.png", dpi=110)
 print("probe node ALE %d TL %d; last rows:" % (pa, pt))
 print("ALE", ale[-1])
 print("TL ", tl[-1])

@@ -13,7 +13,12 @@
 //   the top face under the tool (X <= 0.01) follow it exactly, those beside
 //   it do not, and E + D_num + D_plastic - W_ext = E(0) to 1% of the work
 //   of the tool (W_ext > 0; at CFL 0.3: 0.05%, at 0.9 with its eight
-//   steps 3%).
+//   steps 3%). ALE with prm/coining.prm's solved motion (F bar =
+//   stretch_y): W acts (with identity F-bar it would not, and the run
+//   would equal TL), the nodes under the tool's edge move towards the punch
+//   in the material, and the particles stay more regular than TL's.
+// - The stretching bar at Table 6's zeta = 0.02 with the volumetric term
+//   (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays above 0.35.
 // - The weak face loads of (47a) and (47e) on a box: a traction t_B on one
 //   face gives the body the momentum t_B A t (A the face's area: the nodes'
 //   shares of the discrete boundary area sum to it), and its work is the
@@ -30,7 +35,7 @@ using namespace dealii;
 namespace
 {
   std::vector<std::string>
-  stretching_bar(const bool ale)
+  stretching_bar(const bool ale, const std::vector<std::string> &extra = {})
   {
     std::vector<std::string> s = {
       "A - Scene/Scene=stretching_bar",
@@ -59,20 +64,21 @@ namespace
                             "I - ALE motion/Zeta=0.005",
                             "I - ALE motion/F bar=axial_z"})
         s.emplace_back(x);
+    s.insert(s.end(), extra.begin(), extra.end());
     return s;
   }
 
   struct Result
   {
     double E0 = 0, balance = 0, plastic = 0, ballistic_growth = 0;
-    double theta_max = 0, neck = 0;
+    double theta_max = 0, neck = 0, J_psi_min = 1;
     bool   stable = true;
   };
 
   Result
-  run_stretching(const bool ale)
+  run_stretching(const bool ale, const std::vector<std::string> &extra = {})
   {
-    const RunParameters prm = testing::parameters(stretching_bar(ale));
+    const RunParameters prm = testing::parameters(stretching_bar(ale, extra));
     std::ostream        quiet(nullptr);
     Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
@@ -102,6 +108,12 @@ namespace
     r.plastic   = m.plastic_dissipation / r.E0;
     r.theta_max = m.extra.back();
     r.neck      = 3.2e-3 + m.probes[4]; // R + u_x of probe "neck"
+    if (ale)
+      {
+        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+          r.J_psi_min = std::min(r.J_psi_min, solver.material_jacobian(a));
+        r.J_psi_min = Utilities::MPI::min(r.J_psi_min, MPI_COMM_WORLD);
+      }
     return r;
   }
 } // namespace
@@ -127,6 +139,27 @@ main(int argc, char **argv)
           << testing::yes_no(std::abs(ale.neck - tl.neck) < 0.03 * tl.neck)
           << ", the neck narrows (TL radius < 0.95 R): "
           << testing::yes_no(tl.neck < 0.95 * 3.2e-3) << std::endl;
+
+  // Table 6's zeta = 0.02 with the volumetric term delta E / 2 (ln
+  // J_Psi)^2, delta = 0.02 (doc/ale_plasticity.md, "Necking"), M1 to 20 us:
+  // the material map stays far from folding (J_Psi min measured 0.48;
+  // without the term 0.15 at 20 us, and the run stops at 22 us)
+  {
+    const Result r =
+      run_stretching(true,
+                     {"I - ALE motion/Zeta=0.02",
+                      "I - ALE motion/Volumetric weight=0.02",
+                      "D - Time/End time=20e-6"});
+    deallog << "stretching bar ALE, zeta = 0.02, volumetric weight 0.02, "
+               "20 us: stable: "
+            << testing::yes_no(r.stable)
+            << ", J_Psi > 0.35 everywhere: "
+            << testing::yes_no(r.J_psi_min > 0.35)
+            << ", the material map moved (J_Psi < 0.9 somewhere): "
+            << testing::yes_no(r.J_psi_min < 0.9)
+            << ", E + D_num - W_ext = E(0) to 0.3%: "
+            << testing::yes_no(std::abs(r.balance) < 3e-3) << std::endl;
+  }
 
   // face loads on a 1 x 2 x 1 m box of the column's neo-Hookean solid
   {
@@ -196,22 +229,33 @@ main(int argc, char **argv)
     }
   }
 
-  // coining, total Lagrangian, to 100 us
-  {
-    const RunParameters prm =
-      testing::parameters({"A - Scene/Scene=coining",
-                           "A - Scene/Resolution=M1",
-                           "B - Material/Model=hencky_plasticity",
-                           "B - Material/Density=8930",
-                           "B - Material/Young's modulus=1e6",
-                           "B - Material/Poisson's ratio=0.3",
-                           "B - Material/Yield stress=250",
-                           "B - Material/Hardening modulus=1000",
-                           "D - Time/End time=100e-6",
-                           "D - Time/CFL=0.3",
-                           "G - Output/Write VTU=false"});
-    std::ostream quiet(nullptr);
-    Solver       solver(prm, MPI_COMM_WORLD, quiet);
+  // coining, total Lagrangian and ALE (F bar = stretch_y, volumetric
+  // weight 1, pair spring: prm/coining.prm), to 100 us
+  const auto coining = [](const bool ale) {
+    std::vector<std::string> s = {"A - Scene/Scene=coining",
+                                  "A - Scene/Resolution=M1",
+                                  "B - Material/Model=hencky_plasticity",
+                                  "B - Material/Density=8930",
+                                  "B - Material/Young's modulus=1e6",
+                                  "B - Material/Poisson's ratio=0.3",
+                                  "B - Material/Yield stress=250",
+                                  "B - Material/Hardening modulus=1000",
+                                  "D - Time/End time=100e-6",
+                                  "D - Time/CFL=0.3",
+                                  "G - Output/Write VTU=false"};
+    if (ale)
+      for (const char *x : {"C - Discretisation/Formulation=ale",
+                            "I - ALE motion/Motion=solved",
+                            "I - ALE motion/Alpha=1",
+                            "I - ALE motion/Gamma=1",
+                            "I - ALE motion/Zeta=1",
+                            "I - ALE motion/F bar=stretch_y",
+                            "I - ALE motion/Volumetric weight=1",
+                            "I - ALE motion/Spring stretch=pair"})
+        s.emplace_back(x);
+    const RunParameters prm = testing::parameters(s);
+    std::ostream        quiet(nullptr);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     const Monitors m0 = solver.compute_monitors();
     const double   E0 = m0.total_energy - m0.external_work;
@@ -219,33 +263,69 @@ main(int argc, char **argv)
       solver.step();
     const Monitors   m = solver.compute_monitors();
     const PairGraph &g = solver.graph();
-    double           tool_error = 0, beside = 1e300;
+    double tool_error = 0, beside = 1e300, shift = 0, to_punch = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
-      if (g.chi[3 * a + 1] == 0.01)
-        {
-          const double uy = solver.position(a)[1] - 0.01;
-          if (g.chi[3 * a] <= 0.01 + 1e-12)
-            tool_error =
-              std::max(tool_error, std::abs(uy + 10. * solver.time()));
-          else if (g.chi[3 * a] >= 0.02)
-            beside = std::min(beside, std::abs(uy + 10. * solver.time()));
-        }
-    tool_error = Utilities::MPI::max(tool_error, MPI_COMM_WORLD);
-    beside     = Utilities::MPI::min(beside, MPI_COMM_WORLD);
-    const double balance =
-      (m.total_energy + m.accumulated_numerical_dissipation +
-       m.plastic_dissipation - m.external_work - E0) /
-      m.external_work;
-    deallog << "coining TL: the tool's nodes follow it to 1e-12 m: "
-            << testing::yes_no(tool_error < 1e-12)
-            << ", the nodes beside it do not (by > 0.1 mm): "
-            << testing::yes_no(beside > 1e-4)
-            << ", the tool does work: "
-            << testing::yes_no(m.external_work > 0.)
-            << ", E + D_num + D_plastic - W_ext = E(0) to 1% of W_ext: "
-            << testing::yes_no(std::abs(balance) < 1e-2)
-            << ", plastic: " << testing::yes_no(m.plastic_dissipation > 0.)
-            << std::endl;
-  }
+      {
+        const double *chi = &g.chi[3 * a];
+        if (ale)
+          {
+            const double *X = solver.material_position(a);
+            for (unsigned int i = 0; i < 3; ++i)
+              shift = std::max(shift, std::abs(X[i] - chi[i]));
+            // the nodes below the tool's edge: their material points
+            // now lie nearer the punch's axis than they started
+            if (chi[1] >= 0.008 && chi[0] > 0.008 && chi[0] < 0.012)
+              to_punch += X[0] - chi[0];
+          }
+        if (chi[1] == 0.01)
+          {
+            const double uy = solver.position(a)[1] - 0.01;
+            if (solver.material_point(a)[0] <= 0.01 + 1e-12)
+              tool_error =
+                std::max(tool_error, std::abs(uy + 10. * solver.time()));
+            else if (chi[0] >= 0.02)
+              beside = std::min(beside, std::abs(uy + 10. * solver.time()));
+          }
+      }
+    struct
+    {
+      double tool_error, beside, balance, work, plastic, shift, to_punch,
+        ratio;
+    } r;
+    r.tool_error = Utilities::MPI::max(tool_error, MPI_COMM_WORLD);
+    r.beside     = Utilities::MPI::min(beside, MPI_COMM_WORLD);
+    r.shift      = Utilities::MPI::max(shift, MPI_COMM_WORLD);
+    r.to_punch   = Utilities::MPI::sum(to_punch, MPI_COMM_WORLD);
+    r.balance    = (m.total_energy + m.accumulated_numerical_dissipation +
+                 m.plastic_dissipation - m.external_work - E0) /
+                m.external_work;
+    r.work    = m.external_work;
+    r.plastic = m.plastic_dissipation;
+    r.ratio   = solver.smallest_neighbour_ratio();
+    return r;
+  };
+  const auto tl = coining(false);
+  deallog << "coining TL: the tool's nodes follow it to 1e-12 m: "
+          << testing::yes_no(tl.tool_error < 1e-12)
+          << ", the nodes beside it do not (by > 0.1 mm): "
+          << testing::yes_no(tl.beside > 1e-4)
+          << ", the tool does work: " << testing::yes_no(tl.work > 0.)
+          << ", E + D_num + D_plastic - W_ext = E(0) to 1% of W_ext: "
+          << testing::yes_no(std::abs(tl.balance) < 1e-2)
+          << ", plastic: " << testing::yes_no(tl.plastic > 0.) << std::endl;
+  // ALE: the solved motion acts (W = 0 and Psi = chi with F bar = identity,
+  // the run then equal to TL), the nodes under the tool's edge move towards
+  // the punch in the material, and the particles stay farther apart than
+  // TL's (the smallest |x_b - x_a| / |chi_b - chi_a| of the run)
+  const auto ale = coining(true);
+  deallog << "coining ALE: the tool's nodes follow it to 1e-6 m: "
+          << testing::yes_no(ale.tool_error < 1e-6)
+          << ", the material map moved (max |Psi - chi| > 10 um): "
+          << testing::yes_no(ale.shift > 1e-5)
+          << ", the nodes under the tool's edge towards the punch: "
+          << testing::yes_no(ale.to_punch < 0.)
+          << ", the particles more regular than TL's: "
+          << testing::yes_no(ale.ratio > tl.ratio)
+          << ", plastic: " << testing::yes_no(ale.plastic > 0.) << std::endl;
 }
 
