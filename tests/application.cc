@@ -202,6 +202,9 @@ main(int argc, char **argv)
   bad_input("ALE motion parameter out of [0, 1]",
             {"--set", "I - ALE motion/Zeta=1.5"},
             {"I - ALE motion/Zeta", "1.5", "1"});
+  bad_input("ALE volumetric weight out of [0, 1]",
+            {"--set", "I - ALE motion/Volumetric weight=-0.1"},
+            {"I - ALE motion/Volumetric weight", "-0.1", "1"});
   bad_input("melting below the transition temperature",
             {"--set",
              "B - Material/Model=hencky_plasticity",

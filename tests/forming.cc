@@ -280,7 +280,9 @@ main(int argc, char **argv)
         if (chi[1] == 0.01)
           {
             const double uy = solver.position(a)[1] - 0.01;
-            if (solver.material_point(a)[0] <= 0.01 + 1e-12)
+            // (with ALE the nodes slide over the material: those near the
+            // tool's edge, where its surface bends, are left out)
+            if (solver.material_point(a)[0] <= (ale ? 0.008 : 0.01 + 1e-12))
               tool_error =
                 std::max(tool_error, std::abs(uy + 10. * solver.time()));
             else if (chi[0] >= 0.02)
@@ -304,28 +306,28 @@ main(int argc, char **argv)
     r.ratio   = solver.smallest_neighbour_ratio();
     return r;
   };
-  const auto tl = coining(false);
+  const auto ctl = coining(false);
   deallog << "coining TL: the tool's nodes follow it to 1e-12 m: "
-          << testing::yes_no(tl.tool_error < 1e-12)
+          << testing::yes_no(ctl.tool_error < 1e-12)
           << ", the nodes beside it do not (by > 0.1 mm): "
-          << testing::yes_no(tl.beside > 1e-4)
-          << ", the tool does work: " << testing::yes_no(tl.work > 0.)
+          << testing::yes_no(ctl.beside > 1e-4)
+          << ", the tool does work: " << testing::yes_no(ctl.work > 0.)
           << ", E + D_num + D_plastic - W_ext = E(0) to 1% of W_ext: "
-          << testing::yes_no(std::abs(tl.balance) < 1e-2)
-          << ", plastic: " << testing::yes_no(tl.plastic > 0.) << std::endl;
+          << testing::yes_no(std::abs(ctl.balance) < 1e-2)
+          << ", plastic: " << testing::yes_no(ctl.plastic > 0.) << std::endl;
   // ALE: the solved motion acts (W = 0 and Psi = chi with F bar = identity,
   // the run then equal to TL), the nodes under the tool's edge move towards
   // the punch in the material, and the particles stay farther apart than
   // TL's (the smallest |x_b - x_a| / |chi_b - chi_a| of the run)
-  const auto ale = coining(true);
+  const auto cale = coining(true);
   deallog << "coining ALE: the tool's nodes follow it to 1e-6 m: "
-          << testing::yes_no(ale.tool_error < 1e-6)
+          << testing::yes_no(cale.tool_error < 1e-6)
           << ", the material map moved (max |Psi - chi| > 10 um): "
-          << testing::yes_no(ale.shift > 1e-5)
+          << testing::yes_no(cale.shift > 1e-5)
           << ", the nodes under the tool's edge towards the punch: "
-          << testing::yes_no(ale.to_punch < 0.)
+          << testing::yes_no(cale.to_punch < 0.)
           << ", the particles more regular than TL's: "
-          << testing::yes_no(ale.ratio > tl.ratio)
-          << ", plastic: " << testing::yes_no(ale.plastic > 0.) << std::endl;
+          << testing::yes_no(cale.ratio > ctl.ratio)
+          << ", plastic: " << testing::yes_no(cale.plastic > 0.) << std::endl;
 }
 
