@@ -124,12 +124,10 @@ namespace alesph
               if (coefficients.pair_spring)
                 {
                   // the pair's stretch and material direction
-                  const double *Xa   = ma + M::position;
-                  const double *Xb   = mb + M::position;
-                  double        d[3] = {Xb[0] - Xa[0],
-                                        Xb[1] - Xa[1],
-                                        Xb[2] - Xa[2]};
-                  const double  l =
+                  const double *Xa = ma + M::position;
+                  const double *Xb = mb + M::position;
+                  double d[3] = {Xb[0] - Xa[0], Xb[1] - Xa[1], Xb[2] - Xa[2]};
+                  const double l =
                     std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
                   const double lambda = l * inv_d;
                   spring = half_gE * area * std::log(lambda) / lambda;

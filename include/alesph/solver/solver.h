@@ -415,8 +415,8 @@ namespace alesph
     double                     motion_mu_hat = 0;
     /** delta E of the optional volumetric term of the material potential
      * (I - ALE motion/Volumetric weight). */
-    double motion_bulk = 0;
-    int                        motion_f_bar  = -1;
+    double motion_bulk  = 0;
+    int    motion_f_bar = -1;
     /** A weak face load on one owned node: the traction t_B of (47a) or
      * the heat flux Q_B of (47e) of face @p face, acting on the part
      * @p area of the node's discrete boundary area along the face's
