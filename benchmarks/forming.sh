@@ -3,9 +3,11 @@
 # Lagrangian, on NP ranks (default 1):
 # - the rapid stretching of a bar (§11.6, Table 6, prm/stretching_bar.prm,
 #   thermo-plasticity) at the resolutions given (default M1 M2) to 30 us;
-# - coining (§11.7, Table 7, prm/coining.prm) at M1 to 600 us (or until the
-#   instability guard stops it: the run's log says when and why).
+# - coining (§11.7, Table 7, prm/coining.prm) at the resolutions in
+#   $COINING (default M1) to 600 us (or until the instability guard stops
+#   it: the run's log says when and why).
 #   benchmarks/forming.sh [M1 M2 M3]        NP=2 benchmarks/forming.sh
+#   COINING="M1 M2 M3" benchmarks/forming.sh M1 M2 M3
 # Writes doc/results/forming_*.csv (monitors, thinned), forming.csv (the
 # summary: end time reached, neck radius, elongation, hottest particle,
 # particles in the neck band, energy balance, steps, wall time) and
@@ -39,10 +41,12 @@ for M in $levels; do
   run stretching_ale_$M prm/stretching_bar.prm $M
   run stretching_tl_$M prm/stretching_bar.prm $M "${tl[@]}"
 done
-run coining_ale_M1 prm/coining.prm M1
-run coining_tl_M1 prm/coining.prm M1 "${tl[@]}"
+for M in ${COINING:-M1}; do
+  run coining_ale_$M prm/coining.prm $M
+  run coining_tl_$M prm/coining.prm $M "${tl[@]}"
+done
 /usr/bin/python3 scripts/plot_forming.py $W $OUT $NP
 # snapshots (Debian's paraview + xvfb)
 if command -v pvbatch > /dev/null && command -v xvfb-run > /dev/null; then
-  xvfb-run -a pvbatch scripts/render_forming.py $W $OUT
+  xvfb-run -a -s "-screen 0 1600x1200x24" pvbatch scripts/render_forming.py $W $OUT
 fi

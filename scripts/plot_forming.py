@@ -4,7 +4,7 @@
     plot_forming.py WORKDIR OUTDIR RANKS
 
 WORKDIR holds one output directory per run (stretching_{ale,tl}_M*,
-coining_{ale,tl}_M1) with its .log and .wall; writes OUTDIR/forming.csv,
+coining_{ale,tl}_M*) with its .log and .wall; writes OUTDIR/forming.csv,
 OUTDIR/forming_<run>.csv (monitors, thinned) and OUTDIR/forming_*.png.
 """
 import csv
@@ -165,10 +165,11 @@ coin = [(r, m) for r, m in summary if r["run"].startswith("coining")]
 if coin:
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for r, m in coin:
-        meth = r["run"].split("_")[1]
+        meth, res = r["run"].split("_")[1:3]
+        lab = "%s %s" % (meth.upper(), res)
         t = [1e6 * x for x in m["time"]]
-        ax[0].plot(t, [1e3 * u for u in m["probe_coin_ux"]], style[meth], label=meth.upper())
-        ax[1].plot(t, [1e3 * u for u in m["probe_coin_uy"]], style[meth], label=meth.upper())
+        ax[0].plot(t, [1e3 * u for u in m["probe_coin_ux"]], style[meth], label=lab)
+        ax[1].plot(t, [1e3 * u for u in m["probe_coin_uy"]], style[meth], label=lab)
     for a, c in zip(ax, ["horizontal", "vertical"]):
         a.set_xlabel("t [us]")
         a.set_ylabel("%s displacement [mm]" % c)

@@ -15,6 +15,7 @@
 // (The paper's resolutions to 80 us, against the FE/FV reference:
 // benchmarks/taylor_bar.sh.)
 
+#include <alesph/base/tensor_ops.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/cfl.h>
 
@@ -232,5 +233,48 @@ main(int argc, char **argv)
             << testing::yes_no(W_max > 1.)
             << ", a uniform plastic state stays unchanged to 1e-14: "
             << testing::yes_no(change < 1e-14) << std::endl;
+
+    // the remap's safeguard: a plastic state that changes by O(1) over a
+    // few spacings along the bar, C_p^{-1} = diag(s, 1/s, 1) with s =
+    // 4^sin(2 pi z / 8 dx) (a checkerboard would not do: its centred
+    // gradient vanishes), convected over 4 spacings at the largest |W|,
+    // where the full increment C^int + dt [grad C] g leaves the positive
+    // definite cone: the increment is shortened there (counted), and every
+    // C_p^{-1} comes out symmetric positive definite and unimodular, eps_p
+    // >= 0. Without the safeguard those nodes keep an indefinite C_p^{-1}.
+    const double dx = solver.graph().dx;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        const double z = solver.graph().chi[3 * a + 2];
+        const double s = std::pow(4., std::sin(2. * M_PI * z / (8. * dx)));
+        auto        &p = solver.plastic_state(a);
+        for (unsigned int i = 0; i < 9; ++i)
+          p.Cp_inv[i] = 0.;
+        p.Cp_inv[0] = s;
+        p.Cp_inv[4] = 1. / s;
+        p.Cp_inv[8] = 1.;
+        p.eps_p     = 0.25 * (s + 1. / s);
+      }
+    const unsigned long limited_before = solver.n_remaps_limited();
+    solver.plastic_gradients_at_start_of_step();
+    solver.convect_plastic_state(4. * dx / W_max);
+    const unsigned long limited = solver.n_remaps_limited() - limited_before;
+    bool                spd     = true;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        const auto   &p  = solver.plastic_state(a);
+        const double *C  = p.Cp_inv;
+        const double  m2 = C[0] * C[4] - C[1] * C[3];
+        spd              = spd && C[0] > 0. && m2 > 0. &&
+              std::abs(tensor::det(C) - 1.) < 1e-12 && p.eps_p >= 0. &&
+              std::abs(C[1] - C[3]) < 1e-14 && std::abs(C[2] - C[6]) < 1e-14 &&
+              std::abs(C[5] - C[7]) < 1e-14;
+      }
+    deallog << "ALE remap of a varying state over 4 spacings: the "
+               "safeguard shortens some increments: "
+            << testing::yes_no(limited > 0)
+            << ", every C_p^-1 symmetric positive definite with det 1 to "
+               "1e-12, eps_p >= 0: "
+            << testing::yes_no(spd) << std::endl;
   }
 }

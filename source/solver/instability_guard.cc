@@ -290,6 +290,12 @@ namespace alesph
     if (message.empty())
       return;
 
+    // (every rank gets here, the cause was agreed on collectively)
+    if (form.plastic && form.ale)
+      if (const auto limited = Utilities::MPI::sum(remap_limited, comm))
+        message += " Plastic remaps (74) shortened so far to keep C_p^-1 "
+                   "positive definite: " +
+                   std::to_string(limited) + ".";
     // restore the last good state (the start of this step) and write it
     restore_base_state();
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))

@@ -286,6 +286,14 @@ namespace alesph
     plastic_gradients_at_start_of_step();
     void
     convect_plastic_state(const double dt);
+    /** How many remaps (74) on this rank so far were shortened to keep
+     * C_p^{-1} positive definite (the safeguard of convect_plastic_state).
+     */
+    unsigned long
+    n_remaps_limited() const
+    {
+      return remap_limited;
+    }
     /** The plastic state of owned node @p a, writable (for the tests). */
     HenckyPlasticity::State &
     plastic_state(const unsigned int a)
