@@ -18,14 +18,7 @@ for M in $levels; do
     --set "G - Output/Directory=$d" --set "G - Output/Write VTU=false" > $d.log 2>&1
   end=$(date +%s.%N)
   # one row per step is too much for the repository: keep about 400
-  /usr/bin/python3 - $d/monitors.csv $OUT/taylor_bar_$M.csv <<'PY'
-import sys
-lines = open(sys.argv[1]).read().splitlines()
-head, rows = lines[0], lines[1:]
-k = max(1, len(rows) // 400)
-keep = rows[::k] + ([rows[-1]] if (len(rows) - 1) % k else [])
-open(sys.argv[2], "w").write("\n".join([head] + keep) + "\n")
-PY
+  /usr/bin/python3 scripts/thin_monitors.py $d/monitors.csv $OUT/taylor_bar_$M.csv
   particles=$(grep -o "[0-9]* particles on" $d.log | cut -d' ' -f1)
   /usr/bin/python3 - "$M" "$particles" "$d/monitors.csv" "$start" "$end" >> $OUT/taylor_bar.csv <<'PY'
 import csv, sys

@@ -28,14 +28,7 @@ for M in $levels; do
       --set "G - Output/Directory=$d" --set "G - Output/Write VTU=false" > $d.log 2>&1
     end=$(date +%s.%N)
     echo "$method $M: $(echo "$end - $start" | bc) s" >&2
-    /usr/bin/python3 - $d/monitors.csv $OUT/taylor_bar_${method}_$M.csv <<'PY'
-import sys
-lines = open(sys.argv[1]).read().splitlines()
-head, rows = lines[0], lines[1:]
-k = max(1, len(rows) // 400)
-keep = rows[::k] + ([rows[-1]] if (len(rows) - 1) % k else [])
-open(sys.argv[2], "w").write("\n".join([head] + keep) + "\n")
-PY
+    /usr/bin/python3 scripts/thin_monitors.py $d/monitors.csv $OUT/taylor_bar_${method}_$M.csv
     echo "$d/monitors.csv $start $end $(grep -o "[0-9]* particles on" $d.log | cut -d' ' -f1)" > $d.info
   done
   /usr/bin/python3 - $M $NP $W/taylor_bar_tl_$M $W/taylor_bar_ale_$M "${METHODS:-tl ale}" >> $summary <<'PY'

@@ -36,14 +36,7 @@ for M in $levels; do
       --set "G - Output/Directory=$d" --set "G - Output/Write VTU=false" \
       "${extra[@]}" > $d.log 2>&1 || status=$(grep -o "Instability.*particle" $d.log | head -1 | tr ',' ';')
     echo "fv $method $M: $status" >&2
-    /usr/bin/python3 - $d/monitors.csv $OUT/taylor_bar_fv_${method}_$M.csv <<'PY'
-import sys
-lines = open(sys.argv[1]).read().splitlines()
-head, rows = lines[0], lines[1:]
-k = max(1, len(rows) // 400)
-keep = rows[::k] + ([rows[-1]] if (len(rows) - 1) % k else [])
-open(sys.argv[2], "w").write("\n".join([head] + keep) + "\n")
-PY
+    /usr/bin/python3 scripts/thin_monitors.py $d/monitors.csv $OUT/taylor_bar_fv_${method}_$M.csv
     /usr/bin/python3 - $method $M $NP "$status" $d >> $summary <<'PY'
 import csv, re, sys
 method, M, NP, status, d = sys.argv[1:]
