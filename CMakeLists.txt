@@ -57,6 +57,15 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   if(ALESPH_NATIVE)
     target_compile_options(alesph_lib PUBLIC -march=native)
   endif()
+  # deal.II's flags carry Debian's -g: debug information for every deal.II
+  # template we instantiate. Without it a library file compiles in 22% less
+  # time and its object is 11x smaller (source/scenes/coining.cc: 7.27 ->
+  # 5.65 s, 3.1 -> 0.28 MB); the code is the same. Function names stay for
+  # perf. -DALESPH_DEBUG_INFO=ON keeps -g.
+  option(ALESPH_DEBUG_INFO "Keep debug information in Release builds" OFF)
+  if(NOT ALESPH_DEBUG_INFO)
+    target_compile_options(alesph_lib PUBLIC -g0)
+  endif()
 endif()
 target_precompile_headers(alesph_lib PRIVATE
   ${CMAKE_SOURCE_DIR}/include/alesph/base/pch.h)

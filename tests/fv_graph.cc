@@ -33,6 +33,7 @@
 #include <memory>
 #include <random>
 
+#include "linear_field.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -40,6 +41,24 @@ using namespace dealii;
 
 namespace
 {
+  /** Largest gradient error of a linear field per node kind (number of
+   * faces the node lies on: 0, 1, 2, >= 3), relative to max |A|. */
+  std::array<double, 4>
+  linear_gradient_errors(const PairGraph &g, MPI_Comm comm)
+  {
+    const std::vector<double> e   = testing::linear_field_gradient_errors(g);
+    std::array<double, 4>     err = {{0, 0, 0, 0}};
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const unsigned int kind =
+          std::min<std::size_t>(3, std::bitset<32>(g.faces[a]).count());
+        err[kind] = std::max(err[kind], e[a]);
+      }
+    for (auto &x : err)
+      x = Utilities::MPI::max(x, comm);
+    return err;
+  }
+
   double
   norm(const double *v)
   {
@@ -134,31 +153,7 @@ namespace
       std::abs(diag.mesh_volume - box_volume) / box_volume;
 
     // gradient of f = A chi + c, by node kind (number of faces it lies on)
-    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
-    LinearAlgebra::distributed::Vector<double> f;
-    g.reinit_vector(f, 3);
-    for (unsigned int a = 0; a < g.n_owned; ++a)
-      {
-        double y[3];
-        tensor::vmult(A, &g.chi[3 * a], y);
-        for (unsigned int i = 0; i < 3; ++i)
-          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
-      }
-    f.update_ghost_values();
-    std::vector<double> grad(9 * g.n_owned);
-    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
-    double err[4] = {0, 0, 0, 0};
-    for (unsigned int a = 0; a < g.n_owned; ++a)
-      {
-        double e = 0;
-        for (unsigned int i = 0; i < 9; ++i)
-          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
-        const unsigned int kind =
-          std::min<std::size_t>(3, std::bitset<32>(g.faces[a]).count());
-        err[kind] = std::max(err[kind], e);
-      }
-    for (auto &e : err)
-      e = Utilities::MPI::max(e, comm);
+    const auto err = linear_gradient_errors(g, comm);
 
     const unsigned int n_pairs = Utilities::MPI::sum(g.n_pairs(), comm);
     deallog << name << ": " << g.n_global << " nodes, "
@@ -265,39 +260,6 @@ namespace
     if (Utilities::MPI::this_mpi_process(comm) == 0)
       std::cout << name << ": force sum " << force_sum << ", power imbalance "
                 << imbalance << std::endl;
-  }
-
-  /** Largest gradient error of a linear field per node kind (number of
-   * faces the node lies on: 0, 1, 2, >= 3), relative to max |A|. */
-  std::array<double, 4>
-  linear_gradient_errors(const PairGraph &g, MPI_Comm comm)
-  {
-    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
-    LinearAlgebra::distributed::Vector<double> f;
-    g.reinit_vector(f, 3);
-    for (unsigned int a = 0; a < g.n_owned; ++a)
-      {
-        double y[3];
-        tensor::vmult(A, &g.chi[3 * a], y);
-        for (unsigned int i = 0; i < 3; ++i)
-          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
-      }
-    f.update_ghost_values();
-    std::vector<double> grad(9 * g.n_owned);
-    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
-    std::array<double, 4> err = {{0, 0, 0, 0}};
-    for (unsigned int a = 0; a < g.n_owned; ++a)
-      {
-        double e = 0;
-        for (unsigned int i = 0; i < 9; ++i)
-          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
-        const unsigned int kind =
-          std::min<std::size_t>(3, std::bitset<32>(g.faces[a]).count());
-        err[kind] = std::max(err[kind], e);
-      }
-    for (auto &e : err)
-      e = Utilities::MPI::max(e, comm);
-    return err;
   }
 
   /** The FV graph of a lattice with its own cells (Lattice::cylinder_mesh):

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "linear_field.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -24,27 +25,12 @@ namespace
   std::pair<double, double>
   linear_gradient_error(const PairGraph &g, MPI_Comm comm)
   {
-    const double A[9] = {0.3, -1.2, 0.7, 2.1, 0.4, -0.5, -0.8, 1.5, 0.9};
-    LinearAlgebra::distributed::Vector<double> f;
-    g.reinit_vector(f, 3);
+    const std::vector<double> e = testing::linear_field_gradient_errors(g);
+    double                    err_interior = 0, err_boundary = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
-        double y[3];
-        tensor::vmult(A, &g.chi[3 * a], y);
-        for (unsigned int i = 0; i < 3; ++i)
-          f.local_element(3 * a + i) = y[i] + 0.25 * (i + 1);
-      }
-    f.update_ghost_values();
-    std::vector<double> grad(9 * g.n_owned);
-    pair_loops::velocity_gradient(g, f.begin(), 3, grad.data(), 9);
-    double err_interior = 0, err_boundary = 0;
-    for (unsigned int a = 0; a < g.n_owned; ++a)
-      {
-        double e = 0;
-        for (unsigned int i = 0; i < 9; ++i)
-          e = std::max(e, std::abs(grad[9 * a + i] - A[i]) / 2.1);
         double &target = g.faces[a] ? err_boundary : err_interior;
-        target         = std::max(target, e);
+        target         = std::max(target, e[a]);
       }
     return {Utilities::MPI::max(err_interior, comm),
             Utilities::MPI::max(err_boundary, comm)};
@@ -65,16 +51,15 @@ namespace
         g->reinit_vector(f, 3);
         for (unsigned int a = 0; a < g->n_owned; ++a)
           {
-            const double *x = &g->chi[3 * a];
-            const double  s = 1.3 * x[0] - 0.7 * x[1] + 2.1 * x[2];
+            const double *x            = &g->chi[3 * a];
+            const double  s            = 1.3 * x[0] - 0.7 * x[1] + 2.1 * x[2];
             f.local_element(3 * a)     = std::sin(s);
             f.local_element(3 * a + 1) = std::cos(2. * s);
             f.local_element(3 * a + 2) = std::sin(s) * x[1];
           }
         f.update_ghost_values();
         grads.emplace_back(9 * g->n_owned);
-        pair_loops::velocity_gradient(
-          *g, f.begin(), 3, grads.back().data(), 9);
+        pair_loops::velocity_gradient(*g, f.begin(), 3, grads.back().data(), 9);
       }
     double diff = 0, scale = 0;
     for (std::size_t i = 0; i < grads[0].size(); ++i)
@@ -168,7 +153,7 @@ namespace
 
         // a lean graph (no per-pair vectors, no full list): the gradient
         // over the force loop's lists equals the full list's to round-off
-        gp.all_pair_vectors = false;
+        gp.all_pair_vectors  = false;
         const PairGraph lean = build_sph_graph(lattice, gp, comm);
         const auto [lean_interior, lean_boundary] =
           linear_gradient_error(lean, comm);
@@ -179,10 +164,9 @@ namespace
                 << ", gradient equals the full list's to 1e-13: "
                 << testing::yes_no(diff < 1e-13)
                 << ", linear exactness as with the full list: "
-                << testing::yes_no((lean_interior < 1e-12) ==
-                                     (err_interior < 1e-12) &&
-                                   (lean_boundary < 1e-12) ==
-                                     (err_boundary < 1e-12))
+                << testing::yes_no(
+                     (lean_interior < 1e-12) == (err_interior < 1e-12) &&
+                     (lean_boundary < 1e-12) == (err_boundary < 1e-12))
                 << std::endl;
         if (std::getenv("ALESPH_TEST_VERBOSE"))
           std::cerr << name << " " << cname << " lean diff " << diff
