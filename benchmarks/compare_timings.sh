@@ -2,6 +2,7 @@
 # Idle-machine timings of two builds (session 7): OLD and NEW build directories side by
 # side (alternated), then the NEW binary alone on the M3 targets.
 #   benchmarks/compare_timings.sh OLD_DIR NEW_DIR OUT_DIR   (run it on an idle machine)
+#   SKIP_M2=1 benchmarks/compare_timings.sh ...             (without part 4)
 set -uo pipefail
 old=$(readlink -f "$1") new=$(readlink -f "$2")
 mkdir -p "$3"
@@ -36,8 +37,9 @@ for ranks in 1 2; do
   done
 done
 
-# 4. Taylor bar at the prm files' resolution (M2) TL and ALE, 2 ranks, alternated
-for prm in taylor_bar taylor_bar_ale; do
+# 4. Taylor bar at the prm files' resolution (M2) TL and ALE, 2 ranks,
+# alternated (SKIP_M2=1 leaves it out: 6-7 min)
+for prm in $([ -n "${SKIP_M2:-}" ] || echo taylor_bar taylor_bar_ale); do
   for b in $old $new; do
     w=$( { T mpirun -np 2 $b/alesph prm/$prm.prm \
       --set "G - Output/Write VTU=false" \
