@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Equivalence of two builds: runs every prm file in prm/ (and the variants the
 # benchmarks use: reduced ALE systems, reconstructions, boundary-consistent
-# pairs, 2 ranks) with an OLD and a NEW alesph binary and compares the
+# pairs, 2 ranks; the solved ALE motion of the Taylor bar, coining and the
+# stretching bar to at most 20 us) with an OLD and a NEW alesph binary and compares the
 # monitors.csv columns. A refactoring must leave them equal to 1e-12
 # relative: the difference of a column over the largest magnitude in it, or
 # in its x/y/z group for vector monitors (the components of the angular
@@ -55,6 +56,10 @@ cases=(
   "twisting_fv|1|prm/twisting_column.prm|C - Discretisation/Method=fv"
   "twisting_ale_fv|1|prm/twisting_column_ale.prm|C - Discretisation/Method=fv"
   "twisting_fv_np2|2|prm/twisting_column.prm|C - Discretisation/Method=fv;A - Scene/Resolution=M2"
+  "taylor_bar_ale|1|prm/taylor_bar_ale.prm|D - Time/End time=2e-5"
+  "taylor_bar_ale_np2|2|prm/taylor_bar_ale.prm|A - Scene/Resolution=M1;D - Time/End time=2e-5"
+  "coining|1|prm/coining.prm|D - Time/End time=2e-5"
+  "stretching_bar|1|prm/stretching_bar.prm|"
 )
 
 run_case() { # binary outdir ranks prm sets

@@ -11,13 +11,17 @@
 // LOOP: forces (TL force loop, node stride 15, default), forces-ale (the
 // ALE one, stride 34 with the referential speeds), gradient (the TL half-
 // list gradient), gradient-ale (grad v, grad v_hat, grad W over the full
-// directed list, stride 34). RECONSTRUCTION (forces): 0 linear_limited,
+// directed list, stride 34), material (the material force loop (50), (54b),
+// (67) of the solved ALE motion over the half list, with the nodes' spring;
+// material-none without the spring (gamma = 0, the Taylor bar's), material-
+// pair with the pair spring). RECONSTRUCTION (forces): 0 linear_limited,
 // 1 linear (default), 2 constant. Prints the time per stored (or directed)
 // pair, best of REPEATS, and checksums of the results (to compare builds:
 // a change that keeps the results prints the same digits).
 
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>
+#include <alesph/operators/material_forces.h>
 
 #include <algorithm>
 #include <chrono>
@@ -130,13 +134,16 @@ main(int argc, char **argv)
   const int         repeats = argc > 2 ? std::atoi(argv[2]) : 10;
   const std::string loop    = argc > 3 ? argv[3] : "forces";
   const int         recon   = argc > 4 ? std::atoi(argv[4]) : 1;
+  const bool material = loop == "material" || loop == "material-none" ||
+                        loop == "material-pair";
   if (L < 2 || repeats < 1 || recon < 0 || recon > 2 ||
       (loop != "forces" && loop != "forces-ale" && loop != "gradient" &&
-       loop != "gradient-ale"))
+       loop != "gradient-ale" && !material))
     {
       std::fprintf(stderr,
                    "usage: alesph_pair_loops [L >= 2] [REPEATS >= 1] "
-                   "[forces|forces-ale|gradient|gradient-ale] "
+                   "[forces|forces-ale|gradient|gradient-ale|material|"
+                   "material-none|material-pair] "
                    "[RECONSTRUCTION 0|1|2]\n");
       return 1;
     }
@@ -144,7 +151,7 @@ main(int argc, char **argv)
   std::uniform_real_distribution<double> u(-1, 1);
   PairGraph                              g = lattice_graph(L, rng);
   const unsigned int                     n = g.n_owned;
-  const bool          ale    = loop == "forces-ale" || loop == "gradient-ale";
+  const bool ale = loop == "forces-ale" || loop == "gradient-ale" || material;
   const unsigned int  stride = ale ? 34 : 15;
   std::vector<double> nodes(stride * n), grad(9 * n), out;
   for (unsigned int a = 0; a < n; ++a)
@@ -166,6 +173,49 @@ main(int argc, char **argv)
     x = 0.3 * u(rng);
   if (loop == "gradient-ale")
     add_full_list(g);
+  // the material loop: the half list with C_ab, C_ba (C_ba = -C_ab to
+  // 1e-3, as near a boundary), ||C||, and per node the MaterialLayout
+  // record (P_hat_W, ln(lambda) / lambda, rho_chi, X = chi + 1% noise)
+  std::vector<double>              material_data;
+  MaterialMotionCoefficients       motion;
+#ifndef ALESPH_OLD_MATERIAL_FORCES
+  pair_loops::MaterialPairGeometry material_pairs;
+#endif
+  if (material)
+    {
+      g.row_start = g.sym_row_start;
+      g.col       = g.sym_col;
+      for (std::size_t q = 0; q < g.sym_col.size(); ++q)
+        {
+          g.area.push_back(g.sym_area[q]);
+          for (int c = 0; c < 3; ++c)
+            {
+              const double cab = g.sym_area[q] * g.sym_normal[3 * q + c];
+              g.c_ab.push_back(cab);
+              g.c_ba.push_back(-cab * (1. + 1e-3 * u(rng)));
+            }
+        }
+      using M = MaterialLayout;
+      material_data.resize(M::size * n);
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          double *m = &material_data[M::size * a];
+          for (unsigned int i = 0; i < 9; ++i)
+            m[M::stress + i] = 1e9 * u(rng);
+          m[M::spring]  = 0.01 * u(rng);
+          m[M::density] = 8930. * (1. + 0.01 * u(rng));
+          for (unsigned int i = 0; i < 3; ++i)
+            m[M::position + i] = g.chi[3 * a + i] + 0.01 * u(rng);
+        }
+      motion.spring      = loop == "material-none" ? 0. : 117e9;
+      motion.pair_spring = loop == "material-pair";
+      motion.c_p         = 4000;
+      motion.c_s         = 2000;
+      motion.factor      = 1;
+#ifndef ALESPH_OLD_MATERIAL_FORCES
+      material_pairs.reinit(g);
+#endif
+    }
 
   Stabilisation stab;
   stab.reconstruction = recon == 0 ?
@@ -192,6 +242,20 @@ main(int argc, char **argv)
           out.resize(3 * n);
           dissipation = pair_loops::internal_forces<34, 9, 24>(
             g, nodes.data(), 34, grad.data(), 9, stab, out.data());
+        }
+      else if (material)
+        {
+          out.resize(3 * n);
+          dissipation = pair_loops::material_forces(g,
+#ifndef ALESPH_OLD_MATERIAL_FORCES
+                                                    material_pairs,
+#endif
+                                                    material_data.data(),
+                                                    nodes.data(),
+                                                    34,
+                                                    18,
+                                                    motion,
+                                                    out.data());
         }
       else if (loop == "gradient")
         {

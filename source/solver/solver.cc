@@ -143,6 +143,7 @@ namespace alesph
         material_motion.spring = am.gamma * prm.young;
         material_motion.factor = prm.stabilisation;
         material_motion.pair_spring = am.spring_stretch == "pair";
+        material_pairs.reinit(pair_graph);
         if (am.stabilisation_speeds == "physical")
           {
             material_motion.c_p = speeds.c_p;

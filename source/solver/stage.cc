@@ -212,6 +212,7 @@ namespace alesph
           TimerOutput::Scope scope(computing_timer, "pair loop: material");
           rhs_material_dissipation =
             pair_loops::material_forces(pair_graph,
+                                        material_pairs,
                                         fields.material.begin(),
                                         s,
                                         N::size,

@@ -86,6 +86,22 @@ namespace alesph
     }
 
     ALESPH_PAIR_INLINE double
+    log(const double x)
+    {
+      return std::log(x);
+    }
+
+    /** std::log lane by lane (the bits of the scalar call). */
+    ALESPH_PAIR_INLINE vdouble
+    log(const vdouble x)
+    {
+      double p[width];
+      for (unsigned int l = 0; l < width; ++l)
+        p[l] = std::log(x[l]);
+      return load(p);
+    }
+
+    ALESPH_PAIR_INLINE double
     abs(const double x)
     {
       return std::abs(x);

@@ -1,9 +1,12 @@
 #pragma once
 
+#include <alesph/base/simd.h>
 #include <alesph/discretisation/pair_graph.h>
 #include <alesph/state/field_layout.h>
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 namespace alesph
 {
@@ -28,6 +31,128 @@ namespace alesph
 
   namespace pair_loops
   {
+    /**
+     * The per-pair constants of material_forces(), in the half list's CSR
+     * order (PairGraph::col): the referential pair direction
+     * N_ab = (chi_b - chi_a) / |chi_b - chi_a| and 1 / |chi_b - chi_a|,
+     * 4 per pair. The referential positions never change (DESIGN §1), so
+     * the square root and the division of each pair are done once at the
+     * set-up, with the expressions the loop used per pair before (the same
+     * bits).
+     */
+    struct MaterialPairGeometry
+    {
+      std::vector<double> direction;
+
+      void
+      reinit(const PairGraph &graph)
+      {
+        const double *chi = graph.chi.data();
+        direction.assign(4 * graph.n_pairs(), 0.);
+        for (unsigned int a = 0; a < graph.n_owned; ++a)
+          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
+               ++k)
+            {
+              const double *xa   = chi + 3 * a;
+              const double *xb   = chi + 3 * std::size_t(graph.col[k]);
+              double        N[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+              const double  inv_d =
+                1. / std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+              for (unsigned int i = 0; i < 3; ++i)
+                direction[4 * std::size_t(k) + i] = N[i] * inv_d;
+              direction[4 * std::size_t(k) + 3] = inv_d;
+            }
+      }
+
+      /** Whether reinit() was called for (a graph with the pairs of)
+       * @p graph. */
+      bool
+      matches(const PairGraph &graph) const
+      {
+        return direction.size() == 4 * graph.n_pairs();
+      }
+    };
+
+    namespace internal
+    {
+      /** How the spring term of (50) is formed (material_forces()). */
+      enum class MaterialSpring
+      {
+        /** gamma = 0: no spring term (it would add 0 to each force). */
+        none,
+        /** the nodes' ln(lambda_Psi) / lambda_Psi, pair-averaged */
+        node,
+        /** the pair's own stretch and material direction */
+        pair
+      };
+
+      /**
+       * T_W^ab of one pair (Number = double) or of simd::width pairs side
+       * by side (Number = simd::vdouble), into @p f; returns
+       * (W_b - W_a) . D_W^ab. The arithmetic of every lane is the scalar
+       * one in the scalar order. @p ma, @p mb: the MaterialLayout records
+       * (the position only with SPRING = pair); @p nd: N_ab and
+       * 1 / |chi_b - chi_a| (MaterialPairGeometry).
+       */
+      template <MaterialSpring SPRING, typename Number>
+      ALESPH_PAIR_INLINE Number
+      material_pair(const Number *ma,
+                    const Number *mb,
+                    const Number *Wa,
+                    const Number *Wb,
+                    const Number *cab,
+                    const Number *cba,
+                    const Number *nd,
+                    const Number  area,
+                    const double  half_gE,
+                    const double  s0,
+                    const double  cs,
+                    const double  cpcs,
+                    Number       *f)
+      {
+        using M          = MaterialLayout;
+        const Number *Pa = ma + M::stress;
+        const Number *Pb = mb + M::stress;
+        for (unsigned int i = 0; i < 3; ++i)
+          f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
+                        Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
+                        Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
+        const Number *N = nd;
+        // spring: gamma E (||C|| / 2) (ln lambda / lambda)^Ave N
+        Number spring = simd::constant_like(area, 0.);
+        Number Ns[3]  = {N[0], N[1], N[2]};
+        if constexpr (SPRING == MaterialSpring::node)
+          spring = half_gE * area * 0.5 * (ma[M::spring] + mb[M::spring]);
+        if constexpr (SPRING == MaterialSpring::pair)
+          {
+            // the pair's stretch and material direction
+            const Number *Xa   = ma + M::position;
+            const Number *Xb   = mb + M::position;
+            Number        d[3] = {Xb[0] - Xa[0], Xb[1] - Xa[1], Xb[2] - Xa[2]};
+            const Number  l = simd::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            const Number  lambda = l * nd[3];
+            spring = half_gE * area * simd::log(lambda) / lambda;
+            for (unsigned int i = 0; i < 3; ++i)
+              Ns[i] = d[i] / l;
+          }
+        // upwinding (67)-(68) on W_b - W_a
+        const Number s     = s0 * (ma[M::density] + mb[M::density]) * area;
+        const Number dW[3] = {Wb[0] - Wa[0], Wb[1] - Wa[1], Wb[2] - Wa[2]};
+        const Number ndW   = N[0] * dW[0] + N[1] * dW[1] + N[2] * dW[2];
+        Number       d_ab  = simd::constant_like(area, 0.);
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            const Number D = s * (cs * dW[i] + cpcs * ndW * N[i]);
+            if constexpr (SPRING == MaterialSpring::none)
+              f[i] += D;
+            else
+              f[i] += spring * Ns[i] + D;
+            d_ab += dW[i] * D;
+          }
+        return d_ab;
+      }
+    } // namespace internal
+
     /**
      * Material forces T_W^a of (47f) at owned nodes, (50) with the
      * stabilisation of (54b), (67)-(68):
@@ -65,14 +190,159 @@ namespace alesph
      * it (no reconstruction: the material motion is a smoothing, and its
      * first-order dissipation is what keeps it smooth).
      *
-     * @p material: MaterialLayout per node (ghosts included); @p nodes: the
-     * node vector with W at offset @p w_offset, stride @p node_stride.
-     * Writes @p force (3 per owned node, overwritten). Returns this rank's
-     * share of the dissipation of the material motion,
-     * sum over pairs of (W_b - W_a) . D_W^ab >= 0.
+     * @p geometry: N_ab and 1 / |chi_b - chi_a| of every pair
+     * (MaterialPairGeometry::reinit() of @p graph); @p material:
+     * MaterialLayout per node (ghosts included); @p nodes: the node vector
+     * with W at offset @p w_offset, stride @p node_stride. Writes @p force
+     * (3 per owned node, overwritten). Returns this rank's share of the
+     * dissipation of the material motion, sum over pairs of
+     * (W_b - W_a) . D_W^ab >= 0.
+     *
+     * The pairs of a row go simd::width at a time (pass 1: T_W^ab and the
+     * dissipation of the pairs side by side into the row's buffers, the
+     * lanes past the row's end repeating its last pair), then the sums in
+     * the pair order (pass 2), so that the results are those of the pair
+     * by pair loop.
      */
+    template <internal::MaterialSpring SPRING>
+    inline double
+    material_forces_with(const PairGraph                  &graph,
+                         const MaterialPairGeometry       &geometry,
+                         const double                     *material,
+                         const double                     *nodes,
+                         const unsigned int                node_stride,
+                         const unsigned int                w_offset,
+                         const MaterialMotionCoefficients &coefficients,
+                         double                           *force)
+    {
+      using M = MaterialLayout;
+      using simd::vdouble;
+      constexpr unsigned int W = simd::width;
+      const unsigned int     n = graph.n_owned;
+      for (unsigned int i = 0; i < 3 * n; ++i)
+        force[i] = 0.;
+      const double *const       dir     = geometry.direction.data();
+      const double *const       c_ab    = graph.c_ab.data();
+      const double *const       c_ba    = graph.c_ba.data();
+      const double *const       area    = graph.area.data();
+      const unsigned int *const row     = graph.row_start.data();
+      const unsigned int *const col     = graph.col.data();
+      const std::size_t         n_pairs = graph.n_pairs();
+      const double              half_gE = 0.5 * coefficients.spring;
+      const double              s0   = 0.5 * 0.5 * coefficients.factor; // rho^Ave
+      const double              cs   = coefficients.c_s;
+      const double              cpcs = coefficients.c_p - coefficients.c_s;
+      // W_b[3] may be read (a 4 x 4 transpose) when it lies in b's record
+      const bool   w_overread  = w_offset + 3 < node_stride;
+      double       dissipation = 0.;
+      // the MaterialLayout values a pair reads: P, spring, density (and the
+      // position with the pair spring); 12 is whole 4 x 4 transposes
+      constexpr unsigned int NM = SPRING == internal::MaterialSpring::pair ?
+                                    M::size :
+                                    M::position + 1;
+      static_assert(NM <= M::size, "reads stay in the node's record");
+
+      constexpr unsigned int chunk = 64;
+      alignas(64) double     t0[chunk], t1[chunk], t2[chunk], td[chunk];
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          const double *ma = material + M::size * a;
+          const double *Wa = nodes + node_stride * std::size_t(a) + w_offset;
+          vdouble       ma_v[M::size], Wa_v[3];
+          for (unsigned int i = 0; i < M::size; ++i)
+            ma_v[i] = simd::broadcast(ma[i]);
+          for (unsigned int i = 0; i < 3; ++i)
+            Wa_v[i] = simd::broadcast(Wa[i]);
+          const unsigned int k_end = row[a + 1];
+          for (unsigned int k0 = row[a]; k0 < k_end; k0 += chunk)
+            {
+              const unsigned int m = k_end - k0 < chunk ? k_end - k0 : chunk;
+              for (unsigned int j = 0; j < m; j += W)
+                {
+                  const double *pm[W], *pw[W], *pab[W], *pba[W], *pd[W];
+                  double        ar[W];
+                  for (unsigned int l = 0; l < W; ++l)
+                    {
+                      const std::size_t k = k0 + (j + l < m ? j + l : m - 1);
+                      const std::size_t b = col[k];
+                      pm[l]  = material + M::size * b;
+                      pw[l]  = nodes + node_stride * b + w_offset;
+                      pab[l] = c_ab + 3 * k;
+                      pba[l] = c_ba + 3 * k;
+                      pd[l]  = dir + 4 * k;
+                      ar[l]  = area[k];
+                    }
+                  vdouble mb_v[M::size], Wb_v[3], cab_v[3], cba_v[3], nd_v[4];
+                  simd::gather_transpose<NM>(pm, mb_v);
+                  if (w_overread)
+                    simd::gather3_overread(pw, Wb_v);
+                  else
+                    simd::gather<3>(pw, Wb_v);
+                  // (the 4-value reads of the last pair would pass the end
+                  // of the arrays)
+                  if (k0 + m < n_pairs)
+                    {
+                      simd::gather3_overread(pab, cab_v);
+                      simd::gather3_overread(pba, cba_v);
+                    }
+                  else
+                    {
+                      simd::gather<3>(pab, cab_v);
+                      simd::gather<3>(pba, cba_v);
+                    }
+                  simd::gather_transpose<4>(pd, nd_v);
+                  vdouble       f[3];
+                  const vdouble d_ab =
+                    internal::material_pair<SPRING>(ma_v,
+                                                    mb_v,
+                                                    Wa_v,
+                                                    Wb_v,
+                                                    cab_v,
+                                                    cba_v,
+                                                    nd_v,
+                                                    simd::load(ar),
+                                                    half_gE,
+                                                    s0,
+                                                    cs,
+                                                    cpcs,
+                                                    f);
+                  simd::store(f[0], t0 + j);
+                  simd::store(f[1], t1 + j);
+                  simd::store(f[2], t2 + j);
+                  simd::store(d_ab, td + j);
+                }
+              // node a's sum in registers (b != a: no aliasing), the
+              // same additions in the same order as into force[3 a]
+              double *const fa  = force + 3 * std::size_t(a);
+              double        fa0 = fa[0], fa1 = fa[1], fa2 = fa[2];
+              for (unsigned int j = 0; j < m; ++j)
+                {
+                  const unsigned int b = col[k0 + j];
+                  dissipation += (b < n) ? td[j] : 0.5 * td[j];
+                  fa0 += t0[j];
+                  fa1 += t1[j];
+                  fa2 += t2[j];
+                  if (b < n)
+                    {
+                      double *fb = force + 3 * std::size_t(b);
+                      fb[0] -= t0[j];
+                      fb[1] -= t1[j];
+                      fb[2] -= t2[j];
+                    }
+                }
+              fa[0] = fa0;
+              fa[1] = fa1;
+              fa[2] = fa2;
+            }
+        }
+      return dissipation;
+    }
+
+    /** material_forces_with() for the spring of @p coefficients (one
+     * dispatch per loop). */
     inline double
     material_forces(const PairGraph                  &graph,
+                    const MaterialPairGeometry       &geometry,
                     const double                     *material,
                     const double                     *nodes,
                     const unsigned int                node_stride,
@@ -80,82 +350,36 @@ namespace alesph
                     const MaterialMotionCoefficients &coefficients,
                     double                           *force)
     {
-      using M              = MaterialLayout;
-      const unsigned int n = graph.n_owned;
-      for (unsigned int i = 0; i < 3 * n; ++i)
-        force[i] = 0.;
-      const double *chi         = graph.chi.data();
-      const double  half_gE     = 0.5 * coefficients.spring;
-      const double  s0          = 0.5 * 0.5 * coefficients.factor; // rho^Ave
-      const double  cs          = coefficients.c_s;
-      const double  cpcs        = coefficients.c_p - coefficients.c_s;
-      double        dissipation = 0.;
-      for (unsigned int a = 0; a < n; ++a)
-        {
-          const double *ma = material + M::size * a;
-          const double *Wa = nodes + node_stride * a + w_offset;
-          const double *xa = chi + 3 * a;
-          for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
-               ++k)
-            {
-              const unsigned int b   = graph.col[k];
-              const double      *mb  = material + M::size * b;
-              const double      *Wb  = nodes + node_stride * b + w_offset;
-              const double      *xb  = chi + 3 * b;
-              const double      *cab = &graph.c_ab[3 * k];
-              const double      *cba = &graph.c_ba[3 * k];
-              const double      *Pa  = ma + M::stress;
-              const double      *Pb  = mb + M::stress;
-              double             f[3];
-              for (unsigned int i = 0; i < 3; ++i)
-                f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
-                              Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
-                              Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
-              double       N[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
-              const double inv_d =
-                1. / std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
-              for (unsigned int i = 0; i < 3; ++i)
-                N[i] *= inv_d;
-              const double area = graph.area[k];
-              // spring: gamma E (||C|| / 2) (ln lambda / lambda)^Ave N
-              double spring =
-                half_gE * area * 0.5 * (ma[M::spring] + mb[M::spring]);
-              double Ns[3] = {N[0], N[1], N[2]};
-              if (coefficients.pair_spring)
-                {
-                  // the pair's stretch and material direction
-                  const double *Xa = ma + M::position;
-                  const double *Xb = mb + M::position;
-                  double d[3] = {Xb[0] - Xa[0], Xb[1] - Xa[1], Xb[2] - Xa[2]};
-                  const double l =
-                    std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                  const double lambda = l * inv_d;
-                  spring = half_gE * area * std::log(lambda) / lambda;
-                  for (unsigned int i = 0; i < 3; ++i)
-                    Ns[i] = d[i] / l;
-                }
-              // upwinding (67)-(68) on W_b - W_a
-              const double s = s0 * (ma[M::density] + mb[M::density]) * area;
-              const double dW[3] = {Wb[0] - Wa[0],
-                                    Wb[1] - Wa[1],
-                                    Wb[2] - Wa[2]};
-              const double ndW   = N[0] * dW[0] + N[1] * dW[1] + N[2] * dW[2];
-              double       d_ab  = 0.;
-              for (unsigned int i = 0; i < 3; ++i)
-                {
-                  const double D = s * (cs * dW[i] + cpcs * ndW * N[i]);
-                  f[i] += spring * Ns[i] + D;
-                  d_ab += dW[i] * D;
-                }
-              dissipation += (b < n) ? d_ab : 0.5 * d_ab;
-              for (unsigned int i = 0; i < 3; ++i)
-                force[3 * a + i] += f[i];
-              if (b < n)
-                for (unsigned int i = 0; i < 3; ++i)
-                  force[3 * b + i] -= f[i];
-            }
-        }
-      return dissipation;
+      Assert(geometry.matches(graph),
+             dealii::ExcMessage("MaterialPairGeometry::reinit() not called "
+                                "for this pair graph"));
+      using S = internal::MaterialSpring;
+      if (coefficients.pair_spring)
+        return material_forces_with<S::pair>(graph,
+                                             geometry,
+                                             material,
+                                             nodes,
+                                             node_stride,
+                                             w_offset,
+                                             coefficients,
+                                             force);
+      if (coefficients.spring != 0.)
+        return material_forces_with<S::node>(graph,
+                                             geometry,
+                                             material,
+                                             nodes,
+                                             node_stride,
+                                             w_offset,
+                                             coefficients,
+                                             force);
+      return material_forces_with<S::none>(graph,
+                                           geometry,
+                                           material,
+                                           nodes,
+                                           node_stride,
+                                           w_offset,
+                                           coefficients,
+                                           force);
     }
   } // namespace pair_loops
 } // namespace alesph

@@ -411,6 +411,8 @@ namespace alesph
     /** Solved ALE motion: the constants of (50), (68), and alpha, mu_hat
      * and the F-bar axis of (42)-(46) (-1: identity, 3: full F). */
     MaterialMotionCoefficients material_motion;
+    /** Solved ALE motion: N_ab and 1 / |chi_b - chi_a| of each pair. */
+    pair_loops::MaterialPairGeometry material_pairs;
     double                     motion_alpha  = 1;
     double                     motion_mu_hat = 0;
     /** delta E of the optional volumetric term of the material potential
