@@ -17,7 +17,10 @@
 // pair with the pair spring). RECONSTRUCTION (forces): 0 linear_limited,
 // 1 linear (default), 2 constant. Prints the time per stored (or directed)
 // pair, best of REPEATS, and checksums of the results (to compare builds:
-// a change that keeps the results prints the same digits).
+// a change that keeps the results prints the same digits). Compiled with
+// -DALESPH_OLD_MATERIAL_FORCES and an include path that puts a0808a0's
+// material_forces.h first, it drives the material loop before session 8
+// (doc/performance.md, "Session 8").
 
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>

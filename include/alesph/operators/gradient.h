@@ -1,8 +1,10 @@
 #pragma once
 
+#include <alesph/base/simd.h>
 #include <alesph/discretisation/pair_graph.h>
 
 #include <array>
+#include <cstddef>
 
 namespace alesph
 {
@@ -73,47 +75,71 @@ namespace alesph
       const unsigned int    *row    = graph.full_row_start.data();
       constexpr unsigned int NF     = NG * NC;
       constexpr unsigned int NV     = NF + NT;
-      // node values: NG fields of NC, then the NT scalars
-      const auto values = [&](const double *node, double *f) {
-        for (unsigned int g = 0; g < NG; ++g)
-          for (unsigned int i = 0; i < NC; ++i)
-            f[NC * g + i] = node[offsets[g] + i];
-        for (unsigned int t = 0; t < NT; ++t)
-          f[NF + t] = node[scalar_offsets[t]];
+      // The node values (NG fields of NC, then the NT scalars) in chunks of simd::width lanes (lane l of chunk h:
+      // value 4 h + l, the lanes past NV zero); acc[J][h] sums
+      // (f_b - f_a) C_ab[J] of the chunk's values: every lane does the
+      // scalar sum's operations in the pair order (the same bits).
+      using simd::vdouble;
+      constexpr unsigned int W  = simd::width;
+      constexpr unsigned int NH = (NV + W - 1) / W;
+      // the value index of each lane, relative to the node (-1: none)
+      int idx[NH * W];
+      for (unsigned int i = 0; i < NH * W; ++i)
+        idx[i] = -1;
+      for (unsigned int g = 0; g < NG; ++g)
+        for (unsigned int i = 0; i < NC; ++i)
+          idx[NC * g + i] = offsets[g] + i;
+      for (unsigned int t = 0; t < NT; ++t)
+        idx[NF + t] = scalar_offsets[t];
+      const auto chunks = [&](const double *node, vdouble *out) {
+        for (unsigned int h = 0; h < NH; ++h)
+          {
+            double v[W];
+            for (unsigned int l = 0; l < W; ++l)
+              v[l] = W * h + l < NV ? node[idx[W * h + l]] : 0.;
+            out[h] = vdouble{v[0], v[1], v[2], v[3]};
+          }
       };
+      static_assert(W == 4, "the chunks' initialiser has 4 lanes");
       for (unsigned int a = 0; a < n; ++a)
         {
-          double fa[NV];
-          values(nodes + stride * a, fa);
-          double sum[3 * NV] = {};
+          vdouble Fa[NH], acc[3][NH];
+          chunks(nodes + stride * a, Fa);
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int h = 0; h < NH; ++h)
+              acc[j][h] = simd::broadcast(0.);
           for (unsigned int k = row[a]; k < row[a + 1]; ++k)
             {
               const double *nb = nodes + stride * col[k];
-              const double  c0 = c[3 * k], c1 = c[3 * k + 1], c2 = c[3 * k + 2];
-              double        d[NV];
-              values(nb, d);
-              for (unsigned int i = 0; i < NV; ++i)
-                d[i] -= fa[i];
-#pragma GCC unroll 10
-              for (unsigned int i = 0; i < NV; ++i)
+              const double *ck = c + 3 * std::size_t(k);
+              vdouble       d[NH];
+              chunks(nb, d);
+              for (unsigned int h = 0; h < NH; ++h)
+                d[h] -= Fa[h];
+              for (unsigned int j = 0; j < 3; ++j)
                 {
-                  sum[3 * i] += d[i] * c0;
-                  sum[3 * i + 1] += d[i] * c1;
-                  sum[3 * i + 2] += d[i] * c2;
+                  const vdouble cj = simd::broadcast(ck[j]);
+                  for (unsigned int h = 0; h < NH; ++h)
+                    acc[j][h] += d[h] * cj;
                 }
             }
+          double sum[3][NH * W];
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int h = 0; h < NH; ++h)
+              simd::store(acc[j][h], sum[j] + W * h);
           const double s = 0.5 / graph.volume[a];
           for (unsigned int g = 0; g < NG; ++g)
             {
               double *out = targets[g].data + targets[g].stride * a;
-              for (unsigned int i = 0; i < 3 * NC; ++i)
-                out[i] = s * sum[3 * NC * g + i];
+              for (unsigned int i = 0; i < NC; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  out[3 * i + j] = s * sum[j][NC * g + i];
             }
           for (unsigned int t = 0; t < NT; ++t)
             {
               double *out = scalar_targets[t].data + scalar_targets[t].stride * a;
-              for (unsigned int i = 0; i < 3; ++i)
-                out[i] = s * sum[3 * (NF + t) + i];
+              for (unsigned int j = 0; j < 3; ++j)
+                out[j] = s * sum[j][NF + t];
             }
         }
     }
