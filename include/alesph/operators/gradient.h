@@ -182,6 +182,103 @@ namespace alesph
       const unsigned int *asym_col = graph.asym_col.data();
       const double       *asym_cab = graph.asym_c_ab.data();
       const double       *asym_cba = graph.asym_c_ba.data();
+      if constexpr (NG == 1 && NC == 3 && simd::width == 4)
+        {
+          // grad v (the total Lagrangian stage): the 9 values d_i c_J of a
+          // pair, at 3 i + J, as two 4-lane vectors and one scalar, so
+          // that node b's update is two vector read-modify-writes and one
+          // scalar one. Every value is the scalar loop's d_i c_J with the
+          // same multiply-add into the same sum: the same bits.
+          using simd::vdouble;
+          using vindex = long long __attribute__((vector_size(32)));
+          const vindex       m0 = {0, 0, 0, 1}, m1 = {1, 1, 2, 2};
+          const vindex       c0 = {0, 1, 2, 0}, c1 = {1, 2, 0, 1};
+          const unsigned int off = offsets[0];
+          // 4-value reads of a node's 3 values (the 4th in the record)
+          const bool         overread = off + 3 < stride;
+          const std::size_t  n_sym    = graph.sym_col.size();
+          const std::size_t  n_asym   = graph.asym_col.size();
+          double *const      out      = targets[0].data;
+          const unsigned int ostride  = targets[0].stride;
+          const auto         three    = [](const double *p, const bool over) {
+            return over ? simd::load(p) : vdouble{p[0], p[1], p[2], 0.};
+          };
+          for (unsigned int a = 0; a < n; ++a)
+            {
+              const vdouble fa = three(nodes + stride * a + off, overread);
+              vdouble       s0 = simd::broadcast(0.), s1 = s0;
+              double        s2 = 0.;
+              // one pair: C_a, C_b as (c0, c1, c2, c0), (c1, c2, c0, c1),
+              // c2; sign = -1 negates d at node b
+              const auto pair = [&](const unsigned int b,
+                                    const vdouble      ca0,
+                                    const vdouble      ca1,
+                                    const double       ca2,
+                                    const vdouble      cb0,
+                                    const vdouble      cb1,
+                                    const double       cb2,
+                                    const bool         negate) {
+                const vdouble d =
+                  three(nodes + stride * std::size_t(b) + off, overread) - fa;
+                const vdouble d0 = __builtin_shuffle(d, m0);
+                const vdouble d1 = __builtin_shuffle(d, m1);
+                const double  d2 = d[2];
+                s0 += d0 * ca0;
+                s1 += d1 * ca1;
+                s2 += d2 * ca2;
+                if (b < n)
+                  {
+                    double *o = out + ostride * std::size_t(b);
+                    if (negate)
+                      {
+                        simd::store(simd::load(o) + (-d0) * cb0, o);
+                        simd::store(simd::load(o + 4) + (-d1) * cb1, o + 4);
+                        o[8] += (-d2) * cb2;
+                      }
+                    else
+                      {
+                        simd::store(simd::load(o) + d0 * cb0, o);
+                        simd::store(simd::load(o + 4) + d1 * cb1, o + 4);
+                        o[8] += d2 * cb2;
+                      }
+                  }
+              };
+              // symmetric pairs: C_ab = ||C|| n at both ends
+              for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
+                {
+                  const double *nv = sym_n + 3 * std::size_t(q);
+                  const vdouble nn = three(nv, q + 1 < n_sym);
+                  const double  ar = sym_area[q];
+                  const vdouble c  = simd::broadcast(ar);
+                  const vdouble k0 = c * __builtin_shuffle(nn, c0);
+                  const vdouble k1 = c * __builtin_shuffle(nn, c1);
+                  const double  k2 = ar * nv[2];
+                  pair(sym_col[q], k0, k1, k2, k0, k1, k2, false);
+                }
+              // the others: C_ab at a, -C_ba at b
+              for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
+                {
+                  const double *ca = asym_cab + 3 * std::size_t(q);
+                  const double *cb = asym_cba + 3 * std::size_t(q);
+                  const vdouble va = three(ca, q + 1 < n_asym);
+                  const vdouble vb = three(cb, q + 1 < n_asym);
+                  pair(asym_col[q],
+                       __builtin_shuffle(va, c0),
+                       __builtin_shuffle(va, c1),
+                       ca[2],
+                       __builtin_shuffle(vb, c0),
+                       __builtin_shuffle(vb, c1),
+                       cb[2],
+                       true);
+                }
+              const double s = 0.5 / graph.volume[a];
+              double      *o = out + ostride * std::size_t(a);
+              simd::store(s * (simd::load(o) + s0), o);
+              simd::store(s * (simd::load(o + 4) + s1), o + 4);
+              o[8] = s * (o[8] + s2);
+            }
+          return;
+        }
       // out[g] += sign * d (x) c at node b (component-major, 3 NC per field)
       const auto add_to = [&](const unsigned int b,
                               const double      *d,
