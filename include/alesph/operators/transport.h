@@ -53,6 +53,9 @@ namespace alesph
       for (unsigned int a = 0; a < n; ++a)
         {
           const double *na = nodes + node_stride * a;
+          // node a's sums in registers over its row (b != a: the same
+          // additions in the same order as into dJ[a], deta[a])
+          double dJa = ALE ? dJ[a] : 0., deta_a = THERMAL ? deta[a] : 0.;
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
                ++k)
             {
@@ -68,14 +71,14 @@ namespace alesph
                   const double fb =
                     gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2];
                   const double fj = 0.5 * (fa - fb);
-                  dJ[a] += fj;
+                  dJa += fj;
                   if (b < n)
                     dJ[b] -= fj;
                   if constexpr (THERMAL)
                     {
                       const double fe =
                         0.5 * (na[eta_off] * fa - nb[eta_off] * fb);
-                      deta[a] += fe;
+                      deta_a += fe;
                       if (b < n)
                         deta[b] -= fe;
                     }
@@ -89,11 +92,15 @@ namespace alesph
                   const double  q =
                     0.5 * ((Qa[0] * c1[0] + Qa[1] * c1[1] + Qa[2] * c1[2]) -
                            (Qb[0] * c2[0] + Qb[1] * c2[1] + Qb[2] * c2[2]));
-                  deta[a] -= q / na[theta_off];
+                  deta_a -= q / na[theta_off];
                   if (b < n)
                     deta[b] += q / nb[theta_off];
                 }
             }
+          if constexpr (ALE)
+            dJ[a] = dJa;
+          if constexpr (THERMAL)
+            deta[a] = deta_a;
         }
     }
   } // namespace pair_loops
