@@ -137,8 +137,8 @@ main(int argc, char **argv)
   const int         repeats = argc > 2 ? std::atoi(argv[2]) : 10;
   const std::string loop    = argc > 3 ? argv[3] : "forces";
   const int         recon   = argc > 4 ? std::atoi(argv[4]) : 1;
-  const bool material = loop == "material" || loop == "material-none" ||
-                        loop == "material-pair";
+  const bool        material =
+    loop == "material" || loop == "material-none" || loop == "material-pair";
   if (L < 2 || repeats < 1 || recon < 0 || recon > 2 ||
       (loop != "forces" && loop != "forces-ale" && loop != "gradient" &&
        loop != "gradient-ale" && !material))
@@ -179,8 +179,8 @@ main(int argc, char **argv)
   // the material loop: the half list with C_ab, C_ba (C_ba = -C_ab to
   // 1e-3, as near a boundary), ||C||, and per node the MaterialLayout
   // record (P_hat_W, ln(lambda) / lambda, rho_chi, X = chi + 1% noise)
-  std::vector<double>              material_data;
-  MaterialMotionCoefficients       motion;
+  std::vector<double>        material_data;
+  MaterialMotionCoefficients motion;
 #ifndef ALESPH_OLD_MATERIAL_FORCES
   pair_loops::MaterialPairGeometry material_pairs;
 #endif

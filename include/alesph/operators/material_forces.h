@@ -53,10 +53,10 @@ namespace alesph
           for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
                ++k)
             {
-              const double *xa   = chi + 3 * a;
-              const double *xb   = chi + 3 * std::size_t(graph.col[k]);
-              double        N[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
-              const double  inv_d =
+              const double *xa  = chi + 3 * a;
+              const double *xb  = chi + 3 * std::size_t(graph.col[k]);
+              double       N[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+              const double inv_d =
                 1. / std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
               for (unsigned int i = 0; i < 3; ++i)
                 direction[4 * std::size_t(k) + i] = N[i] * inv_d;
@@ -129,9 +129,10 @@ namespace alesph
             const Number *Xa   = ma + M::position;
             const Number *Xb   = mb + M::position;
             Number        d[3] = {Xb[0] - Xa[0], Xb[1] - Xa[1], Xb[2] - Xa[2]};
-            const Number  l = simd::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            const Number  lambda = l * nd[3];
-            spring = half_gE * area * simd::log(lambda) / lambda;
+            const Number  l =
+              simd::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            const Number lambda = l * nd[3];
+            spring              = half_gE * area * simd::log(lambda) / lambda;
             for (unsigned int i = 0; i < 3; ++i)
               Ns[i] = d[i] / l;
           }
@@ -229,17 +230,16 @@ namespace alesph
       const unsigned int *const col     = graph.col.data();
       const std::size_t         n_pairs = graph.n_pairs();
       const double              half_gE = 0.5 * coefficients.spring;
-      const double              s0   = 0.5 * 0.5 * coefficients.factor; // rho^Ave
-      const double              cs   = coefficients.c_s;
+      const double              s0 = 0.5 * 0.5 * coefficients.factor; // rho^Ave
+      const double              cs = coefficients.c_s;
       const double              cpcs = coefficients.c_p - coefficients.c_s;
       // W_b[3] may be read (a 4 x 4 transpose) when it lies in b's record
-      const bool   w_overread  = w_offset + 3 < node_stride;
-      double       dissipation = 0.;
+      const bool w_overread  = w_offset + 3 < node_stride;
+      double     dissipation = 0.;
       // the MaterialLayout values a pair reads: P, spring, density (and the
       // position with the pair spring); 12 is whole 4 x 4 transposes
-      constexpr unsigned int NM = SPRING == internal::MaterialSpring::pair ?
-                                    M::size :
-                                    M::position + 1;
+      constexpr unsigned int NM =
+        SPRING == internal::MaterialSpring::pair ? M::size : M::position + 1;
       static_assert(NM <= M::size, "reads stay in the node's record");
 
       constexpr unsigned int chunk = 64;
@@ -265,12 +265,12 @@ namespace alesph
                     {
                       const std::size_t k = k0 + (j + l < m ? j + l : m - 1);
                       const std::size_t b = col[k];
-                      pm[l]  = material + M::size * b;
-                      pw[l]  = nodes + node_stride * b + w_offset;
-                      pab[l] = c_ab + 3 * k;
-                      pba[l] = c_ba + 3 * k;
-                      pd[l]  = dir + 4 * k;
-                      ar[l]  = area[k];
+                      pm[l]               = material + M::size * b;
+                      pw[l]               = nodes + node_stride * b + w_offset;
+                      pab[l]              = c_ab + 3 * k;
+                      pba[l]              = c_ba + 3 * k;
+                      pd[l]               = dir + 4 * k;
+                      ar[l]               = area[k];
                     }
                   vdouble mb_v[M::size], Wb_v[3], cab_v[3], cba_v[3], nd_v[4];
                   simd::gather_transpose<NM>(pm, mb_v);

@@ -413,8 +413,8 @@ namespace alesph
     MaterialMotionCoefficients material_motion;
     /** Solved ALE motion: N_ab and 1 / |chi_b - chi_a| of each pair. */
     pair_loops::MaterialPairGeometry material_pairs;
-    double                     motion_alpha  = 1;
-    double                     motion_mu_hat = 0;
+    double                           motion_alpha  = 1;
+    double                           motion_mu_hat = 0;
     /** delta E of the optional volumetric term of the material potential
      * (I - ALE motion/Volumetric weight). */
     double motion_bulk  = 0;
