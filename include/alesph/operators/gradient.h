@@ -1,8 +1,10 @@
 #pragma once
 
+#include <alesph/base/simd.h>
 #include <alesph/discretisation/pair_graph.h>
 
 #include <array>
+#include <cstddef>
 
 namespace alesph
 {
@@ -73,47 +75,71 @@ namespace alesph
       const unsigned int    *row    = graph.full_row_start.data();
       constexpr unsigned int NF     = NG * NC;
       constexpr unsigned int NV     = NF + NT;
-      // node values: NG fields of NC, then the NT scalars
-      const auto values = [&](const double *node, double *f) {
-        for (unsigned int g = 0; g < NG; ++g)
-          for (unsigned int i = 0; i < NC; ++i)
-            f[NC * g + i] = node[offsets[g] + i];
-        for (unsigned int t = 0; t < NT; ++t)
-          f[NF + t] = node[scalar_offsets[t]];
+      // The node values (NG fields of NC, then the NT scalars) in chunks of simd::width lanes (lane l of chunk h:
+      // value 4 h + l, the lanes past NV zero); acc[J][h] sums
+      // (f_b - f_a) C_ab[J] of the chunk's values: every lane does the
+      // scalar sum's operations in the pair order (the same bits).
+      using simd::vdouble;
+      constexpr unsigned int W  = simd::width;
+      constexpr unsigned int NH = (NV + W - 1) / W;
+      // the value index of each lane, relative to the node (-1: none)
+      int idx[NH * W];
+      for (unsigned int i = 0; i < NH * W; ++i)
+        idx[i] = -1;
+      for (unsigned int g = 0; g < NG; ++g)
+        for (unsigned int i = 0; i < NC; ++i)
+          idx[NC * g + i] = offsets[g] + i;
+      for (unsigned int t = 0; t < NT; ++t)
+        idx[NF + t] = scalar_offsets[t];
+      const auto chunks = [&](const double *node, vdouble *out) {
+        for (unsigned int h = 0; h < NH; ++h)
+          {
+            double v[W];
+            for (unsigned int l = 0; l < W; ++l)
+              v[l] = W * h + l < NV ? node[idx[W * h + l]] : 0.;
+            out[h] = vdouble{v[0], v[1], v[2], v[3]};
+          }
       };
+      static_assert(W == 4, "the chunks' initialiser has 4 lanes");
       for (unsigned int a = 0; a < n; ++a)
         {
-          double fa[NV];
-          values(nodes + stride * a, fa);
-          double sum[3 * NV] = {};
+          vdouble Fa[NH], acc[3][NH];
+          chunks(nodes + stride * a, Fa);
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int h = 0; h < NH; ++h)
+              acc[j][h] = simd::broadcast(0.);
           for (unsigned int k = row[a]; k < row[a + 1]; ++k)
             {
               const double *nb = nodes + stride * col[k];
-              const double  c0 = c[3 * k], c1 = c[3 * k + 1], c2 = c[3 * k + 2];
-              double        d[NV];
-              values(nb, d);
-              for (unsigned int i = 0; i < NV; ++i)
-                d[i] -= fa[i];
-#pragma GCC unroll 10
-              for (unsigned int i = 0; i < NV; ++i)
+              const double *ck = c + 3 * std::size_t(k);
+              vdouble       d[NH];
+              chunks(nb, d);
+              for (unsigned int h = 0; h < NH; ++h)
+                d[h] -= Fa[h];
+              for (unsigned int j = 0; j < 3; ++j)
                 {
-                  sum[3 * i] += d[i] * c0;
-                  sum[3 * i + 1] += d[i] * c1;
-                  sum[3 * i + 2] += d[i] * c2;
+                  const vdouble cj = simd::broadcast(ck[j]);
+                  for (unsigned int h = 0; h < NH; ++h)
+                    acc[j][h] += d[h] * cj;
                 }
             }
+          double sum[3][NH * W];
+          for (unsigned int j = 0; j < 3; ++j)
+            for (unsigned int h = 0; h < NH; ++h)
+              simd::store(acc[j][h], sum[j] + W * h);
           const double s = 0.5 / graph.volume[a];
           for (unsigned int g = 0; g < NG; ++g)
             {
               double *out = targets[g].data + targets[g].stride * a;
-              for (unsigned int i = 0; i < 3 * NC; ++i)
-                out[i] = s * sum[3 * NC * g + i];
+              for (unsigned int i = 0; i < NC; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  out[3 * i + j] = s * sum[j][NC * g + i];
             }
           for (unsigned int t = 0; t < NT; ++t)
             {
               double *out = scalar_targets[t].data + scalar_targets[t].stride * a;
-              for (unsigned int i = 0; i < 3; ++i)
-                out[i] = s * sum[3 * (NF + t) + i];
+              for (unsigned int j = 0; j < 3; ++j)
+                out[j] = s * sum[j][NF + t];
             }
         }
     }
@@ -156,6 +182,103 @@ namespace alesph
       const unsigned int *asym_col = graph.asym_col.data();
       const double       *asym_cab = graph.asym_c_ab.data();
       const double       *asym_cba = graph.asym_c_ba.data();
+      if constexpr (NG == 1 && NC == 3 && simd::width == 4)
+        {
+          // grad v (the total Lagrangian stage): the 9 values d_i c_J of a
+          // pair, at 3 i + J, as two 4-lane vectors and one scalar, so
+          // that node b's update is two vector read-modify-writes and one
+          // scalar one. Every value is the scalar loop's d_i c_J with the
+          // same multiply-add into the same sum: the same bits.
+          using simd::vdouble;
+          using vindex = long long __attribute__((vector_size(32)));
+          const vindex       m0 = {0, 0, 0, 1}, m1 = {1, 1, 2, 2};
+          const vindex       c0 = {0, 1, 2, 0}, c1 = {1, 2, 0, 1};
+          const unsigned int off = offsets[0];
+          // 4-value reads of a node's 3 values (the 4th in the record)
+          const bool         overread = off + 3 < stride;
+          const std::size_t  n_sym    = graph.sym_col.size();
+          const std::size_t  n_asym   = graph.asym_col.size();
+          double *const      out      = targets[0].data;
+          const unsigned int ostride  = targets[0].stride;
+          const auto         three    = [](const double *p, const bool over) {
+            return over ? simd::load(p) : vdouble{p[0], p[1], p[2], 0.};
+          };
+          for (unsigned int a = 0; a < n; ++a)
+            {
+              const vdouble fa = three(nodes + stride * a + off, overread);
+              vdouble       s0 = simd::broadcast(0.), s1 = s0;
+              double        s2 = 0.;
+              // one pair: C_a, C_b as (c0, c1, c2, c0), (c1, c2, c0, c1),
+              // c2; sign = -1 negates d at node b
+              const auto pair = [&](const unsigned int b,
+                                    const vdouble      ca0,
+                                    const vdouble      ca1,
+                                    const double       ca2,
+                                    const vdouble      cb0,
+                                    const vdouble      cb1,
+                                    const double       cb2,
+                                    const bool         negate) {
+                const vdouble d =
+                  three(nodes + stride * std::size_t(b) + off, overread) - fa;
+                const vdouble d0 = __builtin_shuffle(d, m0);
+                const vdouble d1 = __builtin_shuffle(d, m1);
+                const double  d2 = d[2];
+                s0 += d0 * ca0;
+                s1 += d1 * ca1;
+                s2 += d2 * ca2;
+                if (b < n)
+                  {
+                    double *o = out + ostride * std::size_t(b);
+                    if (negate)
+                      {
+                        simd::store(simd::load(o) + (-d0) * cb0, o);
+                        simd::store(simd::load(o + 4) + (-d1) * cb1, o + 4);
+                        o[8] += (-d2) * cb2;
+                      }
+                    else
+                      {
+                        simd::store(simd::load(o) + d0 * cb0, o);
+                        simd::store(simd::load(o + 4) + d1 * cb1, o + 4);
+                        o[8] += d2 * cb2;
+                      }
+                  }
+              };
+              // symmetric pairs: C_ab = ||C|| n at both ends
+              for (unsigned int q = sym_row[a]; q < sym_row[a + 1]; ++q)
+                {
+                  const double *nv = sym_n + 3 * std::size_t(q);
+                  const vdouble nn = three(nv, q + 1 < n_sym);
+                  const double  ar = sym_area[q];
+                  const vdouble c  = simd::broadcast(ar);
+                  const vdouble k0 = c * __builtin_shuffle(nn, c0);
+                  const vdouble k1 = c * __builtin_shuffle(nn, c1);
+                  const double  k2 = ar * nv[2];
+                  pair(sym_col[q], k0, k1, k2, k0, k1, k2, false);
+                }
+              // the others: C_ab at a, -C_ba at b
+              for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
+                {
+                  const double *ca = asym_cab + 3 * std::size_t(q);
+                  const double *cb = asym_cba + 3 * std::size_t(q);
+                  const vdouble va = three(ca, q + 1 < n_asym);
+                  const vdouble vb = three(cb, q + 1 < n_asym);
+                  pair(asym_col[q],
+                       __builtin_shuffle(va, c0),
+                       __builtin_shuffle(va, c1),
+                       ca[2],
+                       __builtin_shuffle(vb, c0),
+                       __builtin_shuffle(vb, c1),
+                       cb[2],
+                       true);
+                }
+              const double s = 0.5 / graph.volume[a];
+              double      *o = out + ostride * std::size_t(a);
+              simd::store(s * (simd::load(o) + s0), o);
+              simd::store(s * (simd::load(o + 4) + s1), o + 4);
+              o[8] = s * (o[8] + s2);
+            }
+          return;
+        }
       // out[g] += sign * d (x) c at node b (component-major, 3 NC per field)
       const auto add_to = [&](const unsigned int b,
                               const double      *d,
