@@ -61,9 +61,10 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # template we instantiate. Without it a library file compiles in 22% less
   # time and its object is 11x smaller (source/scenes/coining.cc: 7.27 ->
   # 5.65 s, 3.1 -> 0.28 MB); the code is the same. Function names stay for
-  # perf. -DALESPH_DEBUG_INFO=ON keeps -g.
+  # perf. -DALESPH_DEBUG_INFO=ON keeps -g (and ALESPH_SANITIZE does, for
+  # the sanitizers' file:line).
   option(ALESPH_DEBUG_INFO "Keep debug information in Release builds" OFF)
-  if(NOT ALESPH_DEBUG_INFO)
+  if(NOT ALESPH_DEBUG_INFO AND NOT ALESPH_SANITIZE)
     target_compile_options(alesph_lib PUBLIC -g0)
   endif()
 endif()

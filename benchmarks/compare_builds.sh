@@ -58,6 +58,7 @@ cases=(
   "twisting_fv_np2|2|prm/twisting_column.prm|C - Discretisation/Method=fv;A - Scene/Resolution=M2"
   "taylor_bar_ale|1|prm/taylor_bar_ale.prm|D - Time/End time=2e-5"
   "taylor_bar_ale_np2|2|prm/taylor_bar_ale.prm|A - Scene/Resolution=M1;D - Time/End time=2e-5"
+  "taylor_bar_ale_fv|1|prm/taylor_bar_ale.prm|C - Discretisation/Method=fv;A - Scene/Resolution=M1;D - Time/End time=2e-5"
   "coining|1|prm/coining.prm|D - Time/End time=2e-5"
   "stretching_bar|1|prm/stretching_bar.prm|"
 )

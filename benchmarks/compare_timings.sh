@@ -39,7 +39,7 @@ done
 
 # 4. Taylor bar at the prm files' resolution (M2) TL and ALE, 2 ranks,
 # alternated (SKIP_M2=1 leaves it out: 6-7 min)
-for prm in $([ -n "${SKIP_M2:-}" ] || echo taylor_bar taylor_bar_ale); do
+for prm in $([ "${SKIP_M2:-0}" = 1 ] || echo taylor_bar taylor_bar_ale); do
   for b in $old $new; do
     w=$( { T mpirun -np 2 $b/alesph prm/$prm.prm \
       --set "G - Output/Write VTU=false" \

@@ -133,6 +133,8 @@ with open(os.path.join(out, "forming.csv"), "w") as f:
         f.write(",".join(str(row.get(k, "")) for k in keys) + "\n")
 
 style = {"ale": "-", "tl": "--"}
+# one colour per resolution, the line style per method
+colour = {"M1": "tab:blue", "M2": "tab:orange", "M3": "tab:green"}
 stretch = [(r, m) for r, m in summary if r["run"].startswith("stretching")]
 if stretch:
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
@@ -140,12 +142,12 @@ if stretch:
         meth, res = r["run"].split("_")[1:3]
         lab = "%s %s" % (meth.upper(), res)
         t = [1e6 * x for x in m["time"]]
-        ls = style[meth]
-        ax[0].plot(t, m["kinetic_energy"], ls, label="K, " + lab)
-        ax[0].plot(t, m["ballistic_energy"], ls, label="Ballistic, " + lab)
+        ls, c = style[meth], colour.get(res)
+        ax[0].plot(t, m["kinetic_energy"], ls, color=c, alpha=0.5, label="K, " + lab)
+        ax[0].plot(t, m["ballistic_energy"], ls, color=c, label="Ballistic, " + lab)
         ax[1].plot([1e3 * u for u in m["probe_top_uz"]],
-                   [1e3 * (R + u) for u in m["probe_neck_ux"]], ls, label=lab)
-        ax[2].plot(t, m["max_temperature"], ls, label=lab)
+                   [1e3 * (R + u) for u in m["probe_neck_ux"]], ls, color=c, label=lab)
+        ax[2].plot(t, m["max_temperature"], ls, color=c, label=lab)
     ax[0].set_xlabel("t [us]")
     ax[0].set_ylabel("energy [J] (quarter bar)")
     ax[0].set_title("energies (Fig. 23a)")
@@ -168,8 +170,9 @@ if coin:
         meth, res = r["run"].split("_")[1:3]
         lab = "%s %s" % (meth.upper(), res)
         t = [1e6 * x for x in m["time"]]
-        ax[0].plot(t, [1e3 * u for u in m["probe_coin_ux"]], style[meth], label=lab)
-        ax[1].plot(t, [1e3 * u for u in m["probe_coin_uy"]], style[meth], label=lab)
+        c = colour.get(res)
+        ax[0].plot(t, [1e3 * u for u in m["probe_coin_ux"]], style[meth], color=c, label=lab)
+        ax[1].plot(t, [1e3 * u for u in m["probe_coin_uy"]], style[meth], color=c, label=lab)
     for a, c in zip(ax, ["horizontal", "vertical"]):
         a.set_xlabel("t [us]")
         a.set_ylabel("%s displacement [mm]" % c)

@@ -219,6 +219,7 @@ main(int argc, char **argv)
         W_max =
           std::max(W_max, std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
       }
+    W_max = Utilities::MPI::max(W_max, MPI_COMM_WORLD);
     solver.plastic_gradients_at_start_of_step();
     solver.convect_plastic_state(dt);
     double change = 0;
@@ -258,7 +259,8 @@ main(int argc, char **argv)
     const unsigned long limited_before = solver.n_remaps_limited();
     solver.plastic_gradients_at_start_of_step();
     solver.convect_plastic_state(4. * dx / W_max);
-    const unsigned long limited = solver.n_remaps_limited() - limited_before;
+    const unsigned long limited = Utilities::MPI::sum(
+      solver.n_remaps_limited() - limited_before, MPI_COMM_WORLD);
     bool                spd     = true;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       {
@@ -270,6 +272,7 @@ main(int argc, char **argv)
               std::abs(C[1] - C[3]) < 1e-14 && std::abs(C[2] - C[6]) < 1e-14 &&
               std::abs(C[5] - C[7]) < 1e-14;
       }
+    spd = Utilities::MPI::min(int(spd), MPI_COMM_WORLD) == 1;
     deallog << "ALE remap of a varying state over 4 spacings: the "
                "safeguard shortens some increments: "
             << testing::yes_no(limited > 0)

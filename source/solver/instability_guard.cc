@@ -19,6 +19,24 @@ namespace alesph
 
   namespace
   {
+    /** For the message of an ALE plastic run's stop: how many remaps (74)
+     * the positive-definiteness safeguard shortened since the start or the
+     * resume (@p count on this rank; collective), or nothing. */
+    std::string
+    shortened_remaps(const bool          ale_plastic,
+                     const unsigned long count,
+                     MPI_Comm            comm)
+    {
+      if (!ale_plastic)
+        return "";
+      const unsigned long total = Utilities::MPI::sum(count, comm);
+      return total == 0 ?
+               std::string() :
+               " Plastic remaps (74) shortened since the start or resume to "
+               "keep C_p^-1 positive definite: " +
+                 std::to_string(total) + ".";
+    }
+
     std::string
     format_point(const double *x)
     {
@@ -83,7 +101,8 @@ namespace alesph
         << prm.dt_collapse_fraction << " of the first one (" << dt_first
         << " s): " << where_text
         << ", so its finite-strain wave speed c_p / sigma_min(F) "
-           "diverges.";
+           "diverges."
+        << shortened_remaps(form.plastic && form.ale, remap_limited, comm);
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
     throw InstabilityError(msg.str() + " The last good state was written to " +
@@ -162,7 +181,8 @@ namespace alesph
     msg << "Instability at t = " << t << " s, step " << step_number
         << " (cause: clumping): particle clumping: " << where_text
         << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
-        << ".";
+        << "."
+        << shortened_remaps(form.plastic && form.ale, remap_limited, comm);
     const bool written =
       prm.write_vtu && std::filesystem::exists(prm.output_directory);
     if (written)
@@ -291,11 +311,7 @@ namespace alesph
       return;
 
     // (every rank gets here, the cause was agreed on collectively)
-    if (form.plastic && form.ale)
-      if (const auto limited = Utilities::MPI::sum(remap_limited, comm))
-        message += " Plastic remaps (74) shortened so far to keep C_p^-1 "
-                   "positive definite: " +
-                   std::to_string(limited) + ".";
+    message += shortened_remaps(form.plastic && form.ale, remap_limited, comm);
     // restore the last good state (the start of this step) and write it
     restore_base_state();
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))

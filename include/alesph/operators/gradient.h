@@ -187,8 +187,11 @@ namespace alesph
           // grad v (the total Lagrangian stage): the 9 values d_i c_J of a
           // pair, at 3 i + J, as two 4-lane vectors and one scalar, so
           // that node b's update is two vector read-modify-writes and one
-          // scalar one. Every value is the scalar loop's d_i c_J with the
-          // same multiply-add into the same sum: the same bits.
+          // scalar one. Every value is the scalar loop's d_i c_J into the
+          // same sum, equal to round-off (measured against the scalar loop:
+          // the total Lagrangian elastic cases of compare_builds move by up
+          // to 1.9e-13, the Taylor bar not at all; the compiler contracts
+          // the multiply-adds differently).
           using simd::vdouble;
           using vindex = long long __attribute__((vector_size(32)));
           const vindex       m0 = {0, 0, 0, 1}, m1 = {1, 1, 2, 2};

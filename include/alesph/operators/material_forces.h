@@ -354,7 +354,7 @@ namespace alesph
              dealii::ExcMessage("MaterialPairGeometry::reinit() not called "
                                 "for this pair graph"));
       using S = internal::MaterialSpring;
-      if (coefficients.pair_spring)
+      if (coefficients.pair_spring && coefficients.spring != 0.)
         return material_forces_with<S::pair>(graph,
                                              geometry,
                                              material,
