@@ -145,6 +145,62 @@ main(int argc, char **argv)
               << testing::yes_no(count_checkpoints(whole) == 2) << std::endl;
     }
 
+  {
+    // the ALE Taylor bar with the solved motion (41) and plasticity (its
+    // material stress records are derived state outside the nodes: a
+    // resume without them gave a first stage without material forces)
+    const std::vector<std::string> bar = {
+      "A - Scene/Scene=taylor_bar",
+      "A - Scene/Resolution=M1",
+      "B - Material/Model=hencky_plasticity",
+      "B - Material/Density=8930",
+      "B - Material/Young's modulus=117e9",
+      "B - Material/Poisson's ratio=0.35",
+      "B - Material/Yield stress=0.4e9",
+      "B - Material/Hardening modulus=0.1e9",
+      "C - Discretisation/Formulation=ale",
+      "I - ALE motion/Motion=solved",
+      "I - ALE motion/F bar=axial_z",
+      "D - Time/End time=6e-6",
+      "J - Checkpoint/Interval=2e-6",
+      "G - Output/Write VTU=false"};
+    const auto bar_args = [&](const std::string              &dir,
+                              const std::vector<std::string> &more) {
+      std::vector<std::string> args;
+      for (const auto &b : bar)
+        args.insert(args.end(), {"--set", b});
+      for (const auto &m : more)
+        args.insert(args.end(), {"--set", m});
+      args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
+      return args;
+    };
+    const std::string bw = "ale_whole_" + tag, bp = "ale_parts_" + tag;
+    if (root)
+      for (const auto &d : {bw, bp})
+        std::filesystem::remove_all(d);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const int ba = run(bar_args(bw, {}), msg);
+    const int bb = run(bar_args(bp, {"D - Time/Maximum steps=35"}), msg);
+    std::vector<std::string> br = bar_args(bp, {});
+    br.push_back("--resume");
+    const int bc = run(br, msg);
+    if (root)
+      {
+        const std::string m1 = contents(bw + "/monitors.csv"),
+                          m2 = contents(bp + "/monitors.csv");
+        unsigned int rows    = 0;
+        for (const char ch : m1)
+          rows += ch == '\n';
+        deallog << "ALE Taylor bar, solved motion, plastic: runs complete: "
+                << testing::yes_no(ba == 0 && bb == 0 && bc == 0)
+                << ", resumed monitors.csv equals the uninterrupted one, byte "
+                   "for byte: "
+                << testing::yes_no(!m1.empty() && m1 == m2)
+                << " (more than 50 rows: " << testing::yes_no(rows > 50) << ")"
+                << std::endl;
+      }
+  }
+
   // refusals
   std::vector<std::string> other = scene(parts, {"B - Material/Density=1200"});
   other.push_back("--resume");

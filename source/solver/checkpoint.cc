@@ -174,7 +174,8 @@ namespace alesph
                initial_linear_momentum[2],
                initial_angular_momentum[0],
                initial_angular_momentum[1],
-               initial_angular_momentum[2]});
+               initial_angular_momentum[2],
+               double(remap_limited)});
     w.numbers(budget.checkpoint_values());
     w.numbers(probes.checkpoint_values());
     w.pod(std::uint64_t(pvd_records.size()));
@@ -312,6 +313,9 @@ namespace alesph
         initial_linear_momentum[i]  = s.at(7 + i);
         initial_angular_momentum[i] = s.at(10 + i);
       }
+    // this rank's count of shortened plastic remaps (74); absent from the
+    // checkpoints written before session 8
+    remap_limited = s.size() > 13 ? static_cast<unsigned long>(s.at(13)) : 0;
     budget.restore_checkpoint_values(r.numbers());
     probes.restore_checkpoint_values(r.numbers());
     pvd_records.resize(r.pod<std::uint64_t>());

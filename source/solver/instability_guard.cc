@@ -20,8 +20,9 @@ namespace alesph
   namespace
   {
     /** For the message of an ALE plastic run's stop: how many remaps (74)
-     * the positive-definiteness safeguard shortened since the start or the
-     * resume (@p count on this rank; collective), or nothing. */
+     * the positive-definiteness safeguard shortened so far, a resumed run's
+     * included (@p count on this rank, kept in the checkpoint; collective),
+     * or nothing. */
     std::string
     shortened_remaps(const bool          ale_plastic,
                      const unsigned long count,
@@ -32,7 +33,7 @@ namespace alesph
       const unsigned long total = Utilities::MPI::sum(count, comm);
       return total == 0 ?
                std::string() :
-               " Plastic remaps (74) shortened since the start or resume to "
+               " Plastic remaps (74) shortened so far to "
                "keep C_p^-1 positive definite: " +
                  std::to_string(total) + ".";
     }

@@ -188,7 +188,7 @@ namespace alesph
          << ")" << std::endl;
     if (const auto limited = Utilities::MPI::sum(remap_limited, comm))
       pout << "alesph: " << limited
-           << " plastic remaps (74) shortened since the start or resume to "
+           << " plastic remaps (74) shortened so far to "
               "keep C_p^-1 positive definite"
            << std::endl;
     computing_timer.print_summary();

@@ -201,6 +201,15 @@ namespace alesph
                        sizeof(double));
         append_field(out, "F", F.data(), F.size() * sizeof(double));
         append_field(out, "J", J.data(), J.size() * sizeof(double));
+        // the solved motion's material stress records (42)-(46), derived
+        // like the nodes: without them a resumed run's first stage had no
+        // material forces (50) (the resume does not re-evaluate the state)
+        if (field_layout.solved_motion)
+          append_field(out,
+                       "material",
+                       material.begin(),
+                       std::size_t(n_owned_nodes) * field_layout.material_size *
+                         sizeof(double));
       }
   }
 
@@ -234,6 +243,13 @@ namespace alesph
                            sizeof(double));
         pos = read_field(in, pos, "F", F.data(), F.size() * sizeof(double));
         pos = read_field(in, pos, "J", J.data(), J.size() * sizeof(double));
+        if (field_layout.solved_motion)
+          pos = read_field(in,
+                           pos,
+                           "material",
+                           material.begin(),
+                           std::size_t(n_owned_nodes) *
+                             field_layout.material_size * sizeof(double));
       }
     return pos;
   }
