@@ -13,10 +13,12 @@
 
 #include <alesph/solver/application.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "taylor_bar_parameters.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -42,6 +44,13 @@ namespace
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+  }
+
+  /** The number of lines of @p text. */
+  unsigned int
+  lines(const std::string &text)
+  {
+    return std::count(text.begin(), text.end(), '\n');
   }
 
   /** The file without deal.II's "generated on <date>" comment lines. */
@@ -126,11 +135,9 @@ main(int argc, char **argv)
     }
   if (root)
     {
-      const std::string m1 = contents(whole + "/monitors.csv"),
-                        m2 = contents(parts + "/monitors.csv");
-      unsigned int rows    = 0;
-      for (const char ch : m1)
-        rows += ch == '\n';
+      const std::string m1    = contents(whole + "/monitors.csv"),
+                        m2    = contents(parts + "/monitors.csv");
+      const unsigned int rows = lines(m1);
       deallog << "resumed monitors.csv equals the uninterrupted one, byte "
                  "for byte: "
               << testing::yes_no(!m1.empty() && m1 == m2)
@@ -149,21 +156,12 @@ main(int argc, char **argv)
     // the ALE Taylor bar with the solved motion (41) and plasticity (its
     // material stress records are derived state outside the nodes: a
     // resume without them gave a first stage without material forces)
-    const std::vector<std::string> bar = {
-      "A - Scene/Scene=taylor_bar",
-      "A - Scene/Resolution=M1",
-      "B - Material/Model=hencky_plasticity",
-      "B - Material/Density=8930",
-      "B - Material/Young's modulus=117e9",
-      "B - Material/Poisson's ratio=0.35",
-      "B - Material/Yield stress=0.4e9",
-      "B - Material/Hardening modulus=0.1e9",
-      "C - Discretisation/Formulation=ale",
-      "I - ALE motion/Motion=solved",
-      "I - ALE motion/F bar=axial_z",
-      "D - Time/End time=6e-6",
-      "J - Checkpoint/Interval=2e-6",
-      "G - Output/Write VTU=false"};
+    std::vector<std::string> bar = testing::taylor_bar_table5_sets(6e-6);
+    bar.insert(bar.end(),
+               {"C - Discretisation/Formulation=ale",
+                "I - ALE motion/Motion=solved",
+                "I - ALE motion/F bar=axial_z",
+                "J - Checkpoint/Interval=2e-6"});
     const auto bar_args = [&](const std::string              &dir,
                               const std::vector<std::string> &more) {
       std::vector<std::string> args;
@@ -186,11 +184,9 @@ main(int argc, char **argv)
     const int bc = run(br, msg);
     if (root)
       {
-        const std::string m1 = contents(bw + "/monitors.csv"),
-                          m2 = contents(bp + "/monitors.csv");
-        unsigned int rows    = 0;
-        for (const char ch : m1)
-          rows += ch == '\n';
+        const std::string m1    = contents(bw + "/monitors.csv"),
+                          m2    = contents(bp + "/monitors.csv");
+        const unsigned int rows = lines(m1);
         deallog << "ALE Taylor bar, solved motion, plastic: runs complete: "
                 << testing::yes_no(ba == 0 && bb == 0 && bc == 0)
                 << ", resumed monitors.csv equals the uninterrupted one, byte "

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace alesph
@@ -353,33 +354,22 @@ namespace alesph
       Assert(geometry.matches(graph),
              dealii::ExcMessage("MaterialPairGeometry::reinit() not called "
                                 "for this pair graph"));
-      using S = internal::MaterialSpring;
-      if (coefficients.pair_spring && coefficients.spring != 0.)
-        return material_forces_with<S::pair>(graph,
-                                             geometry,
-                                             material,
-                                             nodes,
-                                             node_stride,
-                                             w_offset,
-                                             coefficients,
-                                             force);
-      if (coefficients.spring != 0.)
-        return material_forces_with<S::node>(graph,
-                                             geometry,
-                                             material,
-                                             nodes,
-                                             node_stride,
-                                             w_offset,
-                                             coefficients,
-                                             force);
-      return material_forces_with<S::none>(graph,
-                                           geometry,
-                                           material,
-                                           nodes,
-                                           node_stride,
-                                           w_offset,
-                                           coefficients,
-                                           force);
+      using S        = internal::MaterialSpring;
+      const auto run = [&](auto spring) {
+        return material_forces_with<decltype(spring)::value>(graph,
+                                                             geometry,
+                                                             material,
+                                                             nodes,
+                                                             node_stride,
+                                                             w_offset,
+                                                             coefficients,
+                                                             force);
+      };
+      if (coefficients.spring == 0.)
+        return run(std::integral_constant<S, S::none>());
+      return coefficients.pair_spring ?
+               run(std::integral_constant<S, S::pair>()) :
+               run(std::integral_constant<S, S::node>());
     }
   } // namespace pair_loops
 } // namespace alesph
