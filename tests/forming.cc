@@ -18,7 +18,10 @@
 //   would equal TL), the nodes under the tool's edge move towards the punch
 //   in the material, and the particles stay more regular than TL's.
 // - The stretching bar at Table 6's zeta = 0.02 with the volumetric term
-//   (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays above 0.35.
+//   and the pair spring (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays
+//   above 0.35 (measured 0.497).
+// - Coining in plane strain (the scene's default): no node moves across
+//   the slice; with the rollers on its faces alone the inner nodes do.
 // - The weak face loads of (47a) and (47e) on a box: a traction t_B on one
 //   face gives the body the momentum t_B A t (A the face's area: the nodes'
 //   shares of the discrete boundary area sum to it), and its work is the
@@ -141,14 +144,16 @@ main(int argc, char **argv)
           << testing::yes_no(tl.neck < 0.95 * 3.2e-3) << std::endl;
 
   // Table 6's zeta = 0.02 with the volumetric term delta E / 2 (ln
-  // J_Psi)^2, delta = 0.02 (doc/ale_plasticity.md, "Necking"), M1 to 20 us:
-  // the material map stays far from folding (J_Psi min measured 0.48;
+  // J_Psi)^2, delta = 0.02, and the pair stretch in the spring of (50)
+  // (prm/stretching_bar.prm; doc/ale_plasticity.md, "Necking"), M1 to 20 us:
+  // the material map stays far from folding (J_Psi min measured 0.497;
   // without the term 0.15 at 20 us, and the run stops at 22 us)
   {
     const Result r =
       run_stretching(true,
                      {"I - ALE motion/Zeta=0.02",
                       "I - ALE motion/Volumetric weight=0.02",
+                      "I - ALE motion/Spring stretch=pair",
                       "D - Time/End time=20e-6"});
     deallog << "stretching bar ALE, zeta = 0.02, volumetric weight 0.02, "
                "20 us: stable: "
@@ -329,5 +334,42 @@ main(int argc, char **argv)
           << ", the particles more regular than TL's: "
           << testing::yes_no(cale.ratio > ctl.ratio)
           << ", plastic: " << testing::yes_no(cale.plastic > 0.) << std::endl;
+
+  // plane strain (A - Scene/Plane strain, coining's default): every node
+  // of the slice keeps x_z = chi_z; with the rollers on its two faces alone
+  // the inner nodes (M2: 4 across the slice) move across it (measured 40
+  // um by 50 us). TL, 50 us.
+  const auto across = [](const bool plane_strain) {
+    const RunParameters prm = testing::parameters(
+      {"A - Scene/Scene=coining",
+       "A - Scene/Resolution=M2",
+       std::string("A - Scene/Plane strain=") +
+         (plane_strain ? "true" : "false"),
+       "B - Material/Model=hencky_plasticity",
+       "B - Material/Density=8930",
+       "B - Material/Young's modulus=1e6",
+       "B - Material/Poisson's ratio=0.3",
+       "B - Material/Yield stress=250",
+       "B - Material/Hardening modulus=1000",
+       "D - Time/End time=50e-6",
+       "G - Output/Write VTU=false"});
+    std::ostream quiet(nullptr);
+    Solver       solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    double uz = 0.;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      uz = std::max(uz,
+                    std::abs(solver.position(a)[2] -
+                             solver.graph().chi[3 * a + 2]));
+    return Utilities::MPI::max(uz, MPI_COMM_WORLD);
+  };
+  const double uz_plane = across(true), uz_rollers = across(false);
+  deallog << "coining, plane strain: every node keeps x_z = chi_z: "
+          << testing::yes_no(uz_plane == 0.)
+          << "; with the rollers alone the inner nodes move across the "
+             "slice (> 1 um): "
+          << testing::yes_no(uz_rollers > 1e-6) << std::endl;
 }
 

@@ -12,6 +12,10 @@ namespace alesph
     scene                = &scene_;
     graph                = &graph_;
     const unsigned int n = graph->n_owned;
+    AssertThrow(scene->plane_strain_axis >= -1 && scene->plane_strain_axis < 3,
+                ExcMessage("scene '" + scene->name +
+                           "': plane_strain_axis must be -1, 0, 1 or 2"));
+    plane_strain = scene->plane_strain_axis >= 0;
     in_dirichlet_layer.assign(n, 0);
     dummy.assign(n, 0);
     for (unsigned int a = 0; a < n; ++a)
@@ -52,9 +56,13 @@ namespace alesph
                                           double            *v) const
   {
     const Point<3> X(x[0], x[1], x[2]);
+    if (plane_strain)
+      v[scene->plane_strain_axis] = 0.;
     if (scene->dirichlet_velocity && in_dirichlet_layer[a])
       {
         scene->dirichlet_velocity(X, time, v);
+        if (plane_strain)
+          v[scene->plane_strain_axis] = 0.;
         return true;
       }
     const std::uint32_t mask = graph->faces[a];
@@ -87,6 +95,8 @@ namespace alesph
         }
     if (clamp)
       v[0] = v[1] = v[2] = 0.;
+    if (plane_strain)
+      v[scene->plane_strain_axis] = 0.;
     return full || clamp;
   }
 
@@ -159,6 +169,8 @@ namespace alesph
   void
   BoundaryConditions::make_tangential(const unsigned int a, double *W) const
   {
+    if (plane_strain)
+      W[scene->plane_strain_axis] = 0.;
     if (const std::uint32_t mask = graph->faces[a])
       {
         const double  *chi = &graph->chi[3 * a];

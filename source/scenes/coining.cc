@@ -23,7 +23,10 @@ namespace alesph
      *   block 0.06 x 0.02 pressed from above and below;
      * - z = 0 and z = 0.000625 are rollers: the slice is in plane strain,
      *   which the probe of Fig. 26 at mid-thickness Z = 0.0003125
-     *   suggests;
+     *   suggests; with `Plane strain = true` (the default) every node, not
+     *   only those on the two faces, keeps v_z = 0 (and W_z = 0): with the
+     *   rollers alone the interior nodes of the thin slice (3-5 across it)
+     *   are free to move across it, and under the tool they do;
      * - "compression to 60% of its original height": the figures' last
      *   time, 600 us, is a tool travel of 6 mm = 60% of the height
      *   (prm/coining.prm ends there).
@@ -53,6 +56,13 @@ namespace alesph
               Patterns::Double(),
               Range{[](const double x) { return x > 0. && x <= 0.03; },
                     "a number in (0, 0.03]"});
+        s.add("Plane strain",
+              plane_strain,
+              "true",
+              "Coining: hold every node at v_z = 0 (W_z = 0), the slice in "
+              "plane strain; false: only the rollers on its faces z = 0 "
+              "and z = 0.000625.",
+              Patterns::Bool());
       }
 
       Scene
@@ -69,6 +79,8 @@ namespace alesph
         s.faces[2].type = FaceCondition::Type::roller; // symmetry y = 0
         s.faces[4].type = FaceCondition::Type::roller; // plane strain
         s.faces[5].type = FaceCondition::Type::roller;
+        if (plane_strain)
+          s.plane_strain_axis = 2;
         FaceCondition &tool = s.faces[3]; // top, y = 0.01
         tool.type           = FaceCondition::Type::velocity;
         const double V0     = tool_velocity;
@@ -106,6 +118,7 @@ namespace alesph
 
       double tool_velocity;
       double tool_width;
+      bool   plane_strain;
     };
 
     ALESPH_REGISTER_SCENE(Coining,

@@ -59,11 +59,12 @@ namespace alesph
     bool
     apply_contact(const unsigned int a, double *x, double *v) const;
 
-    /** Nodes on a boundary face or in the Dirichlet layer. */
+    /** Nodes on a boundary face or in the Dirichlet layer; every node in
+     * plane strain (Scene::plane_strain_axis). */
     bool
     is_constrained(const unsigned int a) const
     {
-      return graph->faces[a] != 0 || in_dirichlet_layer[a];
+      return plane_strain || graph->faces[a] != 0 || in_dirichlet_layer[a];
     }
     bool
     in_dirichlet(const unsigned int a) const
@@ -95,5 +96,6 @@ namespace alesph
     std::vector<char>         in_dirichlet_layer;
     std::vector<char>         dummy;
     std::vector<unsigned int> driven;
+    bool                      plane_strain = false;
   };
 } // namespace alesph

@@ -78,6 +78,15 @@ namespace alesph
     std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)>
                        initial_velocity;
     std::vector<Probe> probes;
+    /**
+     * Plane strain along this axis (0, 1, 2; -1: none): every node keeps
+     * v_i = 0 and, with ALE, W_i = 0 along it, so the slice stays a slice.
+     * The rollers on the slice's two faces hold only the nodes on them;
+     * the interior nodes of a thin slice are otherwise free to move across
+     * it, and under strong compression they do (coining at M2, 4 nodes
+     * across: the two inner nodes of one line met at mid-thickness).
+     */
+    int plane_strain_axis = -1;
 
     /**
      * Prescribed material velocity W(chi, t) of the ALE formulations (set
