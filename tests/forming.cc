@@ -17,6 +17,9 @@
 //   stretch_y): W acts (with identity F-bar it would not, and the run
 //   would equal TL), the nodes under the tool's edge move towards the punch
 //   in the material, and the particles stay more regular than TL's.
+//   With the F-bar stretch limit of prm/coining.prm (1) to 450 us: J_Psi
+//   stays above 0.5 and eps_p at the tool's edge below 25 (without it
+//   0.32 and 78, the run stopping at 506 us).
 // - The stretching bar at Table 6's zeta = 0.02 with the volumetric term
 //   and the pair spring (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays
 //   above 0.35 (measured 0.497).
@@ -236,7 +239,10 @@ main(int argc, char **argv)
 
   // coining, total Lagrangian and ALE (F bar = stretch_y, volumetric
   // weight 1, pair spring: prm/coining.prm), to 100 us
-  const auto coining = [](const bool ale) {
+  const auto coining = [](const bool         ale,
+                           const double       end_time = 100e-6,
+                           const std::string &cfl      = "0.3",
+                           const std::string &limit    = "1") {
     std::vector<std::string> s = {"A - Scene/Scene=coining",
                                   "A - Scene/Resolution=M1",
                                   "B - Material/Model=hencky_plasticity",
@@ -245,8 +251,9 @@ main(int argc, char **argv)
                                   "B - Material/Poisson's ratio=0.3",
                                   "B - Material/Yield stress=250",
                                   "B - Material/Hardening modulus=1000",
-                                  "D - Time/End time=100e-6",
-                                  "D - Time/CFL=0.3",
+                                  "D - Time/End time=" +
+                                    std::to_string(end_time),
+                                  "D - Time/CFL=" + cfl,
                                   "G - Output/Write VTU=false"};
     if (ale)
       for (const char *x : {"C - Discretisation/Formulation=ale",
@@ -258,6 +265,8 @@ main(int argc, char **argv)
                             "I - ALE motion/Volumetric weight=1",
                             "I - ALE motion/Spring stretch=pair"})
         s.emplace_back(x);
+    if (ale)
+      s.emplace_back("I - ALE motion/F bar stretch limit=" + limit);
     const RunParameters prm = testing::parameters(s);
     std::ostream        quiet(nullptr);
     Solver              solver(prm, MPI_COMM_WORLD, quiet);
@@ -269,9 +278,13 @@ main(int argc, char **argv)
     const Monitors   m = solver.compute_monitors();
     const PairGraph &g = solver.graph();
     double tool_error = 0, beside = 1e300, shift = 0, to_punch = 0;
+    double J_psi_min = 1e300, eps_p_max = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
         const double *chi = &g.chi[3 * a];
+        eps_p_max = std::max(eps_p_max, solver.plastic_state(a).eps_p);
+        if (ale)
+          J_psi_min = std::min(J_psi_min, solver.material_jacobian(a));
         if (ale)
           {
             const double *X = solver.material_position(a);
@@ -297,8 +310,10 @@ main(int argc, char **argv)
     struct
     {
       double tool_error, beside, balance, work, plastic, shift, to_punch,
-        ratio;
+        ratio, J_psi_min, eps_p_max;
     } r;
+    r.J_psi_min  = Utilities::MPI::min(J_psi_min, MPI_COMM_WORLD);
+    r.eps_p_max  = Utilities::MPI::max(eps_p_max, MPI_COMM_WORLD);
     r.tool_error = Utilities::MPI::max(tool_error, MPI_COMM_WORLD);
     r.beside     = Utilities::MPI::min(beside, MPI_COMM_WORLD);
     r.shift      = Utilities::MPI::max(shift, MPI_COMM_WORLD);
@@ -334,6 +349,16 @@ main(int argc, char **argv)
           << ", the particles more regular than TL's: "
           << testing::yes_no(cale.ratio > ctl.ratio)
           << ", plastic: " << testing::yes_no(cale.plastic > 0.) << std::endl;
+  // the F-bar stretch limit (prm/coining.prm: 1), M1 at the CFL of the prm
+  // file to 450 us: the material map does not gather the particles where
+  // the tool's edge stretches the free surface. Without the limit (0)
+  // J_Psi falls to 0.32 and the largest eps_p, at the edge, runs away to
+  // 78 (the run stops at 506 us); with it 0.62 and 15.9 (TL: 11.3).
+  const auto climit = coining(true, 450e-6, "0.9", "1");
+  deallog << "coining ALE, F bar stretch limit 1, 450 us: J_Psi > 0.5: "
+          << testing::yes_no(climit.J_psi_min > 0.5)
+          << ", eps_p < 25 at the tool's edge: "
+          << testing::yes_no(climit.eps_p_max < 25.) << std::endl;
 
   // plane strain (A - Scene/Plane strain, coining's default): every node
   // of the slice keeps x_z = chi_z; with the rollers on its two faces alone

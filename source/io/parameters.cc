@@ -413,6 +413,15 @@ namespace alesph
       }
     if (ale_motion && ale_motion->is_solved())
       {
+        if (ale_motion->f_bar_limit != 0. &&
+            (ale_motion->f_bar_limit < 1. ||
+             (ale_motion->f_bar.rfind("axial_", 0) != 0 &&
+              ale_motion->f_bar.rfind("stretch_", 0) != 0)))
+          throw InputError("I - ALE motion/F bar stretch limit",
+                           Utilities::to_string(ale_motion->f_bar_limit),
+                           "0 (no limit) or a number >= 1, with I - ALE "
+                           "motion/F bar = axial_* or stretch_* (F bar = " +
+                             ale_motion->f_bar + ")");
         if (!is_ale())
           throw InputError("I - ALE motion/Motion",
                            ale_motion->motion,

@@ -132,6 +132,18 @@ namespace alesph
           Patterns::Selection(
             "identity|axial_x|axial_y|axial_z|stretch_x|stretch_y|stretch_z|"
             "full"));
+    s.add("F bar stretch limit",
+          f_bar_limit,
+          "0",
+          "For F bar = axial_* or stretch_*: the largest stretch the "
+          "selective F-bar takes from F (its entry min(F_ii or |F e_i|, "
+          "limit)); 0 (the default): no limit, the F-bar as (91) prints it. "
+          "The F-bar asks F_Psi,ii -> 1 / stretch: where the material is "
+          "compressed along the axis the particles spread over more of it, "
+          "where it is stretched they gather; 1 keeps the first and drops "
+          "the second (coining's tool edge stretches the free surface "
+          "without bound, doc/ale_plasticity.md). 0 or a number >= 1.",
+          Patterns::Double(0.));
     s.add("Plastic remap",
           plastic_remap,
           "plastic_metric",

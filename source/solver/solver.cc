@@ -140,6 +140,7 @@ namespace alesph
                                  am.f_bar == "stretch_x" ? 4 :
                                  am.f_bar == "stretch_y" ? 5 :
                                                            6;
+        motion_f_bar_limit     = am.f_bar_limit;
         material_motion.spring = am.gamma * prm.young;
         material_motion.factor = prm.stabilisation;
         material_motion.pair_spring = am.spring_stretch == "pair";

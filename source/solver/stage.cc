@@ -73,6 +73,13 @@ namespace alesph
           }
         else if (motion_f_bar >= 0)
           Fbar[4 * motion_f_bar] = F[4 * motion_f_bar];
+        if (motion_f_bar_limit > 0. && motion_f_bar >= 0 && motion_f_bar != 3)
+          {
+            // F bar stretch limit: no gathering of the particles where
+            // the fibre is stretched beyond it
+            double &s = Fbar[4 * (motion_f_bar % 4)];
+            s         = std::min(s, motion_f_bar_limit);
+          }
         double A[9], dA[9] = {};
         tensor::mult(Fbar, F_psi, A);
         add_isochoric_stress(A, motion_alpha * motion_mu_hat, dA);

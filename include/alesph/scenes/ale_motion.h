@@ -63,6 +63,9 @@ namespace alesph
      * eps_p, as (71)-(74) print it) or elastic_strain (b_e = F C_p^{-1}
      * F^T and eps_p, C_p^{-1} recovered from the new F). */
     std::string plastic_remap;
+    /** The largest stretch the selective F-bar (axial_*, stretch_*) takes
+     * from F; 0: no limit. */
+    double f_bar_limit;
     /** beta of (79) [m] */
     double beta;
     /** T of (79) [s] */

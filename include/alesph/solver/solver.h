@@ -427,6 +427,8 @@ namespace alesph
      * (I - ALE motion/Volumetric weight). */
     double motion_bulk  = 0;
     int    motion_f_bar = -1;
+    /** F bar stretch limit; 0: none. */
+    double motion_f_bar_limit = 0;
     /** A weak face load on one owned node: the traction t_B of (47a) or
      * the heat flux Q_B of (47e) of face @p face, acting on the part
      * @p area of the node's discrete boundary area along the face's
