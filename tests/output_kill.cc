@@ -395,9 +395,9 @@ namespace
   }
 
   /**
-   * A write that fails, as on a full disk: with a file size limit of 30 kB
-   * at M2, parameters.prm (27 kB) and the first VTU file (23 kB) fit, a
-   * later one (73 kB) does not.
+   * A write that fails, as on a full disk: with a file size limit of 50 kB
+   * at M2, parameters.prm (30 kB, growing with the declared parameters) and
+   * the first VTU file (23 kB) fit, a later one (73 kB) does not.
    */
   /**
    * SIGTERM mid-run (issue 11): the run writes a checkpoint and stops with
@@ -470,7 +470,7 @@ namespace
              "--set",
              "A - Scene/Resolution=M2"},
             "full-run.log",
-            30000);
+            50000);
     int        status = 0;
     const bool exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)
