@@ -19,7 +19,7 @@
 //   in the material, and the particles stay more regular than TL's.
 //   With the F-bar stretch limit of prm/coining.prm (1) to 450 us: J_Psi
 //   stays above 0.5 and eps_p at the tool's edge below 25 (without it
-//   0.32 and 78, the run stopping at 506 us).
+//   0.32 and 76, the run stopping at 504 us).
 // - The stretching bar at Table 6's zeta = 0.02 with the volumetric term
 //   and the pair spring (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays
 //   above 0.35 (measured 0.497).
@@ -238,7 +238,8 @@ main(int argc, char **argv)
   }
 
   // coining, total Lagrangian and ALE (F bar = stretch_y, volumetric
-  // weight 1, pair spring: prm/coining.prm), to 100 us
+  // weight 1, pair spring, the F-bar's stretch limited to 1, the remap of
+  // b_e: prm/coining.prm), to 100 us
   const auto coining = [](const bool         ale,
                            const double       end_time = 100e-6,
                            const std::string &cfl      = "0.3",
@@ -263,7 +264,8 @@ main(int argc, char **argv)
                             "I - ALE motion/Zeta=1",
                             "I - ALE motion/F bar=stretch_y",
                             "I - ALE motion/Volumetric weight=1",
-                            "I - ALE motion/Spring stretch=pair"})
+                            "I - ALE motion/Spring stretch=pair",
+                            "I - ALE motion/Plastic remap=elastic_strain"})
         s.emplace_back(x);
     if (ale)
       s.emplace_back("I - ALE motion/F bar stretch limit=" + limit);
@@ -353,7 +355,7 @@ main(int argc, char **argv)
   // file to 450 us: the material map does not gather the particles where
   // the tool's edge stretches the free surface. Without the limit (0)
   // J_Psi falls to 0.32 and the largest eps_p, at the edge, runs away to
-  // 78 (the run stops at 506 us); with it 0.62 and 15.9 (TL: 11.3).
+  // 76 (the run stops at 504 us); with it 0.62 and 12.9 (TL: 11.3).
   const auto climit = coining(true, 450e-6, "0.9", "1");
   deallog << "coining ALE, F bar stretch limit 1, 450 us: J_Psi > 0.5: "
           << testing::yes_no(climit.J_psi_min > 0.5)
