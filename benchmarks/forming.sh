@@ -8,6 +8,8 @@
 #   it: the run's log says when and why).
 #   benchmarks/forming.sh [M1 M2 M3]        NP=2 benchmarks/forming.sh
 #   COINING="M1 M2 M3" benchmarks/forming.sh M1 M2 M3
+#   COINING="M1 M2 M3" benchmarks/forming.sh none  (coining only; the
+#   summary and charts then take the stretching runs already in $W)
 # Writes doc/results/forming_*.csv (monitors, thinned), forming.csv (the
 # summary: end time reached, neck radius, elongation, hottest particle,
 # particles in the neck band, energy balance, steps, wall time) and
@@ -38,6 +40,7 @@ run() { # name prm resolution extra...
   echo "$name: $(tail -n 1 $d.log | cut -c1-200)" >&2
 }
 for M in $levels; do
+  [ "$M" = none ] && continue # coining only: benchmarks/forming.sh none
   run stretching_ale_$M prm/stretching_bar.prm $M
   run stretching_tl_$M prm/stretching_bar.prm $M "${tl[@]}"
 done

@@ -4,8 +4,10 @@
 
 renders the last output of each run directory of benchmarks/forming.sh:
 the stretching bars coloured by temperature, the coining workpieces by the
-equivalent plastic strain, as points (the particles at their current
-positions), and writes OUTDIR/forming_<run>.png.
+equivalent plastic strain on one fixed scale, 0-5 (a few nodes at the
+tool's edge reach 15-450; above 5 they show in the top colour), as points
+(the particles at their current positions), and writes
+OUTDIR/forming_<run>.png.
 """
 import glob
 import os
@@ -42,6 +44,10 @@ for d in sorted(glob.glob(os.path.join(work, "*"))):
     disp.SetScalarBarVisibility(view, True)
     lut = GetColorTransferFunction(field)
     lut.ApplyPreset("Jet", True)
+    if field == "plastic_strain":
+        # one scale for ALE and TL at every resolution
+        lut.RescaleTransferFunction(0.0, 5.0)
+        lut.AutomaticRescaleRangeMode = "Never"
     bar = GetScalarBar(lut, view)
     bar.TitleColor = [0, 0, 0]
     bar.LabelColor = [0, 0, 0]
