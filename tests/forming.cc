@@ -241,9 +241,9 @@ main(int argc, char **argv)
   // weight 1, pair spring, the F-bar's stretch limited to 1, the remap of
   // b_e: prm/coining.prm), to 100 us
   const auto coining = [](const bool         ale,
-                           const double       end_time = 100e-6,
-                           const std::string &cfl      = "0.3",
-                           const std::string &limit    = "1") {
+                          const double       end_time = 100e-6,
+                          const std::string &cfl      = "0.3",
+                          const std::string &limit    = "1") {
     std::vector<std::string> s = {"A - Scene/Scene=coining",
                                   "A - Scene/Resolution=M1",
                                   "B - Material/Model=hencky_plasticity",
