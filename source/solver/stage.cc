@@ -63,22 +63,21 @@ namespace alesph
         if (motion_f_bar == 3)
           for (unsigned int i = 0; i < 9; ++i)
             Fbar[i] = F[i];
-        else if (motion_f_bar >= 4)
-          {
-            // stretch_*: the stretch |F e_i| of the material fibre along
-            // the axis, > 0 however the material shears or rotates
-            const unsigned int c = motion_f_bar - 4;
-            Fbar[4 * c]          = std::sqrt(
-              F[c] * F[c] + F[3 + c] * F[3 + c] + F[6 + c] * F[6 + c]);
-          }
         else if (motion_f_bar >= 0)
-          Fbar[4 * motion_f_bar] = F[4 * motion_f_bar];
-        if (motion_f_bar_limit > 0. && motion_f_bar >= 0 && motion_f_bar != 3)
           {
-            // F bar stretch limit: no gathering of the particles where
-            // the fibre is stretched beyond it
-            double &s = Fbar[4 * (motion_f_bar % 4)];
-            s         = std::min(s, motion_f_bar_limit);
+            // axial_* (0-2): the entry F_ii; stretch_* (4-6): the stretch
+            // |F e_i| of the material fibre along the axis, > 0 however
+            // the material shears or rotates; at most F bar stretch limit
+            // (no gathering of the particles where the fibre is stretched
+            // beyond it)
+            const unsigned int c = motion_f_bar % 4;
+            double             s = F[4 * c];
+            if (motion_f_bar >= 4)
+              s = std::sqrt(F[c] * F[c] + F[3 + c] * F[3 + c] +
+                            F[6 + c] * F[6 + c]);
+            if (motion_f_bar_limit > 0.)
+              s = std::min(s, motion_f_bar_limit);
+            Fbar[4 * c] = s;
           }
         double A[9], dA[9] = {};
         tensor::mult(Fbar, F_psi, A);
