@@ -3,7 +3,8 @@
 # benchmarks use: reduced ALE systems, reconstructions, boundary-consistent
 # pairs, 2 ranks; the solved ALE motion of the Taylor bar, coining and the
 # stretching bar to at most 20 us) with an OLD and a NEW alesph binary and compares the
-# monitors.csv columns. A refactoring must leave them equal to 1e-12
+# monitors.csv columns they both write (columns only one of them writes are
+# named in the table). A refactoring must leave them equal to 1e-12
 # relative: the difference of a column over the largest magnitude in it, or
 # in its x/y/z group for vector monitors (the components of the angular
 # momentum that vanish by symmetry are measured against the one that does
@@ -100,14 +101,17 @@ a = list(csv.DictReader(open(sys.argv[1])))
 b = list(csv.DictReader(open(sys.argv[2])))
 name, tol, pscale = sys.argv[3], float(sys.argv[4]), float(sys.argv[5])
 worst, where = 0.0, "-"
-if len(a) != len(b) or a[0].keys() != b[0].keys():
-    print(f"{name:20s} {len(a):6d} {len(b):6d} {'DIFFERENT':>12s}  rows or columns")
+if len(a) != len(b):
+    print(f"{name:20s} {len(a):6d} {len(b):6d} {'DIFFERENT':>12s}  rows")
     sys.exit(1)
+# columns one build writes and the other does not are named, not compared
+only = [("-" + c.strip()) for c in a[0].keys() if c not in b[0].keys()] + [
+    ("+" + c.strip()) for c in b[0].keys() if c not in a[0].keys()]
 def colmax(c):
     v = [abs(float(r[c])) for r in a]
     v = [u for u in v if not math.isnan(u)]
     return max(v) if v else 0.0
-for col in a[0].keys():
+for col in [c for c in a[0].keys() if c in b[0].keys()]:
     x = [float(r[col]) for r in a]
     y = [float(r[col]) for r in b]
     if all(math.isnan(u) and math.isnan(v) for u, v in zip(x, y)):
@@ -123,7 +127,8 @@ for col in a[0].keys():
         worst, where = d, col
     if math.isnan(d):
         worst, where = float("nan"), col
-print(f"{name:20s} {len(a):6d} {len(b):6d} {worst:12.3e}  {where}")
+print(f"{name:20s} {len(a):6d} {len(b):6d} {worst:12.3e}  {where}"
+      + (f"  (columns {' '.join(only)})" if only else ""))
 sys.exit(0 if worst <= tol else 1)
 EOF
 done

@@ -33,3 +33,13 @@ foreach(_src ${_alesph_test_sources})
     endif()
   endforeach()
 endforeach()
+
+# Every prm file and the benchmarks' variants write finite monitors, with the
+# energy balance wherever the run does not say it cannot close
+# (tests/monitors_finite.py; the application binary, a few steps each).
+add_test(NAME tests/monitors_finite
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/monitors_finite.py
+          $<TARGET_FILE:alesph> ${CMAKE_SOURCE_DIR}/prm
+          ${CMAKE_CURRENT_BINARY_DIR}/monitors_finite)
+set_tests_properties(tests/monitors_finite PROPERTIES ENVIRONMENT
+  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

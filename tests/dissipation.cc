@@ -5,8 +5,9 @@
 // A block driven by a prescribed face velocity: E(t) + D(t) = E(0) + W_ext(t)
 // with W_ext the work of the support reactions (monitor external_work), to
 // the same third-order error; an unstable driven run is stopped by the
-// energy check, which accounts for that work. A cantilever under gravity:
-// the same balance with the work of the body force.
+// energy check, which accounts for that work; the same block with ALE
+// (prescribed and solved motion) closes the same balance. A cantilever under
+// gravity: the same balance with the work of the body force.
 
 #include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
@@ -62,7 +63,8 @@ namespace
   RunParameters
   driven_block(const double cfl, std::vector<std::string> sets = {})
   {
-    sets.insert(sets.end(),
+    // (the defaults first: @p sets override them)
+    sets.insert(sets.begin(),
                 {"A - Scene/Scene=box",
                  "E - Box/Lower corner=0, 0, 0",
                  "E - Box/Upper corner=1, 1, 1",
@@ -95,6 +97,8 @@ namespace
   struct DrivenResult
   {
     double gap = 0, work = 0, energy = 0;
+    /** the balance was tracked and W_ext finite at every step */
+    bool tracked = true;
   };
 
   DrivenResult
@@ -114,6 +118,12 @@ namespace
                                   m.accumulated_numerical_dissipation -
                                   m.external_work));
         r.energy         = m.total_energy;
+        r.tracked =
+          r.tracked && m.energy_tracked && std::isfinite(m.external_work) &&
+          std::abs(m.energy_balance -
+                   (m.total_energy + m.accumulated_numerical_dissipation -
+                    m.external_work)) <=
+            1e-12 * std::max(1., std::abs(m.external_work));
       }
     r.gap /= r.work;
     return r;
@@ -182,6 +192,36 @@ main(int argc, char **argv)
             << testing::yes_no(d1.work > 0. && d1.energy > 0.5 * d1.work)
             << std::endl;
 
+    // the same block with ALE: the reactions' power with the node's
+    // momentum Omega J_Psi rho v and its rate (EnergyBudget::
+    // external_power); the prescribed motion (79) and a solved one that
+    // moves (F bar = full, zeta = 0.5, gamma = 0.1). Measured 2026-12-21:
+    // balance 2.5e-4 / 2.8e-4 of the work, W_ext 0.14% above the total
+    // Lagrangian run's; without the mass rate Omega dJ_Psi/dt in the
+    // reaction the solved case's balance is 8.3e-4
+    const DrivenResult p1 =
+      run_driven(driven_block(0.9,
+                              {"C - Discretisation/Formulation=ale",
+                               "I - ALE motion/Motion=sinusoidal"}));
+    const DrivenResult s1 =
+      run_driven(driven_block(0.9,
+                              {"C - Discretisation/Formulation=ale",
+                               "I - ALE motion/Motion=solved",
+                               "I - ALE motion/F bar=full",
+                               "I - ALE motion/Zeta=0.5",
+                               "I - ALE motion/Gamma=0.1"}));
+    deallog << "driven block with ALE: W_ext tracked and finite, prescribed "
+               "motion: "
+            << testing::yes_no(p1.tracked)
+            << ", solved motion: " << testing::yes_no(s1.tracked)
+            << "; E + D - W_ext = 0 within 5e-4 of the work, prescribed: "
+            << testing::yes_no(p1.gap < 5e-4)
+            << ", solved: " << testing::yes_no(s1.gap < 5e-4)
+            << "; W_ext within 1% of the total Lagrangian run's: "
+            << testing::yes_no(std::abs(p1.work - d1.work) < 0.01 * d1.work &&
+                               std::abs(s1.work - d1.work) < 0.01 * d1.work)
+            << std::endl;
+
     const DrivenResult g1 = run_driven(hanging_cantilever(0.9)),
                        g2 = run_driven(hanging_cantilever(0.45));
     deallog << "cantilever under gravity: E + D - W_ext = E(0) within 1e-4 "
@@ -192,25 +232,41 @@ main(int argc, char **argv)
             << ", gravity did work: " << testing::yes_no(g1.work > 0.)
             << std::endl;
 
-    const RunParameters prm =
-      driven_block(1.5, {"C - Discretisation/Stabilisation factor=0"});
-    std::ostream quiet(nullptr);
-    Solver       solver(prm, MPI_COMM_WORLD, quiet);
-    solver.setup();
-    std::string message;
-    try
-      {
-        while (solver.time() < prm.end_time * (1 - 1e-12))
-          solver.step();
-      }
-    catch (const InstabilityError &e)
-      {
-        message = e.what();
-      }
-    deallog << "driven block without upwinding at CFL 1.5: stopped by the "
-               "energy check, net of the external work: "
-            << testing::yes_no(message.find("minus the external work") !=
-                               std::string::npos)
+    // without upwinding at CFL 1.5 the block is unstable: its balance
+    // stays within 0.2% of the work to 0.02 s (the first step's start-up
+    // error, 14% of that step's work, stopped the check of before, which
+    // had no allowance for it), then grows from about step 20 on: stopped
+    // at step 31 (0.031 s), the balance 14% of the work (measured
+    // 2026-12-21)
+    const auto stopped = [](const double end_time) {
+      const RunParameters prm =
+        driven_block(1.5,
+                     {"C - Discretisation/Stabilisation factor=0",
+                      testing::assign("D - Time/End time", end_time)});
+      std::ostream quiet(nullptr);
+      Solver       solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      std::string message;
+      try
+        {
+          while (solver.time() < prm.end_time * (1 - 1e-12))
+            solver.step();
+        }
+      catch (const InstabilityError &e)
+        {
+          message = e.what();
+        }
+      return message;
+    };
+    const std::string early = stopped(0.02), late = stopped(0.1);
+    deallog << "driven block without upwinding at CFL 1.5: not stopped by "
+               "0.02 s: "
+            << testing::yes_no(early.empty())
+            << ", stopped by the energy check, net of the external work, by "
+               "0.1 s: "
+            << testing::yes_no(
+                 late.find("energy growth") != std::string::npos &&
+                 late.find("minus the external work") != std::string::npos)
             << std::endl;
   }
 

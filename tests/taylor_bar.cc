@@ -132,10 +132,10 @@ main(int argc, char **argv)
             << testing::yes_no(ale.min_rate >= 0.) << std::endl;
     deallog << "ALE: the remap changed the stored energy (plastic_remap_energy "
                "!= 0): "
-            << testing::yes_no(ale.m.extra.size() == 3 &&
+            << testing::yes_no(ale.m.extra.size() == 4 &&
                                std::abs(ale.m.extra[0]) > 1e-4 * ale.E0)
             << ", the material motion dissipated (> 0): "
-            << testing::yes_no(ale.m.extra.size() == 3 && ale.m.extra[1] > 0.)
+            << testing::yes_no(ale.m.extra.size() == 4 && ale.m.extra[2] > 0.)
             << std::endl;
     deallog << "ALE: the wall centre's particle moved up (sigma_min(F_Phi) "
                ">= 1.2 sigma_min(F)): "
@@ -145,7 +145,7 @@ main(int argc, char **argv)
     deallog << "ALE: the particles are more regular (smallest current over "
                "referential neighbour distance larger than TL's): "
             << testing::yes_no(tl.m.extra.size() == 1 &&
-                               ale.m.extra[2] > tl.m.extra[0])
+                               ale.m.extra[3] > tl.m.extra[0])
             << std::endl;
     deallog << "ALE: foot radius and length within 1% of TL's: "
             << testing::yes_no(std::abs(radius - radius_tl) <
@@ -259,9 +259,10 @@ main(int argc, char **argv)
     const unsigned long limited_before = solver.n_remaps_limited();
     solver.plastic_gradients_at_start_of_step();
     solver.convect_plastic_state(4. * dx / W_max);
-    const unsigned long limited = Utilities::MPI::sum(
-      solver.n_remaps_limited() - limited_before, MPI_COMM_WORLD);
-    bool                spd     = true;
+    const unsigned long limited =
+      Utilities::MPI::sum(solver.n_remaps_limited() - limited_before,
+                          MPI_COMM_WORLD);
+    bool spd = true;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       {
         const auto   &p  = solver.plastic_state(a);

@@ -149,10 +149,27 @@ namespace alesph
           "plastic_metric",
           "What the ALE remap (74) of a plastic model convects: "
           "plastic_metric (C_p^{-1} and eps_p, as (71)-(74) print it) | "
-          "elastic_strain (the elastic left Cauchy-Green tensor b_e = F "
-          "C_p^{-1} F^T and eps_p; C_p^{-1} = F^{-1} b_e F^{-T} with the new "
-          "F). doc/ale_plasticity.md compares them.",
-          Patterns::Selection("plastic_metric|elastic_strain"));
+          "elastic_strain (ours, not in the paper: the elastic left "
+          "Cauchy-Green tensor b_e = F C_p^{-1} F^T and eps_p; C_p^{-1} = "
+          "F^{-1} b_e F^{-T} with the new F) | logarithmic (ours, not in the "
+          "paper: ln C_p^{-1}, symmetric and trace-free, and eps_p; C_p^{-1} "
+          "= exp of the remapped logarithm, positive definite with det 1 by "
+          "construction). doc/ale_plasticity.md compares them.",
+          Patterns::Selection("plastic_metric|elastic_strain|logarithmic"));
+    s.add("Plastic remap split",
+          plastic_remap_split,
+          "corrector",
+          "Where the ALE remap (74) of a plastic model acts: corrector (the "
+          "paper's (73)-(74): each stage's return mapping starts from the "
+          "plastic state of t^n, the last one's result is remapped, and a "
+          "return at dt = 0 brings the remapped state back to the yield "
+          "surface) | stages (ours, not in the paper: each stage's return "
+          "starts from the state of t^n remapped over the stage's time with "
+          "the material velocity of t^n, so that the trial state pairs the F "
+          "of the material point now at the particle with that point's "
+          "plastic state; no return after the step). doc/ale_plasticity.md "
+          "compares them.",
+          Patterns::Selection("corrector|stages"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
           "physical",

@@ -70,7 +70,10 @@ namespace alesph
   {
     std::vector<std::string> names;
     if (form.ale && form.plastic)
-      names.emplace_back("plastic_remap_energy");
+      {
+        names.emplace_back("plastic_remap_energy");
+        names.emplace_back("plastic_dissipation_after_remap");
+      }
     if (form.solved_motion)
       names.emplace_back("material_motion_dissipation");
     if (form.plastic)
@@ -147,12 +150,15 @@ namespace alesph
     m.numerical_dissipation             = budget.dissipation_rate();
     m.accumulated_numerical_dissipation = budget.accumulated_dissipation();
     m.plastic_dissipation               = budget.plastic_dissipation();
-    m.external_work =
-      budget.accounting() == EnergyBudget::Accounting::unchecked ?
-        std::numeric_limits<double>::quiet_NaN() :
-        budget.external_work();
+    m.energy_tracked =
+      budget.accounting() != EnergyBudget::Accounting::unchecked;
+    m.external_work  = budget.external_work();
+    m.energy_balance = budget.balance(m.total_energy);
     if (form.ale && form.plastic)
-      m.extra.push_back(budget.remap_energy());
+      {
+        m.extra.push_back(budget.remap_energy());
+        m.extra.push_back(budget.plastic_remap_dissipation());
+      }
     if (form.solved_motion)
       m.extra.push_back(budget.material_dissipation());
     if (form.plastic)

@@ -8,30 +8,41 @@ namespace alesph
   using namespace dealii;
 
   void
-  EnergyBudget::classify(const Scene &scene, const bool ale, const bool thermal)
+  EnergyBudget::classify(const Scene &scene, const bool thermal)
   {
-    bool thermal_input = static_cast<bool>(scene.entropy_source);
-    bool traction      = false;
+    thermal_model = thermal;
+    // inputs whose power the stages add up (external_power(): support
+    // reactions, body forces, tractions; with heat the heat fluxes and the
+    // entropy sources, stage.cc)
+    bool input = scene.has_prescribed_velocity() || scene.body_force ||
+                 (thermal && scene.entropy_source);
+    // inputs that reset the state instead: their energy is not counted
+    std::vector<std::string> untracked;
     for (const auto &f : scene.faces)
       {
-        if ((f.prescribed_temperature || f.heat_flux) && thermal)
-          thermal_input = true;
-        if (f.traction)
-          traction = true;
+        if (f.traction || (thermal && f.heat_flux))
+          input = true;
+        if (thermal && f.prescribed_temperature &&
+            std::find(untracked.begin(),
+                      untracked.end(),
+                      "prescribed face temperatures") == untracked.end())
+          untracked.emplace_back("prescribed face temperatures");
       }
-    if (scene.dirichlet_temperature && thermal)
-      thermal_input = true;
-    // prescribed strains (dirichlet_deformation) change the stored energy
-    // by what W_ext does not count
+    if (thermal && scene.dirichlet_temperature)
+      untracked.emplace_back("the Dirichlet layer's prescribed temperature");
     if (scene.dirichlet_deformation)
-      thermal_input = true;
-    if (!scene.has_prescribed_velocity() && !scene.body_force &&
-        !thermal_input && !traction)
-      mode = Accounting::closed;
-    else if (!ale && !thermal_input && !scene.dummy_region)
+      untracked.emplace_back("the Dirichlet layer's prescribed strain");
+    if (scene.dummy_region)
+      untracked.emplace_back("the exterior dummy particles' prescribed state");
+    reason.clear();
+    for (unsigned int k = 0; k < untracked.size(); ++k)
+      reason += (k == 0 ? "" : ", ") + untracked[k];
+    if (!untracked.empty())
+      mode = Accounting::unchecked;
+    else if (input)
       mode = Accounting::work_tracked;
     else
-      mode = Accounting::unchecked;
+      mode = Accounting::closed;
   }
 
   double
@@ -41,18 +52,22 @@ namespace alesph
                                const double              rho,
                                const double              t,
                                const double              time_scale,
-                               const double              body_power) const
+                               const double              body_power,
+                               const double             *mass_rate) const
   {
     const FieldLayout &layout  = state.layout();
+    const bool         ale     = layout.ale;
     const double       eps     = 1e-7 * std::max(time_scale, 1e-300);
     const bool         central = t >= eps;
     double             power   = body_power;
     for (const unsigned int a : boundary.driven_nodes())
       {
-        const double *v     = state.node(a) + layout.velocity;
-        const double *X     = &graph.chi[3 * a];
-        double        v1[3] = {v[0], v[1], v[2]}, v2[3] = {v[0], v[1], v[2]};
-        double        dvdt[3];
+        const double *v = state.node(a) + layout.velocity;
+        // the condition acts at the node's material point (ALE: Psi)
+        const double *X =
+          ale ? &state.material_position[3 * a] : &graph.chi[3 * a];
+        double v1[3] = {v[0], v[1], v[2]}, v2[3] = {v[0], v[1], v[2]};
+        double dvdt[3];
         if (central)
           {
             boundary.prescribed_velocity(a, X, t + eps, v1);
@@ -67,9 +82,10 @@ namespace alesph
             for (unsigned int i = 0; i < 3; ++i)
               dvdt[i] = (-3. * v[i] + 4. * v1[i] - v2[i]) / (2. * eps);
           }
-        const double m = rho * graph.volume[a];
+        const double m  = rho * graph.volume[a] * (ale ? state.J_psi[a] : 1.);
+        const double dm = (ale && mass_rate) ? rho * mass_rate[a] : 0.;
         for (unsigned int i = 0; i < 3; ++i)
-          power += v[i] * (m * dvdt[i] - state.force[3 * a + i]);
+          power += v[i] * (m * dvdt[i] + dm * v[i] - state.force[3 * a + i]);
       }
     return power;
   }
@@ -95,27 +111,31 @@ namespace alesph
           work += dt * weights[k] * stage_power[k];
         max_work = std::max(max_work, std::abs(work));
       }
+    step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
+                    (plastic - plastic0);
   }
 
   void
   EnergyBudget::save()
   {
-    accumulated0 = accumulated;
-    plastic0     = plastic;
-    remap0       = remap;
-    material0    = material;
-    work0        = work;
-    max_work0    = max_work;
+    accumulated0       = accumulated;
+    plastic0           = plastic;
+    remap0             = remap;
+    remap_dissipation0 = remap_dissipation;
+    material0          = material;
+    work0              = work;
+    max_work0          = max_work;
   }
 
   void
   EnergyBudget::restore()
   {
-    accumulated = accumulated0;
-    plastic     = plastic0;
-    remap       = remap0;
-    material    = material0;
-    work        = work0;
-    max_work    = max_work0;
+    accumulated       = accumulated0;
+    plastic           = plastic0;
+    remap             = remap0;
+    remap_dissipation = remap_dissipation0;
+    material          = material0;
+    work              = work0;
+    max_work          = max_work0;
   }
 } // namespace alesph

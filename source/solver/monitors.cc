@@ -2,9 +2,8 @@
 #include <alesph/solver/monitors.h>
 
 #include <cerrno>
-#include <cstring>
-
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -17,7 +16,8 @@ namespace alesph
                       const std::vector<std::string> &probe_names,
                       const bool                      with_errors,
                       const bool                      with_region_errors,
-                      const std::vector<std::string> &extra_names)
+                      const std::vector<std::string> &extra_names,
+                      const bool                      with_energy_balance)
   {
     file = std::fopen(filename.c_str(), "w");
     if (!file)
@@ -31,8 +31,11 @@ namespace alesph
       for (const auto &q : probe_quantities())
         std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
     std::fprintf(file,
-                 ", accumulated_numerical_dissipation, ballistic_energy, "
-                 "external_work, plastic_dissipation");
+                 with_energy_balance ?
+                   ", accumulated_numerical_dissipation, ballistic_energy, "
+                   "external_work, plastic_dissipation, energy_balance" :
+                   ", accumulated_numerical_dissipation, ballistic_energy, "
+                   "plastic_dissipation");
     if (with_errors)
       std::fprintf(
         file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
@@ -107,12 +110,20 @@ namespace alesph
                  m.angular_momentum[2]);
     for (const double p : m.probes)
       std::fprintf(file, ", %.16e", p);
-    std::fprintf(file,
-                 ", %.16e, %.16e, %.16e, %.16e",
-                 m.accumulated_numerical_dissipation,
-                 m.ballistic_energy,
-                 m.external_work,
-                 m.plastic_dissipation);
+    if (m.energy_tracked)
+      std::fprintf(file,
+                   ", %.16e, %.16e, %.16e, %.16e, %.16e",
+                   m.accumulated_numerical_dissipation,
+                   m.ballistic_energy,
+                   m.external_work,
+                   m.plastic_dissipation,
+                   m.energy_balance);
+    else
+      std::fprintf(file,
+                   ", %.16e, %.16e, %.16e",
+                   m.accumulated_numerical_dissipation,
+                   m.ballistic_energy,
+                   m.plastic_dissipation);
     for (const double e : m.errors)
       std::fprintf(file, ", %.16e", e);
     for (const double e : m.extra)

@@ -38,8 +38,12 @@ namespace alesph
     form.plastic       = prm.is_plastic();
     form.solved_motion = form.ale && prm.ale_motion->is_solved();
     form.classical     = prm.is_classical();
-    remap_elastic_strain =
-      form.ale && prm.ale_motion->plastic_remap == "elastic_strain";
+    if (form.ale)
+      {
+        plastic_remap =
+          PlasticRemap(PlasticRemap::parse(prm.ale_motion->plastic_remap));
+        remap_in_stages = prm.ale_motion->plastic_remap_split == "stages";
+      }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
                      (prm.formulation == "ale_without_F_J" ?
@@ -57,7 +61,7 @@ namespace alesph
                        "true",
                        "false for a scene with a body force (it changes the "
                        "momenta)");
-    budget.classify(the_scene, form.ale, form.thermal);
+    budget.classify(the_scene, form.thermal);
     has_contact = false;
     for (const auto &f : the_scene.faces)
       if (f.type == FaceCondition::Type::contact)
@@ -106,9 +110,9 @@ namespace alesph
     const ReferenceWaveSpeeds speeds = model.reference_wave_speeds();
     wave_speed                       = speeds.c_p;
     cfl.reinit(pair_graph);
-    stabilisation.rho    = speeds.rho;
-    stabilisation.c_p    = speeds.c_p;
-    stabilisation.c_s    = speeds.c_s;
+    stabilisation.rho = speeds.rho;
+    stabilisation.c_p = speeds.c_p;
+    stabilisation.c_s = speeds.c_s;
     // the classical form has no upwinding (54a): S_ab = 0
     stabilisation.factor = form.classical ? 0. : prm.stabilisation;
     stabilisation.reconstruction =
@@ -128,21 +132,21 @@ namespace alesph
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
-        const AleMotion &am    = *prm.ale_motion;
-        motion_alpha           = am.alpha;
-        motion_mu_hat          = am.zeta * model.shear_modulus();
-        motion_bulk            = am.volumetric * prm.young;
-        motion_f_bar           = am.f_bar == "identity" ? -1 :
-                                 am.f_bar == "axial_x"  ? 0 :
-                                 am.f_bar == "axial_y"  ? 1 :
-                                 am.f_bar == "axial_z"  ? 2 :
-                                 am.f_bar == "full"     ? 3 :
-                                 am.f_bar == "stretch_x" ? 4 :
-                                 am.f_bar == "stretch_y" ? 5 :
-                                                           6;
-        motion_f_bar_limit     = am.f_bar_limit;
-        material_motion.spring = am.gamma * prm.young;
-        material_motion.factor = prm.stabilisation;
+        const AleMotion &am         = *prm.ale_motion;
+        motion_alpha                = am.alpha;
+        motion_mu_hat               = am.zeta * model.shear_modulus();
+        motion_bulk                 = am.volumetric * prm.young;
+        motion_f_bar                = am.f_bar == "identity"  ? -1 :
+                                      am.f_bar == "axial_x"   ? 0 :
+                                      am.f_bar == "axial_y"   ? 1 :
+                                      am.f_bar == "axial_z"   ? 2 :
+                                      am.f_bar == "full"      ? 3 :
+                                      am.f_bar == "stretch_x" ? 4 :
+                                      am.f_bar == "stretch_y" ? 5 :
+                                                                6;
+        motion_f_bar_limit          = am.f_bar_limit;
+        material_motion.spring      = am.gamma * prm.young;
+        material_motion.factor      = prm.stabilisation;
         material_motion.pair_spring = am.spring_stretch == "pair";
         material_pairs.reinit(pair_graph);
         if (am.stabilisation_speeds == "physical")
@@ -234,8 +238,8 @@ namespace alesph
         const auto     v0 = the_scene.initial_velocity(X);
         for (unsigned int i = 0; i < 3; ++i)
           {
-            node[layout.velocity + i]   = v0[i];
-            node[layout.position + i]   = chi[i];
+            node[layout.velocity + i] = v0[i];
+            node[layout.position + i] = chi[i];
             if (!form.classical)
               fields.F_phi[9 * a + 4 * i] = 1.;
             if (form.ale)
@@ -261,9 +265,8 @@ namespace alesph
         if (the_scene.initial_deformation && !form.classical)
           the_scene.initial_deformation(X, &fields.F_phi[9 * a]); // F_Psi = I
         if (form.thermal && the_scene.initial_temperature)
-          fields.entropy[a] =
-            model.entropy(tensor::det(&fields.F_phi[9 * a]),
-                          the_scene.initial_temperature(X));
+          fields.entropy[a] = model.entropy(tensor::det(&fields.F_phi[9 * a]),
+                                            the_scene.initial_temperature(X));
       }
     double kinetic_free = 0.; // before the essential conditions act
     for (unsigned int a = 0; a < n; ++a)
@@ -287,9 +290,9 @@ namespace alesph
         if (the_scene.initial_temperature)
           for (unsigned int a = 0; a < n; ++a)
             {
-              const double *chi    = &pair_graph.chi[3 * a];
-              yield_temperature[a] = the_scene.initial_temperature(
-                Point<3>(chi[0], chi[1], chi[2]));
+              const double *chi = &pair_graph.chi[3 * a];
+              yield_temperature[a] =
+                the_scene.initial_temperature(Point<3>(chi[0], chi[1], chi[2]));
             }
       }
     dispatch_derived();
@@ -337,6 +340,13 @@ namespace alesph
          << " stored pairs, h = " << pair_graph.h << " m; formulation "
          << prm.formulation << (form.thermal ? ", thermal" : ", isothermal")
          << std::endl;
+    if (budget.accounting() == EnergyBudget::Accounting::unchecked)
+      pout << "alesph: no energy balance in this run: "
+           << budget.unchecked_reason()
+           << " put in energy that is not counted (monitors.csv has no "
+              "external_work and energy_balance columns; the energy-growth "
+              "check is off)"
+           << std::endl;
   }
 
   double
@@ -355,7 +365,11 @@ namespace alesph
     fields.save_base();
     budget.save();
     if (form.ale && form.plastic)
-      plastic_gradients_at_start_of_step();
+      {
+        plastic_gradients_at_start_of_step();
+        if (remap_in_stages)
+          prepare_stage_remap(dt);
+      }
     if (form.thermal && form.plastic) // Johnson-Cook's temperature, t^n
       for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
         yield_temperature[a] = temperature(a);
@@ -383,7 +397,8 @@ namespace alesph
                                                  model.density(),
                                                  t,
                                                  prm.end_time,
-                                                 rhs_body_power) :
+                                                 rhs_body_power,
+                                                 mass_rate()) :
                            0.);
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
@@ -394,7 +409,13 @@ namespace alesph
           dispatch_update(stage, dt);
           t                = t_start + SspRk3::c[stage] * dt;
           plastic_stage_dt = SspRk3::c[stage] * dt;
+          if (remap_in_stages && form.ale && form.plastic)
+            {
+              set_stage_remap_base(SspRk3::c[stage]);
+              use_remap_base = true;
+            }
           dispatch_derived();
+          use_remap_base = false;
         }
         if (prm.projection && stage < 2)
           projection.record_velocity(stage + 1, fields);
@@ -422,7 +443,7 @@ namespace alesph
         commit_plastic_state();
         if (heat)
           step_heat = fields.plastic_step_dissipation;
-        if (form.ale)
+        if (form.ale && !remap_in_stages)
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convect_plastic_state(dt);
@@ -440,8 +461,10 @@ namespace alesph
         if (form.plastic)
           {
             // the return the remap made necessary dissipates too (without
-            // it the Taylor bar's balance misses 3% of E(0) by 20 us)
-            commit_plastic_state();
+            // it the Taylor bar's balance misses 3% of E(0) by 20 us): the
+            // material's flow that the predictor-corrector splits off (the
+            // share is written as plastic_dissipation_after_remap)
+            commit_plastic_state(true);
             if (heat)
               for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
                 step_heat[a] += fields.plastic_step_dissipation[a];
@@ -479,8 +502,29 @@ namespace alesph
     return dt;
   }
 
+  const double *
+  Solver::mass_rate()
+  {
+    if (!form.ale || form.variant == Formulation::Variant::without_F_J)
+      return nullptr;
+    if (form.variant == Formulation::Variant::complete)
+      return fields.rate_J_psi.data();
+    mass_rate_scratch.assign(pair_graph.n_owned, 0.);
+    for (const unsigned int a : boundary.driven_nodes())
+      {
+        double H[9]; // cofactor det(F_Psi) F_Psi^{-T}
+        tensor::cofactor(&fields.F_psi[9 * a], H);
+        const double *dF = &fields.ale_gradients[18 * a + 9];
+        double        r  = 0.;
+        for (unsigned int i = 0; i < 9; ++i)
+          r += H[i] * dF[i];
+        mass_rate_scratch[a] = pair_graph.volume[a] * r;
+      }
+    return mass_rate_scratch.data();
+  }
+
   void
-  Solver::commit_plastic_state()
+  Solver::commit_plastic_state(const bool after_remap)
   {
     fields.plastic = fields.plastic_trial;
     double d       = 0.;
@@ -488,7 +532,10 @@ namespace alesph
       if (!boundary.is_dummy(a))
         d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
              fields.plastic_step_dissipation[a];
-    budget.add_plastic_dissipation(Utilities::MPI::sum(d, comm));
+    d = Utilities::MPI::sum(d, comm);
+    budget.add_plastic_dissipation(d);
+    if (after_remap)
+      budget.add_remap_dissipation(d);
   }
 
   void
@@ -499,131 +546,115 @@ namespace alesph
     const unsigned int n = pair_graph.n_owned;
     double            *g = fields.plastic_ghosted.begin();
     for (unsigned int a = 0; a < n; ++a)
-      {
-        const auto &p = fields.plastic[a];
-        if (remap_elastic_strain) // b_e = F C_p^{-1} F^T at t^n
-          tensor::congruence(&fields.F[9 * a], p.Cp_inv, &g[10 * a]);
-        else
-          for (unsigned int i = 0; i < 9; ++i)
-            g[10 * a + i] = p.Cp_inv[i];
-        g[10 * a + 9] = p.eps_p;
-      }
+      plastic_remap.values(&fields.F[9 * a], fields.plastic[a], &g[10 * a]);
     fields.plastic_ghosted.update_ghost_values();
     pair_loops::gradient_gather<1, 10, 10>(
       pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
   }
 
-  namespace
+
+  bool
+  Solver::remap_increment(const unsigned int a,
+                          const double       dt,
+                          double            *d) const
   {
-    /** The leading principal minors of the symmetric part of @p A (row-major)
-     * are positive. */
-    bool
-    symmetric_positive_definite(const double *A)
-    {
-      const double a01 = 0.5 * (A[1] + A[3]), a02 = 0.5 * (A[2] + A[6]),
-                   a12 = 0.5 * (A[5] + A[7]);
-      const double m2  = A[0] * A[4] - a01 * a01;
-      const double m3  = A[0] * (A[4] * A[8] - a12 * a12) -
-                        a01 * (a01 * A[8] - a12 * a02) +
-                        a02 * (a01 * a12 - A[4] * a02);
-      return A[0] > 0. && m2 > 0. && m3 > 0.;
-    }
-  } // namespace
+    // d = dt [grad C]^n g, g = H_Psi^T W / J_Psi = F_Psi^{-1} W at the
+    // current state (the material velocity seen from the fixed particle)
+    const double *W = fields.node(a) + fields.layout().material_velocity;
+    double        H[9];
+    tensor::cofactor(&fields.F_psi[9 * a], H);
+    double       g[3] = {0, 0, 0};
+    const double s    = dt / fields.J_psi[a];
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        g[i] += s * H[3 * j + i] * W[j];
+    if (g[0] == 0. && g[1] == 0. && g[2] == 0.)
+      return false;
+    const double *G = &fields.plastic_gradient[30 * a];
+    for (unsigned int c = 0; c < 10; ++c)
+      d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
+    return true;
+  }
+
+  void
+  Solver::prepare_stage_remap(const double dt)
+  {
+    // Plastic remap split = stages: the increments of the step at t^n; the
+    // stored energy they would change at F^n is the remap energy
+    const unsigned int      n = pair_graph.n_owned;
+    const HenckyPlasticity &m =
+      std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
+        model.get<ThermoPlasticity>().plastic :
+        model.get<HenckyPlasticity>();
+    stage_remap_increment.assign(10 * n, 0.);
+    stage_remap_active.assign(n, 0);
+    remap_base          = fields.plastic;
+    double remap_energy = 0.;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double *d = &stage_remap_increment[10 * a];
+        if (boundary.is_dummy(a) || !remap_increment(a, dt, d))
+          continue;
+        stage_remap_active[a]     = 1;
+        HenckyPlasticity::State p = fields.plastic[a];
+        double                  e[10];
+        std::copy(d, d + 10, e);
+        if (!plastic_remap.correct(&fields.F[9 * a], e, p))
+          ++remap_limited;
+        const double w_a = pair_graph.volume[a] * fields.J_psi[a];
+        remap_energy += w_a * (m.energy(&fields.F[9 * a], p) -
+                               m.energy(&fields.F[9 * a], fields.plastic[a]));
+      }
+    budget.add_remap_energy(Utilities::MPI::sum(remap_energy, comm));
+  }
+
+  void
+  Solver::set_stage_remap_base(const double fraction)
+  {
+    // the state of t^n remapped over the stage's time (the increment is
+    // linear in it); the safeguards of the choice apply
+    const unsigned int n = pair_graph.n_owned;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        remap_base[a]   = fields.plastic[a];
+        const double *d = &stage_remap_increment[10 * a];
+        if (!stage_remap_active[a])
+          continue;
+        double e[10];
+        for (unsigned int c = 0; c < 10; ++c)
+          e[c] = fraction * d[c];
+        plastic_remap.correct(&fields.F[9 * a], e, remap_base[a]);
+      }
+  }
 
   void
   Solver::convect_plastic_state(const double dt)
   {
     // the corrector (74): C^{n+1} = C^int + dt [grad C]^n g^{n+1},
     // g = H_Psi^T W / J_Psi = F_Psi^{-1} W at t^n+1 (the material velocity
-    // seen from the fixed particle). Two safeguards the paper leaves
-    // implicit: eps_p stays >= 0 (a centred remap can undershoot, and the
-    // Johnson-Cook law needs eps_p^N), and det C_p^{-1} = 1 (plastic
-    // incompressibility, which a linear combination of unimodular tensors
-    // loses at O(dt^2)) by the scaling C_p^{-1} / det^{1/3}. Neither acts
-    // on a uniform plastic state, which the remap leaves unchanged.
-    const unsigned int      n            = pair_graph.n_owned;
-    const unsigned int      w            = fields.layout().material_velocity;
+    // seen from the fixed particle), with C the values of the chosen
+    // PlasticRemap (C_p^{-1}, b_e or ln C_p^{-1}) and its safeguards
+    // (eps_p >= 0, det C_p^{-1} = 1, positive definite); none acts on a
+    // uniform plastic state, which the remap leaves unchanged.
+    const unsigned int n = pair_graph.n_owned;
     // the remap changes only the deviatoric (Hencky) part of the energy
     const HenckyPlasticity &m =
       std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
         model.get<ThermoPlasticity>().plastic :
         model.get<HenckyPlasticity>();
-    double                  remap_energy = 0.;
+    double remap_energy = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {
         if (boundary.is_dummy(a))
           continue;
-        const double *W = fields.node(a) + w;
-        double        H[9];
-        tensor::cofactor(&fields.F_psi[9 * a], H);
-        double       g[3] = {0, 0, 0};
-        const double s    = dt / fields.J_psi[a];
-        for (unsigned int i = 0; i < 3; ++i)
-          for (unsigned int j = 0; j < 3; ++j)
-            g[i] += s * H[3 * j + i] * W[j];
-        if (g[0] == 0. && g[1] == 0. && g[2] == 0.)
-          continue;
-        const double *G   = &fields.plastic_gradient[30 * a];
-        auto         &p   = fields.plastic[a];
-        const double  w_a = pair_graph.volume[a] * fields.J_psi[a];
-        remap_energy -= w_a * m.energy(&fields.F[9 * a], p);
         double d[10];
-        for (unsigned int c = 0; c < 10; ++c)
-          d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
-        if (remap_elastic_strain)
-          {
-            // b_e^{n+1} = F C_p^{-1,int} F^T + dt [grad b_e]^n g, then
-            // C_p^{-1} = F^{-1} b_e F^{-T}
-            const double *F = &fields.F[9 * a];
-            double        b[9], Finv[9];
-            tensor::congruence(F, p.Cp_inv, b);
-            for (unsigned int i = 0; i < 9; ++i)
-              b[i] += d[i];
-            tensor::invert(F, Finv);
-            tensor::congruence(Finv, b, p.Cp_inv);
-          }
-        else
-          {
-            // C^int + dt [grad C]^n g, which a centred difference can carry
-            // out of the positive definite cone where the plastic state
-            // varies by O(1) over a node spacing and dt g is a sizeable
-            // part of it (coining under the tool's edge with the solved
-            // motion): then the increment is halved until the result is
-            // positive definite (the return mapping takes the logarithm of
-            // its eigenvalues). Never acts where the full increment keeps
-            // C_p^{-1} positive definite.
-            double C0[9];
-            for (unsigned int i = 0; i < 9; ++i)
-              C0[i] = p.Cp_inv[i];
-            double theta = 1.;
-            for (unsigned int k = 0; k < 30; ++k, theta *= 0.5)
-              {
-                for (unsigned int i = 0; i < 9; ++i)
-                  p.Cp_inv[i] = C0[i] + theta * d[i];
-                if (symmetric_positive_definite(p.Cp_inv))
-                  break;
-              }
-            if (theta < 1.)
-              {
-                ++remap_limited;
-                if (!symmetric_positive_definite(p.Cp_inv))
-                  for (unsigned int i = 0; i < 9; ++i)
-                    p.Cp_inv[i] = C0[i];
-                d[9] *= theta;
-              }
-          }
-        p.eps_p = std::max(p.eps_p + d[9], 0.);
-        for (unsigned int i = 0; i < 3; ++i) // keep it symmetric
-          for (unsigned int j = i + 1; j < 3; ++j)
-            p.Cp_inv[3 * i + j] = p.Cp_inv[3 * j + i] =
-              0.5 * (p.Cp_inv[3 * i + j] + p.Cp_inv[3 * j + i]);
-        const double det = tensor::det(p.Cp_inv);
-        if (det > 0.)
-          {
-            const double scale = std::cbrt(1. / det);
-            for (unsigned int i = 0; i < 9; ++i)
-              p.Cp_inv[i] *= scale;
-          }
+        if (!remap_increment(a, dt, d))
+          continue;
+        auto        &p   = fields.plastic[a];
+        const double w_a = pair_graph.volume[a] * fields.J_psi[a];
+        remap_energy -= w_a * m.energy(&fields.F[9 * a], p);
+        if (!plastic_remap.correct(&fields.F[9 * a], d, p))
+          ++remap_limited;
         remap_energy += w_a * m.energy(&fields.F[9 * a], p);
       }
     budget.add_remap_energy(Utilities::MPI::sum(remap_energy, comm));

@@ -149,8 +149,8 @@ namespace alesph
         {
           TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
           // grad theta of (47e) rides along in the same pass (thermal)
-          constexpr unsigned int nt = THERMAL ? 1 : 0;
-          std::array<unsigned int, nt>             t_off;
+          constexpr unsigned int                     nt = THERMAL ? 1 : 0;
+          std::array<unsigned int, nt>               t_off;
           std::array<pair_loops::GradientTarget, nt> t_out;
           if constexpr (THERMAL)
             {
@@ -196,15 +196,14 @@ namespace alesph
           // (66): ALE with the pair averages of rho_chi and of the
           // referential speeds (18); total Lagrangian with rho_X, c_p, c_s
           constexpr unsigned int um = ALE ? N::upwind_metric : 0;
-          rhs_dissipation =
-            pair_loops::internal_forces<N::size, G::size, um>(
-              pair_graph,
-              s,
-              N::size,
-              g,
-              G::size,
-              stabilisation,
-              fields.force.data());
+          rhs_dissipation = pair_loops::internal_forces<N::size, G::size, um>(
+            pair_graph,
+            s,
+            N::size,
+            g,
+            G::size,
+            stabilisation,
+            fields.force.data());
         }
       }
     if constexpr (ALE)
@@ -254,7 +253,7 @@ namespace alesph
         TimerOutput::Scope scope(computing_timer, "scene sources");
         for (const FaceLoad &l : traction_loads)
           {
-            const double *X = material_point(l.node);
+            const double *X  = material_point(l.node);
             auto         &tB = *the_scene.faces[l.face].traction;
             tB.set_time(t);
             const Point<3> p(X[0], X[1], X[2]);
@@ -289,10 +288,12 @@ namespace alesph
               {
                 const double *X  = material_point(a);
                 const double  Jp = ALE ? fields.J_psi[a] : 1.;
-                fields.rate_entropy[a] +=
+                // the energy rate theta d(eta)/dt it puts in: Omega J_Psi s
+                const double q =
                   pair_graph.volume[a] * Jp *
-                  the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t) /
-                  s[N::size * a + N::temperature];
+                  the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t);
+                fields.rate_entropy[a] += q / s[N::size * a + N::temperature];
+                rhs_body_power += q;
               }
         }
     if constexpr (THERMAL)
@@ -305,9 +306,10 @@ namespace alesph
               const double *X  = material_point(l.node);
               auto         &qB = *the_scene.faces[l.face].heat_flux;
               qB.set_time(t);
+              const double q = l.area * qB.value(Point<3>(X[0], X[1], X[2]), 0);
               fields.rate_entropy[l.node] -=
-                l.area * qB.value(Point<3>(X[0], X[1], X[2]), 0) /
-                s[N::size * l.node + N::temperature];
+                q / s[N::size * l.node + N::temperature];
+              rhs_body_power -= q; // the heat that leaves
             }
         }
   }
@@ -341,10 +343,10 @@ namespace alesph
     double    *F_phi        = fields.F_phi.data();
     const double *p0        = fields.base("momentum").data();
     // (the classical form has no F_Phi law: F follows from the positions)
-    const double *F0        = CLASSICAL ? nullptr : fields.base("F_phi").data();
-    const double *x0        = fields.base("position").data();
-    const double *vw        = ALE ? fields.ale_gradients.data() : nullptr;
-    double       *psi       = ALE ? fields.material_position.data() : nullptr;
+    const double *F0  = CLASSICAL ? nullptr : fields.base("F_phi").data();
+    const double *x0  = fields.base("position").data();
+    const double *vw  = ALE ? fields.ale_gradients.data() : nullptr;
+    double       *psi = ALE ? fields.material_position.data() : nullptr;
     const double *psi0 =
       ALE ? fields.base("material_position").data() : nullptr;
     double       *F_psi  = ALE ? fields.F_psi.data() : nullptr;
@@ -584,18 +586,18 @@ namespace alesph
         // the return mapping (73) runs from the state at t^n over the
         // stage's time since t^n, at the reference temperature (isothermal)
         // or, with heat, at the temperature of t^n
-        const MaterialResponse r =
-          response(m,
-                   &fields.F[9 * a],
-                   eta_X,
-                   fields.plastic.empty() ? nullptr : &fields.plastic[a],
-                   plastic_stage_dt,
-                   yield_temperature.empty() ? prm.theta_R :
-                                               yield_temperature[a],
-                   fields.plastic_trial.empty() ? nullptr :
-                                                  &fields.plastic_trial[a],
-                   P,
-                   step_rate.empty() ? 0. : step_rate[a]);
+        const MaterialResponse r = response(
+          m,
+          &fields.F[9 * a],
+          eta_X,
+          fields.plastic.empty() ? nullptr :
+          use_remap_base         ? &remap_base[a] :
+                                   &fields.plastic[a],
+          plastic_stage_dt,
+          yield_temperature.empty() ? prm.theta_R : yield_temperature[a],
+          fields.plastic_trial.empty() ? nullptr : &fields.plastic_trial[a],
+          P,
+          step_rate.empty() ? 0. : step_rate[a]);
         fields.J[a] = r.J;
         if constexpr (THERMAL)
           {

@@ -63,7 +63,9 @@ namespace alesph
                         names,
                         static_cast<bool>(the_scene.exact),
                         static_cast<bool>(the_scene.error_region),
-                        extra_monitor_names());
+                        extra_monitor_names(),
+                        budget.accounting() !=
+                          EnergyBudget::Accounting::unchecked);
       }
     if (!resumed)
       {
@@ -158,10 +160,10 @@ namespace alesph
             double eta =
               wall * (prm.end_time - t) / std::max(t - t_start, 1e-300);
             if (prm.max_steps > 0 && step_number > step_start)
-              eta = std::min(eta,
-                             wall *
-                               (double(prm.max_steps) - double(step_number)) /
-                               double(step_number - step_start));
+              eta =
+                std::min(eta,
+                         wall * (double(prm.max_steps) - double(step_number)) /
+                           double(step_number - step_start));
             pout << "  t = " << std::setw(11) << std::scientific
                  << std::setprecision(4) << t << " s  step " << std::setw(7)
                  << step_number << "  dt = " << dt_last << " s  wall "

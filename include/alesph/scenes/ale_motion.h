@@ -63,6 +63,11 @@ namespace alesph
      * eps_p, as (71)-(74) print it) or elastic_strain (b_e = F C_p^{-1}
      * F^T and eps_p, C_p^{-1} recovered from the new F). */
     std::string plastic_remap;
+    /** Where the remap acts: corrector (the paper's (73)-(74): the
+     * predictor's return from the plastic state of t^n, then the remap of
+     * its result and a return at dt = 0) or stages (ours: each stage's
+     * return starts from the state of t^n remapped over the stage's time). */
+    std::string plastic_remap_split;
     /** The largest stretch the selective F-bar (axial_*, stretch_*) takes
      * from F; 0: no limit. */
     double f_bar_limit;

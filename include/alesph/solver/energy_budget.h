@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace alesph
@@ -33,12 +34,21 @@ namespace alesph
       unchecked
     };
 
-    /** Energy enters through prescribed velocities, body forces,
-     * temperatures, strains and sources: the growth check compares
-     * E - W_ext with E(0) where W_ext is tracked (total Lagrangian,
-     * mechanical inputs only) and is off otherwise. */
+    /** Energy enters through prescribed velocities, body forces, face
+     * tractions, temperatures, heat fluxes, strains and sources: W_ext is
+     * tracked (work_tracked) where the inputs are mechanical only, in
+     * every formulation; the energy balance and its check are off
+     * (unchecked) where heat, prescribed strains or dummy particles put in
+     * energy that W_ext does not count (unchecked_reason() says which). */
     void
-    classify(const Scene &scene, const bool ale, const bool thermal);
+    classify(const Scene &scene, const bool thermal);
+
+    /** Why the balance is not closed (empty where it is). */
+    const std::string &
+    unchecked_reason() const
+    {
+      return reason;
+    }
 
     Accounting
     accounting() const
@@ -47,12 +57,26 @@ namespace alesph
     }
 
     /**
-     * Power of the support reactions and body forces at the stage state
-     * (total Lagrangian): sum over driven nodes of v . (m dv_D/dt - T - f)
-     * plus @p body_power = sum over nodes of v . f; needs the forces of
-     * that stage. dv_D/dt by a central difference of the prescribed data
-     * (one-sided, second order, before t = eps: the data need not exist
-     * for t < 0), eps = 1e-7 @p time_scale.
+     * Power of the support reactions and body forces at the stage state:
+     * sum over driven nodes of v . R with the reaction R = d(m v_D)/dt - f
+     * (the rate of the node's momentum the condition imposes less the
+     * force of the stage), plus @p body_power = sum over nodes of v . f
+     * (body forces, face tractions); needs the forces of that stage.
+     *
+     * Total Lagrangian: m = rho Omega is constant, R = m dv_D/dt - f.
+     * ALE: the node's momentum is Omega J_Psi rho v (the p_chi of (47a)),
+     * so R = rho (Omega J_Psi dv_D/dt + (Omega dJ_Psi/dt) v_D) - f with
+     * Omega dJ_Psi/dt from (47d) (@p mass_rate: the integrated rate of
+     * J_Psi per node, as State::rate_J_psi; nullptr where J_Psi does not
+     * change) and v_D at the node's material point Psi (Algorithm 1 step
+     * 9 imposes it there). The energy identity of the semi-discrete ALE
+     * system has the node's kinetic energy Omega J_Psi rho |v|^2 / 2, whose
+     * rate is v . d(Omega p_chi)/dt - rho |v|^2 Omega dJ_Psi / 2 dt: the
+     * condition's share of it is v . R.
+     *
+     * dv_D/dt by a central difference of the prescribed data (one-sided,
+     * second order, before t = eps: the data need not exist for t < 0),
+     * eps = 1e-7 @p time_scale.
      */
     double
     external_power(const State              &state,
@@ -61,7 +85,8 @@ namespace alesph
                    const double              rho,
                    const double              t,
                    const double              time_scale,
-                   const double              body_power) const;
+                   const double              body_power,
+                   const double             *mass_rate = nullptr) const;
 
     /** Record stage @p stage's local dissipation rate and external power. */
     void
@@ -111,11 +136,44 @@ namespace alesph
     {
       return material;
     }
-    /** Add the plastic dissipation of a step (global) [J]. */
+    /** Add the plastic dissipation of a step (global) [J]: the return
+     * mapping's (73) of the stages. */
     void
     add_plastic_dissipation(const double d)
     {
       plastic += d;
+    }
+    /** Record that @p d of the plastic dissipation added last (global)
+     * [J] came from the return at dt = 0 after a plastic remap (74) (the
+     * corrector's return: the remapped state outside the yield surface is
+     * brought back to it). It is the material's flow that the paper's
+     * predictor-corrector splits off: with the remap in the stages
+     * (Plastic remap split = stages) the stage returns dissipate it and
+     * the total is the same to 0.2% (doc/ale_plasticity.md). */
+    void
+    add_remap_dissipation(const double d)
+    {
+      remap_dissipation += d;
+    }
+    double
+    plastic_remap_dissipation() const
+    {
+      return remap_dissipation;
+    }
+
+    /**
+     * The energy balance E + D_num + D_plastic - W_ext - E(0) at
+     * total energy @p total [J], zero up to the discretisation error of
+     * the energy the scheme does not conserve by construction (the time
+     * integration, the plastic remap). With heat (@p thermal) the plastic
+     * dissipation is in E already, as heat (Algorithm 1 step 11), and is
+     * not added. Meaningful where accounting() is not unchecked.
+     */
+    double
+    balance(const double total) const
+    {
+      return total + accumulated - work - initial_energy +
+             (thermal_model ? 0. : plastic);
     }
 
     void
@@ -143,6 +201,16 @@ namespace alesph
     {
       return work;
     }
+    /** The energy the last step exchanged, |Delta W_ext| + Delta D_num +
+     * Delta D_plastic [J]: the growth check allows the
+     * balance the time integration error of one step, at most this (the
+     * first step of a face set in motion from rest is off by some percent
+     * of its work at CFL 0.9, 0.1% at CFL 0.1). */
+    double
+    last_step_exchange() const
+    {
+      return step_exchange;
+    }
     /** The largest |W_ext| so far (the scale of the growth check). */
     double
     max_external_work() const
@@ -161,7 +229,8 @@ namespace alesph
               max_work,
               initial_energy,
               remap,
-              material};
+              material,
+              remap_dissipation};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -174,24 +243,30 @@ namespace alesph
       initial_energy = v.at(5);
       remap          = v.at(6);
       material       = v.at(7);
+      // (checkpoints of before the remap's dissipation was booked apart)
+      remap_dissipation = v.size() > 8 ? v.at(8) : 0.;
     }
 
     /** Total energy at t = 0 [J]. */
     double initial_energy = 0;
 
   private:
-    Accounting mode                 = Accounting::closed;
-    double     stage_dissipation[3] = {0, 0, 0};
-    double     stage_power[3]       = {0, 0, 0};
-    double     rate                 = 0;
-    double     accumulated          = 0;
-    double     plastic              = 0;
-    double     remap                = 0;
-    double     material             = 0;
-    double     work                 = 0;
-    double     max_work             = 0;
+    Accounting  mode = Accounting::closed;
+    std::string reason;
+    double      stage_dissipation[3] = {0, 0, 0};
+    double      stage_power[3]       = {0, 0, 0};
+    double      rate                 = 0;
+    double      accumulated          = 0;
+    double      plastic              = 0;
+    double      remap                = 0;
+    double      remap_dissipation    = 0;
+    bool        thermal_model        = false;
+    double      step_exchange        = 0;
+    double      material             = 0;
+    double      work                 = 0;
+    double      max_work             = 0;
     // at the start of the step
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
-    double remap0 = 0, material0 = 0;
+    double remap0 = 0, material0 = 0, remap_dissipation0 = 0;
   };
 } // namespace alesph

@@ -22,13 +22,23 @@ namespace alesph
     double ballistic_energy = 0;
     /** Time integral of the above since t = 0 [J]. */
     double accumulated_numerical_dissipation = 0;
+    /** Whether the run tracks its energy balance: external_work and
+     * energy_balance are written only then (EnergyBudget::classify(): not
+     * where prescribed temperatures, strains or dummy particles put in
+     * energy that is not counted). */
+    bool energy_tracked = true;
     /** Work done on the body since t = 0 by the prescribed velocities
-     * (support reactions) and body forces [J]; NaN where it is not tracked
-     * (ALE, prescribed temperatures, entropy sources, dummy particles). */
+     * (support reactions), body forces, tractions, heat fluxes and entropy
+     * sources [J]. */
     double external_work = 0;
-    /** Accumulated plastic dissipation sum_a Omega_a tau_bar Delta gamma
-     * [J] (0 for elastic models). */
+    /** Accumulated plastic dissipation sum_a Omega_a J_Psi tau_bar Delta
+     * gamma of the return mapping (73) [J] (0 for elastic models), with
+     * ALE that of the return after the remap too (its share:
+     * plastic_dissipation_after_remap). */
     double plastic_dissipation = 0;
+    /** E + D_num + D_plastic - W_ext - E(0) [J], D_plastic only without
+     * heat (EnergyBudget::balance()). */
+    double energy_balance      = 0;
     double linear_momentum[3]  = {0, 0, 0};
     double angular_momentum[3] = {0, 0, 0};
     /** Per probe: ux, uy, uz, twist. */
@@ -37,7 +47,9 @@ namespace alesph
     std::vector<double> errors;
     /** Formulation-specific columns after the errors, in the order of
      * Solver::extra_monitor_names(): ALE plasticity: plastic_remap_energy
-     * (the change of stored energy the remap (74) made, accumulated [J]);
+     * (the change of stored energy the remap (74) made, accumulated [J])
+     * and plastic_dissipation_after_remap (the share of
+     * plastic_dissipation of the return after the remap, accumulated [J]);
      * solved ALE motion: material_motion_dissipation (what the upwinding
      * (67) of (41) took from the material motion, accumulated [J]; not
      * part of the physical energy); plasticity: min_neighbour_distance_ratio
@@ -54,9 +66,10 @@ namespace alesph
     void
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
-         const bool                      with_errors        = false,
-         const bool                      with_region_errors = false,
-         const std::vector<std::string> &extra_names        = {});
+         const bool                      with_errors         = false,
+         const bool                      with_region_errors  = false,
+         const std::vector<std::string> &extra_names         = {},
+         const bool                      with_energy_balance = true);
     /** Continue @p filename after a restart: keep its header and the rows
      * up to step @p step (a killed run may have written later ones), then
      * append. */

@@ -9,6 +9,7 @@
 #include <alesph/operators/boundary_conditions.h>
 #include <alesph/operators/material_forces.h>
 #include <alesph/operators/momentum_projection.h>
+#include <alesph/operators/plastic_remap.h>
 #include <alesph/operators/upwinding.h>
 #include <alesph/physics/material.h>
 #include <alesph/scenes/scene.h>
@@ -366,9 +367,10 @@ namespace alesph
     restore_base_state();
     /** Keep the last return mapping's state (plastic_trial) as the plastic
      * state and add its dissipation, sum_a Omega_a J_Psi D_a, to the
-     * budget. */
+     * budget; @p after_remap: the return at dt = 0 after the remap (74),
+     * whose share is also recorded apart. */
     void
-    commit_plastic_state();
+    commit_plastic_state(const bool after_remap = false);
 
     RunParameters              prm;
     MPI_Comm                   comm;
@@ -414,6 +416,14 @@ namespace alesph
      * rate (64) and the power of the body forces. */
     double rhs_dissipation = 0;
     double rhs_body_power  = 0;
+    /** ALE: Omega dJ_Psi/dt of each owned node at the stage state (the
+     * rate of its mass over rho_X, EnergyBudget::external_power()):
+     * State::rate_J_psi of (47d), or, where J_Psi = det F_Psi
+     * (ale_without_J), det F_Psi F_Psi^{-T} : dF_Psi/dt into
+     * mass_rate_scratch; nullptr where J_Psi does not change. */
+    const double                     *
+    mass_rate();
+    std::vector<double> mass_rate_scratch;
     /** Tabulated spatial modes of a separable prescribed W. */
     std::vector<double> ale_modes;
     /** Solved ALE motion: the constants of (50), (68), and alpha, mu_hat
@@ -442,8 +452,27 @@ namespace alesph
     std::vector<FaceLoad> traction_loads, heat_flux_loads;
     /** Some face is a unilateral contact. */
     bool has_contact = false;
-    /** The remap (74) convects b_e instead of C_p^{-1}. */
-    bool remap_elastic_strain = false;
+    /** What the remap (74) convects (I - ALE motion/Plastic remap). */
+    PlasticRemap plastic_remap;
+    /** Plastic remap split = stages: the remap acts on the base state of
+     * each stage's return (remap_base, while use_remap_base) with the
+     * increments of t^n (stage_remap_increment, 10 per owned node). */
+    bool                                 remap_in_stages = false;
+    bool                                 use_remap_base  = false;
+    std::vector<double>                  stage_remap_increment;
+    std::vector<char>                    stage_remap_active;
+    std::vector<HenckyPlasticity::State> remap_base;
+    /** The remap increment dt [grad C]^n g of owned node @p a at the
+     * current W, F_Psi, J_Psi into @p d (10); false where g = 0. */
+    bool
+    remap_increment(const unsigned int a, const double dt, double *d) const;
+    /** Plastic remap split = stages: the increments at t^n. */
+    void
+    prepare_stage_remap(const double dt);
+    /** Plastic remap split = stages: remap_base = the state of t^n with
+     * @p fraction of the increment. */
+    void
+    set_stage_remap_base(const double fraction);
     /** Remaps (74) whose increment was shortened to keep C_p^{-1} positive
      * definite (this rank). */
     unsigned long remap_limited = 0;
