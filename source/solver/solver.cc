@@ -509,7 +509,8 @@ namespace alesph
       return nullptr;
     if (form.variant == Formulation::Variant::complete)
       return fields.rate_J_psi.data();
-    mass_rate_scratch.assign(pair_graph.n_owned, 0.);
+    // (only the driven nodes' entries are read)
+    mass_rate_scratch.resize(pair_graph.n_owned);
     for (const unsigned int a : boundary.driven_nodes())
       {
         double H[9]; // cofactor det(F_Psi) F_Psi^{-T}
@@ -553,6 +554,14 @@ namespace alesph
   }
 
 
+  const HenckyPlasticity &
+  Solver::hencky_part() const
+  {
+    return std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
+             model.get<ThermoPlasticity>().plastic :
+             model.get<HenckyPlasticity>();
+  }
+
   bool
   Solver::remap_increment(const unsigned int a,
                           const double       dt,
@@ -582,13 +591,10 @@ namespace alesph
     // Plastic remap split = stages: the increments of the step at t^n; the
     // stored energy they would change at F^n is the remap energy
     const unsigned int      n = pair_graph.n_owned;
-    const HenckyPlasticity &m =
-      std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
-        model.get<ThermoPlasticity>().plastic :
-        model.get<HenckyPlasticity>();
+    const HenckyPlasticity &m = hencky_part();
     stage_remap_increment.assign(10 * n, 0.);
     stage_remap_active.assign(n, 0);
-    remap_base          = fields.plastic;
+    remap_base.resize(n); // (set_stage_remap_base() fills it)
     double remap_energy = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {
@@ -638,11 +644,8 @@ namespace alesph
     // uniform plastic state, which the remap leaves unchanged.
     const unsigned int n = pair_graph.n_owned;
     // the remap changes only the deviatoric (Hencky) part of the energy
-    const HenckyPlasticity &m =
-      std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
-        model.get<ThermoPlasticity>().plastic :
-        model.get<HenckyPlasticity>();
-    double remap_energy = 0.;
+    const HenckyPlasticity &m            = hencky_part();
+    double                  remap_energy = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {
         if (boundary.is_dummy(a))

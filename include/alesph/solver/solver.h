@@ -462,6 +462,10 @@ namespace alesph
     std::vector<double>                  stage_remap_increment;
     std::vector<char>                    stage_remap_active;
     std::vector<HenckyPlasticity::State> remap_base;
+    /** The plastic (Hencky) part of the model, whose deviatoric energy
+     * the remap changes (plastic models only). */
+    const HenckyPlasticity &
+    hencky_part() const;
     /** The remap increment dt [grad C]^n g of owned node @p a at the
      * current W, F_Psi, J_Psi into @p d (10); false where g = 0. */
     bool
