@@ -21,6 +21,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <alesph/base/tensor_ops.h>
+#include <alesph/operators/plastic_remap.h>
 #include <alesph/physics/hencky_plasticity.h>
 #include <alesph/physics/thermo_plasticity.h>
 
@@ -280,13 +281,13 @@ main(int argc, char **argv)
   // thermo-plasticity, Table 6 (copper, Johnson-Cook, heat)
   {
     JohnsonCook jc;
-    jc.tau_y0           = 90e6;
-    jc.H                = 292e6;
-    jc.N                = 0.31;
-    jc.C                = 0.025;
-    jc.M                = 1.09;
-    jc.theta_transition = 298.15;
-    jc.theta_melting    = 1356.;
+    jc.tau_y0                 = 90e6;
+    jc.H                      = 292e6;
+    jc.N                      = 0.31;
+    jc.C                      = 0.025;
+    jc.M                      = 1.09;
+    jc.theta_transition       = 298.15;
+    jc.theta_melting          = 1356.;
     const ThermoPlasticity tp = ThermoPlasticity::from_parameters(
       8960., 124e9, 0.34, jc, 383., 5e-5, 573.15, 386.);
     // a plastic state from a large uniaxial stretch
@@ -300,8 +301,8 @@ main(int argc, char **argv)
     double G[9];
     for (unsigned int i = 0; i < 9; ++i)
       G[i] = F[i] + (i == 1 ? 2e-4 : 0.) - (i == 0 ? 1e-3 : 0.); // unloading
-    const double            eta = 1500.; // about 30 K above theta_R
-    HenckyPlasticity::State s2;
+    const double             eta = 1500.; // about 30 K above theta_R
+    HenckyPlasticity::State  s2;
     HenckyPlasticity::Update info;
     tp.stress(G, eta, s1, 1e-6, 573.15, s2, P, theta, &info);
     const double err_P = testing::stress_fd_error(
@@ -311,7 +312,7 @@ main(int argc, char **argv)
       (tp.energy(G, s1, eta + h_eta) - tp.energy(G, s1, eta - h_eta)) /
       (2. * h_eta);
     // the deviatoric Kirchhoff stress is Hencky's
-    double Ph[9], tau[9], tau_h[9];
+    double                  Ph[9], tau[9], tau_h[9];
     HenckyPlasticity::State s3;
     tp.plastic.stress(G, s1, 1e-6, 573.15, s3, Ph);
     kirchhoff(P, G, tau);
@@ -327,7 +328,8 @@ main(int argc, char **argv)
     const double D = 2e7, th = tp.temperature(tensor::det(G), eta);
     const double d_eta = tp.entropy_increment(D, th);
     const double added = tp.energy(G, s1, eta + d_eta) - tp.energy(G, s1, eta);
-    deallog << "thermo-plasticity: the stretch flows: " << testing::yes_no(flowed)
+    deallog << "thermo-plasticity: the stretch flows: "
+            << testing::yes_no(flowed)
             << ", P = dE/dF to 1e-6: " << testing::yes_no(err_P < 1e-6)
             << ", theta = dE/deta to 1e-8: "
             << testing::yes_no(std::abs(fd_theta - theta_G) < 1e-8 * theta_G)
@@ -336,9 +338,86 @@ main(int argc, char **argv)
             << testing::yes_no(dev_diff < 1e-12 * von_mises(tau_h))
             << ", free heating: -3 kappa alpha dtheta to 1e-4: "
             << testing::yes_no(std::abs(P[0] - expected) <
-                               1e-4 * std::abs(expected) &&
+                                 1e-4 * std::abs(expected) &&
                                std::abs(P[1]) < 1e-9 * std::abs(expected))
             << ", entropy increment adds D to 1e-9: "
             << testing::yes_no(std::abs(added - D) < 1e-9 * D) << std::endl;
+  }
+
+  {
+    // The ALE remap's choices (PlasticRemap): a unimodular C_p^{-1} with
+    // the spread of the Taylor bar's wall (eigenvalues 50, 1/25, 1/2),
+    // rotated; a large increment of every entry (a centred remap across a
+    // steep plastic front)
+    const double c = std::cos(0.7), sn = std::sin(0.7);
+    const double R[9] = {
+      c, -sn, 0, sn * 0.6, c * 0.6, -0.8, sn * 0.8, c * 0.8, 0.6};
+    const double D[9] = {50, 0, 0, 0, 0.04, 0, 0, 0, 0.5};
+    double       RD[9], Rt[9], C[9];
+    tensor::mult(R, D, RD);
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        Rt[3 * i + j] = R[3 * j + i];
+    tensor::mult(RD, Rt, C);
+    double L[9], E[9];
+    tensor::symmetric_log(C, L);
+    tensor::symmetric_exp(L, E);
+    double round_trip = 0.;
+    for (unsigned int i = 0; i < 9; ++i)
+      round_trip = std::max(round_trip, std::abs(E[i] - C[i]) / 50.);
+    const double trace = L[0] + L[4] + L[8];
+    const auto   spd   = [](const double *A) {
+      return A[0] > 0. && A[0] * A[4] - A[1] * A[3] > 0. && tensor::det(A) > 0.;
+    };
+    const double            F[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    HenckyPlasticity::State s0;
+    for (unsigned int i = 0; i < 9; ++i)
+      s0.Cp_inv[i] = C[i];
+    s0.eps_p = 0.3;
+    // logarithmic: an O(1) increment of ln C_p^{-1}, with a trace that is
+    // removed; eps_p pushed below 0 is clipped. (The result's entries reach
+    // 90 with eigenvalues 1e-2 to 1e2: its determinant is computed to
+    // about 4e-12, hence 1e-10.)
+    double dl[10] = {1.5, 0.8, -0.4, 0.8, -2., 0.3, -0.4, 0.3, 1., -1.};
+    HenckyPlasticity::State sl = s0;
+    const bool              full_log =
+      PlasticRemap(PlasticRemap::Kind::logarithmic).correct(F, dl, sl);
+    double Ll[9];
+    tensor::symmetric_log(sl.Cp_inv, Ll);
+    // its logarithm moved by the trace-free symmetric part of the increment
+    double       moved = 0.;
+    const double tr    = (1.5 - 2. + 1.) / 3.;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        moved = std::max(moved,
+                         std::abs(Ll[3 * i + j] - L[3 * i + j] -
+                                  (dl[3 * i + j] - (i == j ? tr : 0.))));
+    // plastic_metric: an increment of C_p^{-1} that would make it
+    // indefinite (-1.2 C_p^{-1}) is shortened until it is not
+    double dm[10];
+    for (unsigned int i = 0; i < 9; ++i)
+      dm[i] = -1.2 * C[i];
+    dm[9]                      = 0.1;
+    HenckyPlasticity::State sm = s0;
+    const bool              full_metric =
+      PlasticRemap(PlasticRemap::Kind::plastic_metric).correct(F, dm, sm);
+    deallog << "remap: exp(ln C_p^{-1}) = C_p^{-1} to 1e-13: "
+            << testing::yes_no(round_trip < 1e-13)
+            << ", tr ln C_p^{-1} = ln det = 0 to 1e-13: "
+            << testing::yes_no(std::abs(trace) < 1e-13)
+            << "; logarithmic, an O(1) increment: taken whole: "
+            << testing::yes_no(full_log)
+            << ", positive definite with det 1 to 1e-10: "
+            << testing::yes_no(spd(sl.Cp_inv) &&
+                               std::abs(tensor::det(sl.Cp_inv) - 1.) < 1e-10)
+            << ", ln moved by the increment's trace-free part to 1e-12: "
+            << testing::yes_no(moved < 1e-12)
+            << ", eps_p kept >= 0: " << testing::yes_no(sl.eps_p == 0.)
+            << "; plastic_metric, an increment into the indefinite: shortened: "
+            << testing::yes_no(!full_metric)
+            << ", positive definite with det 1 to 1e-12: "
+            << testing::yes_no(spd(sm.Cp_inv) &&
+                               std::abs(tensor::det(sm.Cp_inv) - 1.) < 1e-12)
+            << std::endl;
   }
 }
