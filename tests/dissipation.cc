@@ -232,12 +232,11 @@ main(int argc, char **argv)
             << ", gravity did work: " << testing::yes_no(g1.work > 0.)
             << std::endl;
 
-    // without upwinding at CFL 1.5 the block is unstable: its balance
-    // stays within 0.2% of the work to 0.02 s (the first step's start-up
-    // error, 14% of that step's work, stopped the check of before, which
-    // had no allowance for it), then grows from about step 20 on: stopped
-    // at step 31 (0.031 s), the balance 14% of the work (measured
-    // 2026-12-21)
+    // without upwinding at CFL 1.5 the block is unstable: E - W_ext stays
+    // within 0.2% of the work to 0.02 s (the first step's start-up error,
+    // 14% of that step's work, stopped the check of before, which had no
+    // allowance for it), then grows from about step 20 on: stopped at step
+    // 31 (0.031 s), 14% of the work (measured 2026-12-21)
     const auto stopped = [](const double end_time) {
       const RunParameters prm =
         driven_block(1.5,

@@ -202,8 +202,8 @@ namespace alesph
       return work;
     }
     /** The energy the last step exchanged, |Delta W_ext| + Delta D_num +
-     * Delta D_plastic [J]: the growth check allows the
-     * balance the time integration error of one step, at most this (the
+     * Delta D_plastic [J]: the growth check allows E - W_ext the time
+     * integration error of one step, at most this (the
      * first step of a face set in motion from rest is off by some percent
      * of its work at CFL 0.9, 0.1% at CFL 0.1). */
     double
