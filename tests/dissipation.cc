@@ -222,6 +222,29 @@ main(int argc, char **argv)
                                std::abs(s1.work - d1.work) < 0.01 * d1.work)
             << std::endl;
 
+    // heat put in through a face (Mie-Gruneisen, Q_B = -1e7 W/m^2 on the
+    // 0.2 x 0.2 m face y+ of prm/box.prm's block at rest, to 0.01 s): W_ext
+    // counts it, -Q_B A t = 4000 J, and the balance closes (measured
+    // -4.4e-5 of it)
+    {
+      const RunParameters prm =
+        testing::parameters({"A - Scene/Scene=box",
+                             "B - Material/Model=mie_gruneisen",
+                             "E - Box/Lower corner=-0.1, 0, -0.1",
+                             "E - Box/Upper corner=0.1, 1, 0.1",
+                             "E - Box/Particles per direction=5, 21, 5",
+                             "E - Box/Face y-/Condition=clamped",
+                             "E - Box/Face y+/Thermal condition=heat_flux",
+                             "E - Box/Face y+/Heat flux=-1e7",
+                             "D - Time/End time=0.01",
+                             "G - Output/Write VTU=false"});
+      const DrivenResult h = run_driven(prm);
+      deallog << "heated block: W_ext = -Q_B A t to 1e-9: "
+              << testing::yes_no(std::abs(h.work - 4000.) < 4e-6)
+              << ", E + D - W_ext = E(0) within 1e-3 of it: "
+              << testing::yes_no(h.tracked && h.gap < 1e-3) << std::endl;
+    }
+
     const DrivenResult g1 = run_driven(hanging_cantilever(0.9)),
                        g2 = run_driven(hanging_cantilever(0.45));
     deallog << "cantilever under gravity: E + D - W_ext = E(0) within 1e-4 "
