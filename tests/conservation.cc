@@ -80,4 +80,36 @@ main(int argc, char **argv)
           deallog << ", angular momentum drifts by more than 1e-8 relative: "
                   << testing::yes_no(max_dA > 1e-8) << std::endl;
       }
+
+  // The projection keeps the momenta exact by correcting the stage forces,
+  // and that correction does work: to 0.1 s (M1) +0.74% of E(0) (total
+  // Lagrangian) and +3.4% (ALE, T = 0.5 s), against -0.16% / -0.11% for
+  // the balance E + D_num - W_projection - E(0) that counts it (measured
+  // 2026-12-21); without that work the balance would be off by it
+  for (const std::string formulation : {"total_lagrangian", "ale"})
+    {
+      std::vector<std::string> sets = {
+        "A - Scene/Scene=rotating_column",
+        "A - Scene/Resolution=M1",
+        "D - Time/End time=0.1",
+        "D - Time/Angular momentum projection=true",
+        "C - Discretisation/Formulation=" + formulation,
+        "G - Output/Write VTU=false"};
+      if (formulation == "ale")
+        sets.push_back("I - ALE motion/Period=0.5");
+      const RunParameters prm = testing::parameters(sets);
+      Solver              solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      const double E0 = solver.compute_monitors().total_energy;
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        solver.step();
+      const Monitors m = solver.compute_monitors();
+      const double   w = m.extra.empty() ? 0. : m.extra.back();
+      deallog << formulation
+              << ", the projection's work to 0.1 s: more than 0.5% of E(0): "
+              << testing::yes_no(w > 5e-3 * E0)
+              << ", the balance that counts it within 0.3% of E(0): "
+              << testing::yes_no(std::abs(m.energy_balance) < 3e-3 * E0)
+              << std::endl;
+    }
 }

@@ -135,7 +135,7 @@ namespace alesph
         stage_velocity[k][3 * a + i] = state.node(a)[o + i];
   }
 
-  void
+  double
   MomentumProjection::project_stage_forces(const unsigned int stage,
                                            const double       dt,
                                            const PairGraph   &graph,
@@ -145,7 +145,7 @@ namespace alesph
     const std::vector<double> &x0    = state.base("position");
     std::vector<double>       &X     = scratch;
     std::vector<double>       &force = state.force;
-    const bool ale = state.layout().ale;
+    const bool                 ale   = state.layout().ale;
     if (ale)
       // (75) derived for Phi moving with v_hat (doc/ale.md): with V =
       // v_hat^n + v_hat* + 4 v_hat** and F = f^n + f* + 4 f**, A^{n+1} - A^n
@@ -212,16 +212,24 @@ namespace alesph
     double lambda[3], mu[3];
     projection_multipliers(
       n, X.data(), 3, graph.volume.data(), fm, fm + 3, graph.comm, lambda, mu);
+    const unsigned int vo    = state.layout().velocity;
+    double             power = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {
         double c[3];
         tensor::cross(lambda, &X[3 * a], c);
-        const double w = graph.volume[a];
+        const double  w = graph.volume[a];
+        const double *v = state.node(a) + vo;
         for (unsigned int i = 0; i < 3; ++i)
-          force[3 * a + i] += w * (c[i] + mu[i]);
+          {
+            const double df = w * (c[i] + mu[i]);
+            force[3 * a + i] += df;
+            power += v[i] * df;
+          }
       }
     if (ale && stage < 2)
       stage_force[stage] = force;
+    return power;
   }
 
   void

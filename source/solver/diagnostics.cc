@@ -80,6 +80,8 @@ namespace alesph
       names.emplace_back("min_neighbour_distance_ratio");
     if (form.plastic && form.thermal)
       names.emplace_back("max_temperature");
+    if (prm.projection)
+      names.emplace_back("projection_work");
     return names;
   }
 
@@ -171,6 +173,8 @@ namespace alesph
             theta_max = std::max(theta_max, temperature(a));
         m.extra.push_back(Utilities::MPI::max(theta_max, comm));
       }
+    if (prm.projection)
+      m.extra.push_back(budget.projection_work());
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

@@ -111,8 +111,16 @@ namespace alesph
           work += dt * weights[k] * stage_power[k];
         max_work = std::max(max_work, std::abs(work));
       }
+    if (projection_on)
+      {
+        Utilities::MPI::sum(ArrayView<const double>(stage_projection, 3),
+                            comm,
+                            ArrayView<double>(stage_projection, 3));
+        for (unsigned int k = 0; k < 3; ++k)
+          projection += dt * weights[k] * stage_projection[k];
+      }
     step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
-                    (plastic - plastic0);
+                    (plastic - plastic0) + std::abs(projection - projection0);
   }
 
   void
@@ -122,6 +130,7 @@ namespace alesph
     plastic0           = plastic;
     remap0             = remap;
     remap_dissipation0 = remap_dissipation;
+    projection0        = projection;
     material0          = material;
     work0              = work;
     max_work0          = max_work;
@@ -134,6 +143,7 @@ namespace alesph
     plastic           = plastic0;
     remap             = remap0;
     remap_dissipation = remap_dissipation0;
+    projection        = projection0;
     material          = material0;
     work              = work0;
     max_work          = max_work0;

@@ -252,32 +252,29 @@ namespace alesph
       }
     else if (budget.accounting() != EnergyBudget::Accounting::unchecked)
       {
-        // E - W_ext = E(0) - D <= E(0) (W_ext = 0 for a closed body), up to
-        // the time discretisation error; the tolerance is relative to the
+        // the balance E + D_num + D_plastic - W_ext - W_projection - E(0)
+        // = 0 up to the discretisation error, and the dissipations are
+        // >= 0: energy made from nothing shows as a positive balance even
+        // while the body dissipates. The tolerance is relative to the
         // larger of E(0) and the work put in so far, plus the energy the
         // step exchanged (the time integration error of one step, some
         // percent of it in the first step of a face set in motion from
-        // rest). The dissipations are not added: with a moving referential
-        // configuration the rate (64) is not the energy the body loses
-        // (the rotating column with ALE motion books 15.9 MJ by 0.165 s
-        // while it loses 10.2 MJ, a balance of +5% of E(0) without any
-        // instability), so a check of E + D would stop good runs. Only
-        // the energy sums
+        // rest). Only the energy sums
         // (no probes, no error norms); the monitor row of this step reuses
         // them (time_loop.cc)
         {
           TimerOutput::Scope scope(computing_timer, "energy check");
           monitor_sums(check_sums);
         }
-        check_sums_valid    = true;
-        check_sums_step     = step_number;
-        const double total  = check_sums[0] + check_sums[1];
-        const double work   = budget.external_work();
-        const double E0     = budget.initial_energy;
-        const double scale  = std::max(E0, budget.max_external_work());
-        const double growth = total - work - E0;
-        if (scale > 0. && !(growth <= prm.energy_tolerance * scale +
-                                        budget.last_step_exchange()))
+        check_sums_valid     = true;
+        check_sums_step      = step_number;
+        const double total   = check_sums[0] + check_sums[1];
+        const double work    = budget.external_work();
+        const double E0      = budget.initial_energy;
+        const double scale   = std::max(E0, budget.max_external_work());
+        const double balance = budget.balance(total);
+        if (scale > 0. && !(balance <= prm.energy_tolerance * scale +
+                                         budget.last_step_exchange()))
           {
             // where: the fastest particle
             double       vmax = -1;
@@ -306,10 +303,14 @@ namespace alesph
               from_owner(where.str(), mine, comm, owner);
             std::ostringstream msg;
             msg << "Instability at t = " << t << " s, step " << step_number
-                << " (cause: energy growth): total energy " << total << " J";
+                << " (cause: energy growth): the energy balance (total "
+                << "energy " << total << " J plus the dissipations";
             if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
               msg << " minus the external work " << work << " J";
-            msg << " exceeds the initial energy " << E0 << " J by " << growth
+            if (prm.projection)
+              msg << " minus the work of the angular momentum projection "
+                  << budget.projection_work() << " J";
+            msg << ") exceeds the initial energy " << E0 << " J by " << balance
                 << " J, more "
                 << "than the tolerance H - Stability/Energy growth tolerance = "
                 << prm.energy_tolerance << " (relative to " << scale << " J)"

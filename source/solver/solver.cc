@@ -403,7 +403,9 @@ namespace alesph
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
         if (prm.projection)
-          projection.project_stage_forces(stage, dt, pair_graph, fields);
+          budget.set_stage_projection(
+            stage,
+            projection.project_stage_forces(stage, dt, pair_graph, fields));
         {
           TimerOutput::Scope scope(computing_timer, "update");
           dispatch_update(stage, dt);

@@ -35,8 +35,11 @@ namespace alesph
     record_velocity(const unsigned int k, const State &state);
 
     /** Project the stage forces of @p state (after record_velocity() of
-     * this stage). */
-    void
+     * this stage). Returns the power of the correction on this rank, sum_a
+     * v_a . delta f_a at the stage's velocities: the correction makes the
+     * momenta exact and does work that the pair forces do not (the
+     * energy balance counts it, EnergyBudget::projection_work()). */
+    double
     project_stage_forces(const unsigned int stage,
                          const double       dt,
                          const PairGraph   &graph,

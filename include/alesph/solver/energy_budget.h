@@ -98,6 +98,25 @@ namespace alesph
       stage_power[stage]       = power;
     }
 
+    /** Record stage @p stage's power of the angular momentum projection's
+     * force correction (local; MomentumProjection::project_stage_forces())
+     * (a run with the projection). */
+    void
+    set_stage_projection(const unsigned int stage, const double power)
+    {
+      projection_on           = true;
+      stage_projection[stage] = power;
+    }
+    /** The work of the angular momentum projection's force correction
+     * since t = 0 [J]: it keeps the momenta exact and changes the energy by
+     * what no pair force does (+2.5% of E(0) by 0.2 s on the rotating
+     * column, +7.7% with the ALE motion); in the balance like W_ext. */
+    double
+    projection_work() const
+    {
+      return projection;
+    }
+
     /** Sum the stages over ranks with the integrator's weights and
      * accumulate over the step @p dt. */
     void
@@ -162,7 +181,8 @@ namespace alesph
     }
 
     /**
-     * The energy balance E + D_num + D_plastic - W_ext - E(0) at
+     * The energy balance E + D_num + D_plastic - W_ext - W_projection -
+     * E(0) at
      * total energy @p total [J], zero up to the discretisation error of
      * the energy the scheme does not conserve by construction (the time
      * integration, the plastic remap). With heat (@p thermal) the plastic
@@ -172,7 +192,7 @@ namespace alesph
     double
     balance(const double total) const
     {
-      return total + accumulated - work - initial_energy +
+      return total + accumulated - work - projection - initial_energy +
              (thermal_model ? 0. : plastic);
     }
 
@@ -202,7 +222,8 @@ namespace alesph
       return work;
     }
     /** The energy the last step exchanged, |Delta W_ext| + Delta D_num +
-     * Delta D_plastic [J]: the growth check allows E - W_ext the time
+     * Delta D_plastic + |Delta W_projection| [J]: the growth check allows
+     * the balance the time
      * integration error of one step, at most this (the
      * first step of a face set in motion from rest is off by some percent
      * of its work at CFL 0.9, 0.1% at CFL 0.1). */
@@ -230,7 +251,8 @@ namespace alesph
               initial_energy,
               remap,
               material,
-              remap_dissipation};
+              remap_dissipation,
+              projection};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -245,6 +267,7 @@ namespace alesph
       material       = v.at(7);
       // (checkpoints of before the remap's dissipation was booked apart)
       remap_dissipation = v.size() > 8 ? v.at(8) : 0.;
+      projection        = v.size() > 9 ? v.at(9) : 0.;
     }
 
     /** Total energy at t = 0 [J]. */
@@ -260,6 +283,9 @@ namespace alesph
     double      plastic              = 0;
     double      remap                = 0;
     double      remap_dissipation    = 0;
+    double      projection           = 0;
+    bool        projection_on        = false;
+    double      stage_projection[3]  = {0, 0, 0};
     bool        thermal_model        = false;
     double      step_exchange        = 0;
     double      material             = 0;
@@ -268,5 +294,6 @@ namespace alesph
     // at the start of the step
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
     double remap0 = 0, material0 = 0, remap_dissipation0 = 0;
+    double projection0 = 0;
   };
 } // namespace alesph

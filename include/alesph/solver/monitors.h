@@ -36,8 +36,8 @@ namespace alesph
      * ALE that of the return after the remap too (its share:
      * plastic_dissipation_after_remap). */
     double plastic_dissipation = 0;
-    /** E + D_num + D_plastic - W_ext - E(0) [J], D_plastic only without
-     * heat (EnergyBudget::balance()). */
+    /** E + D_num + D_plastic - W_ext - W_projection - E(0) [J], D_plastic
+     * only without heat (EnergyBudget::balance()). */
     double energy_balance      = 0;
     double linear_momentum[3]  = {0, 0, 0};
     double angular_momentum[3] = {0, 0, 0};
@@ -55,7 +55,9 @@ namespace alesph
      * part of the physical energy); plasticity: min_neighbour_distance_ratio
      * (the particle regularity: smallest |x_b - x_a| / |chi_b - chi_a| over
      * the neighbour pairs at the start of the last step); thermo-plasticity:
-     * max_temperature (the hottest particle [K]). */
+     * max_temperature (the hottest particle [K]); with the angular
+     * momentum projection: projection_work (EnergyBudget::
+     * projection_work() [J]). */
     std::vector<double> extra;
   };
 
