@@ -2,6 +2,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/base/stop_signal.h>
 #include <alesph/io/atomic_file.h>
 #include <alesph/io/parameters.h>
 #include <alesph/solver/application.h>
@@ -177,6 +178,7 @@ namespace alesph
     // outside the try block: destroyed after the handler below, not while
     // the exception unwinds (its TimerOutput would print a notice then)
     std::unique_ptr<Solver> solver_object;
+    StopSignalScope         signals(root);
     try
       {
         solver_object  = std::make_unique<Solver>(parameters, comm, out);
@@ -184,6 +186,10 @@ namespace alesph
         solver.setup(); // validates what depends on the scene
         if (resume)
           solver.resume(checkpoint);
+        solver.check_time_parameters();
+        // from here on a signal stops the run after a step, with a
+        // checkpoint (exit code 4); before, it ends the set-up (exit 2)
+        StopSignalScope::enter_run_phase();
         ensure_writable_directory(parameters.output_directory,
                                   "G - Output/Directory",
                                   comm);

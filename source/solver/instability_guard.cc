@@ -2,6 +2,7 @@
 
 #include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
+#include <alesph/time/cfl.h>
 
 #include <cmath>
 #include <filesystem>
@@ -64,6 +65,63 @@ namespace alesph
   void
   Solver::check_time_step(const double dt)
   {
+    // time must advance (issue 24): a step that is not a positive finite
+    // number, that t + dt rounds back to t, or that would take more than
+    // 1e12 steps to the end time stops the run before it is taken
+    const double floor = 1e-12 * prm.end_time;
+    if (!(std::isfinite(dt) && dt > 0. && t + dt > t && dt >= floor))
+      {
+        // the particle whose referential wave speed c_a of (70) is the
+        // largest (or not a number)
+        const unsigned int n    = pair_graph.n_owned;
+        double             cmax = -1;
+        unsigned int       amax = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double c = referential_wave_speed(fields, a, wave_speed);
+            const double cc =
+              std::isnan(c) ? std::numeric_limits<double>::infinity() : c;
+            if (cc > cmax)
+              {
+                cmax = cc;
+                amax = a;
+              }
+          }
+        const double       gmax = Utilities::MPI::max(cmax, comm);
+        std::ostringstream where;
+        if (cmax == gmax && n > 0)
+          where << "particle " << pair_graph.lattice_id[amax]
+                << " (referential " << format_point(&pair_graph.chi[3 * amax])
+                << ") has the largest wave speed c_a = "
+                << referential_wave_speed(fields, amax, wave_speed)
+                << " m/s (c_p = " << wave_speed
+                << " m/s plus its particle speed |F W|, over sigma_min)";
+        unsigned int      owner;
+        const std::string where_text =
+          from_owner(where.str(), cmax == gmax && n > 0, comm, owner);
+        std::ostringstream msg;
+        msg << "Instability at t = " << t << " s, step " << step_number
+            << " (cause: time step collapse): the time step (70) is " << dt
+            << " s, "
+            << (!std::isfinite(dt) ? "not a finite number" :
+                !(dt > 0.)         ? "not positive" :
+                !(t + dt > t)      ? "too small for t + dt to differ from t" :
+                                     "below 1e-12 of D - Time/End time (more "
+                                     "than 1e12 steps to the end)")
+            << ", so time would not advance: " << where_text << ".";
+        // before the first step (check_time_parameters()) the output
+        // directory does not exist yet and nothing is written
+        const bool written =
+          prm.write_vtu && std::filesystem::exists(prm.output_directory);
+        if (written)
+          write_output();
+        throw InstabilityError(msg.str() +
+                                 (written ?
+                                    " The last good state was written to " +
+                                      prm.output_directory + "." :
+                                    std::string(" Nothing was written.")),
+                               InstabilityError::Cause::time_step_collapse);
+      }
     if (dt_first == 0.)
       {
         dt_first = dt;

@@ -1,14 +1,16 @@
 #include <deal.II/base/mpi.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/base/stop_signal.h>
 #include <alesph/io/atomic_file.h>
 #include <alesph/solver/solver.h>
 
 #include <chrono>
-#include <csignal>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <sstream>
 
 // The time loop of a run: monitors every `Monitor interval` steps, output
 // every `Output interval` of simulated time, progress on the log.
@@ -19,26 +21,83 @@ namespace alesph
 
   namespace
   {
-    /** Set by SIGTERM / SIGINT: checkpoint after the current step, stop. */
-    volatile std::sig_atomic_t stop_requested = 0;
-
-    extern "C" void
-    request_stop(int)
-    {
-      stop_requested = 1;
-    }
-
-    /** The first multiple of @p interval (by repeated addition, as the
-     * uninterrupted loop accumulates it) beyond @p t + @p eps. */
+    /** The first multiple k @p interval (k = 1, 2, ...) beyond @p t + @p
+     * eps: computed from its index, so that it takes one evaluation however
+     * small the interval is against t (the intervals are at least 1e-6 of
+     * the first step, check_event_intervals()). */
     double
     next_after(const double interval, const double t, const double eps)
     {
-      double next = interval;
-      while (next <= t + eps)
-        next += interval;
+      double k    = std::floor((t + eps) / interval) + 1.;
+      double next = k * interval;
+      if (!(next > t + eps))
+        next = (k + 1.) * interval;
       return next;
     }
   } // namespace
+
+  void
+  Solver::check_time_parameters()
+  {
+    const double dt0 = cfl.time_step(fields, wave_speed, prm.cfl);
+    // an initial state beyond the range of a double (a velocity or density
+    // of 1e300) is bad input, not an instability of the method
+    {
+      const Monitors m = compute_monitors();
+      const double   p = std::hypot(m.linear_momentum[0],
+                                  m.linear_momentum[1],
+                                  m.linear_momentum[2]),
+                   l   = std::hypot(m.angular_momentum[0],
+                                  m.angular_momentum[1],
+                                  m.angular_momentum[2]);
+      const std::pair<const char *, double> quantities[] = {
+        {"kinetic energy", m.kinetic_energy},
+        {"internal energy", m.internal_energy},
+        {"linear momentum", p},
+        {"angular momentum", l}};
+      for (const auto &[name, value] : quantities)
+        if (!std::isfinite(value))
+          {
+            std::ostringstream v;
+            v << name << " = " << value;
+            throw InputError(
+              "the initial state (velocity, density, material and scene "
+              "parameters)",
+              v.str(),
+              "parameters whose initial energy and momenta are finite "
+              "numbers (these overflow a double)");
+          }
+    }
+    const double dt_first_before = dt_first; // (the first step records it)
+    check_time_step(dt0); // exit code 3 if time cannot advance
+    dt_first            = dt_first_before;
+    const double floor  = 1e-6 * dt0;
+    const auto   number = [](const double x) {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    };
+    const std::string why =
+      " s is 1e-6 of the first time step (70), " + number(dt0) +
+      " s: no step resolves less (the last step is never shorter than 1e-6 "
+      "of the one before it)";
+    if (prm.end_time - t < floor)
+      throw InputError("D - Time/End time",
+                       number(prm.end_time),
+                       "an end time at least " + number(floor) +
+                         " s after the start t = " + number(t) + " s (" +
+                         number(floor) + why + ")");
+    if (prm.write_vtu && prm.output_interval < floor)
+      throw InputError("G - Output/Output interval",
+                       number(prm.output_interval),
+                       "an interval of at least " + number(floor) + " s (" +
+                         number(floor) + why + ")");
+    if (prm.checkpoint_interval > 0 && prm.checkpoint_interval < floor)
+      throw InputError("J - Checkpoint/Interval",
+                       number(prm.checkpoint_interval),
+                       "0 (none) or an interval of at least " + number(floor) +
+                         " s (" + number(floor) + why + ")");
+  }
 
   void
   Solver::run()
@@ -73,18 +132,10 @@ namespace alesph
         if (prm.write_vtu)
           write_output();
       }
-    stop_requested         = 0;
-    const auto old_sigterm = std::signal(SIGTERM, request_stop);
-    const auto old_sigint  = std::signal(SIGINT, request_stop);
-    struct RestoreSignals
-    {
-      decltype(old_sigterm) term, intr;
-      ~RestoreSignals()
-      {
-        std::signal(SIGTERM, term);
-        std::signal(SIGINT, intr);
-      }
-    } restore_signals{old_sigterm, old_sigint};
+    // SIGTERM / SIGINT / SIGUSR1: checkpoint after the current step, stop
+    // (inside run_application() this keeps its scope's phase and flag)
+    StopSignalScope signals(rank == 0);
+    StopSignalScope::enter_run_phase();
 
     const auto   wall_start      = std::chrono::steady_clock::now();
     const double t_start         = t; // (a resumed run starts later)
@@ -116,8 +167,7 @@ namespace alesph
         if (prm.write_vtu && t >= next_output - eps)
           {
             write_output();
-            while (next_output <= t + eps)
-              next_output += prm.output_interval;
+            next_output = next_after(prm.output_interval, t, eps);
           }
         // checkpoints: simulated-time interval, wall-clock interval (rank
         // 0's clock decides for all), and SIGTERM / SIGINT on any rank
@@ -128,20 +178,21 @@ namespace alesph
           const bool wall_due = prm.checkpoint_wall_interval > 0 &&
                                 Utilities::MPI::broadcast(comm, since, 0) >=
                                   prm.checkpoint_wall_interval;
-          const bool stop =
-            Utilities::MPI::max(static_cast<int>(stop_requested), comm) > 0;
+          const int signal_number =
+            Utilities::MPI::max(StopSignalScope::signal_number(), comm);
+          const bool stop = signal_number != 0;
           if (t >= next_checkpoint - eps || wall_due || stop)
             {
               const std::string where = write_checkpoint();
               last_checkpoint         = std::chrono::steady_clock::now();
-              while (next_checkpoint <= t + eps)
-                next_checkpoint += prm.checkpoint_interval;
+              if (prm.checkpoint_interval > 0)
+                next_checkpoint = next_after(prm.checkpoint_interval, t, eps);
               if (stop)
                 throw InterruptedError(
-                  "stopped by a signal at t = " + std::to_string(t) +
-                  " s, step " + std::to_string(step_number) +
-                  "; checkpoint written to " + where +
-                  ". Continue with: alesph FILE.prm --resume");
+                  std::string("stopped by ") + signal_name(signal_number) +
+                  " at t = " + std::to_string(t) + " s, step " +
+                  std::to_string(step_number) + "; checkpoint written to " +
+                  where + ". Continue with: alesph FILE.prm --resume");
             }
         }
         const auto   now = std::chrono::steady_clock::now();
@@ -152,8 +203,7 @@ namespace alesph
             t >= next_report - eps)
           {
             last_report = now;
-            while (next_report <= t + eps)
-              next_report += 0.1 * prm.end_time;
+            next_report = next_after(0.1 * prm.end_time, t, eps);
             // what is left of the run: the end time, or the step limit
             // when that comes first (a run capped by D - Time/Maximum
             // steps with a far end time)

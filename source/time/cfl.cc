@@ -40,37 +40,40 @@ namespace alesph
   }
 
   double
+  referential_wave_speed(const State       &state,
+                         const unsigned int a,
+                         const double       c_p)
+  {
+    const FieldLayout &layout = state.layout();
+    if (layout.ale)
+      {
+        // (18) with the spatial map F_Phi = F F_Psi: a wave moving at
+        // c_p relative to the material, whose referential particles
+        // move at v_hat - v = F W, crosses the referential
+        // configuration at most at (c_p + |F W|) / sigma_min(F_Phi)
+        const double *W = state.node(a) + layout.material_velocity;
+        double        FW[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          FW[i] = state.F[9 * a + 3 * i] * W[0] +
+                  state.F[9 * a + 3 * i + 1] * W[1] +
+                  state.F[9 * a + 3 * i + 2] * W[2];
+        return (c_p +
+                std::sqrt(FW[0] * FW[0] + FW[1] * FW[1] + FW[2] * FW[2])) /
+               std::max(smallest_singular_value(&state.F_phi[9 * a]), 1e-300);
+      }
+    return c_p / std::max(smallest_singular_value(&state.F[9 * a]), 1e-300);
+  }
+
+  double
   CflCondition::time_step(State       &state,
                           const double c_p,
                           const double cfl) const
   {
     state.nodes.update_ghost_values();
-    const FieldLayout &layout = state.layout();
-    const unsigned int n      = state.n_owned();
-    double             c_ref  = c_p; // largest c_p^chi
+    const unsigned int n     = state.n_owned();
+    double             c_ref = c_p; // largest c_p^chi
     for (unsigned int a = 0; a < n; ++a)
-      {
-        double c;
-        if (layout.ale)
-          {
-            // (18) with the spatial map F_Phi = F F_Psi: a wave moving at
-            // c_p relative to the material, whose referential particles
-            // move at v_hat - v = F W, crosses the referential
-            // configuration at most at (c_p + |F W|) / sigma_min(F_Phi)
-            const double *W = state.node(a) + layout.material_velocity;
-            double        FW[3];
-            for (unsigned int i = 0; i < 3; ++i)
-              FW[i] = state.F[9 * a + 3 * i] * W[0] +
-                      state.F[9 * a + 3 * i + 1] * W[1] +
-                      state.F[9 * a + 3 * i + 2] * W[2];
-            c =
-              (c_p + std::sqrt(FW[0] * FW[0] + FW[1] * FW[1] + FW[2] * FW[2])) /
-              std::max(smallest_singular_value(&state.F_phi[9 * a]), 1e-300);
-          }
-        else
-          c = c_p / std::max(smallest_singular_value(&state.F[9 * a]), 1e-300);
-        c_ref = std::max(c_ref, c);
-      }
+      c_ref = std::max(c_ref, referential_wave_speed(state, a, c_p));
     c_ref = Utilities::MPI::max(c_ref, comm);
     return cfl * h_min_referential / c_ref;
   }

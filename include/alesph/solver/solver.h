@@ -105,6 +105,17 @@ namespace alesph
     void
     resume(const std::string &path);
 
+    /**
+     * Before the first step (after setup() and resume()): the first time
+     * step (70) is a positive finite number (else an InstabilityError,
+     * exit code 3) and the end time, the output interval and the
+     * checkpoint interval are each at least 1e-6 of it (else an
+     * InputError naming the parameter): below that no step resolves them
+     * (the last step is never shorter than 1e-6 of the one before).
+     */
+    void
+    check_time_parameters();
+
     /** One SSP-RK3 step; returns the time step used. */
     double
     step();

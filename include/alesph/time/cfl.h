@@ -9,6 +9,13 @@ namespace alesph
   double
   smallest_singular_value(const double *A);
 
+  /** c_a of (70) for particle @p a (see CflCondition): the referential
+   * speed of the fastest wave at it. */
+  double
+  referential_wave_speed(const State       &state,
+                         const unsigned int a,
+                         const double       c_p);
+
   /**
    * The time step (70), dt = alpha_CFL h_min / max_a c_a, with h_min the
    * smallest referential distance between neighbours (fixed with the
