@@ -2,6 +2,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 
+#include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
 #include <alesph/discretisation/consistent_pairs.h>
 #include <alesph/discretisation/huge_pages.h>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 #include <utility>
 
 namespace alesph
@@ -99,8 +101,8 @@ namespace alesph
     std::vector<unsigned int> count(n_cells, 0u);
     for (const auto &p : lattice.position)
       ++count[grid.linear(grid.cell_of(p))];
-    const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int        n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int        rank    = Utilities::MPI::this_mpi_process(comm);
     std::vector<unsigned int> owner(n_cells, 0u);
     if (n_ranks > 1)
       {
@@ -114,7 +116,8 @@ namespace alesph
           return x;
         };
         AssertThrow(std::max({reps[0], reps[1], reps[2]}) < (1u << 21),
-                    ExcMessage("More than 2^21 background cells per direction"));
+                    ExcMessage(
+                      "More than 2^21 background cells per direction"));
         std::vector<std::pair<std::uint64_t, std::size_t>> curve(n_cells);
         for (std::size_t l = 0; l < n_cells; ++l)
           {
@@ -128,10 +131,10 @@ namespace alesph
         for (const auto &c : curve)
           {
             const std::uint64_t n = count[c.second];
-            owner[c.second]       = static_cast<unsigned int>(std::min<
-                    std::uint64_t>(n_ranks - 1,
-                             (2 * before + n) * n_ranks /
-                               std::max<std::uint64_t>(2 * n_total, 1)));
+            owner[c.second] = static_cast<unsigned int>(std::min<std::uint64_t>(
+              n_ranks - 1,
+              (2 * before + n) * n_ranks /
+                std::max<std::uint64_t>(2 * n_total, 1)));
             before += n;
           }
       }
@@ -144,7 +147,7 @@ namespace alesph
     // local order.
     AssertThrow(lattice.size() < std::numeric_limits<unsigned int>::max(),
                 ExcMessage("More than 2^32-1 lattice points"));
-    constexpr unsigned int invalid = numbers::invalid_unsigned_int;
+    constexpr unsigned int    invalid = numbers::invalid_unsigned_int;
     std::vector<unsigned int> local_cell(n_cells, invalid); // linear -> local
     std::vector<std::size_t>  cell_linear;                  // local -> linear
     for (std::size_t l = 0; l < n_cells; ++l)
@@ -240,8 +243,8 @@ namespace alesph
     graph.lattice_id.resize(graph.n_owned);
     for (unsigned int a = 0; a < graph.n_owned; ++a)
       {
-        const unsigned int i = slot_lattice[a];
-        graph.lattice_id[a]  = i;
+        const unsigned int i  = slot_lattice[a];
+        graph.lattice_id[a]   = i;
         graph.global_index[a] = offset + a;
         for (unsigned int c = 0; c < 3; ++c)
           graph.chi[3 * a + c] = lattice.position[i][c];
@@ -279,8 +282,7 @@ namespace alesph
       slot_x.resize(3 * std::size_t(n_slots));
       for (unsigned int s = 0; s < n_slots; ++s)
         for (unsigned int c = 0; c < 3; ++c)
-          slot_x[3 * std::size_t(s) + c] =
-            lattice.position[slot_lattice[s]][c];
+          slot_x[3 * std::size_t(s) + c] = lattice.position[slot_lattice[s]][c];
       const double reject2 = support * support * (1. + 1e-12);
       std::vector<std::pair<global_dof_index, unsigned int>> block;
       for (unsigned int c = 0; c < n_owned_cells; ++c)
@@ -354,10 +356,10 @@ namespace alesph
     graph.lattice_id.resize(n_total);
     for (unsigned int q = 0; q < graph.n_ghost; ++q)
       {
-        const unsigned int b = graph.n_owned + q;
-        const unsigned int s = ghosts[q].second;
-        const unsigned int i = slot_lattice[s];
-        slot_node[s]         = b;
+        const unsigned int b  = graph.n_owned + q;
+        const unsigned int s  = ghosts[q].second;
+        const unsigned int i  = slot_lattice[s];
+        slot_node[s]          = b;
         graph.global_index[b] = ghosts[q].first;
         graph.lattice_id[b]   = i;
         for (unsigned int c = 0; c < 3; ++c)
@@ -393,10 +395,9 @@ namespace alesph
     // G = sum_b Omega_b grad W_b, and L = M^{-T} with
     // M = sum_b Omega_b (chi_b - chi_a) (x) grad Wbar_b(chi_a).
     const unsigned int                         nc = 13;
-    LinearAlgebra::distributed::Vector<double> corr(
-      graph.make_partitioner(nc));
-    double *const cr = corr.begin();
-    const bool    shepard =
+    LinearAlgebra::distributed::Vector<double> corr(graph.make_partitioner(nc));
+    double *const                              cr = corr.begin();
+    const bool                                 shepard =
       parameters.correction == SphGraphParameters::Correction::mixed;
     const bool gradient =
       parameters.correction != SphGraphParameters::Correction::none;
@@ -407,6 +408,11 @@ namespace alesph
       double d[3], w, dw;
     };
     std::vector<NeighbourTerms> terms;
+    // the first particle whose correction matrix M is singular (too few
+    // neighbours in the kernel's support)
+    constexpr unsigned long no_particle =
+      std::numeric_limits<unsigned long>::max();
+    unsigned long singular_id = no_particle, singular_neighbours = 0;
     for (unsigned int a = 0; a < graph.n_owned; ++a)
       {
         const double *xa   = &graph.chi[3 * a];
@@ -454,13 +460,16 @@ namespace alesph
           {
             double       Minv[9];
             const double detM = tensor::invert(M, Minv);
-            AssertThrow(std::abs(detM) > 1e-12,
-                        ExcMessage("Singular gradient correction at particle " +
-                                   std::to_string(graph.lattice_id[a]) +
-                                   ": too few neighbours (increase h/dx)."));
-            for (unsigned int i = 0; i < 3; ++i)
-              for (unsigned int j = 0; j < 3; ++j)
-                L[3 * i + j] = Minv[3 * j + i];
+            if (std::abs(detM) > 1e-12)
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int j = 0; j < 3; ++j)
+                  L[3 * i + j] = Minv[3 * j + i];
+            else if (singular_id == no_particle)
+              {
+                // refused below, on every rank at once
+                singular_id         = graph.lattice_id[a];
+                singular_neighbours = nbr_start[a + 1] - nbr_start[a];
+              }
           }
         double *out = cr + nc * a;
         out[0]      = S;
@@ -468,6 +477,24 @@ namespace alesph
           out[1 + i] = G[i];
         for (unsigned int i = 0; i < 9; ++i)
           out[4 + i] = L[i];
+      }
+    // bad input, not a bug: h / dx too small for the lattice (collective,
+    // so that every rank stops)
+    const unsigned long first_singular = Utilities::MPI::min(singular_id, comm);
+    if (first_singular != no_particle)
+      {
+        const unsigned long count = Utilities::MPI::max(
+          singular_id == first_singular ? singular_neighbours : 0ul, comm);
+        std::ostringstream value;
+        value << parameters.h_over_dx;
+        throw InputError("C - Discretisation/h over dx",
+                         value.str(),
+                         "a smoothing length whose support holds enough "
+                         "neighbours for the gradient correction (particle " +
+                           std::to_string(first_singular) + " has " +
+                           std::to_string(count) +
+                           ", and its correction matrix is singular; 1.3 is "
+                           "the paper's value)");
       }
     corr.update_ghost_values();
     profile.phase("corrections");
@@ -519,8 +546,8 @@ namespace alesph
     const std::size_t n_half = graph.row_start[n_owned];
     memory::reserve_huge(graph.col, n_half);
     graph.col.resize(n_half);
-    const bool keep = parameters.all_pair_vectors ||
-                      parameters.boundary_consistent;
+    const bool keep =
+      parameters.all_pair_vectors || parameters.boundary_consistent;
     if (keep)
       {
         // every pair vector, then the lists from them (finalise_pairs())

@@ -44,6 +44,37 @@ namespace alesph
             out += (c == '|') ? std::string(" | ") : std::string(1, c);
           return out;
         }
+      // "[Double LO...HI (inclusive)]", "[Integer range LO...HI
+      // (inclusive)]": in words, without deal.II's MAX_DOUBLE and INT_MAX
+      const bool is_double =
+        dynamic_cast<const Patterns::Double *>(&pattern) != nullptr;
+      const bool is_integer =
+        dynamic_cast<const Patterns::Integer *>(&pattern) != nullptr;
+      if (is_double || is_integer)
+        {
+          const auto  dots = machine.find("...");
+          const auto  open = machine.rfind(' ', dots);
+          const auto  end  = machine.find(' ', dots);
+          std::string lo, hi;
+          if (dots != std::string::npos && open != std::string::npos &&
+              end != std::string::npos)
+            {
+              lo = machine.substr(open + 1, dots - open - 1);
+              hi = machine.substr(dots + 3, end - dots - 3);
+            }
+          const bool no_lo =
+            lo.empty() || lo == "-MAX_DOUBLE" || lo == "-2147483648";
+          const bool no_hi =
+            hi.empty() || hi == "MAX_DOUBLE" || hi == "2147483647";
+          const std::string what = is_double ? "a finite number" : "an integer";
+          if (no_lo && no_hi)
+            return what;
+          if (no_hi)
+            return what + " >= " + lo;
+          if (no_lo)
+            return what + " <= " + hi;
+          return what + " in [" + lo + ", " + hi + "]";
+        }
       std::string out;
       for (const char c : machine)
         if (!std::isspace(static_cast<unsigned char>(c)))
@@ -157,8 +188,16 @@ namespace alesph
         e.default_value = default_value;
         e.pattern       = pattern.clone();
         e.allowed       = allowed.empty() ? describe(pattern) : allowed;
-        e.range         = range;
-        entry           = entries.emplace(path, std::move(e)).first;
+        // a number with a range: "a finite number > 0", not the pattern's
+        // unbounded text (what nan or inf are refused with)
+        if (allowed.empty() && !range.empty() &&
+            dynamic_cast<const Patterns::Double *>(&pattern) != nullptr &&
+            e.allowed == "a finite number")
+          e.allowed = range.rfind("a number", 0) == 0 ?
+                        "a finite number" + range.substr(8) :
+                        "a finite number, " + range;
+        e.range = range;
+        entry   = entries.emplace(path, std::move(e)).first;
         order.push_back(path);
       }
     else

@@ -69,8 +69,8 @@ namespace alesph
                                "each coordinate larger than the lower "
                                "corner's");
             }
-        const std::vector<double> &F = initial_deformation;
-        const double det = F[0] * (F[4] * F[8] - F[5] * F[7]) -
+        const std::vector<double> &F   = initial_deformation;
+        const double               det = F[0] * (F[4] * F[8] - F[5] * F[7]) -
                            F[1] * (F[3] * F[8] - F[5] * F[6]) +
                            F[2] * (F[3] * F[7] - F[4] * F[6]);
         if (!(det > 0.))
@@ -117,6 +117,12 @@ namespace alesph
         Point<3> c = 0.5 * (lower + upper);
         s.probes.push_back(scene_tools::probe("corner", upper, c, 2));
         return s;
+      }
+
+      SceneSize
+      size(const RunParameters &) const override
+      {
+        return scene_tools::box_size(lower, upper, particles);
       }
 
     private:

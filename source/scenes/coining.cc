@@ -70,10 +70,9 @@ namespace alesph
       {
         Scene              s;
         const double       Lx = 0.03, Ly = 0.01, Lz = 0.000625;
-        const auto         n  = particles(prm.resolution);
+        const auto         n    = particles(prm.resolution);
         const unsigned int m[3] = {n[0], n[1], n[2]};
-        s.lattice =
-          Lattice::box(Point<3>(0, 0, 0), Point<3>(Lx, Ly, Lz), m);
+        s.lattice = Lattice::box(Point<3>(0, 0, 0), Point<3>(Lx, Ly, Lz), m);
         s.faces.assign(6, FaceCondition());
         s.faces[0].type = FaceCondition::Type::roller; // symmetry x = 0
         s.faces[2].type = FaceCondition::Type::roller; // symmetry y = 0
@@ -91,13 +90,11 @@ namespace alesph
             v[2] = 0.;
           });
         // the tool's edge belongs to it (a node exactly there is pressed)
-        const double w = tool_width * (1. + 1e-12);
-        tool.region    = [w](const Point<3> &X) { return X[0] <= w; };
+        const double w     = tool_width * (1. + 1e-12);
+        tool.region        = [w](const Point<3> &X) { return X[0] <= w; };
         s.initial_velocity = [](const Point<3> &) { return Tensor<1, 3>(); };
-        s.probes.push_back(scene_tools::probe("coin",
-                                              Point<3>(0.0125, Ly, 0.5 * Lz),
-                                              Point<3>(0, 0, 0),
-                                              2));
+        s.probes.push_back(scene_tools::probe(
+          "coin", Point<3>(0.0125, Ly, 0.5 * Lz), Point<3>(0, 0, 0), 2));
         return s;
       }
 

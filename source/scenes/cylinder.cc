@@ -99,6 +99,21 @@ namespace alesph
         return s;
       }
 
+      SceneSize
+      size(const RunParameters &) const override
+      {
+        // rings of about 2 pi k particles (Lattice::cylinder) per layer
+        SceneSize    size;
+        const double per_layer = 1. + M_PI * radial * (radial + 1.);
+        size.particles         = (quarter ? 0.25 : 1.) * per_layer * axial;
+        size.volume = (quarter ? 0.25 : 1.) * M_PI * radius * radius * height;
+        size.largest_spacing = std::max(radius / radial, height / (axial - 1.));
+        size.parameter       = "F - Cylinder/Radial particles";
+        size.value           = std::to_string(radial) +
+                     " (with Axial particles = " + std::to_string(axial) + ")";
+        return size;
+      }
+
     private:
       double                                              radius, height;
       unsigned int                                        radial, axial;

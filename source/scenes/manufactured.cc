@@ -373,6 +373,15 @@ namespace alesph
         return s;
       }
 
+      SceneSize
+      size(const RunParameters &) const override
+      {
+        // the cube, without its dummy band (at most 2x the count)
+        return scene_tools::box_size(Point<3>(0, 0, 0),
+                                     Point<3>(1, 1, 1),
+                                     particles);
+      }
+
     private:
       std::array<unsigned int, 3> particles;
       std::string                 boundary;

@@ -279,6 +279,27 @@ namespace alesph::scene_tools
           Patterns::List(Patterns::Integer(2), 3, 3));
   }
 
+  SceneSize
+  box_size(const Point<3>                    &lo,
+           const Point<3>                    &hi,
+           const std::array<unsigned int, 3> &n)
+  {
+    SceneSize size;
+    size.particles = 1.;
+    size.volume    = 1.;
+    for (unsigned int i = 0; i < 3; ++i)
+      {
+        size.particles *= n[i];
+        size.volume *= hi[i] - lo[i];
+        size.largest_spacing =
+          std::max(size.largest_spacing, (hi[i] - lo[i]) / (n[i] - 1.));
+      }
+    size.parameter = "E - Box/Particles per direction";
+    size.value     = std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " +
+                 std::to_string(n[2]);
+    return size;
+  }
+
   std::array<unsigned int, 3>
   column_particles(const std::string &resolution)
   {

@@ -59,9 +59,9 @@ namespace alesph
         const double L = scene_tools::copper_bar_length;
         s.lattice      = scene_tools::copper_bar(prm.resolution);
         s.faces.assign(5, FaceCondition());
-        s.faces[1].type = FaceCondition::Type::roller; // mid-plane z = 0
-        s.faces[3].type = FaceCondition::Type::roller; // symmetry x = 0
-        s.faces[4].type = FaceCondition::Type::roller; // symmetry y = 0
+        s.faces[1].type     = FaceCondition::Type::roller; // mid-plane z = 0
+        s.faces[3].type     = FaceCondition::Type::roller; // symmetry x = 0
+        s.faces[4].type     = FaceCondition::Type::roller; // symmetry y = 0
         const double V0     = velocity;
         const bool   linear = profile == "linear";
         s.initial_velocity  = [V0, L, linear](const Point<3> &X) {

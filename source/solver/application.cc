@@ -8,11 +8,13 @@
 #include <alesph/solver/application.h>
 #include <alesph/solver/solver.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <sstream>
 
 namespace alesph
@@ -51,6 +53,36 @@ namespace alesph
       "SIGTERM/SIGINT\n(a checkpoint was written), 5 an output file could "
       "not be written,\n3 unstable run (the\n"
       "last good state is written to the output directory).\n";
+
+    /** A deal.II exception's text on one line: its "Additional
+     * information" (or the violated condition), without the stack trace. */
+    std::string
+    one_line(const std::string &what)
+    {
+      std::string text = what;
+      for (const std::string key :
+           {"Additional information:", "The violated condition was:"})
+        if (const auto pos = what.find(key); pos != std::string::npos)
+          {
+            text = what.substr(pos + key.size());
+            break;
+          }
+      if (const auto end = text.find("Stacktrace:"); end != std::string::npos)
+        text = text.substr(0, end);
+      std::string out;
+      bool        space = false;
+      for (const char c : text)
+        if (std::isspace(static_cast<unsigned char>(c)))
+          space = !out.empty();
+        else
+          {
+            if (space)
+              out += ' ';
+            out += c;
+            space = false;
+          }
+      return out;
+    }
   } // namespace
 
   int
@@ -224,6 +256,27 @@ namespace alesph
         if (root)
           err << "alesph: " << e.what() << "\n";
         return 4;
+      }
+    catch (const std::bad_alloc &)
+      {
+        // the memory check (check_memory()) estimates within ~30%: a run
+        // near the limit can still run out
+        err << "Error: out of memory on rank "
+            << Utilities::MPI::this_mpi_process(comm) << " ("
+            << (solver_object && solver_object->n_steps() > 0 ?
+                  "at step " + std::to_string(solver_object->n_steps()) :
+                  std::string("during set-up"))
+            << "): the run needs more memory than this machine has; use a "
+               "coarser resolution or more nodes\n";
+        return 1;
+      }
+    catch (const ExceptionBase &e)
+      {
+        // a deal.II check that bad input reached: one line, not a trace
+        err << "Error: internal check failed on rank "
+            << Utilities::MPI::this_mpi_process(comm) << ": "
+            << one_line(e.what()) << "\n";
+        return 1;
       }
     return 0;
   }

@@ -50,6 +50,7 @@ namespace alesph
                         Formulation::Variant::without_F_J :
                         Formulation::Variant::complete);
 
+    check_memory(prm, comm); // before the lattice is allocated
     the_scene = make_scene(prm);
     if (prm.projection && the_scene.has_essential_conditions())
       throw InputError("D - Time/Angular momentum projection",

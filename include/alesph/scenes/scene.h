@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <mpi.h>
+
 namespace alesph
 {
   /** Strong (essential) condition on the particles of one boundary face. */
@@ -176,6 +178,22 @@ namespace alesph
   class ParameterDeclarations;
 
   /**
+   * What a scene's lattice will hold, known before it is built: for the
+   * memory check (check_memory(), issue 24) of the scenes whose particle
+   * counts are parameters. particles = 0: a fixed, small lattice.
+   */
+  struct SceneSize
+  {
+    double particles = 0;
+    /** The largest lattice spacing [m] (h = h/dx times it). */
+    double largest_spacing = 0;
+    /** The body's volume [m^3]. */
+    double volume = 0;
+    /** The parameter that sets the count, and its value (for the message). */
+    std::string parameter, value;
+  };
+
+  /**
    * One kind of scene, a plugin in the style of ASPECT's: it declares its
    * own parameters (bound to its members) and builds its Scene from them and
    * the run's material and discretisation. Each scene lives in one file of
@@ -203,7 +221,28 @@ namespace alesph
     check() const
     {
     }
+
+    /** The lattice create() will build (before it is built), for the
+     * scenes whose particle counts are parameters. */
+    virtual SceneSize
+    size(const RunParameters &) const
+    {
+      return {};
+    }
   };
+
+  /**
+   * Refuse a scene that would not fit in memory before anything is
+   * allocated (InputError naming the parameter that sets the particle
+   * count): the estimate, measured on the box (doc/large_runs.md, within
+   * about 30% from 1e5 to 5e6 particles): about 60 MB, plus 0.5 kB (SPH)
+   * or 3.7 kB (FV) per particle, plus 60 B (the total Lagrangian elastic
+   * form) or 220 B (ALE, heat or plasticity) per stored pair, the pairs counted from the kernel's support (SPH) or the
+   * mesh edges (FV); each node's share against its MemAvailable.
+   * Collective.
+   */
+  void
+  check_memory(const RunParameters &prm, MPI_Comm comm);
 
   /** The registry of scenes: name -> factory. */
   namespace scene_registry

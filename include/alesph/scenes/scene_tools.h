@@ -54,7 +54,7 @@ namespace alesph::scene_tools
   parse_vector_function(const std::string                   &parameter,
                         const std::string                   &expressions,
                         const bool                           time_dependent,
-                        const std::vector<dealii::Point<3>> &samples = {},
+                        const std::vector<dealii::Point<3>> &samples      = {},
                         const unsigned int                   n_components = 3);
 
   /** v0(X) from three muParser expressions in x, y, z, checked finite at
@@ -114,6 +114,13 @@ namespace alesph::scene_tools
   void
   declare_box_particles(ParameterDeclarations       &declarations,
                         std::array<unsigned int, 3> &particles);
+
+  /** The SceneSize of an n[0] x n[1] x n[2] vertex lattice filling [lo, hi]
+   * (E - Box/Particles per direction). */
+  SceneSize
+  box_size(const Point<3>                    &lo,
+           const Point<3>                    &hi,
+           const std::array<unsigned int, 3> &n);
 
   /** The column resolutions M1/M2/M3 of §11.3-11.4 as particles per axis. */
   std::array<unsigned int, 3>
