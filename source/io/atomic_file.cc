@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace alesph
@@ -150,6 +151,14 @@ namespace alesph
     }
   } // namespace
 
+  std::string
+  full_path(const std::string &file)
+  {
+    std::error_code ec;
+    const auto      absolute = std::filesystem::absolute(file, ec);
+    return ec ? file : absolute.lexically_normal().string();
+  }
+
   void
   write_file_atomically(const std::string                         &filename,
                         const std::string                         &tag,
@@ -159,7 +168,7 @@ namespace alesph
     const int         fd =
       ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0)
-      throw OutputError("cannot write output file '" + filename +
+      throw OutputError("cannot write output file '" + full_path(filename) +
                         "': cannot create '" + temporary +
                         "': " + std::strerror(errno));
 
@@ -203,7 +212,7 @@ namespace alesph
       {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
-        throw OutputError("cannot write output file '" + filename +
+        throw OutputError("cannot write output file '" + full_path(filename) +
                           "': " + reason);
       }
   }
@@ -212,8 +221,46 @@ namespace alesph
   sync_directory(const std::string &directory)
   {
     if (!sync_directory_of(directory + "/."))
-      throw OutputError("cannot fsync the directory '" + directory +
+      throw OutputError("cannot fsync the directory '" + full_path(directory) +
                         "': " + std::strerror(errno));
+  }
+
+  DirectoryLock::DirectoryLock(const std::string &directory,
+                               const std::string &parameter,
+                               const MPI_Comm     comm,
+                               std::ostream      &log)
+  {
+    std::string refused, unsupported;
+    if (Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (fd < 0)
+          unsupported = std::strerror(errno);
+        else if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+          {
+            if (errno == EWOULDBLOCK)
+              refused = "a directory that no other alesph run is writing to "
+                        "(another run holds the lock on " +
+                        full_path(directory) +
+                        "; wait for it to end or choose another directory)";
+            else
+              unsupported = std::strerror(errno);
+            ::close(fd);
+            fd = -1;
+          }
+      }
+    refused = Utilities::MPI::broadcast(comm, refused, 0);
+    if (!refused.empty())
+      throw InputError(parameter, directory, refused);
+    if (!unsupported.empty())
+      log << "alesph: the output directory cannot be locked (" << unsupported
+          << "): a second run into it would not be refused" << std::endl;
+  }
+
+  DirectoryLock::~DirectoryLock()
+  {
+    if (fd >= 0)
+      ::close(fd); // releases the lock
   }
 
   void

@@ -4,6 +4,8 @@
 #include <alesph/io/parameter_declarations.h>
 
 #include <cctype>
+#include <map>
+#include <sstream>
 
 namespace alesph
 {
@@ -209,6 +211,7 @@ namespace alesph
                   ExcMessage("Parameter " + path +
                              " declared twice with different defaults, "
                              "patterns or ranges."));
+    entry->second.owners.insert(current_owner);
     // sets the variable from the default now, and from every later value
     prm.add_action(name, store);
     if (in_range)
@@ -262,10 +265,94 @@ namespace alesph
       prm.leave_subsection();
   }
 
+  namespace
+  {
+    std::string
+    trimmed(const std::string &s)
+    {
+      const auto b = s.find_first_not_of(" \t\r");
+      if (b == std::string::npos)
+        return "";
+      const auto e = s.find_last_not_of(" \t\r");
+      return s.substr(b, e - b + 1);
+    }
+
+    /**
+     * A parameter set twice in one file is refused (issue 24): deal.II
+     * keeps the last value silently, which hides a mistake. The scan
+     * follows deal.II's syntax: "subsection NAME" ... "end", "set NAME =
+     * VALUE", '#' comments, '\' continuations.
+     */
+    void
+    refuse_duplicates(const std::string &text, const std::string &source)
+    {
+      std::istringstream                  in(text);
+      std::string                         raw, line;
+      std::vector<std::string>            sections;
+      std::map<std::string, unsigned int> seen; // path -> line number
+      unsigned int                        number = 0, first = 0;
+      while (std::getline(in, raw))
+        {
+          ++number;
+          if (line.empty())
+            first = number;
+          line += raw;
+          // a continued line: its text without the backslash, then the next
+          if (!trimmed(line).empty() && trimmed(line).back() == '\\')
+            {
+              line = trimmed(line);
+              line.pop_back();
+              line += ' ';
+              continue;
+            }
+          std::string l = line;
+          line.clear();
+          if (const auto hash = l.find('#'); hash != std::string::npos)
+            l = l.substr(0, hash);
+          l = trimmed(l);
+          if (l.rfind("subsection", 0) == 0 && l.size() > 10 &&
+              std::isspace(static_cast<unsigned char>(l[10])))
+            sections.push_back(trimmed(l.substr(10)));
+          else if (l == "end")
+            {
+              if (!sections.empty())
+                sections.pop_back();
+            }
+          else if (l.rfind("set", 0) == 0 && l.size() > 3 &&
+                   std::isspace(static_cast<unsigned char>(l[3])))
+            {
+              const auto eq = l.find('=');
+              if (eq == std::string::npos)
+                continue; // deal.II's parser refuses it
+              const std::string path =
+                join(sections, trimmed(l.substr(3, eq - 3)));
+              const auto [it, inserted] = seen.emplace(path, first);
+              if (!inserted)
+                throw InputError(path,
+                                 trimmed(l.substr(eq + 1)),
+                                 "one value per parameter in a file: " +
+                                   source + " sets it on line " +
+                                   std::to_string(it->second) +
+                                   " and again on line " +
+                                   std::to_string(first) +
+                                   " (deal.II would keep the last silently; "
+                                   "use --set to override a file)");
+            }
+        }
+    }
+  } // namespace
+
   void
   ParameterDeclarations::parse_input(std::istream      &in,
                                      const std::string &source)
   {
+    {
+      std::ostringstream text;
+      text << in.rdbuf();
+      refuse_duplicates(text.str(), source);
+      in.clear();
+      in.seekg(0);
+    }
     // the same entries with any value allowed: deal.II reads the file
     // (syntax, unknown entries) ...
     ParameterHandler shadow;
@@ -331,6 +418,20 @@ namespace alesph
           paths.push_back(path);
       }
     return paths;
+  }
+
+  void
+  ParameterDeclarations::set_owner(const std::string &owner)
+  {
+    current_owner = owner;
+  }
+
+  std::set<std::string>
+  ParameterDeclarations::owners(const std::string &path) const
+  {
+    const auto entry = entries.find(path);
+    return entry == entries.end() ? std::set<std::string>() :
+                                    entry->second.owners;
   }
 
   std::string

@@ -96,19 +96,22 @@ namespace alesph
       s.add("Thermal conductivity",
             conductivity,
             "10",
-            "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen, thermo_plasticity).",
+            "h of Fourier's law (16) [W/(m K)], >= 0 (mie_gruneisen, "
+            "thermo_plasticity).",
             Patterns::Double(),
             non_negative());
-      s.add("Specific heat",
-            specific_heat,
-            "1",
-            "C_v per unit mass [J/(kg K)], > 0 (mie_gruneisen, thermo_plasticity).",
-            Patterns::Double(),
-            positive());
+      s.add(
+        "Specific heat",
+        specific_heat,
+        "1",
+        "C_v per unit mass [J/(kg K)], > 0 (mie_gruneisen, thermo_plasticity).",
+        Patterns::Double(),
+        positive());
       s.add("Thermal expansion",
             expansion,
             "2.223e-4",
-            "Linear thermal expansion alpha [1/K] (mie_gruneisen, thermo_plasticity); "
+            "Linear thermal expansion alpha [1/K] (mie_gruneisen, "
+            "thermo_plasticity); "
             "Gamma_0 = 3 kappa alpha / (rho C_v).",
             Patterns::Double());
       s.add("Reference temperature",
@@ -485,9 +488,11 @@ namespace alesph
         for (const auto &name : scene_registry::names())
           {
             std::shared_ptr<SceneModel> model = scene_registry::create(name);
+            declarations.set_owner("scene:" + name);
             model->declare_parameters(declarations);
             scene_models[name] = model;
           }
+        declarations.set_owner("");
         ale_motion->declare_parameters(declarations);
       }
 
@@ -502,6 +507,145 @@ namespace alesph
       }
     };
 
+    /** The last component of @p path ("Sub/Face x-/Velocity" -> "Velocity")
+     * and the path of its subsection. */
+    std::pair<std::string, std::string>
+    split_path(const std::string &path)
+    {
+      const auto slash = path.rfind('/');
+      return {path.substr(0, slash), path.substr(slash + 1)};
+    }
+
+    /**
+     * Why the run does not read entry @p path (set away from its default),
+     * or "" when it does (issue 24, item 5). The rules follow the code that
+     * reads each entry: Material::from_parameters(), the scenes' create(),
+     * AleMotion, make_scene(), the graph builders, the time loop.
+     */
+    std::string
+    unused_reason(const RunParameters         &p,
+                  const ParameterDeclarations &declarations,
+                  const std::string           &path)
+    {
+      const auto [section, name] = split_path(path);
+      // a scene's own entry, while another scene runs
+      const auto owners = declarations.owners(path);
+      if (!owners.empty() && owners.count("") == 0 &&
+          owners.count("scene:" + p.scene) == 0)
+        {
+          std::string names;
+          for (const auto &o : owners)
+            names += (names.empty() ? "" : ", ") + o.substr(6);
+          return "it belongs to the scene" +
+                 std::string(owners.size() > 1 ? "s " : " ") + names +
+                 ", and A - Scene/Scene = " + p.scene;
+        }
+      // a face's value for a condition it does not have
+      if (section.find("/Face ") != std::string::npos)
+        {
+          const auto value = [&](const std::string &n) {
+            return p.values.at(section + "/" + n);
+          };
+          if (name == "Velocity" && value("Condition") != "velocity")
+            return "it is read with Condition = velocity, and this face has "
+                   "Condition = " +
+                   value("Condition");
+          if (name == "Traction" && value("Condition") != "traction")
+            return "it is read with Condition = traction, and this face has "
+                   "Condition = " +
+                   value("Condition");
+          if (name == "Heat flux" && value("Thermal condition") != "heat_flux")
+            return "it is read with Thermal condition = heat_flux, and this "
+                   "face has Thermal condition = " +
+                   value("Thermal condition");
+          if (name == "Temperature" &&
+              value("Thermal condition") != "temperature")
+            return "it is read with Thermal condition = temperature, and "
+                   "this face has Thermal condition = " +
+                   value("Thermal condition");
+          return "";
+        }
+      if (section == "B - Material")
+        {
+          // the manufactured solution builds its Mie-Gruneisen model from
+          // the thermal entries in every run; the translation patch reads
+          // the reference temperature
+          const bool manufactured = p.scene == "manufactured";
+          if ((name == "Thermal conductivity" || name == "Specific heat" ||
+               name == "Thermal expansion" || name == "Mie-Gruneisen q") &&
+              !p.is_thermal() && !manufactured)
+            return "it is read by the thermal models (mie_gruneisen, "
+                   "thermo_plasticity), and B - Material/Model = " +
+                   p.material;
+          if (name == "Reference temperature" && !p.is_thermal() &&
+              !p.is_plastic() && !manufactured &&
+              p.scene != "translation_patch")
+            return "it is read by the thermal and plastic models, and "
+                   "B - Material/Model = " +
+                   p.material;
+          if ((name == "Yield stress" || name == "Hardening modulus" ||
+               name == "Hardening exponent" ||
+               name == "Strain rate coefficient" ||
+               name == "Reference strain rate" ||
+               name == "Softening exponent" ||
+               name == "Transition temperature" ||
+               name == "Melting temperature") &&
+              !p.is_plastic())
+            return "it is read by the plastic models (hencky_plasticity, "
+                   "thermo_plasticity), and B - Material/Model = " +
+                   p.material;
+          return "";
+        }
+      if (section == "C - Discretisation" && p.method == "fv" &&
+          (name == "Kernel" || name == "h over dx" || name == "Correction"))
+        return "the SPH kernel's entries do not apply to "
+               "C - Discretisation/Method = fv (median-dual pair vectors)";
+      if (section == "I - ALE motion" && p.ale_motion)
+        {
+          if (!p.is_ale())
+            // (Motion = none is the documented way to turn the section
+            // off for the total Lagrangian twin of an ALE prm file)
+            return name == "Motion" ?
+                     "" :
+                     "the ALE motion is not read with C - Discretisation/"
+                     "Formulation = " +
+                       p.formulation;
+          const std::string &motion = p.ale_motion->motion;
+          if (name == "Plastic remap" || name == "Plastic remap split")
+            return p.is_plastic() ?
+                     "" :
+                     "the plastic remap (74) is read by the plastic models, "
+                     "and B - Material/Model = " +
+                       p.material;
+          const bool solved_only =
+            name == "Alpha" || name == "Gamma" || name == "Zeta" ||
+            name == "Volumetric weight" || name == "F bar" ||
+            name == "F bar stretch limit" || name == "Stabilisation speeds" ||
+            name == "Spring stretch";
+          if (solved_only && motion != "solved")
+            return "it is read with Motion = solved, and I - ALE "
+                   "motion/Motion = " +
+                   motion;
+          if ((name == "Amplitude" || name == "Period") &&
+              motion != "sinusoidal")
+            return "it is read with Motion = sinusoidal, and I - ALE "
+                   "motion/Motion = " +
+                   motion;
+          if (name == "Velocity" && motion != "expression" &&
+              motion != "solved")
+            return "it is read with Motion = expression or solved, and "
+                   "I - ALE motion/Motion = " +
+                   motion;
+          return "";
+        }
+      if (path == "G - Output/Output interval" && !p.write_vtu)
+        return "it is read with G - Output/Write VTU = true";
+      return "";
+    }
+  } // namespace
+
+  namespace
+  {
     std::string
     print(const ParameterHandler &prm)
     {
@@ -559,8 +703,8 @@ namespace alesph
     // unless the run says Motion = none, which turns the section off (the
     // total Lagrangian twin of an ALE prm file: --set Formulation =
     // total_lagrangian --set Motion = none)
-    const bool motion_off = parameters.ale_motion &&
-                            parameters.ale_motion->motion == "none";
+    const bool motion_off =
+      parameters.ale_motion && parameters.ale_motion->motion == "none";
     if (!parameters.is_ale() && !motion_off)
       for (const auto &path : declarations.changed())
         if (path.rfind("I - ALE motion/", 0) == 0)
@@ -578,21 +722,26 @@ namespace alesph
         if ((path == "C - Discretisation/Stabilisation factor" &&
              parameters.stabilisation != 0.) ||
             path == "C - Discretisation/Reconstruction")
-          throw InputError(path,
-                           declarations.values().at(path),
-                           "its default (" + declarations.default_value(path) +
-                             ")" +
-                             (path == "C - Discretisation/Reconstruction" ?
-                                "" :
-                                " or 0") +
-                             " with C - Discretisation/Formulation = "
-                             "classical_total_lagrangian: the classical form "
-                             "has no upwinding stabilisation (54a), so the "
-                             "entry is not used");
+          throw InputError(
+            path,
+            declarations.values().at(path),
+            "its default (" + declarations.default_value(path) + ")" +
+              (path == "C - Discretisation/Reconstruction" ? "" : " or 0") +
+              " with C - Discretisation/Formulation = "
+              "classical_total_lagrangian: the classical form "
+              "has no upwinding stabilisation (54a), so the "
+              "entry is not used");
     for (const auto &m : components.scene_models)
       m.second->check();
     parameters.used_parameters = print(prm);
     parameters.values          = declarations.values();
+    parameters.warnings.clear();
+    for (const auto &path : declarations.changed())
+      if (const std::string why = unused_reason(parameters, declarations, path);
+          !why.empty())
+        parameters.warnings.push_back("parameter '" + path + "' = '" +
+                                      parameters.values.at(path) +
+                                      "' is not read: " + why);
     return parameters;
   }
 

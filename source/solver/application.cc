@@ -139,7 +139,8 @@ namespace alesph
           break;
       }
 
-    if (print_parameters && command_line_error.empty())
+    if (print_parameters && command_line_error.empty() && file.empty() &&
+        sets.empty())
       {
         if (root)
           out << "# alesph parameters: each entry with its documentation "
@@ -194,6 +195,19 @@ namespace alesph
         return 2;
       }
 
+    // --print-parameters with a file or --set: the values they give, once
+    // they have passed the checks
+    if (print_parameters)
+      {
+        if (root)
+          out << "# alesph parameters as FILE.prm and --set give them: each "
+                 "entry with its\n# documentation and unit.\n"
+              << parameters.used_parameters;
+        return 0;
+      }
+    if (root)
+      for (const auto &w : parameters.warnings)
+        out << "alesph: warning: " << w << "\n";
     if (file.empty() && root)
       {
         if (sets.empty())
@@ -209,8 +223,9 @@ namespace alesph
 
     // outside the try block: destroyed after the handler below, not while
     // the exception unwinds (its TimerOutput would print a notice then)
-    std::unique_ptr<Solver> solver_object;
-    StopSignalScope         signals(root);
+    std::unique_ptr<Solver>        solver_object;
+    std::unique_ptr<DirectoryLock> output_lock;
+    StopSignalScope                signals(root);
     try
       {
         solver_object  = std::make_unique<Solver>(parameters, comm, out);
@@ -225,6 +240,8 @@ namespace alesph
         ensure_writable_directory(parameters.output_directory,
                                   "G - Output/Directory",
                                   comm);
+        output_lock = std::make_unique<DirectoryLock>(
+          parameters.output_directory, "G - Output/Directory", comm, out);
         if (root)
           write_file_atomically(parameters.output_directory + "/parameters.prm",
                                 "0",

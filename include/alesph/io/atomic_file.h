@@ -28,6 +28,11 @@ namespace alesph
     }
   };
 
+  /** @p file as an absolute, normalised path (for messages; @p file
+   * itself if that fails). */
+  std::string
+  full_path(const std::string &file);
+
   /**
    * Write the file @p filename atomically: @p writer fills a stream on the
    * temporary file `filename.tmp.<tag>` (same directory, hence the same file
@@ -59,6 +64,32 @@ namespace alesph
    */
   void
   sync_directory(const std::string &directory);
+
+  /**
+   * One run per output directory (issue 24): rank 0 holds an exclusive
+   * flock() on the directory itself (no file is created) for the lifetime
+   * of this object, so that a second run into the same directory is
+   * refused with an InputError naming @p parameter, on every rank
+   * (collective), instead of interleaving its files with the first's. The
+   * kernel drops the lock when the process ends, however it ends. A file
+   * system without flock() support is used without the lock (one line on
+   * @p log says so).
+   */
+  class DirectoryLock
+  {
+  public:
+    DirectoryLock(const std::string &directory,
+                  const std::string &parameter,
+                  MPI_Comm           comm,
+                  std::ostream      &log);
+    ~DirectoryLock();
+    DirectoryLock(const DirectoryLock &) = delete;
+    DirectoryLock &
+    operator=(const DirectoryLock &) = delete;
+
+  private:
+    int fd = -1;
+  };
 
   /**
    * Collective over @p comm: make sure that @p directory exists (creating it

@@ -7,6 +7,7 @@
 #include <istream>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -122,6 +123,16 @@ namespace alesph
     std::vector<std::string>
     changed() const;
 
+    /** Entries declared from now on belong to @p owner ("" for the core;
+     * "scene:NAME" while scene NAME declares its own): what reads them,
+     * for the warning about unused parameters. */
+    void
+    set_owner(const std::string &owner);
+
+    /** The owners of entry @p path (several when scenes share it). */
+    std::set<std::string>
+    owners(const std::string &path) const;
+
     /** The default of entry @p path, as declared (empty if none). */
     std::string
     default_value(const std::string &path) const;
@@ -144,6 +155,7 @@ namespace alesph
       /** One per bound variable; true when it is in range. */
       std::vector<std::function<bool()>> in_range;
       std::string                        range;
+      std::set<std::string>              owners;
     };
 
     void
@@ -161,6 +173,7 @@ namespace alesph
     std::map<std::string, Entry> entries;
     /** Declaration order, for check(). */
     std::vector<std::string> order;
+    std::string              current_owner;
   };
 
 

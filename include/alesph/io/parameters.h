@@ -112,6 +112,11 @@ namespace alesph
     std::string used_parameters;
     /** Every entry's value as text, by full path "Subsection/Name". */
     std::map<std::string, std::string> values;
+    /** One line per parameter set away from its default that this run does
+     * not read (the model, motion, method or scene has no use for it):
+     * parse_parameters() finds them, the application prints them at start
+     * ("alesph: warning: ..."). */
+    std::vector<std::string> warnings;
 
     /** The value of entry @p path ("Subsection/Name") as text, e.g. a
      * scene's own parameter; InputError if there is no such entry. */
@@ -136,8 +141,7 @@ namespace alesph
     bool
     is_plastic() const
     {
-      return material == "hencky_plasticity" ||
-             material == "thermo_plasticity";
+      return material == "hencky_plasticity" || material == "thermo_plasticity";
     }
     /** Thermal effects (entropy, temperature, conduction) are modelled. */
     bool
