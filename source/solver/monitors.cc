@@ -1,16 +1,48 @@
+#include <alesph/base/exceptions.h>
 #include <alesph/io/atomic_file.h>
 #include <alesph/solver/monitors.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace alesph
 {
+  std::string
+  MonitorWriter::header(const std::vector<std::string> &probe_names,
+                        const bool                      with_errors,
+                        const bool                      with_region_errors,
+                        const std::vector<std::string> &extra_names,
+                        const bool                      with_energy_balance)
+  {
+    std::string h = "time, step, dt, kinetic_energy, internal_energy, "
+                    "total_energy, numerical_dissipation, linear_momentum_x, "
+                    "linear_momentum_y, linear_momentum_z, angular_momentum_x, "
+                    "angular_momentum_y, angular_momentum_z";
+    for (const auto &n : probe_names)
+      for (const auto &q : probe_quantities())
+        h += ", probe_" + n + "_" + q;
+    h += with_energy_balance ?
+           ", accumulated_numerical_dissipation, ballistic_energy, "
+           "external_work, plastic_dissipation, energy_balance" :
+           ", accumulated_numerical_dissipation, ballistic_energy, "
+           "plastic_dissipation";
+    if (with_errors)
+      h += ", l2_error_velocity, l2_error_stress, l2_error_temperature";
+    if (with_region_errors)
+      h += ", l2_region_error_velocity, l2_region_error_stress, "
+           "l2_region_error_temperature";
+    for (const auto &n : extra_names)
+      h += ", " + n;
+    return h;
+  }
+
   void
   MonitorWriter::open(const std::string              &filename,
                       const std::vector<std::string> &probe_names,
@@ -23,65 +55,143 @@ namespace alesph
     if (!file)
       throw std::runtime_error("Cannot open " + filename + " for writing.");
     std::fprintf(file,
-                 "time, step, dt, kinetic_energy, internal_energy, "
-                 "total_energy, numerical_dissipation, linear_momentum_x, "
-                 "linear_momentum_y, linear_momentum_z, angular_momentum_x, "
-                 "angular_momentum_y, angular_momentum_z");
-    for (const auto &n : probe_names)
-      for (const auto &q : probe_quantities())
-        std::fprintf(file, ", probe_%s_%s", n.c_str(), q.c_str());
-    std::fprintf(file,
-                 with_energy_balance ?
-                   ", accumulated_numerical_dissipation, ballistic_energy, "
-                   "external_work, plastic_dissipation, energy_balance" :
-                   ", accumulated_numerical_dissipation, ballistic_energy, "
-                   "plastic_dissipation");
-    if (with_errors)
-      std::fprintf(
-        file, ", l2_error_velocity, l2_error_stress, l2_error_temperature");
-    if (with_region_errors)
-      std::fprintf(file,
-                   ", l2_region_error_velocity, l2_region_error_stress, "
-                   "l2_region_error_temperature");
-    for (const auto &n : extra_names)
-      std::fprintf(file, ", %s", n.c_str());
-    std::fprintf(file, "\n");
+                 "%s\n",
+                 header(probe_names,
+                        with_errors,
+                        with_region_errors,
+                        extra_names,
+                        with_energy_balance)
+                   .c_str());
     std::fflush(file);
+  }
+
+  namespace
+  {
+    /** The comma-separated fields of @p line, without the blanks around
+     * them. */
+    std::vector<std::string>
+    fields_of(const std::string &line)
+    {
+      std::vector<std::string> fields;
+      std::size_t              begin = 0;
+      while (true)
+        {
+          const std::size_t comma = line.find(',', begin);
+          std::string       f =
+            line.substr(begin,
+                        comma == std::string::npos ? std::string::npos :
+                                                     comma - begin);
+          const auto first = f.find_first_not_of(" \t");
+          const auto last  = f.find_last_not_of(" \t");
+          fields.push_back(first == std::string::npos ?
+                             std::string() :
+                             f.substr(first, last - first + 1));
+          if (comma == std::string::npos)
+            return fields;
+          begin = comma + 1;
+        }
+    }
+
+    /** Whether @p f is a number, all of it. */
+    bool
+    is_number(const std::string &f)
+    {
+      if (f.empty())
+        return false;
+      char *end = nullptr;
+      std::strtod(f.c_str(), &end);
+      return end == f.c_str() + f.size();
+    }
+
+    /** What differs between the header @p found and @p expected. */
+    std::string
+    header_difference(const std::string &found, const std::string &expected)
+    {
+      const auto a = fields_of(found), b = fields_of(expected);
+      for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        if (a[i] != b[i])
+          return "its column " + std::to_string(i + 1) + " is '" + a[i] +
+                 "', this run's is '" + b[i] + "'";
+      return "it has " + std::to_string(a.size()) + " columns, this run " +
+             std::to_string(b.size());
+    }
+  } // namespace
+
+  MonitorWriter::Cut
+  MonitorWriter::cut_back(const std::string &filename,
+                          const std::string &expected_header,
+                          const unsigned int step)
+  {
+    const std::string what = "the monitors.csv of the run that wrote the "
+                             "checkpoint, with the header this run writes";
+    std::ifstream     in(filename, std::ios::binary);
+    if (!in)
+      throw InputError("--resume",
+                       filename,
+                       what + (std::filesystem::exists(filename) ?
+                                 " (it cannot be read)" :
+                                 " (it is missing)"));
+    std::ostringstream content;
+    content << in.rdbuf();
+    const std::string text = content.str();
+    const auto        eol  = text.find('\n');
+    if (eol == std::string::npos)
+      throw InputError("--resume",
+                       filename,
+                       what + (text.empty() ? " (it is empty)" :
+                                              " (its header line is torn)"));
+    const std::string head = text.substr(0, eol);
+    if (!expected_header.empty() && head != expected_header)
+      throw InputError("--resume",
+                       filename,
+                       what + " (" + header_difference(head, expected_header) +
+                         ")");
+
+    const std::size_t columns = fields_of(head).size();
+    std::string       kept    = head + "\n";
+    Cut               cut;
+    for (std::size_t begin = eol + 1; begin < text.size();)
+      {
+        const auto        end  = text.find('\n', begin);
+        const std::string line = text.substr(
+          begin, end == std::string::npos ? std::string::npos : end - begin);
+        begin = end == std::string::npos ? text.size() : end + 1;
+
+        const auto fields = fields_of(line);
+        bool       complete =
+          end != std::string::npos && fields.size() == columns && columns > 1;
+        for (std::size_t i = 0; complete && i < fields.size(); ++i)
+          complete = is_number(fields[i]);
+        // the step is the second column, an unsigned integer
+        char         *step_end = nullptr;
+        unsigned long s        = 0;
+        if (complete)
+          {
+            s        = std::strtoul(fields[1].c_str(), &step_end, 10);
+            complete = fields[1][0] != '-' &&
+                       step_end == fields[1].c_str() + fields[1].size();
+          }
+        if (!complete)
+          ++cut.torn;
+        else if (s > step)
+          ++cut.after;
+        else
+          {
+            kept += line + "\n";
+            cut.last_step = s;
+          }
+      }
+    if (cut.after > 0 || cut.torn > 0)
+      write_file_atomically(filename, "0", [&](std::ostream &out) {
+        out << kept;
+      });
+    return cut;
   }
 
   void
   MonitorWriter::resume(const std::string &filename, const unsigned int step)
   {
-    std::ifstream in(filename);
-    if (!in)
-      throw std::runtime_error("Cannot read " + filename +
-                               " to continue it after a restart.");
-    const std::string tmp = filename + ".tmp";
-    {
-      std::ofstream out(tmp);
-      std::string   line;
-      bool          header = true;
-      while (std::getline(in, line))
-        {
-          if (!header)
-            {
-              // the step is the second column; a torn last row is dropped
-              const auto c1 = line.find(',');
-              const auto c2 = line.find(',', c1 + 1);
-              if (c1 == std::string::npos || c2 == std::string::npos)
-                continue;
-              const unsigned long s =
-                std::strtoul(line.c_str() + c1 + 1, nullptr, 10);
-              if (s > step)
-                break;
-            }
-          out << line << "\n";
-          header = false;
-        }
-      if (!out)
-        throw std::runtime_error("Cannot write " + tmp + ".");
-    }
-    std::filesystem::rename(tmp, filename);
+    cut_back(filename, "", step);
     file = std::fopen(filename.c_str(), "a");
     if (!file)
       throw std::runtime_error("Cannot open " + filename + " for writing.");

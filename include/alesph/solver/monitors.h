@@ -65,6 +65,15 @@ namespace alesph
   class MonitorWriter
   {
   public:
+    /** The header line (without its newline) that open() writes for these
+     * columns. */
+    static std::string
+    header(const std::vector<std::string> &probe_names,
+           const bool                      with_errors         = false,
+           const bool                      with_region_errors  = false,
+           const std::vector<std::string> &extra_names         = {},
+           const bool                      with_energy_balance = true);
+
     void
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
@@ -72,9 +81,39 @@ namespace alesph
          const bool                      with_region_errors  = false,
          const std::vector<std::string> &extra_names         = {},
          const bool                      with_energy_balance = true);
-    /** Continue @p filename after a restart: keep its header and the rows
-     * up to step @p step (a killed run may have written later ones), then
-     * append. */
+
+    /** What cut_back() dropped. */
+    struct Cut
+    {
+      /** Rows of a step after the checkpoint's. */
+      unsigned int after = 0;
+      /** Incomplete rows: another number of fields than the header, a field
+       * that is not a number, or a last line without its newline. */
+      unsigned int torn = 0;
+      /** The step of the last row kept (0 if none). */
+      unsigned long last_step = 0;
+    };
+
+    /**
+     * Cut @p filename back for a resume from the checkpoint of step
+     * @p step: keep its header and the complete rows of steps up to
+     * @p step, drop the others (a killed run may have written later rows,
+     * and a torn last one). The file is rewritten atomically, and only when
+     * something is dropped. @p expected_header is the header this run
+     * writes (header()); empty: the file's own.
+     *
+     * @throws InputError naming "--resume" and @p filename if the file is
+     * missing or its header is not @p expected_header (a foreign file);
+     * OutputError if it cannot be rewritten.
+     */
+    static Cut
+    cut_back(const std::string &filename,
+             const std::string &expected_header,
+             const unsigned int step);
+
+    /** Continue @p filename after a restart: cut_back() with the file's
+     * own header (Solver::resume() has cut it already with this run's
+     * header), then append. */
     void
     resume(const std::string &filename, const unsigned int step);
     void
