@@ -3,9 +3,13 @@
 
 #include <alesph/base/exceptions.h>
 #include <alesph/io/atomic_file.h>
+#include <alesph/solver/monitors.h>
 #include <alesph/solver/solver.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +19,20 @@
 // with the solver's counters, the energy budget, the probes and the State
 // (evolved, history and derived fields of the owned nodes), so that a
 // resumed run continues bit for bit.
+//
+// Format 2, every integer a uint64_t in the machine's byte order:
+//
+//   preamble  17, "alesph checkpoint", format version (2), file size
+//   records   each: name size, name, payload size, payload, and the
+//             FNV-1a checksum (64 bits) of the record's bytes before it
+//   trailer   file size, FNV-1a checksum of every byte before it
+//
+// The records are, in this order: header (ranks, rank, particles, owned
+// particles), parameters (the physics parameters, "path = value" lines),
+// counters, budget, probes, pvd, state (State::serialize(), last).
+// A file whose size is not the recorded one, or a record or the file whose
+// checksum does not match, is damaged; a resume without a named directory
+// then falls back to the previous checkpoint.
 
 namespace alesph
 {
@@ -23,7 +41,60 @@ namespace alesph
   namespace
   {
     constexpr char          magic[]        = "alesph checkpoint";
-    constexpr std::uint64_t format_version = 1;
+    constexpr std::uint64_t format_version = 2;
+    constexpr std::size_t   magic_size     = sizeof(magic) - 1;
+    /** Offsets in the preamble: the version, the file size, the first
+     * record. */
+    constexpr std::size_t version_at  = 8 + magic_size;
+    constexpr std::size_t size_at     = version_at + 8;
+    constexpr std::size_t records_at  = size_at + 8;
+    constexpr std::size_t trailer_len = 16;
+
+    const std::vector<std::string> &
+    record_names()
+    {
+      static const std::vector<std::string> names = {
+        "header", "parameters", "counters", "budget", "probes", "pvd", "state"};
+      return names;
+    }
+
+    /** The 64-bit FNV-1a hash of @p n bytes at @p p, continuing @p h. */
+    std::uint64_t
+    fnv1a(const char       *p,
+          const std::size_t n,
+          std::uint64_t     h = 0xcbf29ce484222325ULL)
+    {
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          h ^= static_cast<unsigned char>(p[i]);
+          h *= 0x100000001b3ULL;
+        }
+      return h;
+    }
+
+    /** Both: the hash @p a of one record and @p b of the whole file, in
+     * one pass over the bytes. */
+    void
+    fnv1a_both(const char       *p,
+               const std::size_t n,
+               std::uint64_t    &a,
+               std::uint64_t    &b)
+    {
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const auto c = static_cast<unsigned char>(p[i]);
+          a            = (a ^ c) * 0x100000001b3ULL;
+          b            = (b ^ c) * 0x100000001b3ULL;
+        }
+    }
+
+    std::uint64_t
+    uint64_at(const std::vector<char> &d, const std::size_t at)
+    {
+      std::uint64_t x;
+      std::memcpy(&x, d.data() + at, sizeof(x));
+      return x;
+    }
 
     /** The parameters that change the physics, as "path = value" lines. */
     std::string
@@ -39,9 +110,78 @@ namespace alesph
       return s.str();
     }
 
+    /** The entries of physics_parameters() that differ between @p stored
+     * and @p current, the first few with both values; empty if none. */
+    std::string
+    parameter_difference(const std::string &stored, const std::string &current)
+    {
+      using Entries      = std::vector<std::pair<std::string, std::string>>;
+      const auto entries = [](const std::string &text) {
+        Entries            e;
+        std::istringstream in(text);
+        std::string        line;
+        while (std::getline(in, line))
+          {
+            const auto k = line.find(" = ");
+            if (k == std::string::npos)
+              e.emplace_back(line, "");
+            else
+              e.emplace_back(line.substr(0, k), line.substr(k + 3));
+          }
+        return e;
+      };
+      const Entries a = entries(stored), b = entries(current);
+      std::string   what;
+      const auto    add = [&what](const std::string &s) {
+        what += (what.empty() ? "" : "; ") + s;
+      };
+      // both in the order of prm.values (sorted by path)
+      std::size_t i = 0, j = 0;
+      while ((i < a.size() || j < b.size()) && what.size() <= 400)
+        if (j == b.size() || (i < a.size() && a[i].first < b[j].first))
+          {
+            add("checkpoint '" + a[i].first + " = " + a[i].second +
+                "', this run: no such entry");
+            ++i;
+          }
+        else if (i == a.size() || b[j].first < a[i].first)
+          {
+            add("checkpoint: no such entry, this run '" + b[j].first + " = " +
+                b[j].second + "'");
+            ++j;
+          }
+        else
+          {
+            if (a[i].second != b[j].second)
+              add("checkpoint '" + a[i].first + " = " + a[i].second +
+                  "', this run '" + b[j].first + " = " + b[j].second + "'");
+            ++i;
+            ++j;
+          }
+      return what;
+    }
+
+    /** A record's name as a message can show it (it may be damaged). */
+    std::string
+    printable(const std::string &name)
+    {
+      std::string s = name.substr(0, 40);
+      for (char &c : s)
+        if (!std::isprint(static_cast<unsigned char>(c)))
+          c = '?';
+      return s;
+    }
+
     class Writer
     {
     public:
+      Writer()
+      {
+        pod(std::uint64_t(magic_size));
+        data.insert(data.end(), magic, magic + magic_size);
+        pod(format_version);
+        pod(std::uint64_t(0)); // the file size, set by finish()
+      }
       template <typename T>
       void
       pod(const T &x)
@@ -62,15 +202,54 @@ namespace alesph
         const char *c = reinterpret_cast<const char *>(v.data());
         data.insert(data.end(), c, c + v.size() * sizeof(double));
       }
+      void
+      begin_record(const std::string &name)
+      {
+        record_start = data.size();
+        text(name);
+        payload_size_at = data.size();
+        pod(std::uint64_t(0));
+      }
+      void
+      end_record()
+      {
+        const std::uint64_t size = data.size() - payload_size_at - 8;
+        std::memcpy(data.data() + payload_size_at, &size, sizeof(size));
+        pod(fnv1a(data.data() + record_start, data.size() - record_start));
+      }
+      /** Append the trailer and set the file size. */
+      void
+      finish()
+      {
+        const std::uint64_t size = data.size() + trailer_len;
+        std::memcpy(data.data() + size_at, &size, sizeof(size));
+        pod(size);
+        pod(fnv1a(data.data(), data.size()));
+      }
       std::vector<char> data;
+
+    private:
+      std::size_t record_start = 0, payload_size_at = 0;
     };
 
+    /** A checkpoint file that is not what this alesph reads. */
+    struct Malformed
+    {
+      std::string reason;
+    };
+
+    /** Reads the payload [pos, end) of one record, bounds-checked. */
     class Reader
     {
     public:
-      Reader(const std::vector<char> &d, const std::string &file)
+      Reader(const std::vector<char> &d,
+             const std::size_t        begin,
+             const std::size_t        end,
+             const std::string       &name)
           : data(d)
-          , file(file)
+          , pos(begin)
+          , end(end)
+          , name(name)
       {
       }
       template <typename T>
@@ -84,34 +263,165 @@ namespace alesph
       std::string
       text()
       {
-        std::string s(pod<std::uint64_t>(), ' ');
+        const auto  n = pod<std::uint64_t>();
+        std::string s(check(n, 1), ' ');
         take(s.data(), s.size());
         return s;
       }
       std::vector<double>
       numbers()
       {
-        std::vector<double> v(pod<std::uint64_t>());
+        const auto          n = pod<std::uint64_t>();
+        std::vector<double> v(check(n, sizeof(double)));
         take(v.data(), v.size() * sizeof(double));
         return v;
       }
-      const std::vector<char> &data;
-      const std::string        file;
-      std::size_t              pos = 0;
+      /** Everything read? */
+      void
+      done() const
+      {
+        if (pos != end)
+          throw Malformed{"record '" + name + "' holds " +
+                          std::to_string(end - pos) + " bytes more than read"};
+      }
 
     private:
+      std::size_t
+      check(const std::uint64_t n, const std::size_t bytes) const
+      {
+        if (n > (end - pos) / bytes)
+          throw Malformed{"record '" + name + "' ends early"};
+        return n;
+      }
       void
       take(void *to, const std::size_t n)
       {
-        if (pos + n > data.size())
-          throw InputError("--resume",
-                           file,
-                           "a complete alesph checkpoint (the file ends "
-                           "early)");
+        if (n > end - pos)
+          throw Malformed{"record '" + name + "' ends early"};
         std::memcpy(to, data.data() + pos, n);
         pos += n;
       }
+      const std::vector<char> &data;
+      std::size_t              pos, end;
+      const std::string        name;
     };
+
+    /** A record's payload in the file: [begin, end). */
+    struct Record
+    {
+      std::string name;
+      std::size_t begin, end;
+    };
+
+    /** What the check of a checkpoint found, on one rank or agreed. */
+    struct Verdict
+    {
+      enum Kind
+      {
+        good     = 0,
+        damaged  = 1, ///< size, checksum, unreadable: try an older one
+        mismatch = 2  ///< another format, rank count, physics: refuse
+      };
+      int         kind = good;
+      std::string value;  ///< the InputError's value (a path)
+      std::string what;   ///< what a valid checkpoint is
+      std::string reason; ///< why this one is not (damaged)
+      std::string file;   ///< the file's name within its directory
+
+      /** The InputError's "allowed" text. */
+      std::string
+      allowed() const
+      {
+        return reason.empty() ? what : what + " (" + reason + ")";
+      }
+    };
+
+    constexpr char intact[] =
+      "a complete, undamaged checkpoint file as alesph writes it";
+
+    /**
+     * Check the size, the trailer and the checksums of the checkpoint file
+     * @p data (format 2) and list its records; a reason (empty: intact)
+     * and whether the file is of another format rather than damaged.
+     */
+    std::string
+    verify(const std::vector<char> &data,
+           std::vector<Record>     &records,
+           bool                    &other_format)
+    {
+      other_format        = false;
+      const std::size_t n = data.size();
+      if (n < records_at + trailer_len)
+        return "size " + std::to_string(n) +
+               " bytes, shorter than an empty "
+               "checkpoint (" +
+               std::to_string(records_at + trailer_len) + ")";
+      if (uint64_at(data, 0) != magic_size ||
+          std::memcmp(data.data() + 8, magic, magic_size) != 0)
+        return "it does not begin with the mark '" + std::string(magic) + "'";
+      const std::uint64_t version = uint64_at(data, version_at);
+      if (version == 1)
+        {
+          other_format = true;
+          return "it has format 1, written by an older alesph";
+        }
+      const std::uint64_t recorded = uint64_at(data, size_at);
+      if (recorded != n)
+        return "size " + std::to_string(n) + " bytes, expected " +
+               std::to_string(recorded) +
+               (n > recorded ? ": bytes appended after its end" :
+                               ": it ends early");
+      if (uint64_at(data, n - trailer_len) != n)
+        return "its trailer records size " +
+               std::to_string(uint64_at(data, n - trailer_len)) +
+               ", the file has " + std::to_string(n) + " bytes";
+
+      // the records, and the whole file's checksum in the same pass
+      std::uint64_t whole = fnv1a(data.data(), records_at);
+      std::string   reason;
+      records.clear();
+      for (std::size_t pos = records_at, i = 0; pos < n - trailer_len; ++i)
+        {
+          const std::size_t left  = n - trailer_len - pos;
+          const std::string where = "record " + std::to_string(i + 1);
+          if (left < 8 || uint64_at(data, pos) > left - 8)
+            return where + " runs past the end of the records";
+          const std::size_t name_size = uint64_at(data, pos);
+          const std::string name(data.data() + pos + 8, name_size);
+          const std::size_t at = pos + 8 + name_size;
+          if (n - trailer_len - at < 8 ||
+              uint64_at(data, at) > n - trailer_len - at - 8 ||
+              n - trailer_len - at - 8 - uint64_at(data, at) < 8)
+            return where + " ('" + printable(name) +
+                   "') runs past the end of the records";
+          const std::size_t payload = uint64_at(data, at);
+          const std::size_t end     = at + 8 + payload;
+          std::uint64_t     h       = 0xcbf29ce484222325ULL;
+          fnv1a_both(data.data() + pos, end - pos, h, whole);
+          whole = fnv1a(data.data() + end, 8, whole);
+          if (h != uint64_at(data, end) && reason.empty())
+            reason = where + " ('" + printable(name) + "') checksum mismatch";
+          records.push_back({name, at + 8, end});
+          pos = end + 8;
+        }
+      whole                    = fnv1a(data.data() + n - trailer_len, 8, whole);
+      const bool whole_matches = whole == uint64_at(data, n - 8);
+      if (version != format_version)
+        {
+          // a flipped bit, or a newer alesph's file (if it checks out)
+          other_format = reason.empty() && whole_matches;
+          if (other_format)
+            return "it has format " + std::to_string(version) +
+                   ", written by a newer alesph";
+          return "its format field reads " + std::to_string(version) +
+                 " and its checksums do not match";
+        }
+      if (!reason.empty())
+        return reason;
+      if (!whole_matches)
+        return "file checksum mismatch";
+      return "";
+    }
 
     std::string
     rank_file(const std::string &dir, const unsigned int rank)
@@ -136,6 +446,39 @@ namespace alesph
       std::sort(found.begin(), found.end());
       return found;
     }
+
+    /** Collective: the verdict of the lowest rank whose check failed, on
+     * every rank (@p mine if none failed). */
+    Verdict
+    agree(const Verdict &mine, const MPI_Comm comm)
+    {
+      const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+      const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+      const unsigned int failing =
+        Utilities::MPI::min(mine.kind != Verdict::good ? rank : ranks, comm);
+      if (failing == ranks)
+        return mine;
+      const std::vector<std::string> sent = {std::to_string(mine.kind),
+                                             mine.value,
+                                             mine.what,
+                                             mine.reason,
+                                             mine.file};
+      const auto got = Utilities::MPI::broadcast(comm, sent, failing);
+      Verdict    v;
+      v.kind   = std::stoi(got.at(0));
+      v.value  = got.at(1);
+      v.what   = got.at(2);
+      v.reason = got.at(3);
+      v.file   = got.at(4);
+      return v;
+    }
+
+    /** What resume() takes from a checkpoint besides the State. */
+    struct Loaded
+    {
+      std::vector<double>                         counters, budget, probes;
+      std::vector<std::pair<double, std::string>> pvd;
+    };
   } // namespace
 
   std::string
@@ -155,13 +498,16 @@ namespace alesph
     MPI_Barrier(comm);
 
     Writer w;
-    w.text(magic);
-    w.pod(format_version);
+    w.begin_record("header");
     w.pod(std::uint64_t(ranks));
     w.pod(std::uint64_t(rank));
     w.pod(std::uint64_t(pair_graph.n_global));
     w.pod(std::uint64_t(pair_graph.n_owned));
+    w.end_record();
+    w.begin_record("parameters");
     w.text(physics_parameters(prm));
+    w.end_record();
+    w.begin_record("counters");
     w.numbers({t,
                double(step_number),
                dt_last,
@@ -176,15 +522,25 @@ namespace alesph
                initial_angular_momentum[1],
                initial_angular_momentum[2],
                double(remap_limited)});
+    w.end_record();
+    w.begin_record("budget");
     w.numbers(budget.checkpoint_values());
+    w.end_record();
+    w.begin_record("probes");
     w.numbers(probes.checkpoint_values());
+    w.end_record();
+    w.begin_record("pvd");
     w.pod(std::uint64_t(pvd_records.size()));
     for (const auto &[time, file] : pvd_records)
       {
         w.pod(time);
         w.text(file);
       }
+    w.end_record();
+    w.begin_record("state");
     fields.serialize(w.data, true);
+    w.end_record();
+    w.finish();
 
     // each rank's file complete and on the disk (a full disk is an
     // OutputError on every rank, exit code 5) ...
@@ -229,8 +585,160 @@ namespace alesph
   {
     const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
     const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
-    std::string        dir   = path;
-    if (dir.empty())
+
+    // this rank's file of the checkpoint @p dir: checked, the State read
+    // into fields, the rest into @p l
+    const auto load = [&](const std::string &dir, Loaded &l) -> Verdict {
+      const std::string file = rank_file(dir, rank);
+      Verdict           v;
+      v.value            = file;
+      v.file             = std::filesystem::path(file).filename().string();
+      const auto damaged = [&](const std::string &reason,
+                               const std::string &what = intact) {
+        v.kind   = Verdict::damaged;
+        v.what   = what;
+        v.reason = reason;
+        return v;
+      };
+      const auto mismatch = [&](const std::string &value,
+                                const std::string &allowed) {
+        v.kind  = Verdict::mismatch;
+        v.value = value;
+        v.what  = allowed;
+        return v;
+      };
+
+      std::ifstream in(file, std::ios::binary);
+      if (!in)
+        {
+          const std::string why = std::strerror(errno);
+          return damaged("the file cannot be read: " + why,
+                         "a checkpoint directory written by this many ranks (" +
+                           std::to_string(ranks) + ")");
+        }
+      std::vector<char> data((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      if (in.bad())
+        return damaged("it cannot be read to its end");
+
+      std::vector<Record> records;
+      bool                other_format = false;
+      if (const std::string reason = verify(data, records, other_format);
+          !reason.empty())
+        {
+          if (!other_format)
+            return damaged(reason);
+          return mismatch(dir,
+                          "a checkpoint of format " +
+                            std::to_string(format_version) + " (" + reason +
+                            ")");
+        }
+      try
+        {
+          bool in_order = records.size() == record_names().size();
+          for (std::size_t i = 0; in_order && i < records.size(); ++i)
+            in_order = records[i].name == record_names()[i];
+          if (!in_order)
+            {
+              std::string names;
+              for (const auto &r : records)
+                names +=
+                  (names.empty() ? "'" : ", '") + printable(r.name) + "'";
+              throw Malformed{"its records are " + names};
+            }
+          const auto reader = [&](const std::size_t i) {
+            return Reader(data,
+                          records[i].begin,
+                          records[i].end,
+                          records[i].name);
+          };
+
+          Reader h = reader(0);
+          if (const auto n = h.pod<std::uint64_t>(); n != ranks)
+            return mismatch(dir,
+                            "a run on the rank count that wrote it (" +
+                              std::to_string(n) + " ranks; this run has " +
+                              std::to_string(ranks) +
+                              "): the particle partition, and with it the "
+                              "order of the sums, depends on it");
+          if (const auto r = h.pod<std::uint64_t>(); r != rank)
+            throw Malformed{"it holds the part of rank " + std::to_string(r)};
+          const auto n_global = h.pod<std::uint64_t>();
+          const auto n_owned  = h.pod<std::uint64_t>();
+          h.done();
+          if (n_global != pair_graph.n_global || n_owned != pair_graph.n_owned)
+            return mismatch(dir,
+                            "a checkpoint of this discretisation (" +
+                              std::to_string(pair_graph.n_global) +
+                              " particles; it has " + std::to_string(n_global) +
+                              ")");
+
+          Reader            p      = reader(1);
+          const std::string stored = p.text();
+          p.done();
+          if (const std::string what =
+                parameter_difference(stored, physics_parameters(prm));
+              !what.empty())
+            return mismatch(dir,
+                            "a checkpoint written with the same physics "
+                            "parameters (" +
+                              what + ")");
+
+          const auto numbers = [&](const std::size_t    i,
+                                   std::vector<double> &x,
+                                   const std::size_t    size) {
+            Reader r = reader(i);
+            x        = r.numbers();
+            r.done();
+            if (x.size() != size)
+              throw Malformed{"record '" + records[i].name + "' holds " +
+                              std::to_string(x.size()) + " numbers, not " +
+                              std::to_string(size)};
+          };
+          numbers(2, l.counters, 14);
+          numbers(3, l.budget, budget.checkpoint_values().size());
+          numbers(4, l.probes, probes.checkpoint_values().size());
+          Reader            pv = reader(5);
+          const std::size_t n  = pv.pod<std::uint64_t>();
+          // (each entry has at least its time and its name's size)
+          if (n > (records[5].end - records[5].begin) / 16)
+            throw Malformed{"record 'pvd' ends early"};
+          l.pvd.resize(n);
+          for (auto &[time, name] : l.pvd)
+            {
+              time = pv.pod<double>();
+              name = pv.text();
+            }
+          pv.done();
+
+          // the State, last in the file: read up to its record's end, its
+          // fields (names and sizes, in order) those this run's State has
+          data.resize(records[6].end);
+          try
+            {
+              if (fields.deserialize(data, records[6].begin, true) !=
+                  data.size())
+                throw std::runtime_error("it holds more fields than this "
+                                         "run's State");
+            }
+          catch (const std::runtime_error &e)
+            {
+              return mismatch(dir,
+                              "a checkpoint of this formulation (" +
+                                std::string(e.what()) + ")");
+            }
+        }
+      catch (const Malformed &e)
+        {
+          return mismatch(file,
+                          "a checkpoint file as this alesph writes it (" +
+                            e.reason + ")");
+        }
+      return v;
+    };
+
+    std::vector<std::string> candidates;
+    if (path.empty())
       {
         const auto all = list_checkpoints(prm.output_directory);
         if (all.empty())
@@ -238,104 +746,128 @@ namespace alesph
                            prm.output_directory,
                            "an output directory (G - Output/Directory) that "
                            "holds a checkpoint_* directory");
-        dir = all.back().string();
+        for (auto c = all.rbegin(); c != all.rend(); ++c)
+          candidates.push_back(c->string());
       }
-    const std::string file = rank_file(dir, rank);
-    std::ifstream     in(file, std::ios::binary);
-    if (!in)
-      throw InputError("--resume",
-                       dir,
-                       "a checkpoint directory written by this many ranks (" +
-                         std::to_string(ranks) + "); " + file +
-                         " cannot be read");
-    const std::vector<char> data((std::istreambuf_iterator<char>(in)),
-                                 std::istreambuf_iterator<char>());
-    Reader                  r(data, file);
-    if (r.text() != magic)
-      throw InputError("--resume", dir, "an alesph checkpoint");
-    if (const auto v = r.pod<std::uint64_t>(); v != format_version)
-      throw InputError("--resume",
-                       dir,
-                       "a checkpoint of format " +
-                         std::to_string(format_version) + " (it has format " +
-                         std::to_string(v) + ", from another version)");
-    if (const auto n = r.pod<std::uint64_t>(); n != ranks)
-      throw InputError("--resume",
-                       dir,
-                       "a run on the rank count that wrote it (" +
-                         std::to_string(n) + " ranks; this run has " +
-                         std::to_string(ranks) +
-                         "): the particle partition, and with it the "
-                         "order of the sums, depends on it");
-    r.pod<std::uint64_t>(); // rank
-    const auto n_global = r.pod<std::uint64_t>();
-    const auto n_owned  = r.pod<std::uint64_t>();
-    if (n_global != pair_graph.n_global || n_owned != pair_graph.n_owned)
-      throw InputError("--resume",
-                       dir,
-                       "a checkpoint of this discretisation (" +
-                         std::to_string(pair_graph.n_global) +
-                         " particles; it has " + std::to_string(n_global) +
-                         ")");
-    const std::string stored = r.text(), current = physics_parameters(prm);
-    if (stored != current)
+    else
+      candidates.push_back(path);
+
+    // newest first: a damaged one is skipped when no directory was named
+    Loaded                   loaded;
+    std::string              dir;
+    std::vector<std::string> skipped;
+    Verdict                  newest;
+    for (std::size_t i = 0; i < candidates.size(); ++i)
       {
-        // name the first entries that differ
-        std::istringstream a(stored), b(current);
-        std::string        la, lb, what;
-        while (std::getline(a, la) && std::getline(b, lb))
-          if (la != lb)
-            {
-              what += (what.empty() ? "" : "; ") + std::string("checkpoint '") +
-                      la + "', this run '" + lb + "'";
-              if (what.size() > 400)
-                break;
-            }
-        throw InputError("--resume",
-                         dir,
-                         "a checkpoint written with the same physics "
-                         "parameters (" +
-                           (what.empty() ? std::string("a different set of "
-                                                       "entries") :
-                                           what) +
-                           ")");
+        const Verdict v = agree(load(candidates[i], loaded), comm);
+        if (v.kind == Verdict::good)
+          {
+            dir = candidates[i];
+            break;
+          }
+        if (v.kind == Verdict::mismatch)
+          throw InputError("--resume", v.value, v.allowed());
+        if (i == 0)
+          newest = v;
+        if (i + 1 == candidates.size())
+          {
+            if (candidates.size() == 2)
+              newest.reason += "; the older one is damaged too";
+            else if (candidates.size() > 2)
+              newest.reason += "; the " +
+                               std::to_string(candidates.size() - 1) +
+                               " older ones are damaged too";
+            throw InputError("--resume", newest.value, newest.allowed());
+          }
+        skipped.push_back("alesph: checkpoint " + candidates[i] +
+                          " is damaged (" + v.file + ": " + v.reason +
+                          "); resuming from the previous one, " +
+                          candidates[i + 1]);
       }
-    const std::vector<double> s = r.numbers();
-    t                           = s.at(0);
-    step_number                 = static_cast<unsigned int>(s.at(1));
-    dt_last                     = s.at(2);
-    dt_first                    = s.at(3);
-    plastic_stage_dt            = s.at(4);
-    output_number               = static_cast<unsigned int>(s.at(5));
-    last_output_time            = s.at(6);
+
+    const std::vector<double> &s    = loaded.counters;
+    const unsigned int         step = static_cast<unsigned int>(s[1]);
+
+    // monitors.csv: this run's header, cut back to the checkpoint's step
+    // (rank 0 checks and writes it, all ranks agree on the outcome)
+    {
+      const std::string  monitors_file = prm.output_directory + "/monitors.csv";
+      Verdict            v;
+      MonitorWriter::Cut cut;
+      std::string        output_error;
+      if (rank == 0)
+        {
+          std::vector<std::string> names;
+          for (const auto &pr : the_scene.probes)
+            names.push_back(pr.name);
+          // (the columns of Solver::run()'s MonitorWriter::open())
+          const std::string header =
+            MonitorWriter::header(names,
+                                  static_cast<bool>(the_scene.exact),
+                                  static_cast<bool>(the_scene.error_region),
+                                  extra_monitor_names(),
+                                  budget.accounting() !=
+                                    EnergyBudget::Accounting::unchecked);
+          try
+            {
+              cut = MonitorWriter::cut_back(monitors_file, header, step);
+            }
+          catch (const InputError &e)
+            {
+              v.kind  = Verdict::mismatch;
+              v.value = e.value;
+              // (InputError's text ends with what is allowed)
+              const std::string head = "Invalid input: parameter '" +
+                                       e.parameter + "' has value '" + e.value +
+                                       "'; allowed: ";
+              v.what = std::string(e.what()).substr(head.size());
+            }
+          catch (const OutputError &e)
+            {
+              output_error = e.what();
+            }
+        }
+      throw_output_error_on_all_ranks(output_error, comm);
+      if (const Verdict a = agree(v, comm); a.kind != Verdict::good)
+        throw InputError("--resume", a.value, a.allowed());
+      for (const auto &line : skipped)
+        pout << line << std::endl;
+      if (cut.after > 0 || cut.torn > 0)
+        pout << "alesph: monitors.csv cut back to step " << step << " ("
+             << cut.after << (cut.after == 1 ? " row" : " rows")
+             << " after the checkpoint dropped"
+             << (cut.torn == 0 ? std::string() :
+                 cut.torn == 1 ? std::string(", one torn row dropped") :
+                                 ", " + std::to_string(cut.torn) +
+                                   " torn rows dropped")
+             << ")" << std::endl;
+      // rows that were lost before the resume (a file cut short) cannot
+      // be written again: say so
+      if (const unsigned int expected = step - step % prm.monitor_interval;
+          cut.last_step < expected)
+        pout << "alesph: monitors.csv has no rows after step " << cut.last_step
+             << " up to the checkpoint's step " << step
+             << " (lost before this resume)" << std::endl;
+    }
+
+    t                = s[0];
+    step_number      = step;
+    dt_last          = s[2];
+    dt_first         = s[3];
+    plastic_stage_dt = s[4];
+    output_number    = static_cast<unsigned int>(s[5]);
+    last_output_time = s[6];
     for (unsigned int i = 0; i < 3; ++i)
       {
-        initial_linear_momentum[i]  = s.at(7 + i);
-        initial_angular_momentum[i] = s.at(10 + i);
+        initial_linear_momentum[i]  = s[7 + i];
+        initial_angular_momentum[i] = s[10 + i];
       }
-    // this rank's count of shortened plastic remaps (74); absent from the
-    // checkpoints written before session 8
-    remap_limited = s.size() > 13 ? static_cast<unsigned long>(s.at(13)) : 0;
-    budget.restore_checkpoint_values(r.numbers());
-    probes.restore_checkpoint_values(r.numbers());
-    pvd_records.resize(r.pod<std::uint64_t>());
-    for (auto &[time, name] : pvd_records)
-      {
-        time = r.pod<double>();
-        name = r.text();
-      }
-    try
-      {
-        r.pos = fields.deserialize(data, r.pos, true);
-      }
-    catch (const std::runtime_error &e)
-      {
-        throw InputError("--resume",
-                         dir,
-                         "a checkpoint of this formulation (" +
-                           std::string(e.what()) + ")");
-      }
-    resumed = true;
+    // this rank's count of shortened plastic remaps (74)
+    remap_limited = static_cast<unsigned long>(s[13]);
+    budget.restore_checkpoint_values(loaded.budget);
+    probes.restore_checkpoint_values(loaded.probes);
+    pvd_records = loaded.pvd;
+    resumed     = true;
     pout << "alesph: resumed from " << dir << " at t = " << t << " s, step "
          << step_number << std::endl;
   }
