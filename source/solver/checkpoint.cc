@@ -110,6 +110,46 @@ namespace alesph
       return s.str();
     }
 
+    /** @p v as a list of numbers separated by commas, semicolons or blanks
+     * (a single number too); false if any part of it is not a number. */
+    bool
+    numbers_of(const std::string &v, std::vector<double> &x)
+    {
+      const auto separator = [](const char c) {
+        return c == ',' || c == ';' ||
+               std::isspace(static_cast<unsigned char>(c));
+      };
+      x.clear();
+      for (std::size_t i = 0; i < v.size();)
+        {
+          if (separator(v[i]))
+            {
+              ++i;
+              continue;
+            }
+          std::size_t j = i;
+          while (j < v.size() && !separator(v[j]))
+            ++j;
+          const std::string token = v.substr(i, j - i);
+          char             *end   = nullptr;
+          x.push_back(std::strtod(token.c_str(), &end));
+          if (end != token.c_str() + token.size())
+            return false;
+          i = j;
+        }
+      return !x.empty();
+    }
+
+    /** Equal values: equal texts, or equal numbers (8930.0 and 8930). */
+    bool
+    same_value(const std::string &a, const std::string &b)
+    {
+      if (a == b)
+        return true;
+      std::vector<double> x, y;
+      return numbers_of(a, x) && numbers_of(b, y) && x == y;
+    }
+
     /** The entries of physics_parameters() that differ between @p stored
      * and @p current, the first few with both values; empty if none. */
     std::string
@@ -152,7 +192,7 @@ namespace alesph
           }
         else
           {
-            if (a[i].second != b[j].second)
+            if (!same_value(a[i].second, b[j].second))
               add("checkpoint '" + a[i].first + " = " + a[i].second +
                   "', this run '" + b[j].first + " = " + b[j].second + "'");
             ++i;
