@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -199,6 +200,16 @@ namespace alesph
             ++j;
           }
       return what;
+    }
+
+    /** @p x as text, to 10 significant digits. */
+    std::string
+    number(const double x)
+    {
+      std::ostringstream s;
+      s.precision(10);
+      s << x;
+      return s.str();
     }
 
     /** A record's name as a message can show it (it may be damaged). */
@@ -826,7 +837,24 @@ namespace alesph
       }
 
     const std::vector<double> &s    = loaded.counters;
+    const double               t_c  = s[0];
     const unsigned int         step = static_cast<unsigned int>(s[1]);
+    const auto given = [&](const std::string &p, const std::string &fallback) {
+      const auto it = prm.values.find(p);
+      return it == prm.values.end() ? fallback : it->second;
+    };
+    if (prm.end_time <=
+        t_c + 1e-12 * std::max(std::abs(prm.end_time), std::abs(t_c)))
+      throw InputError("D - Time/End time",
+                       given("D - Time/End time", number(prm.end_time)),
+                       "an end time after the checkpoint's t = " + number(t_c) +
+                         " s (" + dir + ")");
+    if (prm.max_steps != 0 && prm.max_steps <= step)
+      throw InputError("D - Time/Maximum steps",
+                       given("D - Time/Maximum steps",
+                             std::to_string(prm.max_steps)),
+                       "a step limit above the checkpoint's step " +
+                         std::to_string(step) + " (or 0) (" + dir + ")");
 
     // monitors.csv: this run's header, cut back to the checkpoint's step
     // (rank 0 checks and writes it, all ranks agree on the outcome)
