@@ -8,6 +8,17 @@
 // refused with exit code 2 and a message saying what differs. And the same
 // run twice, on the same rank count, gives monitors.csv equal byte for byte
 // (determinism).
+//
+// The checkpoints prove their integrity: a flipped bit, bytes appended or a
+// truncated file (in the last rank's file: on 2 ranks rank 0 prints the
+// message of rank 1) are refused naming the file and the reason, a format 1
+// file too; without a named directory a damaged newest checkpoint is
+// skipped for the previous one, and the run still ends as the uninterrupted
+// one. monitors.csv is cut back to the checkpoint (rows after it and a torn
+// row dropped), and refused when missing or foreign; the physics parameters
+// compare as numbers (1100.0 = 1100); an end time or step limit that the
+// checkpoint has reached already is refused. Refusals leave the directory
+// as it was.
 
 #include <deal.II/base/mpi.h>
 
@@ -16,6 +27,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 
 #include "taylor_bar_parameters.h"
@@ -29,12 +42,38 @@ namespace
   int
   run(const std::vector<std::string> &args,
       std::string                    &message,
-      MPI_Comm                        comm = MPI_COMM_WORLD)
+      MPI_Comm                        comm   = MPI_COMM_WORLD,
+      std::string                    *output = nullptr)
   {
     std::ostringstream out, err;
     const int          code = run_application(args, comm, out, err);
     message                 = err.str();
+    if (output)
+      *output = out.str();
     return code;
+  }
+
+  bool
+  contains(const std::string &text, const std::string &what)
+  {
+    return text.find(what) != std::string::npos;
+  }
+
+  /** Every file under @p directory with its contents. */
+  std::map<std::string, std::string>
+  snapshot(const std::string &directory)
+  {
+    std::map<std::string, std::string> files;
+    for (const auto &e :
+         std::filesystem::recursive_directory_iterator(directory))
+      if (e.is_regular_file())
+        {
+          std::ifstream      in(e.path(), std::ios::binary);
+          std::ostringstream content;
+          content << in.rdbuf();
+          files[e.path().string()] = content.str();
+        }
+    return files;
   }
 
   std::string
@@ -95,6 +134,53 @@ namespace
         ++n;
     return n;
   }
+
+  /** The checkpoint directories in @p directory, oldest first. */
+  std::vector<std::string>
+  checkpoints(const std::string &directory)
+  {
+    std::vector<std::string> found;
+    for (const auto &e : std::filesystem::directory_iterator(directory))
+      if (e.path().filename().string().rfind("checkpoint_", 0) == 0)
+        found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    return found;
+  }
+
+  /** On rank 0: @p copy as a fresh copy of the directory @p original, then
+   * @p change applied to it; then all ranks go on. */
+  void
+  prepare(const std::string           &original,
+          const std::string           &copy,
+          const std::function<void()> &change = {})
+  {
+    if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      {
+        std::filesystem::remove_all(copy);
+        std::filesystem::copy(original,
+                              copy,
+                              std::filesystem::copy_options::recursive);
+        if (change)
+          change();
+      }
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+
+  /** Flip bit 3 of the byte at @p where of @p file. */
+  void
+  flip_bit(const std::string &file, const std::size_t where)
+  {
+    std::string d = contents(file);
+    d.at(where) ^= 8;
+    std::ofstream(file, std::ios::binary) << d;
+  }
+
+  /** @p file cut to its first @p size bytes. */
+  void
+  cut_to(const std::string &file, const std::size_t size)
+  {
+    std::filesystem::resize_file(file, size);
+  }
 } // namespace
 
 int
@@ -118,6 +204,9 @@ main(int argc, char **argv)
   // checkpoint (every 0.004 s, about 5 steps), as a killed run would, and
   // has written monitor rows and output after it; then it continues
   const int b = run(scene(parts, {"D - Time/Maximum steps=20"}), msg);
+  // (the interrupted run's directory, for the integrity cases below)
+  const std::string base = "base_" + tag;
+  prepare(parts, base);
   std::vector<std::string> resume = scene(parts, {});
   resume.push_back("--resume");
   const int c = run(resume, msg);
@@ -216,6 +305,224 @@ main(int argc, char **argv)
           << testing::yes_no(!root ||
                              msg.find("checkpoint") != std::string::npos)
           << std::endl;
+
+  // integrity: each case on a fresh copy of the interrupted run's directory
+  // (checkpoints of steps 14 and 19, monitor rows to step 20)
+  {
+    const std::vector<std::string> kept = checkpoints(base);
+    const std::string newest = kept.back(), previous = kept.at(kept.size() - 2);
+    const std::string newest_name =
+      std::filesystem::path(newest).filename().string();
+    const unsigned int newest_step =
+      std::stoul(newest_name.substr(std::string("checkpoint_").size()));
+    const std::string rank_name =
+      "rank_" + Utilities::int_to_string(ranks - 1, 4) + ".bin";
+    const std::string whole_monitors = contents(whole + "/monitors.csv");
+    const std::size_t file_size =
+      std::filesystem::file_size(newest + "/" + rank_name);
+    const auto resume_in = [&](const std::string              &dir,
+                               const std::vector<std::string> &sets,
+                               const std::string              &checkpoint) {
+      std::vector<std::string> args = scene(dir, sets);
+      args.push_back("--resume");
+      if (!checkpoint.empty())
+        args.push_back(checkpoint);
+      return args;
+    };
+    // a refusal: exit code 2, the directory as it was; the message in msg
+    const auto refused = [&](const std::string              &dir,
+                             const std::vector<std::string> &sets,
+                             const std::string              &checkpoint) {
+      std::map<std::string, std::string> before;
+      if (root)
+        before = snapshot(dir);
+      const int code = run(resume_in(dir, sets, checkpoint), msg);
+      return code == 2 && (!root || snapshot(dir) == before);
+    };
+    const auto in_dir = [&](const std::string &dir) {
+      return dir + "/" + newest_name + "/" + rank_name;
+    };
+
+    const std::string flipped = "flipped_" + tag;
+    prepare(base, flipped, [&] { flip_bit(in_dir(flipped), file_size / 2); });
+    bool ok = refused(flipped, {}, flipped + "/" + newest_name);
+    deallog << "a flipped bit in " << rank_name
+            << ": refused (exit code 2, nothing changed): "
+            << testing::yes_no(ok) << ", names the file and 'checksum': "
+            << testing::yes_no(!root || (contains(msg, in_dir(flipped)) &&
+                                         contains(msg, "checksum")))
+            << std::endl;
+
+    const std::string appended = "appended_" + tag;
+    prepare(base, appended, [&] {
+      std::ofstream(in_dir(appended), std::ios::binary | std::ios::app)
+        << "extra";
+    });
+    ok = refused(appended, {}, appended + "/" + newest_name);
+    deallog << "5 bytes appended: refused: " << testing::yes_no(ok)
+            << ", names the file and its size: "
+            << testing::yes_no(!root || (contains(msg, in_dir(appended)) &&
+                                         contains(msg, "size")))
+            << std::endl;
+
+    // cut in its trailer (the records all there) and in half
+    const std::string cut = "truncated_" + tag, half = "half_" + tag;
+    prepare(base, cut, [&] { cut_to(in_dir(cut), file_size - 4); });
+    prepare(base, half, [&] { cut_to(in_dir(half), file_size / 2); });
+    ok = refused(cut, {}, cut + "/" + newest_name);
+    const bool cut_named =
+      !root || (contains(msg, in_dir(cut)) && contains(msg, "size"));
+    ok = refused(half, {}, half + "/" + newest_name) && ok;
+    deallog << "a truncated file (by 4 bytes, by half): refused: "
+            << testing::yes_no(ok) << ", names the file and its size: "
+            << testing::yes_no(cut_named &&
+                               (!root || (contains(msg, in_dir(half)) &&
+                                          contains(msg, "size"))))
+            << std::endl;
+
+    const std::string older = "format1_" + tag;
+    prepare(base, older, [&] {
+      // the format version, after the mark's size and text
+      std::string         d = contents(in_dir(older));
+      const std::uint64_t v = 1;
+      d.replace(8 + 17, 8, reinterpret_cast<const char *>(&v), 8);
+      std::ofstream(in_dir(older), std::ios::binary) << d;
+    });
+    ok = refused(older, {}, "");
+    deallog << "a format 1 checkpoint: refused: " << testing::yes_no(ok)
+            << ", says it is from an older alesph: "
+            << testing::yes_no(!root || contains(msg, "older alesph"))
+            << std::endl;
+
+    // the newest damaged: without a directory, the previous one
+    const std::string fallback = "fallback_" + tag;
+    prepare(base, fallback, [&] { flip_bit(in_dir(fallback), file_size / 2); });
+    std::string out;
+    int code = run(resume_in(fallback, {}, ""), msg, MPI_COMM_WORLD, &out);
+    deallog
+      << "the newest checkpoint damaged, --resume without a directory: "
+         "resumed from the previous one: "
+      << testing::yes_no(code == 0) << ", says so: "
+      << testing::yes_no(
+           !root ||
+           (contains(out,
+                     "alesph: checkpoint " + fallback + "/" + newest_name +
+                       " is damaged (" + rank_name) &&
+            contains(out,
+                     "; resuming from the previous one, " + fallback + "/" +
+                       std::filesystem::path(previous).filename().string())))
+      << ", monitors.csv equals the uninterrupted one: "
+      << testing::yes_no(!root ||
+                         contents(fallback + "/monitors.csv") == whole_monitors)
+      << std::endl;
+
+    // both damaged: refused, naming the newest
+    const std::string both = "both_" + tag;
+    prepare(base, both, [&] {
+      flip_bit(in_dir(both), file_size / 2);
+      cut_to(both + "/" + std::filesystem::path(previous).filename().string() +
+               "/" + rank_name,
+             file_size / 2);
+    });
+    ok = refused(both, {}, "");
+    deallog << "both checkpoints damaged: refused: " << testing::yes_no(ok)
+            << ", names the newest and says the older one is damaged too: "
+            << testing::yes_no(!root ||
+                               (contains(msg, "'" + in_dir(both) + "'") &&
+                                contains(msg, "older one is damaged too")))
+            << std::endl;
+
+    // monitors.csv with rows after the checkpoint and a torn last row
+    const std::string torn = "torn_" + tag;
+    prepare(base, torn, [&] {
+      std::istringstream in(whole_monitors);
+      std::string        line, text;
+      for (unsigned int i = 0; std::getline(in, line); ++i)
+        if (i <= newest_step + 3) // the header and the rows to S + 2
+          text += line + "\n";
+        else
+          {
+            // cut mid-row, in its step field: 22 reads 2, a step before
+            // the checkpoint's, with fewer fields than the header
+            text += line.substr(0, line.find(',') + 3);
+            break;
+          }
+      std::ofstream(torn + "/monitors.csv") << text;
+    });
+    code = run(resume_in(torn, {}, ""), msg, MPI_COMM_WORLD, &out);
+    deallog << "monitors.csv with 2 rows after the checkpoint and a torn "
+               "row: resumed: "
+            << testing::yes_no(code == 0) << ", reports the cut: "
+            << testing::yes_no(
+                 !root || contains(out,
+                                   "alesph: monitors.csv cut back to step " +
+                                     std::to_string(newest_step) +
+                                     " (2 rows after the checkpoint dropped, "
+                                     "one torn row dropped)"))
+            << ", monitors.csv equals the uninterrupted one: "
+            << testing::yes_no(!root || contents(torn + "/monitors.csv") ==
+                                          whole_monitors)
+            << std::endl;
+
+    const std::string missing = "missing_" + tag, foreign = "foreign_" + tag;
+    prepare(base, missing, [&] {
+      std::filesystem::remove(missing + "/monitors.csv");
+    });
+    ok = refused(missing, {}, "");
+    deallog << "monitors.csv missing: refused: " << testing::yes_no(ok)
+            << ", names it: "
+            << testing::yes_no(!root ||
+                               contains(msg, "'" + missing + "/monitors.csv'"))
+            << std::endl;
+    prepare(base, foreign, [&] {
+      std::string d = contents(foreign + "/monitors.csv");
+      d.replace(0, 4, "Time");
+      std::ofstream(foreign + "/monitors.csv") << d;
+    });
+    ok = refused(foreign, {}, "");
+    deallog << "monitors.csv of another header: refused: "
+            << testing::yes_no(ok) << ", names it and the column: "
+            << testing::yes_no(
+                 !root || (contains(msg, "'" + foreign + "/monitors.csv'") &&
+                           contains(msg, "'Time'")))
+            << std::endl;
+
+    // equal numbers written otherwise (the default 1100, 17e6, 0, 0, 0)
+    const std::string numbers = "numbers_" + tag;
+    prepare(base, numbers);
+    code = run(resume_in(numbers,
+                         {"B - Material/Density=1100.0",
+                          "B - Material/Young's modulus=1.7e7",
+                          "A - Scene/Gravity=0.0,0, 0e0"},
+                         ""),
+               msg);
+    deallog << "Density 1100.0, Young's modulus 1.7e7, Gravity 0.0,0, 0e0 "
+               "(the checkpoint's 1100, 17e6, 0, 0, 0): resumed: "
+            << testing::yes_no(code == 0) << ", monitors.csv equals the "
+            << "uninterrupted one: "
+            << testing::yes_no(!root || contents(numbers + "/monitors.csv") ==
+                                          whole_monitors)
+            << std::endl;
+
+    const std::string early = "early_" + tag;
+    prepare(base, early);
+    ok = refused(early, {"D - Time/End time=0.01"}, "");
+    deallog << "an end time before the checkpoint's: refused: "
+            << testing::yes_no(ok) << ", names it: "
+            << testing::yes_no(!root ||
+                               contains(msg,
+                                        "'D - Time/End time' has value "
+                                        "'0.01'"))
+            << std::endl;
+    ok = refused(early,
+                 {"D - Time/Maximum steps=" + std::to_string(newest_step)},
+                 "");
+    deallog << "a step limit at the checkpoint's step: refused: "
+            << testing::yes_no(ok) << ", names it: "
+            << testing::yes_no(!root ||
+                               contains(msg, "'D - Time/Maximum steps'"))
+            << std::endl;
+  }
 
   if (ranks > 1)
     {
