@@ -865,17 +865,7 @@ namespace alesph
       std::string        output_error;
       if (rank == 0)
         {
-          std::vector<std::string> names;
-          for (const auto &pr : the_scene.probes)
-            names.push_back(pr.name);
-          // (the columns of Solver::run()'s MonitorWriter::open())
-          const std::string header =
-            MonitorWriter::header(names,
-                                  static_cast<bool>(the_scene.exact),
-                                  static_cast<bool>(the_scene.error_region),
-                                  extra_monitor_names(),
-                                  budget.accounting() !=
-                                    EnergyBudget::Accounting::unchecked);
+          const std::string header = monitor_header(); // run()'s columns
           try
             {
               cut = MonitorWriter::cut_back(monitors_file, header, step);

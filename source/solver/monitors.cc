@@ -51,18 +51,27 @@ namespace alesph
                       const std::vector<std::string> &extra_names,
                       const bool                      with_energy_balance)
   {
+    open(filename,
+         header(probe_names,
+                with_errors,
+                with_region_errors,
+                extra_names,
+                with_energy_balance));
+  }
+
+  void
+  MonitorWriter::open(const std::string &filename,
+                      const std::string &header_line)
+  {
     file = std::fopen(filename.c_str(), "w");
     if (!file)
-      throw std::runtime_error("Cannot open " + filename + " for writing.");
-    std::fprintf(file,
-                 "%s\n",
-                 header(probe_names,
-                        with_errors,
-                        with_region_errors,
-                        extra_names,
-                        with_energy_balance)
-                   .c_str());
-    std::fflush(file);
+      throw OutputError("cannot write output file '" + full_path(filename) +
+                        "': " + std::strerror(errno));
+    path = filename;
+    std::fprintf(file, "%s\n", header_line.c_str());
+    if (std::fflush(file) != 0 || std::ferror(file))
+      throw OutputError("cannot write output file '" + full_path(filename) +
+                        "': " + std::strerror(errno));
   }
 
   namespace
@@ -194,7 +203,9 @@ namespace alesph
     cut_back(filename, "", step);
     file = std::fopen(filename.c_str(), "a");
     if (!file)
-      throw std::runtime_error("Cannot open " + filename + " for writing.");
+      throw OutputError("cannot write output file '" + full_path(filename) +
+                        "': " + std::strerror(errno));
+    path = filename;
   }
 
   void
@@ -240,8 +251,8 @@ namespace alesph
       std::fprintf(file, ", %.16e", e);
     std::fprintf(file, "\n");
     if (std::fflush(file) != 0 || std::ferror(file))
-      throw OutputError("cannot write output file 'monitors.csv': " +
-                        std::string(std::strerror(errno)));
+      throw OutputError("cannot write output file '" + full_path(path) +
+                        "': " + std::string(std::strerror(errno)));
   }
 
   MonitorWriter::~MonitorWriter()

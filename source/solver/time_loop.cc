@@ -36,6 +36,20 @@ namespace alesph
     }
   } // namespace
 
+  std::string
+  Solver::monitor_header() const
+  {
+    std::vector<std::string> names;
+    for (const auto &pr : the_scene.probes)
+      names.push_back(pr.name);
+    return MonitorWriter::header(names,
+                                 static_cast<bool>(the_scene.exact),
+                                 static_cast<bool>(the_scene.error_region),
+                                 extra_monitor_names(),
+                                 budget.accounting() !=
+                                   EnergyBudget::Accounting::unchecked);
+  }
+
   void
   Solver::check_time_parameters()
   {
@@ -112,19 +126,11 @@ namespace alesph
     MonitorWriter monitors;
     if (rank == 0)
       {
-        std::vector<std::string> names;
-        for (const auto &pr : the_scene.probes)
-          names.push_back(pr.name);
         if (resumed)
           monitors.resume(prm.output_directory + "/monitors.csv", step_number);
         else
           monitors.open(prm.output_directory + "/monitors.csv",
-                        names,
-                        static_cast<bool>(the_scene.exact),
-                        static_cast<bool>(the_scene.error_region),
-                        extra_monitor_names(),
-                        budget.accounting() !=
-                          EnergyBudget::Accounting::unchecked);
+                        monitor_header());
       }
     if (!resumed)
       {

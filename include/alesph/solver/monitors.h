@@ -74,6 +74,10 @@ namespace alesph
            const std::vector<std::string> &extra_names         = {},
            const bool                      with_energy_balance = true);
 
+    /** Create @p filename with the header line @p header_line. */
+    void
+    open(const std::string &filename, const std::string &header_line);
+
     void
     open(const std::string              &filename,
          const std::vector<std::string> &probe_names,
@@ -132,6 +136,7 @@ namespace alesph
     }
 
   private:
-    std::FILE *file = nullptr;
+    std::FILE  *file = nullptr;
+    std::string path; ///< the file's name, for messages
   };
 } // namespace alesph

@@ -96,11 +96,15 @@ namespace alesph
 
     /**
      * Continue from the checkpoint at @p path (its directory; empty: the
-     * newest in the output directory) after setup(). Refused with an
-     * InputError saying what differs when it was written by another rank
-     * count, another format, or parameters that change the physics
-     * (everything but `G - Output`, `J - Checkpoint`, `D - Time/End time`
-     * and `D - Time/Maximum steps`).
+     * newest in the output directory, or the newest undamaged one) after
+     * setup(). Refused with an InputError saying what differs when it was
+     * written by another rank count, another format, or parameters that
+     * change the physics (everything but `G - Output`, `J - Checkpoint`,
+     * `D - Time/End time` and `D - Time/Maximum steps`); when a file's size
+     * or a record's checksum is wrong (damaged), when the end time or the
+     * step limit is already passed, or when monitors.csv is missing or has
+     * another run's header. monitors.csv is cut back to the checkpoint's
+     * step (README, "Checkpoints").
      */
     void
     resume(const std::string &path);
@@ -115,6 +119,12 @@ namespace alesph
      */
     void
     check_time_parameters();
+
+    /** The header line of this run's monitors.csv (its columns: probes,
+     * errors, extras, the energy balance); run() writes it, resume()
+     * expects it. */
+    std::string
+    monitor_header() const;
 
     /** One SSP-RK3 step; returns the time step used. */
     double
