@@ -15,6 +15,9 @@
 #include <sstream>
 
 #include "tests.h"
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 using namespace alesph;
 using namespace dealii;
@@ -147,15 +150,13 @@ main(int argc, char **argv)
   bad_input("unknown resolution",
             {"--set", "A - Scene/Resolution=M7"},
             {"Resolution", "M7", "M1 | M2 | M3 | M4 | M5"});
-  bad_input("a column-only resolution for the Taylor bar",
-            {"--set",
-             "A - Scene/Scene=taylor_bar",
-             "--set",
-             "A - Scene/Resolution=M4"},
-            {"A - Scene/Resolution", "M4", "M1 | M2 | M3 for the copper bar"});
+  bad_input(
+    "a column-only resolution for the Taylor bar",
+    {"--set", "A - Scene/Scene=taylor_bar", "--set", "A - Scene/Resolution=M4"},
+    {"A - Scene/Resolution", "M4", "M1 | M2 | M3 for the copper bar"});
   bad_input("non-integer monitor interval",
             {"--set", "G - Output/Monitor interval=1e-5"},
-            {"Monitor interval", "1e-5", "Integer range 1..."});
+            {"Monitor interval", "1e-5", "an integer >= 1"});
   bad_input("a solved material motion in a total Lagrangian run",
             {"--set", "I - ALE motion/Motion=solved"},
             {"I - ALE motion/Motion", "solved", "Formulation = ale"});
@@ -295,7 +296,7 @@ main(int argc, char **argv)
             {"G - Output/Write VTU", "maybe", "true | false"});
   bad_input("a word for an integer",
             {"--set", "D - Time/Maximum steps=many"},
-            {"D - Time/Maximum steps", "many", "Integer"});
+            {"D - Time/Maximum steps", "many", "an integer >= 0"});
   bad_input("unknown kernel",
             {"--set", "C - Discretisation/Kernel=gaussian"},
             {"C - Discretisation/Kernel", "gaussian", "wendland_c2"});
@@ -346,7 +347,7 @@ main(int argc, char **argv)
             {"J - Checkpoint/Interval", "-1e-3", ">= 0"});
   bad_input("keep no checkpoint",
             {"--set", "J - Checkpoint/Keep=0"},
-            {"J - Checkpoint/Keep", "'0'", "Integer range 1"});
+            {"J - Checkpoint/Keep", "'0'", "an integer >= 1"});
   bad_input("zero energy growth tolerance",
             {"--set", "H - Stability/Energy growth tolerance=0"},
             {"H - Stability/Energy growth tolerance", "'0'", "> 0"});
@@ -417,17 +418,14 @@ main(int argc, char **argv)
              "classical_total_lagrangian",
              "Method = fv",
              "SPH comparison method"});
-  bad_input("the classical form with upwinding",
-            {"--set",
-             ctlf,
-             "--set",
-             "C - Discretisation/Stabilisation factor=0.5"},
-            {"C - Discretisation/Stabilisation factor",
-             "0.5",
-             "no upwinding"});
-  bad_input("the classical form with a reconstruction",
-            {"--set", ctlf, "--set", "C - Discretisation/Reconstruction=constant"},
-            {"C - Discretisation/Reconstruction", "constant", "no upwinding"});
+  bad_input(
+    "the classical form with upwinding",
+    {"--set", ctlf, "--set", "C - Discretisation/Stabilisation factor=0.5"},
+    {"C - Discretisation/Stabilisation factor", "0.5", "no upwinding"});
+  bad_input(
+    "the classical form with a reconstruction",
+    {"--set", ctlf, "--set", "C - Discretisation/Reconstruction=constant"},
+    {"C - Discretisation/Reconstruction", "constant", "no upwinding"});
   bad_input("the classical form with ALE motion parameters",
             {"--set", ctlf, "--set", "I - ALE motion/Amplitude=0.01"},
             {"I - ALE motion/Amplitude",
@@ -518,7 +516,163 @@ main(int argc, char **argv)
              "--set",
              "C - Discretisation/Method=fv"},
             {"F - Cylinder/Radial particles", "1", ">= 2"});
+  // time that cannot advance (issue 24): intervals and end times below
+  // what a step resolves (1e-6 of the first), refused before any work
+  bad_input("a checkpoint interval of 1e-300 s",
+            {"--set", "J - Checkpoint/Interval=1e-300"},
+            {"J - Checkpoint/Interval", "1e-300", "1e-6 of the first time"});
+  bad_input("an output interval of 1e-300 s",
+            {"--set", "G - Output/Output interval=1e-300"},
+            {"G - Output/Output interval", "1e-300", "1e-6 of the first"});
+  bad_input("an end time of 1e-20 s",
+            {"--set", "D - Time/End time=1e-20"},
+            {"D - Time/End time", "1e-20", "1e-6 of the first time"});
+  bad_input("a density that is not a number",
+            {"--set", "B - Material/Density=nan"},
+            {"B - Material/Density", "nan", "a finite number > 0"});
+  bad_input("an initial kinetic energy beyond a double",
+            {"--set",
+             "A - Scene/Scene=taylor_bar",
+             "--set",
+             "A - Scene/Impact velocity=1e300"},
+            {"the initial state", "kinetic energy = inf", "finite"});
+  // sizes: refused before the lattice is allocated
+  bad_input("a box of 1e12 particles",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Particles per direction=10000, 10000, 10000"},
+            {"E - Box/Particles per direction",
+             "10000, 10000, 10000",
+             "fits in memory",
+             "available (MemAvailable)"});
+  bad_input("a cylinder of 1e5 rings and 1e5 layers",
+            {"--set",
+             "A - Scene/Scene=cylinder",
+             "--set",
+             "F - Cylinder/Radial particles=100000",
+             "--set",
+             "F - Cylinder/Axial particles=100000"},
+            {"F - Cylinder/Radial particles", "100000", "fits in memory"});
+  bad_input("h over dx 0.01 (no neighbours)",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "C - Discretisation/h over dx=0.01"},
+            {"C - Discretisation/h over dx", "0.01", "neighbours"});
+  // a parameter given twice in one file, and a bad --set with
+  // --print-parameters
+  {
+    std::ofstream twice("twice.prm");
+    twice << "subsection D - Time\n  set End time = 0.05\n  set CFL = "
+             "0.5\nend\n# again\nsubsection D - Time\n  set End time = "
+             "0.06\nend\n";
+  }
+  bad_input("a parameter set twice in one file",
+            {"twice.prm"},
+            {"D - Time/End time", "0.06", "line 2", "line 7"});
+  bad_input("--print-parameters with a bad --set",
+            {"--print-parameters", "--set", "D - Time/CFL=7"},
+            {"D - Time/CFL", "7", "(0, 1.5]"});
+  // a second run into a directory another run holds (here the lock is
+  // taken by this process, as a running alesph holds it)
+  {
+    int lock_fd = -1;
+    bad_input("an output directory another run writes to",
+              {"--set", "D - Time/Maximum steps=1"},
+              {"G - Output/Directory", "bad-output", "no other alesph run"},
+              [&lock_fd] {
+                fs::create_directories("bad-output");
+                lock_fd = ::open("bad-output", O_RDONLY | O_DIRECTORY);
+                ::flock(lock_fd, LOCK_EX | LOCK_NB);
+              });
+    ::close(lock_fd);
+  }
   deallog << "distinct bad-input cases: " << n_cases << std::endl;
+
+  // a step that is exactly 0 (an ALE motion of 1e300 m/s): stopped before
+  // it is taken, exit code 3, naming the particle
+  {
+    fs::remove_all("zero-step");
+    const Outcome r = run({"--set",
+                           "A - Scene/Scene=box",
+                           "--set",
+                           "C - Discretisation/Formulation=ale",
+                           "--set",
+                           "I - ALE motion/Motion=expression",
+                           "--set",
+                           "I - ALE motion/Velocity=0; 1e300*y; 0",
+                           "--set",
+                           "G - Output/Directory=zero-step"});
+    deallog << "a zero time step: exit code 3: " << testing::yes_no(r.code == 3)
+            << ", says time would not "
+            << "advance, where and why: "
+            << testing::yes_no(
+                 contains(r.err, "Instability at t = 0 s, step 0") &&
+                 contains(r.err, "time step collapse") &&
+                 contains(r.err, "not positive") &&
+                 contains(r.err, "time would not advance") &&
+                 contains(r.err, "particle ") &&
+                 contains(r.err, "largest wave speed"))
+            << ", nothing written: "
+            << testing::yes_no(!fs::exists("zero-step")) << std::endl;
+    if (r.code != 3)
+      deallog << "  message was: " << r.err << std::endl;
+  }
+
+  // parameters that the run does not read: one warning line each at start;
+  // none for a run whose entries are all read
+  {
+    fs::remove_all("unused");
+    const Outcome      r        = run({"--set",
+                                       "A - Scene/Scene=box",
+                                       "--set",
+                                       "A - Scene/Wall=contact",
+                                       "--set",
+                                       "C - Discretisation/Formulation=ale",
+                                       "--set",
+                                       "I - ALE motion/Zeta=0.1",
+                                       "--set",
+                                       "I - ALE motion/Plastic remap=logarithmic",
+                                       "--set",
+                                       "B - Material/Yield stress=4e8",
+                                       "--set",
+                                       "E - Box/Face y+/Velocity=0; 1; 0",
+                                       "--set",
+                                       "D - Time/Maximum steps=1",
+                                       "--set",
+                                       "G - Output/Directory=unused"});
+    unsigned int       warnings = 0;
+    std::istringstream lines(r.out);
+    std::string        line;
+    while (std::getline(lines, line))
+      warnings += line.rfind("alesph: warning: parameter '", 0) == 0;
+    fs::remove_all("unused");
+    const Outcome clean = run({"--set",
+                               "A - Scene/Scene=box",
+                               "--set",
+                               "D - Time/Maximum steps=1",
+                               "--set",
+                               "G - Output/Directory=unused"});
+    deallog << "unused parameters: the run goes on: "
+            << testing::yes_no(r.code == 0) << ", one warning each ("
+            << warnings << " of 5): "
+            << testing::yes_no(
+                 warnings == 5 &&
+                 line_with(r.out, "'A - Scene/Wall'", "scene taylor_bar") &&
+                 line_with(r.out, "'I - ALE motion/Zeta'", "Motion = solved") &&
+                 line_with(r.out,
+                           "'I - ALE motion/Plastic remap'",
+                           "plastic models") &&
+                 line_with(r.out, "'B - Material/Yield stress'", "plastic") &&
+                 line_with(r.out,
+                           "'E - Box/Face y+/Velocity'",
+                           "Condition = velocity"))
+            << ", none without them: "
+            << testing::yes_no(clean.code == 0 &&
+                               !contains(clean.out, "warning"))
+            << std::endl;
+  }
 
   // instability, two ways: the reduced ALE system without F_Psi and J_Psi
   // gains energy (the energy check stops it), and a column twisted at

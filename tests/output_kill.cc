@@ -459,20 +459,96 @@ namespace
             << yes_no(!m1.empty() && m1 == m2) << std::endl;
   }
 
+  /**
+   * Signals in the other phases (issue 24): SIGTERM during the set-up (a
+   * box of 512 000 particles, about 4 s of set-up here) ends the process
+   * within a second with exit code 2, one line and nothing written;
+   * SIGUSR1 (what mpirun forwards) in the run phase stops it like SIGTERM,
+   * with a checkpoint and exit code 4.
+   */
+  void
+  check_other_signals()
+  {
+    fs::remove_all("setup-term-output");
+    const pid_t pid = start({"--set",
+                             "A - Scene/Scene=box",
+                             "--set",
+                             "E - Box/Particles per direction=80, 80, 80",
+                             "--set",
+                             "E - Box/Lower corner=0, 0, 0",
+                             "--set",
+                             "E - Box/Upper corner=1, 1, 1",
+                             "--set",
+                             "G - Output/Directory=setup-term-output"},
+                            "setup-term.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    kill(pid, SIGTERM);
+    const auto   sent   = std::chrono::steady_clock::now();
+    int          status = 0;
+    bool         exited = wait_for(pid, status, 1.0, []() { return false; });
+    const double delay =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent)
+        .count();
+    if (!exited)
+      {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    const std::string log = read("setup-term.log");
+    deallog << "SIGTERM during set-up: ends within a second: "
+            << yes_no(exited && delay < 1.0)
+            << ", exit code 2: " << yes_no(exit_code(status) == 2)
+            << ", says so: "
+            << yes_no(contains(log,
+                               "stopped by SIGTERM during set-up, before the "
+                               "first step; nothing was written"))
+            << ", nothing written: " << yes_no(!fs::exists("setup-term-output"))
+            << std::endl;
+    if (exit_code(status) != 2)
+      deallog << "  log was: " << log << std::endl;
+
+    fs::remove_all("usr1-output");
+    const pid_t run  = start({"--set",
+                              "A - Scene/Resolution=M2",
+                              "--set",
+                              "G - Output/Write VTU=false",
+                              "--set",
+                              "G - Output/Directory=usr1-output"},
+                            "usr1.log");
+    const auto  rows = []() {
+      const std::string text = read("usr1-output/monitors.csv");
+      return std::count(text.begin(), text.end(), '\n');
+    };
+    exited = wait_for(run, status, 120, [&]() { return rows() >= 5; });
+    if (!exited)
+      {
+        kill(run, SIGUSR1);
+        exited = wait_for(run, status, 120, []() { return false; });
+      }
+    const std::string log1 = read("usr1.log");
+    deallog << "SIGUSR1 in the run: exit code 4: "
+            << yes_no(exited && exit_code(status) == 4)
+            << ", a checkpoint and how to continue: "
+            << yes_no(contains(log1, "stopped by SIGUSR1 at t = ") &&
+                      contains(log1, "checkpoint written to") &&
+                      contains(log1, "--resume") &&
+                      !files_matching("usr1-output", "checkpoint_.*").empty())
+            << std::endl;
+  }
+
   void
   check_failing_write()
   {
     const fs::path directory = "full-output";
     fs::remove_all(directory);
-    const pid_t pid =
-      start({"--set",
-             "G - Output/Directory=" + directory.string(),
-             "--set",
-             "A - Scene/Resolution=M2"},
-            "full-run.log",
-            50000);
-    int        status = 0;
-    const bool exited = wait_for(pid, status, 120, []() { return false; });
+    const pid_t pid    = start({"--set",
+                                "G - Output/Directory=" + directory.string(),
+                                "--set",
+                                "A - Scene/Resolution=M2"},
+                            "full-run.log",
+                            50000);
+    int         status = 0;
+    const bool  exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)
       {
         kill(pid, SIGKILL);
@@ -483,7 +559,7 @@ namespace
             << yes_no(exited && exit_code(status) == 5) << std::endl;
     const std::regex failed(
       "Error: cannot write output file "
-      "'full-output/(solution_\\d+\\.000\\.vtu)': ([^\\n]*)");
+      "'/[^']*/full-output/(solution_\\d+\\.000\\.vtu)': ([^\\n]*)");
     std::smatch m;
     const bool  named = std::regex_search(log, m, failed) &&
                        m[2] == std::string(std::strerror(EFBIG));
@@ -628,6 +704,7 @@ main(int argc, char **argv)
   deallog.depth_console(0);
   check_kill();
   check_sigterm();
+  check_other_signals();
   check_failing_write();
   check_unwritable_directory();
 

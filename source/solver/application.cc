@@ -91,7 +91,11 @@ namespace alesph
                   std::ostream                   &out,
                   std::ostream                   &err)
   {
-    const bool               root = Utilities::MPI::this_mpi_process(comm) == 0;
+    const bool root = Utilities::MPI::this_mpi_process(comm) == 0;
+    // SIGTERM / SIGINT / SIGUSR1: before the run phase they end the process
+    // at once (exit code 2, nothing written), then they stop it after a
+    // step with a checkpoint (exit code 4)
+    StopSignalScope          signals(root);
     std::string              file;
     std::vector<std::string> sets;
     bool                     resume = false;
@@ -225,7 +229,6 @@ namespace alesph
     // the exception unwinds (its TimerOutput would print a notice then)
     std::unique_ptr<Solver>        solver_object;
     std::unique_ptr<DirectoryLock> output_lock;
-    StopSignalScope                signals(root);
     try
       {
         solver_object  = std::make_unique<Solver>(parameters, comm, out);
