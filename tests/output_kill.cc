@@ -579,6 +579,43 @@ namespace
     deallog << "full: the failed file is absent, the earlier ones complete, "
                "no temporary left: "
             << yes_no(intact) << std::endl;
+
+    // monitors.csv itself reaching the limit (no VTU): the row that does
+    // not fit is not left torn (the file is cut back to its last row)
+    const fs::path csv_directory = "full-csv-output";
+    fs::remove_all(csv_directory);
+    const pid_t csv_pid =
+      start({"--set",
+             "G - Output/Directory=" + csv_directory.string(),
+             "--set",
+             "G - Output/Write VTU=false",
+             "--set",
+             "D - Time/End time=1"},
+            "full-csv-run.log",
+            40000); // (parameters.prm: 31 kB)
+    int        csv_status = 0;
+    const bool csv_exited =
+      wait_for(csv_pid, csv_status, 120, []() { return false; });
+    if (!csv_exited)
+      {
+        kill(csv_pid, SIGKILL);
+        waitpid(csv_pid, &csv_status, 0);
+      }
+    const std::string csv_log = read("full-csv-run.log");
+    unsigned int      n_rows  = 0;
+    const bool        whole =
+      csv_rows_complete(csv_directory / "monitors.csv", n_rows);
+    const std::string text = read(csv_directory / "monitors.csv");
+    deallog << "full monitors.csv: exit code 5: "
+            << yes_no(csv_exited && exit_code(csv_status) == 5)
+            << ", names it: "
+            << yes_no(contains(csv_log, "monitors.csv': ") &&
+                      contains(csv_log, std::strerror(EFBIG)))
+            << ", only whole rows left (more than 10, ending with a "
+               "newline): "
+            << yes_no(whole && n_rows > 10 && !text.empty() &&
+                      text.back() == '\n')
+            << std::endl;
   }
 
   /** An existing directory where even root cannot create a file. */

@@ -12,6 +12,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <sys/types.h>
+#include <unistd.h>
+
 namespace alesph
 {
   std::string
@@ -213,46 +216,70 @@ namespace alesph
   {
     if (!file)
       return;
-    std::fprintf(file,
-                 "%.10e, %u, %.10e, %.16e, %.16e, %.16e, %.16e, %.16e, %.16e, "
-                 "%.16e, %.16e, %.16e, %.16e",
-                 m.time,
-                 m.step,
-                 m.dt,
-                 m.kinetic_energy,
-                 m.internal_energy,
-                 m.total_energy,
-                 m.numerical_dissipation,
-                 m.linear_momentum[0],
-                 m.linear_momentum[1],
-                 m.linear_momentum[2],
-                 m.angular_momentum[0],
-                 m.angular_momentum[1],
-                 m.angular_momentum[2]);
+    // the whole row first, then one write: a full disk leaves the file as
+    // it was before the row (cut back to its length), never a torn row
+    std::string row;
+    char        number[64];
+    const auto  add = [&](const char *format, const auto value) {
+      std::snprintf(number, sizeof(number), format, value);
+      row += number;
+    };
+    add("%.10e", m.time);
+    add(", %u", m.step);
+    add(", %.10e", m.dt);
+    for (const double x : {m.kinetic_energy,
+                           m.internal_energy,
+                           m.total_energy,
+                           m.numerical_dissipation,
+                           m.linear_momentum[0],
+                           m.linear_momentum[1],
+                           m.linear_momentum[2],
+                           m.angular_momentum[0],
+                           m.angular_momentum[1],
+                           m.angular_momentum[2]})
+      add(", %.16e", x);
     for (const double p : m.probes)
-      std::fprintf(file, ", %.16e", p);
+      add(", %.16e", p);
+    add(", %.16e", m.accumulated_numerical_dissipation);
+    add(", %.16e", m.ballistic_energy);
     if (m.energy_tracked)
-      std::fprintf(file,
-                   ", %.16e, %.16e, %.16e, %.16e, %.16e",
-                   m.accumulated_numerical_dissipation,
-                   m.ballistic_energy,
-                   m.external_work,
-                   m.plastic_dissipation,
-                   m.energy_balance);
-    else
-      std::fprintf(file,
-                   ", %.16e, %.16e, %.16e",
-                   m.accumulated_numerical_dissipation,
-                   m.ballistic_energy,
-                   m.plastic_dissipation);
+      add(", %.16e", m.external_work);
+    add(", %.16e", m.plastic_dissipation);
+    if (m.energy_tracked)
+      add(", %.16e", m.energy_balance);
     for (const double e : m.errors)
-      std::fprintf(file, ", %.16e", e);
+      add(", %.16e", e);
     for (const double e : m.extra)
-      std::fprintf(file, ", %.16e", e);
-    std::fprintf(file, "\n");
-    if (std::fflush(file) != 0 || std::ferror(file))
-      throw OutputError("cannot write output file '" + full_path(path) +
-                        "': " + std::string(std::strerror(errno)));
+      add(", %.16e", e);
+    row += "\n";
+
+    std::fflush(file); // (nothing is buffered: rows bypass stdio)
+    const int   fd     = ::fileno(file);
+    const off_t before = ::lseek(fd, 0, SEEK_END);
+    std::size_t done   = 0;
+    int         error  = 0;
+    while (done < row.size())
+      {
+        const ssize_t n = ::write(fd, row.data() + done, row.size() - done);
+        if (n < 0 && errno == EINTR)
+          continue;
+        if (n <= 0)
+          {
+            error = n < 0 ? errno : ENOSPC;
+            break;
+          }
+        done += n;
+      }
+    if (error != 0)
+      {
+        if (before >= 0)
+          {
+            const int ignored = ::ftruncate(fd, before);
+            (void)ignored;
+          }
+        throw OutputError("cannot write output file '" + full_path(path) +
+                          "': " + std::strerror(error));
+      }
   }
 
   MonitorWriter::~MonitorWriter()
