@@ -43,3 +43,12 @@ add_test(NAME tests/monitors_finite
           ${CMAKE_CURRENT_BINARY_DIR}/monitors_finite)
 set_tests_properties(tests/monitors_finite PROPERTIES ENVIRONMENT
   "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# Docs that match the code (tests/docs_match.py): every parameter path that
+# README.md, doc/*.md and the prm files' comments name exists, and every
+# `Name = value` of the README is accepted by the parser.
+add_test(NAME tests/docs_match
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_match.py
+          $<TARGET_FILE:alesph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tests/docs_match PROPERTIES ENVIRONMENT
+  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

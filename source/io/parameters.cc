@@ -273,7 +273,10 @@ namespace alesph
             cfl,
             "0.9",
             "alpha_CFL of (70) [-], in (0, 1.5]; h is the smallest "
-            "neighbour distance in the current configuration.",
+            "referential neighbour distance |chi_b - chi_a| (fixed with the "
+            "pairs; the current distances do not enter), the speed the "
+            "largest c_p / sigma_min(F) (ALE: (c_p + |F W|) / "
+            "sigma_min(F_Phi)) over the particles (doc/ale.md, \"CFL\").",
             Patterns::Double(),
             Range{[](const double x) { return x > 0. && x <= 1.5; },
                   "a number in (0, 1.5]"});
@@ -282,10 +285,10 @@ namespace alesph
             "false",
             "Project the internal forces of every RK stage so that "
             "linear and angular momentum are conserved exactly "
-            "(paper (75)-(78)); with an ale formulation the same "
-            "least-squares projection acts on the momenta at the "
-            "end of the step (see doc/ale.md). Only for bodies with "
-            "no essential boundary condition.",
+            "(paper (75)-(78)), in the total Lagrangian and the ale "
+            "formulations alike (see doc/ale.md); the work of the "
+            "correction is the monitor projection_work. Only for bodies "
+            "with no essential boundary condition.",
             Patterns::Bool());
       s.add("Maximum steps",
             max_steps,
