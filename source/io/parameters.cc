@@ -290,6 +290,19 @@ namespace alesph
             "correction is the monitor projection_work. Only for bodies "
             "with no essential boundary condition.",
             Patterns::Bool());
+      s.add("Step level statistics",
+            step_levels,
+            "false",
+            "Ours, not in the paper (a diagnostic for multirate time "
+            "stepping): monitor each particle's own stable step dt_a = "
+            "alpha_CFL h_a / c_a of (70), with h_a its smallest referential "
+            "pair distance, as three more monitors.csv columns: "
+            "stable_step_min (min_a dt_a), step_levels (how many power-of-"
+            "two levels dt_a / min dt_a spans) and multirate_ideal_gain "
+            "(N / sum_a 2^-l_a, l_a = floor(log2(dt_a / min dt_a)): the "
+            "particle-step cost of the global step over that of ideal "
+            "power-of-two levels; doc/performance.md).",
+            Patterns::Bool());
       s.add("Maximum steps",
             max_steps,
             "0",

@@ -106,7 +106,8 @@ namespace alesph
         if (path.rfind("G - Output/", 0) != 0 &&
             path.rfind("J - Checkpoint/", 0) != 0 &&
             path.rfind("H - Stability/", 0) != 0 &&
-            path != "D - Time/End time" && path != "D - Time/Maximum steps")
+            path != "D - Time/End time" && path != "D - Time/Maximum steps" &&
+            path != "D - Time/Step level statistics")
           s << path << " = " << value << "\n";
       return s.str();
     }

@@ -2,6 +2,7 @@
 
 #include <alesph/base/tensor_ops.h>
 #include <alesph/solver/solver.h>
+#include <alesph/time/cfl.h>
 
 #include <algorithm>
 #include <cmath>
@@ -82,6 +83,10 @@ namespace alesph
       names.emplace_back("max_temperature");
     if (prm.projection)
       names.emplace_back("projection_work");
+    if (prm.step_levels)
+      for (const char *name :
+           {"stable_step_min", "step_levels", "multirate_ideal_gain"})
+        names.emplace_back(name);
     return names;
   }
 
@@ -175,6 +180,39 @@ namespace alesph
       }
     if (prm.projection)
       m.extra.push_back(budget.projection_work());
+    if (prm.step_levels)
+      {
+        // each particle's own step of (70) and its power-of-two level
+        // below the smallest (issue 22: what multirate stepping could gain)
+        std::vector<double> dt_a(n, std::numeric_limits<double>::infinity());
+        double              local_min = std::numeric_limits<double>::max();
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a))
+            {
+              dt_a[a] = prm.cfl * local_h[a] /
+                        referential_wave_speed(fields, a, wave_speed);
+              local_min = std::min(local_min, dt_a[a]);
+            }
+        const double dt_min = Utilities::MPI::min(local_min, comm);
+        double       cost = 0., count = 0.;
+        int          top = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a))
+            {
+              const int level = std::clamp(static_cast<int>(std::floor(
+                                             std::log2(dt_a[a] / dt_min))),
+                                           0,
+                                           40);
+              cost += std::ldexp(1., -level);
+              count += 1.;
+              top = std::max(top, level);
+            }
+        cost  = Utilities::MPI::sum(cost, comm);
+        count = Utilities::MPI::sum(count, comm);
+        m.extra.push_back(dt_min);
+        m.extra.push_back(1. + Utilities::MPI::max(top, comm));
+        m.extra.push_back(cost > 0. ? count / cost : 1.);
+      }
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

@@ -75,6 +75,9 @@ namespace alesph
     double       cfl;
     bool         projection;
     unsigned int max_steps;
+    /** Ours (a diagnostic for multirate stepping, issue 22): monitor the
+     * particles' own stable steps (D - Time/Step level statistics). */
+    bool step_levels = false;
 
     // G - Output
     std::string  output_directory;

@@ -539,5 +539,8 @@ namespace alesph
     unsigned int                                output_number    = 0;
     double                                      last_output_time = -1;
     std::vector<std::pair<double, std::string>> pvd_records;
+    /** Each owned particle's smallest referential pair distance h_a (only
+     * with D - Time/Step level statistics). */
+    std::vector<double> local_h;
   };
 } // namespace alesph
