@@ -266,6 +266,54 @@ main(int argc, char **argv)
         residual = std::abs(von_mises(tau) - info.yield_stress) / mj.mu;
         return von_mises(tau);
       };
+    // (24)-(25) in closed form, written out here independently of
+    // JohnsonCook: tau_y = (tau_y0 + H eps^N) [1 + C ln(rate / rate0)]
+    // [1 - g^M], g = (theta - theta_tr) / (theta_m - theta_tr) in [0, 1]
+    // (the ln only above rate0, where it is positive: doc/plasticity.md)
+    const auto closed_form =
+      [&jc](const double eps, const double rate, const double theta) {
+        const double hardening = 0.4e9 + 0.177e9 * std::pow(eps, 0.12);
+        const double rate_part =
+          rate > 1. ? 1. + 0.016 * std::log(rate / 1.) : 1.;
+        const double g = theta <= 293.15 ? 0. :
+                         theta >= 1356.  ? 1. :
+                                           (theta - 293.15) / (1356. - 293.15);
+        (void)jc;
+        return hardening * rate_part * (1. - std::pow(g, 1.));
+      };
+    double cf_err = 0;
+    for (const double eps : {0., 0.01, 0.3, 2.})
+      for (const double rate : {0.1, 1., 1e3, 1e6})
+        for (const double theta : {200., 293.15, 600., 1300., 1400.})
+          {
+            const double expected = closed_form(eps, rate, theta);
+            cf_err =
+              std::max(cf_err,
+                       std::abs(jc.yield_stress(eps, rate, theta) - expected) /
+                         jc.tau_y0);
+          }
+    // the return at a given rate and temperature lands on the closed form
+    // at its own eps_p and rate Delta gamma / dt
+    double return_err = 0;
+    for (const double step : {1e-2, 1e-7})
+      for (const double theta : {293.15, 900.})
+        {
+          HenckyPlasticity::State  s0, s1;
+          HenckyPlasticity::Update info;
+          double                   P[9], tau[9];
+          mj.stress(F, s0, step, theta, s1, P, &info);
+          kirchhoff(P, F, tau);
+          const double expected =
+            closed_form(s1.eps_p, info.delta_gamma / step, theta);
+          return_err = std::max(return_err,
+                                std::abs(von_mises(tau) - expected) / expected);
+        }
+    deallog << "Johnson-Cook: (24)-(25) equal their closed form at 80 "
+               "(eps_p, rate, theta) to 1e-14 tau_y0: "
+            << testing::yes_no(cf_err < 1e-14)
+            << "; the return at dt = 1e-2 and 1e-7 s, 293 and 900 K lands "
+               "on it at its eps_p and rate to 1e-10: "
+            << testing::yes_no(return_err < 1e-10) << std::endl;
     double       r1, r2, r3, r4;
     const double slow = flow(1e-2, 293.15, r1), fast = flow(1e-7, 293.15, r2);
     const double hot = flow(1e-7, 900., r3), molten = flow(1e-7, 1400., r4);
