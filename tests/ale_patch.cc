@@ -28,6 +28,8 @@
 #include <deal.II/base/tensor.h>
 
 #include <alesph/base/exceptions.h>
+#include <alesph/base/tensor_ops.h>
+#include <alesph/operators/material_stress.h>
 #include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/solver/solver.h>
@@ -332,17 +334,17 @@ namespace
   solved_motion_gcl()
   {
     std::ostream        quiet(nullptr);
-    const RunParameters prm = testing::parameters(
-      {"A - Scene/Scene=translation_patch",
-       "B - Material/Model=mie_gruneisen",
-       "B - Material/Poisson's ratio=0.3",
-       "C - Discretisation/Formulation=ale",
-       "I - ALE motion/Motion=solved",
-       "I - ALE motion/Gamma=0.5",
-       "I - ALE motion/Velocity=0.5*sin(pi*x)*sin(pi*y/6); "
-       "0.5*sin(pi*y/6)*sin(pi*z); 0.5*sin(pi*z)*sin(pi*x)",
-       "D - Time/End time=0.1",
-       "G - Output/Write VTU=false"});
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "B - Material/Model=mie_gruneisen",
+                           "B - Material/Poisson's ratio=0.3",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=solved",
+                           "I - ALE motion/Gamma=0.5",
+                           "I - ALE motion/Velocity=0.5*sin(pi*x)*sin(pi*y/6); "
+                           "0.5*sin(pi*y/6)*sin(pi*z); 0.5*sin(pi*z)*sin(pi*x)",
+                           "D - Time/End time=0.1",
+                           "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     std::array<double, 5> r{{0, 0, 0, 0, 0}};
@@ -357,7 +359,8 @@ namespace
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       {
         const double *W = solver.state().node(a) + w;
-        r[3] = std::max(r[3], std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
+        r[3] =
+          std::max(r[3], std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
         for (unsigned int i = 0; i < 3; ++i)
           r[4] = std::max(r[4],
                           std::abs(solver.material_position(a)[i] -
@@ -422,6 +425,93 @@ namespace
           }
       }
     return max_ratio;
+  }
+  /**
+   * The solved motion's stress P_hat_W of (45) is the derivative of its
+   * potential Pi_hat (42)-(46) at fixed F (44): central finite differences
+   * of MaterialMotionStress::potential() in each entry of F_Psi (with
+   * J_Psi = det F_Psi, the volumetric term's variable), for every F-bar
+   * choice, with and without its stretch limit, alpha in {0, 0.5, 1} and
+   * with the volumetric term; F sheared and stretched, F_Psi generic. And
+   * the node spring factor of (50), ln(lambda) / lambda, times dlambda /
+   * dF_Psi = F_Psi / (3 lambda), is the derivative of (ln lambda)^2 / 2
+   * (the spring energy (43) per gamma E / 2).
+   */
+  void
+  check_material_stress()
+  {
+    const double F[9]     = {1.3, 0.2, -0.1, 0.05, 0.8, 0.15, -0.2, 0.1, 1.6};
+    const double F_psi[9] = {
+      0.9, 0.12, 0.03, -0.08, 1.1, 0.05, 0.02, -0.04, 0.95};
+    double       worst = 0, worst_spring = 0;
+    unsigned int cases = 0;
+    using FBar         = MaterialMotionStress::FBar;
+    for (const FBar kind : {FBar::identity,
+                            FBar::axial_x,
+                            FBar::axial_y,
+                            FBar::axial_z,
+                            FBar::full,
+                            FBar::stretch_x,
+                            FBar::stretch_y,
+                            FBar::stretch_z})
+      for (const double limit : {0., 1.})
+        for (const double alpha : {0., 0.5, 1.})
+          for (const double bulk : {0., 2e5})
+            {
+              const MaterialMotionStress m(alpha, 4e5, bulk, kind, limit);
+              double                     P[9];
+              m.stress(F, F_psi, tensor::det(F_psi), P);
+              double scale = 0;
+              for (unsigned int i = 0; i < 9; ++i)
+                scale = std::max(scale, std::abs(P[i]));
+              for (unsigned int i = 0; i < 9; ++i)
+                {
+                  const double h = 1e-6;
+                  double       Fp[9], Fm[9];
+                  std::copy(F_psi, F_psi + 9, Fp);
+                  std::copy(F_psi, F_psi + 9, Fm);
+                  Fp[i] += h;
+                  Fm[i] -= h;
+                  const double fd = (m.potential(F, Fp, tensor::det(Fp)) -
+                                     m.potential(F, Fm, tensor::det(Fm))) /
+                                    (2. * h);
+                  worst = std::max(worst, std::abs(P[i] - fd) / scale);
+                }
+              ++cases;
+            }
+    {
+      double FF = 0;
+      for (unsigned int i = 0; i < 9; ++i)
+        FF += F_psi[i] * F_psi[i];
+      const double lambda = std::sqrt(FF / 3.);
+      const auto   energy = [](const double *A) {
+        double AA = 0;
+        for (unsigned int i = 0; i < 9; ++i)
+          AA += A[i] * A[i];
+        const double l = std::log(std::sqrt(AA / 3.));
+        return 0.5 * l * l;
+      };
+      for (unsigned int i = 0; i < 9; ++i)
+        {
+          const double h = 1e-6;
+          double       Fp[9], Fm[9];
+          std::copy(F_psi, F_psi + 9, Fp);
+          std::copy(F_psi, F_psi + 9, Fm);
+          Fp[i] += h;
+          Fm[i] -= h;
+          const double fd = (energy(Fp) - energy(Fm)) / (2. * h);
+          const double d  = MaterialMotionStress::spring_factor(F_psi) *
+                           F_psi[i] / (3. * lambda);
+          worst_spring = std::max(worst_spring, std::abs(d - fd));
+        }
+    }
+    deallog << "material stress (45): P_hat_W = dPi_hat/dF_Psi to 1e-8 (finite "
+               "differences) in all "
+            << cases << " F-bar / limit / alpha / volumetric choices: "
+            << testing::yes_no(worst < 1e-8)
+            << "; the node spring factor of (50) is the derivative of the "
+               "spring energy (43) to 1e-9: "
+            << testing::yes_no(worst_spring < 1e-9) << std::endl;
   }
 } // namespace
 
@@ -503,4 +593,5 @@ main(int argc, char **argv)
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "
           << testing::yes_no(no_FJ.broke) << std::endl;
+  check_material_stress();
 }

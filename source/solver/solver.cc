@@ -150,19 +150,15 @@ namespace alesph
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
-        const AleMotion &am         = *prm.ale_motion;
-        motion_alpha                = am.alpha;
-        motion_mu_hat               = am.zeta * model.shear_modulus();
-        motion_bulk                 = am.volumetric * prm.young;
-        motion_f_bar                = am.f_bar == "identity"  ? -1 :
-                                      am.f_bar == "axial_x"   ? 0 :
-                                      am.f_bar == "axial_y"   ? 1 :
-                                      am.f_bar == "axial_z"   ? 2 :
-                                      am.f_bar == "full"      ? 3 :
-                                      am.f_bar == "stretch_x" ? 4 :
-                                      am.f_bar == "stretch_y" ? 5 :
-                                                                6;
-        motion_f_bar_limit          = am.f_bar_limit;
+        const AleMotion &am = *prm.ale_motion;
+        motion_stress =
+          MaterialMotionStress(am.alpha,
+                               am.zeta * model.shear_modulus(),
+                               am.volumetric * prm.young,
+                               MaterialMotionStress::parse(am.f_bar),
+                               am.f_bar_limit);
+        const double motion_mu_hat  = motion_stress.mu_hat;
+        const double motion_bulk    = motion_stress.bulk;
         material_motion.spring      = am.gamma * prm.young;
         material_motion.factor      = prm.stabilisation;
         material_motion.pair_spring = am.spring_stretch == "pair";

@@ -21,26 +21,6 @@ namespace alesph
 {
   using namespace dealii;
 
-  namespace
-  {
-    /** dPsi_hat/dA of the isochoric neo-Hookean (46),
-     * mu_hat J_A^{-2/3} (A - (A : A) / 3 A^{-T}), added with weight @p w
-     * (row-major). */
-    void
-    add_isochoric_stress(const double *A, const double mu_hat_w, double *P)
-    {
-      const double J  = tensor::det(A);
-      double       AA = 0.;
-      for (unsigned int i = 0; i < 9; ++i)
-        AA += A[i] * A[i];
-      double H[9]; // cofactor J A^{-T}
-      tensor::cofactor(A, H);
-      const double c = mu_hat_w * std::pow(J, -2. / 3.);
-      for (unsigned int i = 0; i < 9; ++i)
-        P[i] += c * (A[i] - AA / (3. * J) * H[i]);
-    }
-  } // namespace
-
   void
   Solver::material_stress(const double *F,
                           const double *F_psi,
@@ -49,62 +29,10 @@ namespace alesph
                           const double *X,
                           double       *out) const
   {
-    // (45) without the spring, P_hat_W = (1 - alpha) dPsi_hat(F_Psi)/dF_Psi
-    // + alpha F_bar^T dPsi_hat(F_bar_Phi)/dF_bar_Phi, F_bar_Phi =
-    // F_bar(F) F_Psi, F_bar held fixed (44)
-    double *P = out + MaterialLayout::stress;
-    for (unsigned int i = 0; i < 9; ++i)
-      P[i] = 0.;
-    if (motion_alpha < 1.)
-      add_isochoric_stress(F_psi, (1. - motion_alpha) * motion_mu_hat, P);
-    if (motion_alpha > 0.)
-      {
-        double Fbar[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-        if (motion_f_bar == 3)
-          for (unsigned int i = 0; i < 9; ++i)
-            Fbar[i] = F[i];
-        else if (motion_f_bar >= 0)
-          {
-            // axial_* (0-2): the entry F_ii; stretch_* (4-6): the stretch
-            // |F e_i| of the material fibre along the axis, > 0 however
-            // the material shears or rotates; at most F bar stretch limit
-            // (no gathering of the particles where the fibre is stretched
-            // beyond it)
-            const unsigned int c = motion_f_bar % 4;
-            double             s = F[4 * c];
-            if (motion_f_bar >= 4)
-              s = std::sqrt(F[c] * F[c] + F[3 + c] * F[3 + c] +
-                            F[6 + c] * F[6 + c]);
-            if (motion_f_bar_limit > 0.)
-              s = std::min(s, motion_f_bar_limit);
-            Fbar[4 * c] = s;
-          }
-        double A[9], dA[9] = {};
-        tensor::mult(Fbar, F_psi, A);
-        add_isochoric_stress(A, motion_alpha * motion_mu_hat, dA);
-        for (unsigned int i = 0; i < 3; ++i) // F_bar^T dA
-          for (unsigned int j = 0; j < 3; ++j)
-            for (unsigned int k = 0; k < 3; ++k)
-              P[3 * i + j] += Fbar[3 * k + i] * dA[3 * k + j];
-      }
-    // the optional volumetric term delta E / 2 (ln J_Psi)^2 (not in the
-    // paper): delta E ln(J_Psi) F_Psi^{-T}, with the evolved J_Psi of (47d)
-    // (the one the referential density rho_chi = J_Psi rho_X uses)
-    if (motion_bulk > 0.)
-      {
-        double H[9];
-        tensor::cofactor(F_psi, H);
-        const double c = motion_bulk * std::log(J_psi) / tensor::det(F_psi);
-        for (unsigned int i = 0; i < 9; ++i)
-          P[i] += c * H[i];
-      }
-    // the spring factor ln(lambda) / lambda of (50), lambda^2 = F_Psi :
-    // F_Psi / 3 (43)
-    double FF = 0.;
-    for (unsigned int i = 0; i < 9; ++i)
-      FF += F_psi[i] * F_psi[i];
-    const double lambda          = std::sqrt(FF / 3.);
-    out[MaterialLayout::spring]  = std::log(lambda) / lambda;
+    // P_hat_W of (45) (operators/material_stress.h), the spring factor of
+    // (50), rho_chi and the material point
+    motion_stress.stress(F, F_psi, J_psi, out + MaterialLayout::stress);
+    out[MaterialLayout::spring]  = MaterialMotionStress::spring_factor(F_psi);
     out[MaterialLayout::density] = rho_chi;
     for (unsigned int i = 0; i < 3; ++i)
       out[MaterialLayout::position + i] = X[i];

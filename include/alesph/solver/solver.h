@@ -8,6 +8,7 @@
 #include <alesph/io/probes.h>
 #include <alesph/operators/boundary_conditions.h>
 #include <alesph/operators/material_forces.h>
+#include <alesph/operators/material_stress.h>
 #include <alesph/operators/momentum_projection.h>
 #include <alesph/operators/plastic_remap.h>
 #include <alesph/operators/upwinding.h>
@@ -452,14 +453,8 @@ namespace alesph
     MaterialMotionCoefficients material_motion;
     /** Solved ALE motion: N_ab and 1 / |chi_b - chi_a| of each pair. */
     pair_loops::MaterialPairGeometry material_pairs;
-    double                           motion_alpha  = 1;
-    double                           motion_mu_hat = 0;
-    /** delta E of the optional volumetric term of the material potential
-     * (I - ALE motion/Volumetric weight). */
-    double motion_bulk  = 0;
-    int    motion_f_bar = -1;
-    /** F bar stretch limit; 0: none. */
-    double motion_f_bar_limit = 0;
+    /** Solved ALE motion: the stress P_hat_W of (42)-(46). */
+    MaterialMotionStress motion_stress;
     /** A weak face load on one owned node: the traction t_B of (47a) or
      * the heat flux Q_B of (47e) of face @p face, acting on the part
      * @p area of the node's discrete boundary area along the face's
