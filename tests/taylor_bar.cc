@@ -189,10 +189,13 @@ main(int argc, char **argv)
       << testing::yes_no(std::abs(balance) < 2e-3) << std::endl;
   }
   {
-    // the remap (72)-(74) leaves a uniform plastic state unchanged: after
-    // 40 steps of the ALE bar (W != 0), every particle gets the same
-    // unimodular C_p^{-1} and eps_p, and one remap over the last dt moves
-    // no component by more than round-off
+    // the remap (72)-(74) of a linear field: after 40 steps of the ALE bar
+    // (W != 0), a uniform unimodular C_p^{-1} and eps_p = 0.3 + k z
+    // linear in chi; the corrected gradient is exact for linear fields at
+    // every particle (tests/operators), so one remap over the last dt gives
+    // eps_p + dt k g_z with g = H_Psi^T W / J_Psi = F_Psi^{-1} W (the
+    // material velocity seen from the fixed particle), computed here from
+    // the state, and leaves C_p^{-1} as it was
     std::ostream        quiet(nullptr);
     const RunParameters prm =
       testing::taylor_bar_table5(1e-3,
@@ -211,28 +214,47 @@ main(int argc, char **argv)
     const double            det  = 1.2 * (1. / 1.2) - 0.01;
     for (unsigned int i = 0; i < 9; ++i)
       uniform.Cp_inv[i] = c[i] / std::cbrt(det);
-    uniform.eps_p = 0.3;
+    const double slope = 50.; // d eps_p / d z [1/m]: 0.3 to 1.9 on the bar
+    std::vector<double> expected(solver.graph().n_owned);
+    double              g_max = 0;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       {
-        solver.plastic_state(a) = uniform;
-        const double *W         = solver.state().node(a) + w;
+        const double z                = solver.graph().chi[3 * a + 2];
+        solver.plastic_state(a)       = uniform;
+        solver.plastic_state(a).eps_p = 0.3 + slope * z;
+        const double *W               = solver.state().node(a) + w;
         W_max =
           std::max(W_max, std::sqrt(W[0] * W[0] + W[1] * W[1] + W[2] * W[2]));
+        double H[9];
+        tensor::cofactor(&solver.state().F_psi[9 * a], H);
+        double g_z = 0;
+        for (unsigned int j = 0; j < 3; ++j)
+          g_z += H[3 * j + 2] * W[j] / solver.state().J_psi[a];
+        g_max       = std::max(g_max, std::abs(g_z));
+        expected[a] = 0.3 + slope * z + dt * slope * g_z;
       }
     W_max = Utilities::MPI::max(W_max, MPI_COMM_WORLD);
     solver.plastic_gradients_at_start_of_step();
     solver.convect_plastic_state(dt);
-    double change = 0;
+    double change = 0, eps_error = 0;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       {
         const auto &p = solver.plastic_state(a);
         for (unsigned int i = 0; i < 9; ++i)
           change = std::max(change, std::abs(p.Cp_inv[i] - uniform.Cp_inv[i]));
-        change = std::max(change, std::abs(p.eps_p - uniform.eps_p));
+        eps_error = std::max(eps_error, std::abs(p.eps_p - expected[a]));
       }
+    // the remap moves eps_p by up to dt slope |g_z|; the error is measured
+    // against that increment
+    const double increment =
+      Utilities::MPI::max(dt * slope * g_max, MPI_COMM_WORLD);
+    eps_error = Utilities::MPI::max(eps_error, MPI_COMM_WORLD);
     deallog << "ALE remap: the material moves (|W| > 1 m/s somewhere): "
             << testing::yes_no(W_max > 1.)
-            << ", a uniform plastic state stays unchanged to 1e-14: "
+            << "; a linear eps_p is convected exactly (eps_p + dt k g_z, to "
+               "1e-9 of the largest increment, itself > 1e-6): "
+            << testing::yes_no(increment > 1e-6 && eps_error < 1e-9 * increment)
+            << ", a uniform C_p^-1 stays unchanged to 1e-14: "
             << testing::yes_no(change < 1e-14) << std::endl;
 
     // the remap's safeguard: a plastic state that changes by O(1) over a
