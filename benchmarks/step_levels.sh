@@ -39,4 +39,4 @@ for res in $(echo "$resolutions" | tr ' ' '\n' | grep -v M3); do
   run coining_tl prm/coining.prm "$res" \
     --set "C - Discretisation/Formulation=total_lagrangian" --set "I - ALE motion/Motion=none"
 done
-python3 benchmarks/step_levels.py "$work" doc/results/step_levels.csv doc/results/step_levels.png
+/usr/bin/python3 benchmarks/step_levels.py "$work" doc/results/step_levels.csv doc/results/step_levels.png
