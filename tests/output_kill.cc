@@ -481,11 +481,19 @@ namespace
                              "--set",
                              "G - Output/Directory=setup-term-output"},
                             "setup-term.log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    // the signals are caught from the start of the application on; its
+    // first lines (flushed before the set-up) say it has started, and the
+    // set-up of this box takes seconds after them
+    int  status  = 0;
+    bool started = false;
+    bool exited  = wait_for(pid, status, 60, [&started]() {
+      return started = contains(read("setup-term.log"), "running scene box");
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(pid, SIGTERM);
-    const auto   sent   = std::chrono::steady_clock::now();
-    int          status = 0;
-    bool         exited = wait_for(pid, status, 1.0, []() { return false; });
+    const auto sent = std::chrono::steady_clock::now();
+    if (!exited)
+      exited = wait_for(pid, status, 1.0, []() { return false; });
     const double delay =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - sent)
         .count();
@@ -496,7 +504,7 @@ namespace
       }
     const std::string log = read("setup-term.log");
     deallog << "SIGTERM during set-up: ends within a second: "
-            << yes_no(exited && delay < 1.0)
+            << yes_no(started && exited && delay < 1.0)
             << ", exit code 2: " << yes_no(exit_code(status) == 2)
             << ", says so: "
             << yes_no(contains(log,

@@ -224,6 +224,7 @@ namespace alesph
         out << "        Run another scene with: alesph FILE.prm (see prm/ and "
                "alesph --help).\n";
       }
+    out.flush(); // the start is on the log before the set-up's minutes
 
     // outside the try block: destroyed after the handler below, not while
     // the exception unwinds (its TimerOutput would print a notice then)
