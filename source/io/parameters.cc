@@ -290,6 +290,16 @@ namespace alesph
             "correction is the monitor projection_work. Only for bodies "
             "with no essential boundary condition.",
             Patterns::Bool());
+      s.add("Material motion CFL",
+            material_motion_cfl,
+            "false",
+            "Ours, not in the paper (whose (70) bounds the physical waves "
+            "only): with I - ALE motion/Motion = solved, the time step also "
+            "bounds the waves of the material motion (47f), c_hat_p / "
+            "(sqrt(J_Psi) sigma_min(F_Psi)) per node with c_hat_p^2 = (4/3 "
+            "zeta mu + gamma E / 6 + delta E) / rho (doc/ale_plasticity.md, "
+            "\"The material motion's speed in the CFL\").",
+            Patterns::Bool());
       s.add("Step level statistics",
             step_levels,
             "false",
@@ -654,6 +664,9 @@ namespace alesph
                    motion;
           return "";
         }
+      if (path == "D - Time/Material motion CFL" &&
+          !(p.is_ale() && p.ale_motion && p.ale_motion->is_solved()))
+        return "it is read with I - ALE motion/Motion = solved";
       if (path == "G - Output/Output interval" && !p.write_vtu)
         return "it is read with G - Output/Write VTU = true";
       return "";

@@ -180,6 +180,11 @@ namespace alesph
                          motion_bulk) /
                         speeds.rho);
           }
+        if (prm.material_motion_cfl)
+          cfl.set_material_motion_speed(
+            std::sqrt((4. / 3. * motion_mu_hat + am.gamma * prm.young / 6. +
+                       motion_bulk) /
+                      speeds.rho));
       }
     const FieldLayout &layout = fields.layout();
     const unsigned int n      = pair_graph.n_owned;

@@ -74,6 +74,14 @@ namespace alesph
     double             c_ref = c_p; // largest c_p^chi
     for (unsigned int a = 0; a < n; ++a)
       c_ref = std::max(c_ref, referential_wave_speed(state, a, c_p));
+    if (c_material > 0. && state.layout().solved_motion)
+      for (unsigned int a = 0; a < n; ++a)
+        c_ref =
+          std::max(c_ref,
+                   c_material /
+                     (std::sqrt(std::max(state.J_psi[a], 1e-300)) *
+                      std::max(smallest_singular_value(&state.F_psi[9 * a]),
+                               1e-300)));
     c_ref = Utilities::MPI::max(c_ref, comm);
     return cfl * h_min_referential / c_ref;
   }

@@ -78,6 +78,9 @@ namespace alesph
     /** Ours (a diagnostic for multirate stepping, issue 22): monitor the
      * particles' own stable steps (D - Time/Step level statistics). */
     bool step_levels = false;
+    /** Ours: the solved motion's waves (47f) in the time step too
+     * (D - Time/Material motion CFL). */
+    bool material_motion_cfl = false;
 
     // G - Output
     std::string  output_directory;

@@ -41,6 +41,21 @@ namespace alesph
     double
     time_step(State &state, const double c_p, const double cfl) const;
 
+    /**
+     * Ours, not in the paper (D - Time/Material motion CFL): also bound the
+     * waves of the solved material motion (47f), whose system in chi has
+     * the density rho_chi = J_Psi rho_X and the stiffness of the potential
+     * (42): per node c_hat_p / (sqrt(J_Psi) sigma_min(F_Psi)), c_hat_p^2 =
+     * (4/3 mu_hat + gamma E / 6 + delta E) / rho_X the fictitious speed at
+     * F_Psi = I (as (70) bounds the physical one by c_p / sigma_min(F)).
+     * 0 (the default): the paper's (70) alone.
+     */
+    void
+    set_material_motion_speed(const double c_hat_p)
+    {
+      c_material = c_hat_p;
+    }
+
     double
     h_min() const
     {
@@ -50,5 +65,6 @@ namespace alesph
   private:
     MPI_Comm comm              = MPI_COMM_SELF;
     double   h_min_referential = 0;
+    double   c_material        = 0;
   };
 } // namespace alesph
