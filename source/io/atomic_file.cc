@@ -218,6 +218,44 @@ namespace alesph
   }
 
   void
+  sync_file(const std::string &filename)
+  {
+    const int fd = ::open(filename.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+      throw OutputError(
+        "cannot write output file '" + full_path(filename) +
+        "': cannot reopen it to fsync it: " + std::strerror(errno));
+    std::string reason;
+    if (!sync_descriptor(fd))
+      reason = std::string("fsync failed: ") + std::strerror(errno);
+    if (::close(fd) != 0 && reason.empty())
+      reason = std::string("closing it failed: ") + std::strerror(errno);
+    if (!reason.empty())
+      throw OutputError("cannot write output file '" + full_path(filename) +
+                        "': " + reason);
+  }
+
+  void
+  rename_onto(const std::string &temporary, const std::string &filename)
+  {
+    std::string     reason;
+    std::error_code ec;
+    std::filesystem::rename(temporary, filename, ec);
+    if (ec)
+      reason = "cannot rename '" + temporary + "' onto it: " + ec.message();
+    else if (!sync_directory_of(filename))
+      reason =
+        std::string("fsync of its directory failed: ") + std::strerror(errno);
+    if (!reason.empty())
+      {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw OutputError("cannot write output file '" + full_path(filename) +
+                          "': " + reason);
+      }
+  }
+
+  void
   sync_directory(const std::string &directory)
   {
     if (!sync_directory_of(directory + "/."))

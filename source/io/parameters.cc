@@ -303,14 +303,29 @@ namespace alesph
       s.add("Output interval",
             output_interval,
             "0.01",
-            "Simulated time between VTU outputs [s], > 0.",
+            "Simulated time between particle outputs (VTU or HDF5, "
+            "G - Output/Format) [s], > 0.",
             Patterns::Double(),
             positive());
       s.add("Write VTU",
             write_vtu,
             "true",
-            "Write particle fields as VTU/PVTU with a .pvd series.",
+            "Write the particle fields at every output interval, in "
+            "G - Output/Format (the name is older than the hdf5 format: "
+            "false turns off both).",
             Patterns::Bool());
+      s.add("Format",
+            output_format,
+            "vtu",
+            "File format of the particle output (ours, not from the paper): "
+            "vtu = one VTU per rank and output time, a PVTU joining them "
+            "and the series solution.pvd; hdf5 = one HDF5 file "
+            "solution_NNNN.h5 per output time written by all ranks "
+            "together (deal.II's write_hdf5_parallel: datasets nodes, "
+            "cells and one per field), and the series solution.xdmf, "
+            "which ParaView opens and scripts/read_hdf5.py reads. The same "
+            "fields in both.",
+            Patterns::Selection("vtu|hdf5"));
       s.add("Monitor interval",
             monitor_interval,
             "1",
@@ -638,7 +653,9 @@ namespace alesph
                    motion;
           return "";
         }
-      if (path == "G - Output/Output interval" && !p.write_vtu)
+      if ((path == "G - Output/Output interval" ||
+           path == "G - Output/Format") &&
+          !p.write_vtu)
         return "it is read with G - Output/Write VTU = true";
       return "";
     }

@@ -2,20 +2,101 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <alesph/base/exceptions.h>
 #include <alesph/io/atomic_file.h>
 #include <alesph/solver/solver.h>
 
 #include <cmath>
 #include <string>
 
-// Particle output for ParaView (README, "Output"): one VTU per rank and
-// output time, a PVTU that joins them, and the .pvd time series, with the
-// fields at the particles' current positions. Every file is written
-// atomically (io/atomic_file.h): a killed run leaves no torn output.
+// Particle output for ParaView (README, "Output"), with the fields at the
+// particles' current positions, in G - Output/Format:
+// - vtu: one VTU per rank and output time, a PVTU that joins them, and the
+//   .pvd time series;
+// - hdf5 (ours): one HDF5 file per output time that all ranks write
+//   together (deal.II's DataOutBase::write_hdf5_parallel, the particles as
+//   vertices), and the XDMF time series solution.xdmf.
+// Every file is written atomically (io/atomic_file.h): a killed run leaves
+// no torn output, and a series file names only complete files.
 
 namespace alesph
 {
   using namespace dealii;
+
+  namespace
+  {
+    /** The entries of @p records (the .pvd and .xdmf series of a run, kept
+     * in one list: the checkpoint's record "pvd") whose file name ends in
+     * @p extension: one format's series (a resumed run may have changed
+     * G - Output/Format). */
+    std::vector<std::pair<double, std::string>>
+    series_of(const std::vector<std::pair<double, std::string>> &records,
+              const std::string                                 &extension)
+    {
+      std::vector<std::pair<double, std::string>> series;
+      for (const auto &record : records)
+        if (record.second.size() >= extension.size() &&
+            record.second.compare(record.second.size() - extension.size(),
+                                  extension.size(),
+                                  extension) == 0)
+          series.push_back(record);
+      return series;
+    }
+
+    /**
+     * The XDMF time series of the HDF5 files @p series (time, file name in
+     * the output directory) to @p out: one Grid of @p n_particles vertices
+     * (Polyvertex) per file, with the data sets of @p filter (their names
+     * and sizes, the same in every file of a run). The entries are deal.II's
+     * XDMFEntry; the frame around them is the one of
+     * DataOutInterface::write_xdmf_file(), which needs a DataOut.
+     */
+    void
+    write_xdmf(std::ostream                                      &out,
+               const std::vector<std::pair<double, std::string>> &series,
+               const std::uint64_t                                n_particles,
+               const DataOutBase::DataOutFilter                  &filter)
+    {
+      out << "<?xml version=\"1.0\" ?>\n"
+          << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+          << "<Xdmf Version=\"2.0\">\n"
+          << "  <Domain>\n"
+          << "    <Grid Name=\"CellTime\" GridType=\"Collection\" "
+             "CollectionType=\"Temporal\">\n";
+      for (const auto &[time, file] : series)
+        {
+          // mesh and fields in one file; dim 0 (vertices) in 3d
+          XDMFEntry entry(file, file, time, n_particles, n_particles, 0, 3);
+          for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
+            entry.add_attribute(filter.get_data_set_name(i),
+                                filter.get_data_set_dim(i));
+          out << entry.get_xdmf_content(3, ReferenceCells::Vertex);
+        }
+      out << "    </Grid>\n"
+          << "  </Domain>\n"
+          << "</Xdmf>\n";
+    }
+  } // namespace
+
+  void
+  Solver::check_output_parameters() const
+  {
+    if (!prm.write_vtu || prm.output_format != "hdf5")
+      return;
+    // deal.II's HDF5 writer reads the first patch of every rank, and its
+    // filter counts no cell on a rank without one: every rank must own a
+    // particle (the partition does not change during a run)
+    const unsigned int n = pair_graph.n_owned;
+    if (Utilities::MPI::min(n, comm) == 0)
+      throw InputError(
+        "G - Output/Format",
+        prm.output_format,
+        "vtu, or fewer MPI ranks (" +
+          std::to_string(Utilities::MPI::sum(n == 0 ? 1u : 0u, comm)) +
+          " of the " + std::to_string(Utilities::MPI::n_mpi_processes(comm)) +
+          " ranks own no particle, and deal.II's HDF5 writer needs at least "
+          "one on every rank)");
+  }
 
   void
   Solver::write_output()
@@ -127,13 +208,77 @@ namespace alesph
       }
 
     last_output_time = t;
-    DataOutBase::VtkFlags flags;
-    flags.time  = t;
-    flags.cycle = step_number;
     const std::string base =
       "solution_" + Utilities::int_to_string(output_number, 4);
     const std::string directory = prm.output_directory + "/";
     const std::string tag       = std::to_string(rank);
+    std::string       error;
+
+    if (prm.output_format == "hdf5")
+      {
+        check_output_parameters();
+
+        // The file is written by all ranks under a temporary name, synced
+        // by every rank (HDF5 closes it without an fsync), and renamed by
+        // rank 0 once all are done; only then is it named in the XDMF
+        // series, which is itself written atomically. A kill at any moment
+        // thus leaves only complete .h5 files under their final names, and
+        // an XDMF file that names only files that exist.
+        const std::string file      = base + ".h5";
+        const std::string temporary = directory + file + ".tmp";
+        // (not filtered: particles that share a position stay apart; the
+        // vectors as three components, as XDMF wants them)
+        DataOutBase::DataOutFilter filter(
+          DataOutBase::DataOutFilterFlags(false, true));
+        DataOutBase::write_filtered_data(patches, names, vectors, filter);
+        try
+          {
+            DataOutBase::write_hdf5_parallel(patches, filter, temporary, comm);
+          }
+        catch (const std::exception &)
+          {
+            // (deal.II's ExcIO says no more than that HDF5 failed; the
+            // HDF5 library printed its reason to the standard error)
+            error = "cannot write output file '" + full_path(directory + file) +
+                    "': the HDF5 library reported an error writing '" +
+                    temporary + "' (its messages above say why)";
+          }
+        throw_output_error_on_all_ranks(error, comm);
+        try
+          {
+            sync_file(temporary);
+          }
+        catch (const OutputError &e)
+          {
+            error = e.what();
+          }
+        throw_output_error_on_all_ranks(error, comm); // (and a barrier)
+        if (rank == 0)
+          try
+            {
+              rename_onto(temporary, directory + file);
+              pvd_records.emplace_back(t, file);
+              write_file_atomically(directory + "solution.xdmf",
+                                    tag,
+                                    [&](std::ostream &out) {
+                                      write_xdmf(out,
+                                                 series_of(pvd_records, ".h5"),
+                                                 pair_graph.n_global,
+                                                 filter);
+                                    });
+            }
+          catch (const OutputError &e)
+            {
+              error = e.what();
+            }
+        throw_output_error_on_all_ranks(error, comm);
+        ++output_number;
+        return;
+      }
+
+    DataOutBase::VtkFlags flags;
+    flags.time  = t;
+    flags.cycle = step_number;
 
     // Each file is written under a temporary name and renamed when complete
     // (write_file_atomically), and a file is written only once those it
@@ -141,7 +286,6 @@ namespace alesph
     // the .pvd listing it. A kill at any moment thus leaves only complete
     // files under the final names, and a .pvd that names only files that
     // exist. A write that fails on any rank stops every rank (OutputError).
-    std::string error;
     try
       {
         write_file_atomically(
@@ -173,7 +317,8 @@ namespace alesph
           pvd_records.emplace_back(t, base + ".pvtu");
           write_file_atomically(
             directory + "solution.pvd", tag, [&](std::ostream &out) {
-              DataOutBase::write_pvd_record(out, pvd_records);
+              DataOutBase::write_pvd_record(out,
+                                            series_of(pvd_records, ".pvtu"));
             });
         }
       catch (const OutputError &e)

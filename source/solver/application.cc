@@ -43,7 +43,7 @@ namespace alesph
       "(default:\n"
       "                          the newest in the output directory); "
       "monitors.csv\n"
-      "                          and the .pvd series continue\n"
+      "                          and the .pvd or .xdmf series continue\n"
       "  --print-parameters      print every parameter with its "
       "documentation,\n"
       "                          unit and default, then exit\n"
@@ -237,6 +237,7 @@ namespace alesph
         if (resume)
           solver.resume(checkpoint);
         solver.check_time_parameters();
+        solver.check_output_parameters();
         // from here on a signal stops the run after a step, with a
         // checkpoint (exit code 4); before, it ends the set-up (exit 2)
         StopSignalScope::enter_run_phase();

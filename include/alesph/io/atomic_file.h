@@ -57,6 +57,28 @@ namespace alesph
                         const std::function<void(std::ostream &)> &writer);
 
   /**
+   * fsync(2) the file @p filename, written and closed by a library that
+   * does not sync it (HDF5): it is reopened (read-only) for that. Every
+   * process that wrote to the file should call it, so that its data is on
+   * the disk before the file is renamed onto its final name.
+   *
+   * @throws OutputError naming @p filename and the reason if it fails.
+   */
+  void
+  sync_file(const std::string &filename);
+
+  /**
+   * Rename the complete file @p temporary onto @p filename (which on POSIX
+   * replaces an old file in one step) and fsync their directory: the second
+   * half of write_file_atomically() for a file written by name (HDF5).
+   *
+   * @throws OutputError naming @p filename and the reason if it fails; the
+   * temporary is then removed and @p filename left untouched.
+   */
+  void
+  rename_onto(const std::string &temporary, const std::string &filename);
+
+  /**
    * fsync(2) @p directory, so that the renames into it survive a power
    * loss (where the file system supports it).
    *

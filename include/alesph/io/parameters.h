@@ -80,8 +80,11 @@ namespace alesph
     std::string  output_directory;
     double       output_interval;
     unsigned int monitor_interval;
-    bool         write_vtu;
-    double       progress_interval;
+    /** Whether particle output is written at all (in output_format). */
+    bool write_vtu;
+    /** vtu | hdf5: the particle output's file format. */
+    std::string output_format;
+    double      progress_interval;
 
     // H - Stability
     double energy_tolerance;

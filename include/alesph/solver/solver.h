@@ -78,7 +78,8 @@ namespace alesph
     setup();
 
     /**
-     * Run to the end time: progress on the log, VTU output, monitors.csv.
+     * Run to the end time: progress on the log, particle output (VTU or
+     * HDF5, G - Output/Format), monitors.csv.
      * Writes into the output directory, which it creates.
      */
     void
@@ -120,6 +121,15 @@ namespace alesph
     void
     check_time_parameters();
 
+    /**
+     * Collective, after setup(): G - Output/Format = hdf5 needs a particle
+     * on every rank (deal.II's HDF5 writer reads each rank's first patch);
+     * else an InputError naming the parameter, before anything is written
+     * (write_output() checks it too).
+     */
+    void
+    check_output_parameters() const;
+
     /** The header line of this run's monitors.csv (its columns: probes,
      * errors, extras, the energy balance); run() writes it, resume()
      * expects it. */
@@ -138,7 +148,9 @@ namespace alesph
     Monitors
     compute_monitors() const;
 
-    /** Write a VTU/PVTU of the current state and update the .pvd record. */
+    /** Write the particle fields of the current state (VTU/PVTU and the
+     * .pvd series, or one HDF5 file and the .xdmf series: G - Output/Format;
+     * io/particle_output.cc) and record it in pvd_records. */
     void
     write_output();
 
@@ -512,7 +524,7 @@ namespace alesph
     double       initial_linear_momentum[3]  = {0, 0, 0};
     double       initial_angular_momentum[3] = {0, 0, 0};
 
-    /** Set by resume(): run() continues monitors.csv and the .pvd. */
+    /** Set by resume(): run() continues monitors.csv and the .pvd / .xdmf. */
     bool resumed = false;
 
     // monitor sums shared by the energy check and the monitor row
@@ -536,8 +548,12 @@ namespace alesph
     unsigned int check_sums_step  = 0;
 
     // output bookkeeping
-    unsigned int                                output_number    = 0;
-    double                                      last_output_time = -1;
+    unsigned int output_number    = 0;
+    double       last_output_time = -1;
+    /** (time, file name) of every particle output so far, on rank 0: the
+     * .pvtu files of the .pvd series and the .h5 files of the .xdmf series
+     * (told apart by their extension; a resumed run may change the format),
+     * kept in the checkpoint (record "pvd"). */
     std::vector<std::pair<double, std::string>> pvd_records;
   };
 } // namespace alesph
