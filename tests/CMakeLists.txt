@@ -43,3 +43,19 @@ add_test(NAME tests/monitors_finite
           ${CMAKE_CURRENT_BINARY_DIR}/monitors_finite)
 set_tests_properties(tests/monitors_finite PROPERTIES ENVIRONMENT
   "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# G - Output/Format = hdf5 (issue 25): the HDF5 + XDMF output holds the VTU
+# output's fields, resumes, survives SIGKILL, and scripts/render.py draws it
+# where ParaView is installed (tests/hdf5_output.py). It needs numpy and h5py:
+# Debian's python3 (/usr/bin), which has python3-numpy and python3-h5py,
+# rather than a python3 found first on the PATH.
+find_program(ALESPH_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ALESPH_SYSTEM_PYTHON3)
+  find_program(ALESPH_SYSTEM_PYTHON3 python3)
+endif()
+add_test(NAME tests/hdf5_output
+  COMMAND ${ALESPH_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hdf5_output.py
+          $<TARGET_FILE:alesph> ${DEAL_II_MPIEXEC} ${CMAKE_SOURCE_DIR}/scripts
+          ${CMAKE_CURRENT_BINARY_DIR}/hdf5_output)
+set_tests_properties(tests/hdf5_output PROPERTIES ENVIRONMENT
+  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
