@@ -7,6 +7,7 @@
 #include <alesph/solver/solver.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 // Particle output for ParaView (README, "Output"), with the fields at the
@@ -237,22 +238,42 @@ namespace alesph
           }
         catch (const std::exception &)
           {
-            // (deal.II's ExcIO says no more than that HDF5 failed; the
-            // HDF5 library printed its reason to the standard error)
+            // (deal.II's ExcIO says no more than that HDF5 failed, and
+            // HDF5's own messages on the standard error seldom say why:
+            // a full disk is the usual reason, so give the free space)
+            std::error_code ec;
+            const auto      space = std::filesystem::space(directory, ec);
             error = "cannot write output file '" + full_path(directory + file) +
-                    "': the HDF5 library reported an error writing '" +
-                    temporary + "' (its messages above say why)";
+                    "': the HDF5 library failed to write '" + temporary +
+                    "' (its messages above; " +
+                    (ec ? std::string("the free space is unknown") :
+                          std::to_string(space.available) +
+                            " bytes are free on its file system") +
+                    ")";
           }
-        throw_output_error_on_all_ranks(error, comm);
         try
           {
-            sync_file(temporary);
+            if (error.empty())
+              sync_file(temporary);
           }
         catch (const OutputError &e)
           {
             error = e.what();
           }
-        throw_output_error_on_all_ranks(error, comm); // (and a barrier)
+        // (collective, and a barrier: every rank's data is on the disk)
+        try
+          {
+            throw_output_error_on_all_ranks(error, comm);
+          }
+        catch (const OutputError &)
+          {
+            // a failed write leaves no temporary behind (as
+            // write_file_atomically() does)
+            std::error_code ignored;
+            if (rank == 0)
+              std::filesystem::remove(temporary, ignored);
+            throw;
+          }
         if (rank == 0)
           try
             {
