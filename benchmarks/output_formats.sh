@@ -10,6 +10,7 @@
 # are not all zero, as VTU's zlib sees them in a real run).
 #
 #   benchmarks/output_formats.sh ALESPH N [N...]      (in a scratch directory)
+#   FORMATS="vtu hdf5" benchmarks/output_formats.sh ...  (some of the three)
 
 set -euo pipefail
 bin=$(readlink -f "$1")
@@ -31,7 +32,7 @@ for n in "$@"; do
     --set "G - Output/Write VTU=false" --set "G - Output/Directory=probe-$n" >/dev/null
   dt=$(awk -F, 'NR==3{print $3}' "probe-$n/monitors.csv")
   interval=$(python3 -c "print(repr(10 * $dt * (1 - 1e-6)))")
-  for format in none vtu hdf5; do
+  for format in ${FORMATS:-none vtu hdf5}; do
     out="out-$n-$format"
     rm -rf "$out" "$out.time."* "$out.log"
     sets=(--set "D - Time/Maximum steps=20" --set "G - Output/Output interval=$interval"
