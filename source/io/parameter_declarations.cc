@@ -85,35 +85,6 @@ namespace alesph
           out += ' ';
       return out;
     }
-    /** The human part of a deal.II exception text (a parse error in a
-     * parameter file), on one line. */
-    std::string
-    deal_message(const ExceptionBase &e)
-    {
-      const std::string what = e.what();
-      const std::string key  = "Additional information:";
-      auto              pos  = what.find(key);
-      std::string       msg =
-        (pos == std::string::npos) ? what : what.substr(pos + key.size());
-      const auto end = msg.find("Stacktrace:");
-      if (end != std::string::npos)
-        msg = msg.substr(0, end);
-      std::string out;
-      bool        space = false;
-      for (const char c : msg)
-        {
-          if (std::isspace(static_cast<unsigned char>(c)))
-            space = !out.empty();
-          else
-            {
-              if (space)
-                out += ' ';
-              out += c;
-              space = false;
-            }
-        }
-      return out;
-    }
   } // namespace
 
   Range
@@ -372,7 +343,7 @@ namespace alesph
     catch (const ExceptionBase &e)
       {
         throw InputError("(in " + source + ")",
-                         deal_message(e),
+                         one_line_message(e.what()),
                          "the parameters and values listed by "
                          "alesph --print-parameters");
       }

@@ -54,35 +54,6 @@ namespace alesph
       "not be written,\n3 unstable run (the\n"
       "last good state is written to the output directory).\n";
 
-    /** A deal.II exception's text on one line: its "Additional
-     * information" (or the violated condition), without the stack trace. */
-    std::string
-    one_line(const std::string &what)
-    {
-      std::string text = what;
-      for (const std::string key :
-           {"Additional information:", "The violated condition was:"})
-        if (const auto pos = what.find(key); pos != std::string::npos)
-          {
-            text = what.substr(pos + key.size());
-            break;
-          }
-      if (const auto end = text.find("Stacktrace:"); end != std::string::npos)
-        text = text.substr(0, end);
-      std::string out;
-      bool        space = false;
-      for (const char c : text)
-        if (std::isspace(static_cast<unsigned char>(c)))
-          space = !out.empty();
-        else
-          {
-            if (space)
-              out += ' ';
-            out += c;
-            space = false;
-          }
-      return out;
-    }
   } // namespace
 
   int
@@ -297,7 +268,7 @@ namespace alesph
         // a deal.II check that bad input reached: one line, not a trace
         err << "Error: internal check failed on rank "
             << Utilities::MPI::this_mpi_process(comm) << ": "
-            << one_line(e.what()) << "\n";
+            << one_line_message(e.what()) << "\n";
         return 1;
       }
     return 0;

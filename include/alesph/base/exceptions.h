@@ -1,10 +1,44 @@
 #pragma once
 
+#include <cctype>
 #include <stdexcept>
 #include <string>
 
 namespace alesph
 {
+  /**
+   * The human part of a deal.II exception's text (ExceptionBase::what()),
+   * on one line: its "Additional information" (else its violated
+   * condition), without the stack trace, white space collapsed.
+   */
+  inline std::string
+  one_line_message(const std::string &what)
+  {
+    std::string text = what;
+    for (const char *key :
+         {"Additional information:", "The violated condition was:"})
+      if (const auto pos = what.find(key); pos != std::string::npos)
+        {
+          text = what.substr(pos + std::string(key).size());
+          break;
+        }
+    if (const auto end = text.find("Stacktrace:"); end != std::string::npos)
+      text = text.substr(0, end);
+    std::string out;
+    bool        space = false;
+    for (const char c : text)
+      if (std::isspace(static_cast<unsigned char>(c)))
+        space = !out.empty();
+      else
+        {
+          if (space)
+            out += ' ';
+          out += c;
+          space = false;
+        }
+    return out;
+  }
+
   /**
    * Error in the user's input: names the parameter, the value given and what
    * is allowed. The application turns it into a message and a non-zero exit
