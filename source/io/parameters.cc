@@ -313,6 +313,29 @@ namespace alesph
             "particle-step cost of the global step over that of ideal "
             "power-of-two levels; doc/performance.md).",
             Patterns::Bool());
+      s.add("Time stepping",
+            time_stepping,
+            "global",
+            "Ours, not in the paper (whose (69)-(70) take one global step): "
+            "global, every particle takes the step (70); multirate, each "
+            "particle steps at the power-of-two fraction of a macro step "
+            "that its own stable step allows (its speed and its neighbours' "
+            "over its smallest pair distance), the SSP-RK3 (69) per level, "
+            "the particles of coarser levels linearly extrapolated for the "
+            "finer ones, and the pair impulses across levels refluxed so "
+            "that linear momentum stays exact (doc/multirate.md). Total "
+            "Lagrangian SPH and FV, isothermal, without body forces, "
+            "tractions, the angular momentum projection or prescribed-strain "
+            "layers, for now.",
+            Patterns::Selection("global|multirate"));
+      s.add("Multirate levels",
+            multirate_levels,
+            "4",
+            "Ours (with Time stepping = multirate): the deepest level L; the "
+            "finest particles step at 2^-L of the macro step. The macro step "
+            "and the number of levels used are chosen at every step to "
+            "minimise the particle-stage count.",
+            Patterns::Integer(1, 12));
       s.add("Maximum steps",
             max_steps,
             "0",

@@ -53,7 +53,9 @@ namespace alesph
                                const double              t,
                                const double              time_scale,
                                const double              body_power,
-                               const double             *mass_rate) const
+                               const double             *mass_rate,
+                               const unsigned char      *level,
+                               const unsigned int        only) const
   {
     const FieldLayout &layout  = state.layout();
     const bool         ale     = layout.ale;
@@ -62,6 +64,8 @@ namespace alesph
     double             power   = body_power;
     for (const unsigned int a : boundary.driven_nodes())
       {
+        if (level && level[a] != only) // (a multirate level's nodes only)
+          continue;
         const double *v = state.node(a) + layout.velocity;
         // the condition acts at the node's material point (ALE: Psi)
         const double *X =
@@ -118,6 +122,27 @@ namespace alesph
                             ArrayView<double>(stage_projection, 3));
         for (unsigned int k = 0; k < 3; ++k)
           projection += dt * weights[k] * stage_projection[k];
+      }
+    step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
+                    (plastic - plastic0) + std::abs(projection - projection0);
+  }
+
+  void
+  EnergyBudget::finish_macro_step(const double dt,
+                                  const double dissipation,
+                                  const double power_work,
+                                  MPI_Comm     comm)
+  {
+    double v[2] = {dissipation, power_work};
+    Utilities::MPI::sum(ArrayView<const double>(v, 2),
+                        comm,
+                        ArrayView<double>(v, 2));
+    rate = v[0] / dt;
+    accumulated += v[0];
+    if (mode == Accounting::work_tracked)
+      {
+        work += v[1];
+        max_work = std::max(max_work, std::abs(work));
       }
     step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
                     (plastic - plastic0) + std::abs(projection - projection0);

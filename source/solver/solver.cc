@@ -62,6 +62,32 @@ namespace alesph
                        "true",
                        "false for a scene with a body force (it changes the "
                        "momenta)");
+    multirate_on = prm.time_stepping == "multirate";
+    if (multirate_on)
+      {
+        std::string why;
+        if (form.ale || form.classical)
+          why = "C - Discretisation/Formulation = " + prm.formulation;
+        else if (form.thermal)
+          why = "a thermal model (B - Material/Model = " + prm.material + ")";
+        else if (prm.projection)
+          why = "D - Time/Angular momentum projection = true";
+        else if (the_scene.body_force)
+          why = "a scene with a body force";
+        else if (the_scene.dirichlet_deformation || the_scene.dummy_region)
+          why = "a scene with a prescribed-strain layer or dummy particles";
+        for (const auto &f : the_scene.faces)
+          if (why.empty() && f.traction)
+            why = "a scene with a traction face";
+        if (!why.empty())
+          throw InputError("D - Time/Time stepping",
+                           "multirate",
+                           "global with " + why +
+                             " (multirate covers total Lagrangian isothermal "
+                             "runs without body forces, tractions, the "
+                             "angular momentum projection or prescribed "
+                             "strains, for now)");
+      }
     budget.classify(the_scene, form.thermal);
     has_contact = false;
     for (const auto &f : the_scene.faces)

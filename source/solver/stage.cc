@@ -350,13 +350,16 @@ namespace alesph
   }
 
   void
-  Solver::apply_velocity_conditions(const double time)
+  Solver::apply_velocity_conditions(const double                     time,
+                                    const std::vector<unsigned int> *nodes)
   {
-    const unsigned int n = pair_graph.n_owned;
-    const unsigned int o = fields.layout().velocity;
-    const unsigned int x = fields.layout().position;
-    for (unsigned int a = 0; a < n; ++a)
-      if (boundary.is_constrained(a))
+    const unsigned int n     = pair_graph.n_owned;
+    const unsigned int o     = fields.layout().velocity;
+    const unsigned int x     = fields.layout().position;
+    const unsigned int count = nodes ? nodes->size() : n;
+    for (unsigned int i = 0; i < count; ++i)
+      if (const unsigned int a = nodes ? (*nodes)[i] : i;
+          boundary.is_constrained(a))
         {
           boundary.prescribed_velocity(a,
                                        material_point(a),
@@ -369,7 +372,7 @@ namespace alesph
 
   template <bool ALE, bool THERMAL, bool CLASSICAL, typename Model>
   void
-  Solver::update_derived(const Model &m)
+  Solver::update_derived(const Model &m, const std::vector<unsigned int> *nodes)
   {
     // Algorithm 1 steps 8-10 at time t: W, F = F_Phi F_Psi^{-1},
     // v = p / (J_Psi rho), strong conditions, v_hat = v + F W, theta, P and
@@ -386,10 +389,12 @@ namespace alesph
     double             coef[8];
     if (ALE && !ale_modes.empty())
       the_scene.ale_time(t, coef);
-    for (unsigned int a = 0; a < n; ++a)
+    const unsigned int count = nodes ? nodes->size() : n;
+    for (unsigned int i_node = 0; i_node < count; ++i_node)
       {
-        double *Fa = &fields.F[9 * a];
-        double  Jp = 1.;
+        const unsigned int a  = nodes ? (*nodes)[i_node] : i_node;
+        double            *Fa = &fields.F[9 * a];
+        double             Jp = 1.;
         if constexpr (CLASSICAL)
           {
             (void)Fa;
@@ -467,7 +472,7 @@ namespace alesph
         for (unsigned int i = 0; i < 3; ++i)
           s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
       }
-    apply_velocity_conditions(t);
+    apply_velocity_conditions(t, nodes);
     if constexpr (CLASSICAL)
       {
         // F_a = (1/Omega_a) sum_b 1/2 (x_b - x_a) (x) C_ab, the corrected
@@ -490,10 +495,11 @@ namespace alesph
                                                 &fields.F[9 * a]);
               }
       }
-    for (unsigned int a = 0; a < n; ++a)
+    for (unsigned int i_node = 0; i_node < count; ++i_node)
       {
-        double      *node = s + N::size * a;
-        const double Jp   = ALE ? fields.J_psi[a] : 1.;
+        const unsigned int a    = nodes ? (*nodes)[i_node] : i_node;
+        double            *node = s + N::size * a;
+        const double       Jp   = ALE ? fields.J_psi[a] : 1.;
         for (unsigned int i = 0; i < 3; ++i)
           p[3 * a + i] = Jp * rho * node[N::velocity + i];
         double P[9];
@@ -580,7 +586,7 @@ namespace alesph
   }
 
   void
-  Solver::dispatch_derived()
+  Solver::dispatch_derived(const std::vector<unsigned int> *nodes)
   {
     // one dispatch on the formulation and the model per loop; the thermal
     // loops exist for the thermal model only
@@ -588,13 +594,13 @@ namespace alesph
       using Model = std::decay_t<decltype(m)>;
       if constexpr (std::is_same_v<Model, MieGruneisen> ||
                     std::is_same_v<Model, ThermoPlasticity>)
-        form.ale ? update_derived<true, true, false>(m) :
-                   update_derived<false, true, false>(m);
+        form.ale ? update_derived<true, true, false>(m, nodes) :
+                   update_derived<false, true, false>(m, nodes);
       else if (form.classical)
-        update_derived<false, false, true>(m);
+        update_derived<false, false, true>(m, nodes);
       else
-        form.ale ? update_derived<true, false, false>(m) :
-                   update_derived<false, false, false>(m);
+        form.ale ? update_derived<true, false, false>(m, nodes) :
+                   update_derived<false, false, false>(m, nodes);
     });
   }
 } // namespace alesph

@@ -159,7 +159,10 @@ namespace alesph
            (prm.max_steps == 0 || step_number < prm.max_steps))
       {
         check_sums_valid = false;
-        step();
+        if (multirate_on)
+          multirate_step();
+        else
+          step();
         wrote_last = false;
         if (step_number % prm.monitor_interval == 0)
           {

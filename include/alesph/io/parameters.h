@@ -81,6 +81,11 @@ namespace alesph
     /** Ours: the solved motion's waves (47f) in the time step too
      * (D - Time/Material motion CFL). */
     bool material_motion_cfl = false;
+    /** Ours (issue 22): global | multirate (D - Time/Time stepping). */
+    std::string time_stepping = "global";
+    /** Ours: the deepest multirate level, steps down to 2^-L of the
+     * macro step (D - Time/Multirate levels). */
+    unsigned int multirate_levels = 4;
 
     // G - Output
     std::string  output_directory;

@@ -86,7 +86,9 @@ namespace alesph
                    const double              t,
                    const double              time_scale,
                    const double              body_power,
-                   const double             *mass_rate = nullptr) const;
+                   const double             *mass_rate = nullptr,
+                   const unsigned char      *level     = nullptr,
+                   const unsigned int        only      = 0) const;
 
     /** Record stage @p stage's local dissipation rate and external power. */
     void
@@ -121,6 +123,14 @@ namespace alesph
      * accumulate over the step @p dt. */
     void
     finish_step(const double dt, const double *weights, MPI_Comm comm);
+    /** finish_step() of a multirate macro step @p dt (multirate_step.cc):
+     * the local numerical dissipation and external work already integrated
+     * over its levels' steps; sums them over ranks. */
+    void
+    finish_macro_step(const double dt,
+                      const double dissipation,
+                      const double work,
+                      MPI_Comm     comm);
 
     /** Add work done on the body outside the stages (global) [J]: the
      * kinetic energy the essential conditions remove (or add) at t = 0,

@@ -18,6 +18,7 @@
 #include <alesph/solver/monitors.h>
 #include <alesph/state/state.h>
 #include <alesph/time/cfl.h>
+#include <alesph/time/multirate.h>
 
 #include <functional>
 #include <limits>
@@ -140,6 +141,13 @@ namespace alesph
     /** One SSP-RK3 step; returns the time step used. */
     double
     step();
+
+    /** One macro step of D - Time/Time stepping = multirate (ours;
+     * multirate_step.cc, doc/multirate.md): every particle advances by the
+     * macro step in SSP-RK3 steps of its level; returns the macro step. A
+     * step() when one level would do. */
+    double
+    multirate_step();
 
     /** Names of the formulation's extra monitor columns (Monitors::extra). */
     std::vector<std::string>
@@ -358,15 +366,16 @@ namespace alesph
     rk_update(const unsigned int stage, const double dt);
     template <bool ALE, bool THERMAL, bool CLASSICAL, typename Model>
     void
-    update_derived(const Model &m);
+    update_derived(const Model &m, const std::vector<unsigned int> *nodes);
     void
     dispatch_rhs(const unsigned int stage);
     void
     dispatch_update(const unsigned int stage, const double dt);
     /** Algorithm 1 steps 8-10 at time t: the derived fields, the strong
-     * conditions, the stress. */
+     * conditions, the stress; of the owned @p nodes only when given (a
+     * multirate level), of all owned nodes otherwise. */
     void
-    dispatch_derived();
+    dispatch_derived(const std::vector<unsigned int> *nodes = nullptr);
     /** The material-motion entries (MaterialLayout) of a node from its F,
      * F_Psi, rho_chi and material point X: P_hat_W of (45) with (46) and
      * F-bar, the spring factor of (50), rho_chi and X. */
@@ -379,7 +388,8 @@ namespace alesph
                     double       *out) const;
     /** Strong velocities at time @p time on the constrained nodes. */
     void
-    apply_velocity_conditions(const double time);
+    apply_velocity_conditions(const double                     time,
+                              const std::vector<unsigned int> *nodes = nullptr);
 
     // the instability guard (instability_guard.cc)
     /** Stop if the time step (70) collapsed below H - Stability/Time step
@@ -405,6 +415,51 @@ namespace alesph
      * whose share is also recorded apart. */
     void
     commit_plastic_state(const bool after_remap = false);
+
+    // multirate time stepping (multirate_step.cc)
+    /** Each owned node's stable step alpha_CFL h_a / max(c_a, c_b) over
+     * its pairs ab (h_a its smallest referential pair distance). */
+    void
+    multirate_stable_steps();
+    /** Advance the nodes of level @p l from @p t0 by @p h (and, inside,
+     * the finer levels by two steps of h / 2 each). */
+    void
+    multirate_advance(const unsigned int l, const double t0, const double h);
+    /** Stage @p stage's right-hand side of level @p l's nodes (step @p h):
+     * grad v and the forces over the level's pairs, the impulses of the
+     * pairs across levels, the dissipation and external work. */
+    void
+    multirate_evaluate(const unsigned int l,
+                       const unsigned int stage,
+                       const double       h);
+    /** The owned @p nodes of level @p l at @p time, linearly from the
+     * start of their step (u0 + (time - t0) R(u0)), derived fields
+     * included. */
+    void
+    multirate_extrapolate(const std::vector<unsigned int> &nodes,
+                          const unsigned int               l,
+                          const double                     time);
+    /** Swap the node and gradient rows of the nodes finer than @p l with
+     * the snapshot. */
+    void
+                    multirate_swap_snapshot(const unsigned int l);
+    MultirateLevels multirate;
+    /** Per owned node unless said: the base of its level's step (p, Phi,
+     * F_Phi), the rates at its start (force, v, grad v), the impulses of
+     * the pairs with finer nodes (refluxed: fine, coarse), the force of
+     * those pairs in a stage, a gradient scratch, the snapshot rows. */
+    struct MultirateData
+    {
+      std::vector<double> p0, x0, F0, f0, v0, G0, fine, coarse, force_up,
+        gradient_scratch, h, dt, c_eff;
+      std::vector<std::vector<double>> snapshot_nodes, snapshot_gradients;
+      /** The start time of each level's current step. */
+      std::vector<double> level_start;
+      /** This macro step's local dissipation, external and plastic work. */
+      double dissipation = 0, work = 0, plastic = 0;
+      /** Ghosted scalar (wave speeds, levels). */
+      dealii::LinearAlgebra::distributed::Vector<double> scalar;
+    } mr;
 
     RunParameters              prm;
     MPI_Comm                   comm;
@@ -480,6 +535,8 @@ namespace alesph
     std::vector<FaceLoad> traction_loads, heat_flux_loads;
     /** Some face is a unilateral contact. */
     bool has_contact = false;
+    /** D - Time/Time stepping = multirate. */
+    bool multirate_on = false;
     /** What the remap (74) convects (I - ALE motion/Plastic remap). */
     PlasticRemap plastic_remap;
     /** Plastic remap split = stages: the remap acts on the base state of

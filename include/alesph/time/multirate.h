@@ -1,0 +1,117 @@
+#pragma once
+
+#include <alesph/discretisation/pair_graph.h>
+
+#include <vector>
+
+namespace alesph
+{
+  /**
+   * The levels of multirate time stepping (ours, not in the paper, whose
+   * (69)-(70) take one global step; doc/multirate.md). A macro step H is
+   * split into power-of-two levels: a particle of level l takes SSP-RK3
+   * steps (69) of H / 2^l. Each pair belongs to the finer of its two
+   * particles' levels: its impulse is integrated at that level's steps, and
+   * the coarser particle receives exactly the negative of it (the refluxing
+   * of Berger and Colella, J. Comput. Phys. 82 (1989), for pair forces), so
+   * that linear momentum stays exact to round-off.
+   *
+   * The lists here are rebuilt only when the particles' levels change.
+   */
+  struct MultirateLevels
+  {
+    /** Levels in use this macro step (1: the global step). */
+    unsigned int n_levels = 1;
+    /** The macro step H. */
+    double macro_step = 0;
+    /** Level of every node, owned and ghost (0: the macro step). */
+    std::vector<unsigned char> level;
+    /** The owned nodes of each level. */
+    std::vector<std::vector<unsigned int>> nodes;
+    /** Owned nodes of a coarser level l' < l next to a node of level l
+     * (owned or ghost), by l': lower[l][l'], the particles extrapolated in
+     * time for level l's stages. */
+    std::vector<std::vector<std::vector<unsigned int>>> lower;
+    /** Owned nodes of a level finer than l. */
+    std::vector<std::vector<unsigned int>> finer;
+    /** For level l: the pairs with a node of level l (all[l]), and those
+     * whose other node is finer (up[l]), as lean pair graphs (the force
+     * loop's lists, the same pair order as the full graph). */
+    std::vector<PairGraph> all, up;
+
+    /**
+     * Assign levels from each owned node's stable step @p dt (in
+     * @p level_scratch: a ghosted vector of one value per node, used to
+     * exchange the levels), at most @p max_level, the macro step and number
+     * of levels minimising the particle-stage count per unit time plus an
+     * overhead per level; @p remaining caps the macro step (the end time).
+     * Rebuilds the lists when a level changed. Collective.
+     */
+    void
+    assign(const PairGraph                                    &graph,
+           const std::vector<double>                          &dt,
+           const unsigned int                                  max_level,
+           const double                                        remaining,
+           dealii::LinearAlgebra::distributed::Vector<double> &level_scratch);
+
+  private:
+    void
+    rebuild(const PairGraph &graph);
+  };
+
+  /**
+   * The pairs (a, b) of the force loop's lists of @p graph (a owned, b
+   * owned or ghost) with @p keep(a, b), in their order, with the node data
+   * the force loop and the half-list gradient read (chi, volumes): a lean
+   * graph (PairGraph::has_full_list() false).
+   */
+  template <typename Keep>
+  PairGraph
+  restrict_pairs(const PairGraph &graph, const Keep &keep)
+  {
+    PairGraph r;
+    r.comm               = graph.comm;
+    r.n_owned            = graph.n_owned;
+    r.n_ghost            = graph.n_ghost;
+    r.chi                = graph.chi;
+    r.volume             = graph.volume;
+    r.h                  = graph.h;
+    r.dx                 = graph.dx;
+    r.n_global           = graph.n_global;
+    r.partitioner        = graph.partitioner;
+    const unsigned int n = graph.n_owned;
+    r.sym_row_start.assign(1, 0);
+    r.asym_row_start.assign(1, 0);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        for (unsigned int q = graph.sym_row_start[a];
+             q < graph.sym_row_start[a + 1];
+             ++q)
+          if (keep(a, graph.sym_col[q]))
+            {
+              r.sym_col.push_back(graph.sym_col[q]);
+              for (unsigned int i = 0; i < 3; ++i)
+                r.sym_normal.push_back(graph.sym_normal[3 * q + i]);
+              r.sym_area.push_back(graph.sym_area[q]);
+            }
+        r.sym_row_start.push_back(r.sym_col.size());
+        for (unsigned int q = graph.asym_row_start[a];
+             q < graph.asym_row_start[a + 1];
+             ++q)
+          if (keep(a, graph.asym_col[q]))
+            {
+              r.asym_col.push_back(graph.asym_col[q]);
+              r.asym_pair.push_back(graph.asym_pair[q]);
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  r.asym_c_ab.push_back(graph.asym_c_ab[3 * q + i]);
+                  r.asym_c_ba.push_back(graph.asym_c_ba[3 * q + i]);
+                  r.asym_normal.push_back(graph.asym_normal[3 * q + i]);
+                }
+              r.asym_area.push_back(graph.asym_area[q]);
+            }
+        r.asym_row_start.push_back(r.asym_col.size());
+      }
+    return r;
+  }
+} // namespace alesph
