@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# The Taylor bar (§11.5, Table 5), every method, one chart (issue 25, item
+# 4): foot radius error against 7.0 mm versus whole-process wall time, at
+# M1-M3 on 1 and 2 ranks, with the peers of ../shared/reference/README.md.
+#
+#   benchmarks/taylor_bar_methods.sh
+#   METHODS="tl_sph ale_sph" LEVELS="M1" RANKS="1" benchmarks/taylor_bar_methods.sh
+#   FORCE=1 CSV=/tmp/tbm_test.csv LEVELS=M1 RANKS=1 benchmarks/taylor_bar_methods.sh
+#
+# Methods (each to 80 us, everything else as in its prm file):
+#   tl_sph   prm/taylor_bar.prm (Godunov total Lagrangian SPH)
+#   ale_sph  prm/taylor_bar_ale.prm (ALE SPH, the solved material motion)
+#   ctlf     prm/taylor_bar.prm, C - Discretisation/Formulation =
+#            classical_total_lagrangian (doc/ctlf.md): the instability
+#            guard stops it (exit code 3); its time, step and last radius
+#            are recorded with status "stopped (cause)"
+#   tl_fv    prm/taylor_bar.prm, C - Discretisation/Method = fv (doc/fv.md)
+#   ale_fv   prm/taylor_bar_ale.prm, C - Discretisation/Method = fv
+# (tl and ale are accepted for tl_sph and ale_sph.)
+#
+# Wall time: the whole `mpirun -np N alesph ...` command (on 1 rank too),
+# start-up included. Each case appends one row to $CSV (default
+# doc/results/taylor_bar_methods.csv); a case whose row is there already
+# (same method, resolution, ranks and commit) is skipped, so the set can be
+# run in pieces. The commit is the last one that changed what the binary
+# computes (source/, include/, applications/, CMakeLists.txt and the two prm
+# files), "+dirty" if those have uncommitted changes: committing results
+# between pieces does not restart the set. The binary is brought up to date
+# first (cmake --build $B --target alesph -j2; BUILD=0 skips it).
+#
+# Load: before each case the script waits (up to WAIT seconds, default 300)
+# for the 1-minute load average to fall to MAX_LOAD (default 0.5); the run
+# just finished keeps it above that for a minute or two. If it does not,
+# the script warns and stops (exit code 4) without running the case: rerun
+# it later and it resumes. FORCE=1 runs at once at any load (for checks of
+# the script; such wall times are not timings). The load average at the
+# start of each case is recorded in the row (load_avg, 1/5/15 min) and
+# FORCE in `forced`.
+#
+# At the end, scripts/plot_taylor_bar_methods.py draws the chart from the
+# CSV to the same name with .png (doc/results/taylor_bar_methods.png).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+B=${B:-build}
+CSV=${CSV:-doc/results/taylor_bar_methods.csv}
+METHODS=${METHODS:-"tl_sph ale_sph ctlf tl_fv ale_fv"}
+LEVELS=${LEVELS:-"M1 M2 M3"}
+RANKS=${RANKS:-"1 2"}
+FORCE=${FORCE:-0}
+WAIT=${WAIT:-300}
+MAX_LOAD=${MAX_LOAD:-0.5}
+W=/tmp/alesph-bench/taylor_bar_methods
+PY=/usr/bin/python3
+H=scripts/taylor_bar_results.py
+mkdir -p "$W" "$(dirname "$CSV")"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+if [ "${BUILD:-1}" != 0 ]; then
+  cmake --build "$B" --target alesph -j2 >"$W/build.log" 2>&1 ||
+    { echo "the build failed, see $W/build.log" >&2; exit 1; }
+fi
+code="source include applications CMakeLists.txt prm/taylor_bar.prm prm/taylor_bar_ale.prm"
+# shellcheck disable=SC2086
+commit=$(git log -1 --format=%h -- $code)
+# shellcheck disable=SC2086
+git diff --quiet HEAD -- $code || commit="$commit+dirty"
+
+if [ ! -s "$CSV" ]; then
+  { echo "# benchmarks/taylor_bar_methods.sh: Taylor bar to 80 us, whole-process wall time; machine: $(nproc) cores $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+    $PY $H header; } >"$CSV"
+fi
+
+method_args() { # method -> prm file and --set assignments, one a line
+  case $1 in
+    tl_sph) printf '%s\n' prm/taylor_bar.prm "C - Discretisation/Method=sph" ;;
+    ale_sph) printf '%s\n' prm/taylor_bar_ale.prm "C - Discretisation/Method=sph" ;;
+    ctlf) printf '%s\n' prm/taylor_bar.prm "C - Discretisation/Method=sph" \
+      "C - Discretisation/Formulation=classical_total_lagrangian" ;;
+    tl_fv) printf '%s\n' prm/taylor_bar.prm "C - Discretisation/Method=fv" ;;
+    ale_fv) printf '%s\n' prm/taylor_bar_ale.prm "C - Discretisation/Method=fv" ;;
+    *) return 1 ;;
+  esac
+}
+
+load1() { cut -d' ' -f1 /proc/loadavg; }
+above() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a > b) }'; }
+
+methods=()
+for m in $METHODS; do
+  case $m in tl) m=tl_sph ;; ale) m=ale_sph ;; esac
+  method_args $m >/dev/null ||
+    { echo "unknown method '$m' (tl_sph ale_sph ctlf tl_fv ale_fv)" >&2; exit 1; }
+  methods+=("$m")
+done
+
+failed=0
+for m in "${methods[@]}"; do
+  mapfile -t spec < <(method_args $m)
+  for M in $LEVELS; do
+    for np in $RANKS; do
+      if $PY $H has "$CSV" $m $M $np "$commit"; then
+        echo "$m $M $np rank(s), commit $commit: in $CSV already, skipped" >&2
+        continue
+      fi
+      if [ "$FORCE" != 1 ]; then
+        waited=0
+        while above "$(load1)" "$MAX_LOAD" && [ $waited -lt "$WAIT" ]; do
+          sleep 15
+          waited=$((waited + 15))
+        done
+        if above "$(load1)" "$MAX_LOAD"; then
+          echo "WARNING: load average $(cut -d' ' -f1-3 /proc/loadavg) (1/5/15 min) is above $MAX_LOAD after ${WAIT} s of waiting: $m $M on $np rank(s) not timed, stopping; run again on an idle machine (it resumes), or FORCE=1 to time it anyway" >&2
+          exit 4
+        fi
+      fi
+      load=$(cut -d' ' -f1-3 /proc/loadavg)
+      if above "${load%% *}" "$MAX_LOAD"; then
+        echo "WARNING: load average $load at the start of $m $M on $np rank(s): FORCE=1, timed anyway (recorded in the row; not a timing)" >&2
+      fi
+      d=$W/${m}_${M}_np$np
+      rm -rf "$d"
+      args=("${spec[0]}" --set "A - Scene/Resolution=$M"
+        --set "G - Output/Directory=$d" --set "G - Output/Write VTU=false")
+      for s in "${spec[@]:1}"; do args+=(--set "$s"); done
+      date=$(date -u +%Y-%m-%dT%H:%MZ)
+      rc=0
+      start=$(date +%s.%N)
+      mpirun -np "$np" "$B/alesph" "${args[@]}" >"$d.log" 2>&1 || rc=$?
+      end=$(date +%s.%N)
+      wall=$(echo "$end - $start" | bc)
+      if row=$($PY $H row $m $M $np $rc "$wall" "$date" "$commit" "$load" "$FORCE" "$d"); then
+        echo "$row" >>"$CSV"
+        echo "$row" >&2
+      else
+        echo "$m $M on $np rank(s): exit code $rc, not recorded (see $d.log)" >&2
+        failed=1
+      fi
+    done
+  done
+done
+$PY scripts/plot_taylor_bar_methods.py "$CSV" "${CSV%.csv}.png"
+exit $failed
