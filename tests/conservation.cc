@@ -14,6 +14,7 @@
 
 #include <alesph/solver/solver.h>
 
+#include "taylor_bar_parameters.h"
 #include "tests.h"
 
 using namespace alesph;
@@ -112,4 +113,101 @@ main(int argc, char **argv)
               << testing::yes_no(std::abs(m.energy_balance) < 3e-3 * E0)
               << std::endl;
     }
+
+  // Multirate time stepping (D - Time/Time stepping = multirate, ours,
+  // doc/multirate.md) on a free box (no face condition) whose middle the
+  // initial velocity crushes: the particles there slow their stable step,
+  // so the macro step spans several levels. The pair impulses across levels
+  // are refluxed: the linear momentum stays at round-off (without the
+  // reflux this check fails; the crushed zone is off-centre, since a
+  // mirror-symmetric state cancels the momentum errors), and the energy
+  // balance closes as the global step's does.
+  {
+    const auto run = [&](const std::string &stepping) {
+      const RunParameters prm = testing::parameters(
+        {"A - Scene/Scene=box",
+         "B - Material/Density=1100",
+         "B - Material/Young's modulus=17e6",
+         "B - Material/Poisson's ratio=0.45",
+         "D - Time/End time=0.004",
+         "D - Time/Time stepping=" + stepping,
+         "E - Box/Lower corner=-0.1, 0, -0.1",
+         "E - Box/Upper corner=0.1, 1, 0.1",
+         "E - Box/Particles per direction=5, 21, 5",
+         "E - Box/Initial velocity=5 * z + 2 * y; -80 * tanh(20 * (y - 0.4)); 5 * x",
+         "G - Output/Write VTU=false"});
+      Solver solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      const Monitors m0      = solver.compute_monitors();
+      double         p_scale = 0;
+      for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+        {
+          const double *v = solver.velocity(a);
+          p_scale += solver.graph().volume[a] * prm.density *
+                     std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        }
+      p_scale           = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
+      double max_p      = 0.;
+      double max_levels = 1.;
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        {
+          solver.take_step();
+          const Monitors m = solver.compute_monitors();
+          for (unsigned int i = 0; i < 3; ++i)
+            max_p =
+              std::max(max_p,
+                       std::abs(m.linear_momentum[i] - m0.linear_momentum[i]) /
+                         p_scale);
+          if (stepping == "multirate")
+            max_levels = std::max(max_levels, m.extra.back());
+        }
+      const Monitors m = solver.compute_monitors();
+      return std::array<double, 3>{
+        {max_p, max_levels, m.energy_balance / m0.total_energy}};
+    };
+    const auto global = run("global"), multirate = run("multirate");
+    deallog << "multirate, free crushed box: 2 or more levels: "
+            << testing::yes_no(multirate[1] >= 2.)
+            << ", linear momentum at round-off (< 1e-14 sum |p|): "
+            << testing::yes_no(multirate[0] < 1e-14)
+            << ", energy balance within 1e-3 E(0) of the global step's: "
+            << testing::yes_no(std::abs(multirate[2] - global[2]) < 1e-3)
+            << std::endl;
+  }
+
+  // The Taylor bar (Table 5, M1) to 30 us: the foot radius and the length
+  // within 0.3% of the global step's (issue 22), on 3 or more levels (the
+  // wall's corner particles at 1/4 of the macro step or less)
+  {
+    const auto run = [&](const std::string &stepping) {
+      const RunParameters prm =
+        testing::taylor_bar_table5(30e-6,
+                                   {"D - Time/Time stepping=" + stepping});
+      Solver solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      const double E0     = solver.compute_monitors().total_energy;
+      double       levels = 1.;
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        {
+          solver.take_step();
+          if (stepping == "multirate")
+            levels = std::max(levels, solver.compute_monitors().extra.back());
+        }
+      const Monitors m = solver.compute_monitors();
+      // probes: top (0, 0, L) then foot (R, 0, 0), 4 values each
+      return std::array<double, 4>{{3.2e-3 + m.probes[4],
+                                    32.4e-3 + m.probes[2],
+                                    m.energy_balance / E0,
+                                    levels}};
+    };
+    const auto global = run("global"), multirate = run("multirate");
+    deallog << "multirate, Taylor bar M1 to 30 us: 3 or more levels: "
+            << testing::yes_no(multirate[3] >= 3.)
+            << ", foot radius and length within 0.3% of the global step's: "
+            << testing::yes_no(
+                 std::abs(multirate[0] - global[0]) < 3e-3 * global[0] &&
+                 std::abs(multirate[1] - global[1]) < 3e-3 * global[1])
+            << ", balance within 0.2% of E(0): "
+            << testing::yes_no(std::abs(multirate[2]) < 2e-3) << std::endl;
+  }
 }

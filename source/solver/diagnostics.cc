@@ -87,6 +87,8 @@ namespace alesph
       for (const char *name :
            {"stable_step_min", "step_levels", "multirate_ideal_gain"})
         names.emplace_back(name);
+    if (multirate_on)
+      names.emplace_back("multirate_levels");
     return names;
   }
 
@@ -213,6 +215,8 @@ namespace alesph
         m.extra.push_back(1. + Utilities::MPI::max(top, comm));
         m.extra.push_back(cost > 0. ? count / cost : 1.);
       }
+    if (multirate_on) // the levels of the last step (1: a global step)
+      m.extra.push_back(multirate.n_levels);
     for (unsigned int i = 0; i < 3; ++i)
       {
         m.linear_momentum[i]  = sums[2 + i];

@@ -159,10 +159,7 @@ namespace alesph
            (prm.max_steps == 0 || step_number < prm.max_steps))
       {
         check_sums_valid = false;
-        if (multirate_on)
-          multirate_step();
-        else
-          step();
+        take_step();
         wrote_last = false;
         if (step_number % prm.monitor_interval == 0)
           {

@@ -149,6 +149,13 @@ namespace alesph
     double
     multirate_step();
 
+    /** One step of D - Time/Time stepping: step() or multirate_step(). */
+    double
+    take_step()
+    {
+      return multirate_on ? multirate_step() : step();
+    }
+
     /** Names of the formulation's extra monitor columns (Monitors::extra). */
     std::vector<std::string>
     extra_monitor_names() const;
