@@ -212,50 +212,38 @@ namespace alesph
     const std::vector<unsigned int> &level_nodes = multirate.nodes[l];
     const double                    *s           = fields.nodes.begin();
     double                          *g           = fields.gradients.begin();
-    {
-      TimerOutput::Scope scope(computing_timer, "ghost exchange");
-      fields.nodes.update_ghost_values();
-    }
-    {
-      // grad v of the level's nodes over their pairs (the other nodes'
-      // gradients: frozen at the start of their step, coarser; the
-      // current, finer)
-      TimerOutput::Scope scope(computing_timer, "pair loop: gradient");
-      pair_loops::gradient_gather<1, 3, N::size>(multirate.all[l],
-                                                 s,
-                                                 N::size,
-                                                 {{N::velocity}},
-                                                 {{{mr.gradient_scratch.data(),
-                                                    G::size}}});
-      for (const unsigned int a : level_nodes)
-        std::copy_n(&mr.gradient_scratch[G::size * a],
-                    G::size,
-                    g + G::size * a);
-    }
-    {
-      TimerOutput::Scope scope(computing_timer, "ghost exchange");
-      fields.gradients.update_ghost_values();
-    }
-    double d_all, d_up;
-    {
-      TimerOutput::Scope scope(computing_timer, "pair loop: forces");
-      d_all =
-        pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
-                                                         s,
-                                                         N::size,
-                                                         g,
-                                                         G::size,
-                                                         stabilisation,
-                                                         fields.force.data());
-      d_up =
-        pair_loops::internal_forces<N::size, G::size, 0>(multirate.up[l],
-                                                         s,
-                                                         N::size,
-                                                         g,
-                                                         G::size,
-                                                         stabilisation,
-                                                         mr.force_up.data());
-    }
+    // one timer section for the stage's pair loops and ghost exchanges:
+    // a finer level's stage is short, and a section costs two getrusage()
+    TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
+    fields.nodes.update_ghost_values();
+    // grad v of the level's nodes over their pairs (the other nodes'
+    // gradients: frozen at the start of their step, coarser; the current,
+    // finer)
+    pair_loops::gradient_gather<1, 3, N::size>(multirate.all[l],
+                                               s,
+                                               N::size,
+                                               {{N::velocity}},
+                                               {{{mr.gradient_scratch.data(),
+                                                  G::size}}});
+    for (const unsigned int a : level_nodes)
+      std::copy_n(&mr.gradient_scratch[G::size * a], G::size, g + G::size * a);
+    fields.gradients.update_ghost_values();
+    const double d_all =
+      pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
+                                                       s,
+                                                       N::size,
+                                                       g,
+                                                       G::size,
+                                                       stabilisation,
+                                                       fields.force.data());
+    const double d_up =
+      pair_loops::internal_forces<N::size, G::size, 0>(multirate.up[l],
+                                                       s,
+                                                       N::size,
+                                                       g,
+                                                       G::size,
+                                                       stabilisation,
+                                                       mr.force_up.data());
     const double weight = h * SspRk3::weight[stage];
     mr.dissipation += weight * (d_all - d_up);
     // the pairs with finer nodes: this stage's estimate of their impulse

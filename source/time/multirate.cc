@@ -63,7 +63,6 @@ namespace alesph
       }
     macro_step = std::min(std::ldexp(dt_min, int(best)), remaining);
     n_levels   = best + 1;
-
     std::vector<unsigned char> new_level(graph.n_total());
     for (unsigned int a = 0; a < n; ++a)
       new_level[a] =
@@ -88,8 +87,8 @@ namespace alesph
     nodes.assign(n_levels, {});
     finer.assign(n_levels, {});
     lower.assign(n_levels, {});
-    all.clear();
-    up.clear();
+    all.resize(n_levels);
+    up.resize(n_levels);
     for (unsigned int a = 0; a < n; ++a)
       {
         nodes[level[a]].push_back(a);
@@ -122,17 +121,24 @@ namespace alesph
         for (unsigned int a = 0; a < n; ++a)
           if (next_to[l][a])
             lower[l][level[a]].push_back(a);
-        all.push_back(
-          restrict_pairs(graph,
-                         [&](const unsigned int a, const unsigned int b) {
-                           return level[a] == l || level[b] == l;
-                         }));
-        up.push_back(
-          restrict_pairs(graph,
-                         [&](const unsigned int a, const unsigned int b) {
-                           return (level[a] == l && level[b] > l) ||
-                                  (level[b] == l && level[a] > l);
-                         }));
+        const auto of_level = [&](const unsigned int a) {
+          return level[a] == l;
+        };
+        restrict_pairs(
+          graph,
+          [&](const unsigned int a, const unsigned int b) {
+            return level[a] == l || level[b] == l;
+          },
+          of_level,
+          all[l]);
+        restrict_pairs(
+          graph,
+          [&](const unsigned int a, const unsigned int b) {
+            return (level[a] == l && level[b] > l) ||
+                   (level[b] == l && level[a] > l);
+          },
+          of_level, // (zeroes force_up at every node of the level)
+          up[l]);
       }
   }
 } // namespace alesph

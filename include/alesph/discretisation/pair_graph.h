@@ -193,6 +193,16 @@ namespace alesph
     /** Time and memory of the set-up phases of the builder that made it. */
     SetupProfile setup_profile;
 
+    /**
+     * A restricted graph (time/multirate.h, restrict_pairs()): the pair
+     * loops visit only the owned rows in @p rows (ascending; the others are
+     * empty, and their nodes need no sum of their own) and write only the
+     * owned nodes in @p touched (ascending: the rows and their owned
+     * neighbours). false: every owned row, as built.
+     */
+    bool                      row_subset = false;
+    std::vector<unsigned int> rows, touched;
+
     /** Smoothing length and nominal spacing. */
     double           h        = 0;
     double           dx       = 0;

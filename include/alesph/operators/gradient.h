@@ -64,8 +64,11 @@ namespace alesph
           gradient_half_list<NG, NC, STRIDE>(
             graph, nodes, stride_, offsets, targets);
           for (unsigned int t = 0; t < NT; ++t)
-            gradient_half_list<1, 1, STRIDE>(
-              graph, nodes, stride_, {{scalar_offsets[t]}}, {{scalar_targets[t]}});
+            gradient_half_list<1, 1, STRIDE>(graph,
+                                             nodes,
+                                             stride_,
+                                             {{scalar_offsets[t]}},
+                                             {{scalar_targets[t]}});
           return;
         }
       const unsigned int     stride = STRIDE ? STRIDE : stride_;
@@ -75,10 +78,11 @@ namespace alesph
       const unsigned int    *row    = graph.full_row_start.data();
       constexpr unsigned int NF     = NG * NC;
       constexpr unsigned int NV     = NF + NT;
-      // The node values (NG fields of NC, then the NT scalars) in chunks of simd::width lanes (lane l of chunk h:
-      // value 4 h + l, the lanes past NV zero); acc[J][h] sums
-      // (f_b - f_a) C_ab[J] of the chunk's values: every lane does the
-      // scalar sum's operations in the pair order (the same bits).
+      // The node values (NG fields of NC, then the NT scalars) in chunks of
+      // simd::width lanes (lane l of chunk h: value 4 h + l, the lanes past NV
+      // zero); acc[J][h] sums (f_b - f_a) C_ab[J] of the chunk's values: every
+      // lane does the scalar sum's operations in the pair order (the same
+      // bits).
       using simd::vdouble;
       constexpr unsigned int W  = simd::width;
       constexpr unsigned int NH = (NV + W - 1) / W;
@@ -137,7 +141,8 @@ namespace alesph
             }
           for (unsigned int t = 0; t < NT; ++t)
             {
-              double *out = scalar_targets[t].data + scalar_targets[t].stride * a;
+              double *out =
+                scalar_targets[t].data + scalar_targets[t].stride * a;
               for (unsigned int j = 0; j < 3; ++j)
                 out[j] = s * sum[j][NF + t];
             }
@@ -170,10 +175,16 @@ namespace alesph
       const unsigned int     stride = STRIDE ? STRIDE : stride_;
       const unsigned int     n      = graph.n_owned;
       constexpr unsigned int NV     = NG * NC;
+      // (a restricted graph: its rows and the nodes they write only)
+      const unsigned int n_rows = graph.row_subset ? graph.rows.size() : n;
+      const unsigned int n_zero = graph.row_subset ? graph.touched.size() : n;
       for (unsigned int g = 0; g < NG; ++g)
-        for (unsigned int a = 0; a < n; ++a)
-          for (unsigned int i = 0; i < 3 * NC; ++i)
-            targets[g].data[targets[g].stride * a + i] = 0.;
+        for (unsigned int k = 0; k < n_zero; ++k)
+          {
+            const unsigned int a = graph.row_subset ? graph.touched[k] : k;
+            for (unsigned int i = 0; i < 3 * NC; ++i)
+              targets[g].data[targets[g].stride * a + i] = 0.;
+          }
       const unsigned int *sym_row  = graph.sym_row_start.data();
       const unsigned int *sym_col  = graph.sym_col.data();
       const double       *sym_n    = graph.sym_normal.data();
@@ -193,7 +204,7 @@ namespace alesph
           // to 1.9e-13, the Taylor bar not at all; the compiler contracts
           // the multiply-adds differently).
           using simd::vdouble;
-          using vindex = long long __attribute__((vector_size(32)));
+          using vindex          = long long __attribute__((vector_size(32)));
           const vindex       m0 = {0, 0, 0, 1}, m1 = {1, 1, 2, 2};
           const vindex       c0 = {0, 1, 2, 0}, c1 = {1, 2, 0, 1};
           const unsigned int off = offsets[0];
@@ -206,11 +217,12 @@ namespace alesph
           const auto         three    = [](const double *p, const bool over) {
             return over ? simd::load(p) : vdouble{p[0], p[1], p[2], 0.};
           };
-          for (unsigned int a = 0; a < n; ++a)
+          for (unsigned int r = 0; r < n_rows; ++r)
             {
-              const vdouble fa = three(nodes + stride * a + off, overread);
-              vdouble       s0 = simd::broadcast(0.), s1 = s0;
-              double        s2 = 0.;
+              const unsigned int a  = graph.row_subset ? graph.rows[r] : r;
+              const vdouble      fa = three(nodes + stride * a + off, overread);
+              vdouble            s0 = simd::broadcast(0.), s1 = s0;
+              double             s2 = 0.;
               // one pair: C_a, C_b as (c0, c1, c2, c0), (c1, c2, c0, c1),
               // c2; sign = -1 negates d at node b
               const auto pair = [&](const unsigned int b,
@@ -299,10 +311,11 @@ namespace alesph
               }
           }
       };
-      for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int r = 0; r < n_rows; ++r)
         {
-          const double *na = nodes + stride * a;
-          double        fa[NV];
+          const unsigned int a  = graph.row_subset ? graph.rows[r] : r;
+          const double      *na = nodes + stride * a;
+          double             fa[NV];
           for (unsigned int g = 0; g < NG; ++g)
             for (unsigned int i = 0; i < NC; ++i)
               fa[NC * g + i] = na[offsets[g] + i];

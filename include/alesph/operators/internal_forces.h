@@ -48,12 +48,17 @@ namespace alesph
       const unsigned int     vp_stride   = VS ? VS : vp_stride_;
       const unsigned int     grad_stride = GS ? GS : grad_stride_;
       const unsigned int     n           = graph.n_owned;
-      for (unsigned int i = 0; i < 3 * n; ++i)
-        force[i] = 0.;
-      const double *const chi         = graph.chi.data();
-      const double        s0          = 0.5 * stab.factor * stab.rho;
-      const double        cs          = stab.c_s;
-      const double        cpcs        = stab.c_p - stab.c_s;
+      if (graph.row_subset)
+        for (const unsigned int a : graph.touched)
+          force[3 * a] = force[3 * a + 1] = force[3 * a + 2] = 0.;
+      else
+        for (unsigned int i = 0; i < 3 * n; ++i)
+          force[i] = 0.;
+      const unsigned int  n_rows = graph.row_subset ? graph.rows.size() : n;
+      const double *const chi    = graph.chi.data();
+      const double        s0     = 0.5 * stab.factor * stab.rho;
+      const double        cs     = stab.c_s;
+      const double        cpcs   = stab.c_p - stab.c_s;
       double              dissipation = 0.;
 
       const unsigned int *const sym_row  = graph.sym_row_start.data();
@@ -128,13 +133,14 @@ namespace alesph
           (void)u;
       };
 
-      for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int r = 0; r < n_rows; ++r)
         {
-          const double *va  = vp + vp_stride * a;
-          const double *Pa  = va + 3;
-          const double *Ga  = grad + grad_stride * a;
-          const double *xa  = chi + 3 * a;
-          double        fa0 = 0, fa1 = 0, fa2 = 0;
+          const unsigned int a   = graph.row_subset ? graph.rows[r] : r;
+          const double      *va  = vp + vp_stride * a;
+          const double      *Pa  = va + 3;
+          const double      *Ga  = grad + grad_stride * a;
+          const double      *xa  = chi + 3 * a;
+          double             fa0 = 0, fa1 = 0, fa2 = 0;
           // T_ab into a, -T_ab into b when b is owned (the half list)
           const auto add_pair = [&](const double       f0,
                                     const double       f1,

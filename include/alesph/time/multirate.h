@@ -60,28 +60,51 @@ namespace alesph
   };
 
   /**
-   * The pairs (a, b) of the force loop's lists of @p graph (a owned, b
-   * owned or ghost) with @p keep(a, b), in their order, with the node data
+   * Into @p r: the pairs (a, b) of the force loop's lists of @p graph (a owned,
+   * b owned or ghost) with @p keep(a, b), in their order, with the node data
    * the force loop and the half-list gradient read (chi, volumes): a lean
-   * graph (PairGraph::has_full_list() false).
+   * graph (PairGraph::has_full_list() false) whose loops visit only the
+   * rows with pairs and those with @p keep_row(a) (whose nodes need their
+   * sums: an empty row still scales a gradient).
    */
-  template <typename Keep>
-  PairGraph
-  restrict_pairs(const PairGraph &graph, const Keep &keep)
+  template <typename Keep, typename KeepRow>
+  void
+  restrict_pairs(const PairGraph &graph,
+                 const Keep      &keep,
+                 const KeepRow   &keep_row,
+                 PairGraph       &r)
   {
-    PairGraph r;
-    r.comm               = graph.comm;
-    r.n_owned            = graph.n_owned;
-    r.n_ghost            = graph.n_ghost;
-    r.chi                = graph.chi;
-    r.volume             = graph.volume;
-    r.h                  = graph.h;
-    r.dx                 = graph.dx;
-    r.n_global           = graph.n_global;
-    r.partitioner        = graph.partitioner;
+    // (into @p r, whose arrays keep their capacity between rebuilds)
+    if (r.chi.size() != graph.chi.size())
+      {
+        r.comm        = graph.comm;
+        r.n_owned     = graph.n_owned;
+        r.n_ghost     = graph.n_ghost;
+        r.chi         = graph.chi;
+        r.volume      = graph.volume;
+        r.h           = graph.h;
+        r.dx          = graph.dx;
+        r.n_global    = graph.n_global;
+        r.partitioner = graph.partitioner;
+      }
+    for (auto *v : {&r.sym_row_start,
+                    &r.asym_row_start,
+                    &r.sym_col,
+                    &r.asym_col,
+                    &r.asym_pair,
+                    &r.rows,
+                    &r.touched})
+      v->clear();
+    for (auto *v : {&r.sym_normal,
+                    &r.sym_area,
+                    &r.asym_c_ab,
+                    &r.asym_c_ba,
+                    &r.asym_normal,
+                    &r.asym_area})
+      v->clear();
     const unsigned int n = graph.n_owned;
-    r.sym_row_start.assign(1, 0);
-    r.asym_row_start.assign(1, 0);
+    r.sym_row_start.push_back(0);
+    r.asym_row_start.push_back(0);
     for (unsigned int a = 0; a < n; ++a)
       {
         for (unsigned int q = graph.sym_row_start[a];
@@ -111,7 +134,23 @@ namespace alesph
               r.asym_area.push_back(graph.asym_area[q]);
             }
         r.asym_row_start.push_back(r.asym_col.size());
+        if (keep_row(a) || r.sym_row_start[a + 1] > r.sym_row_start[a] ||
+            r.asym_row_start[a + 1] > r.asym_row_start[a])
+          r.rows.push_back(a);
       }
-    return r;
+    // the nodes the loops write: the rows and their owned neighbours
+    std::vector<unsigned char> written(n, 0);
+    for (const unsigned int a : r.rows)
+      written[a] = 1;
+    for (const unsigned int b : r.sym_col)
+      if (b < n)
+        written[b] = 1;
+    for (const unsigned int b : r.asym_col)
+      if (b < n)
+        written[b] = 1;
+    for (unsigned int a = 0; a < n; ++a)
+      if (written[a])
+        r.touched.push_back(a);
+    r.row_subset = true;
   }
 } // namespace alesph
