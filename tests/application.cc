@@ -279,6 +279,21 @@ main(int argc, char **argv)
   bad_input("projection with a clamped face",
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
+  bad_input("multirate with ALE",
+            {"--set",
+             "C - Discretisation/Formulation=ale",
+             "--set",
+             "D - Time/Time stepping=multirate"},
+            {"D - Time/Time stepping", "multirate", "Formulation = ale"});
+  bad_input("multirate with heat",
+            {"--set",
+             "B - Material/Model=mie_gruneisen",
+             "--set",
+             "D - Time/Time stepping=multirate"},
+            {"D - Time/Time stepping", "multirate", "thermal"});
+  bad_input("unknown time stepping",
+            {"--set", "D - Time/Time stepping=adaptive"},
+            {"Time stepping", "adaptive", "global | multirate"});
 
   // unknown subsections, wrong types
   {
