@@ -134,6 +134,18 @@ namespace alesph
     mr.level_start.assign(multirate.n_levels, t);
     mr.dissipation = mr.work = mr.plastic = 0.;
 
+    {
+      // grad v of every node at t: the levels' first stages read their
+      // neighbours' (a run resumed from a checkpoint continues bit for bit)
+      TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
+      pair_loops::gradient_gather<1, 3, N::size>(pair_graph,
+                                                 fields.nodes.begin(),
+                                                 N::size,
+                                                 {{N::velocity}},
+                                                 {{{fields.gradients.begin(),
+                                                    G::size}}});
+      fields.gradients.update_ghost_values();
+    }
     const double t_start = t;
     multirate_advance(0, t_start, H);
     t = t_start + H;
