@@ -241,50 +241,69 @@ main(int argc, char **argv)
               << testing::yes_no(count_checkpoints(whole) == 2) << std::endl;
     }
 
-  {
-    // the ALE Taylor bar with the solved motion (41) and plasticity (its
-    // material stress records are derived state outside the nodes: a
-    // resume without them gave a first stage without material forces)
-    std::vector<std::string> bar = testing::taylor_bar_table5_sets(6e-6);
-    bar.insert(bar.end(),
-               {"C - Discretisation/Formulation=ale",
-                "I - ALE motion/Motion=solved",
-                "I - ALE motion/F bar=axial_z",
-                "J - Checkpoint/Interval=2e-6"});
-    const auto bar_args = [&](const std::string              &dir,
-                              const std::vector<std::string> &more) {
-      std::vector<std::string> args;
-      for (const auto &b : bar)
-        args.insert(args.end(), {"--set", b});
-      for (const auto &m : more)
-        args.insert(args.end(), {"--set", m});
-      args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
-      return args;
-    };
-    const std::string bw = "ale_whole_" + tag, bp = "ale_parts_" + tag;
-    if (root)
-      for (const auto &d : {bw, bp})
-        std::filesystem::remove_all(d);
-    MPI_Barrier(MPI_COMM_WORLD);
-    const int ba = run(bar_args(bw, {}), msg);
-    const int bb = run(bar_args(bp, {"D - Time/Maximum steps=35"}), msg);
-    std::vector<std::string> br = bar_args(bp, {});
-    br.push_back("--resume");
-    const int bc = run(br, msg);
-    if (root)
-      {
-        const std::string m1    = contents(bw + "/monitors.csv"),
-                          m2    = contents(bp + "/monitors.csv");
-        const unsigned int rows = lines(m1);
-        deallog << "ALE Taylor bar, solved motion, plastic: runs complete: "
-                << testing::yes_no(ba == 0 && bb == 0 && bc == 0)
-                << ", resumed monitors.csv equals the uninterrupted one, byte "
-                   "for byte: "
-                << testing::yes_no(!m1.empty() && m1 == m2)
-                << " (more than 50 rows: " << testing::yes_no(rows > 50) << ")"
-                << std::endl;
-      }
-  }
+  // the ALE Taylor bar with the solved motion (41) and plasticity (its
+  // material stress records are derived state outside the nodes: a resume
+  // without them gave a first stage without material forces); the total
+  // Lagrangian bar with multirate steps (ours; the first stages read the
+  // neighbours' grad v: before it was computed at every macro step's
+  // start, a resumed run differed from its step after the checkpoint on)
+  for (const bool multirate : {false, true})
+    {
+      // (multirate: the steps span 2 levels from 4.4 us on, the
+      // checkpoint at 5 us among them)
+      std::vector<std::string> bar =
+        testing::taylor_bar_table5_sets(multirate ? 10e-6 : 6e-6);
+      if (multirate)
+        bar.insert(bar.end(),
+                   {"D - Time/Time stepping=multirate",
+                    "J - Checkpoint/Interval=5e-6"});
+      else
+        bar.insert(bar.end(),
+                   {"C - Discretisation/Formulation=ale",
+                    "I - ALE motion/Motion=solved",
+                    "I - ALE motion/F bar=axial_z",
+                    "J - Checkpoint/Interval=2e-6"});
+      const auto bar_args = [&](const std::string              &dir,
+                                const std::vector<std::string> &more) {
+        std::vector<std::string> args;
+        for (const auto &b : bar)
+          args.insert(args.end(), {"--set", b});
+        for (const auto &m : more)
+          args.insert(args.end(), {"--set", m});
+        args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
+        return args;
+      };
+      const std::string name = multirate ? "multirate_" : "ale_";
+      const std::string bw = name + "whole_" + tag, bp = name + "parts_" + tag;
+      if (root)
+        for (const auto &d : {bw, bp})
+          std::filesystem::remove_all(d);
+      MPI_Barrier(MPI_COMM_WORLD);
+      const int         ba = run(bar_args(bw, {}), msg);
+      const std::string max_steps =
+        multirate ? "D - Time/Maximum steps=70" : "D - Time/Maximum steps=35";
+      const int                bb = run(bar_args(bp, {max_steps}), msg);
+      std::vector<std::string> br = bar_args(bp, {});
+      br.push_back("--resume");
+      const int bc = run(br, msg);
+      if (root)
+        {
+          const std::string m1    = contents(bw + "/monitors.csv"),
+                            m2    = contents(bp + "/monitors.csv");
+          const unsigned int rows = lines(m1);
+          deallog
+            << (multirate ?
+                  "Taylor bar, multirate steps, plastic: runs complete: " :
+                  "ALE Taylor bar, solved motion, plastic: runs complete: ")
+            << testing::yes_no(ba == 0 && bb == 0 && bc == 0)
+            << ", resumed monitors.csv equals the uninterrupted one, byte "
+               "for byte: "
+            << testing::yes_no(!m1.empty() && m1 == m2) << " (more than "
+            << (multirate ? 20 : 50)
+            << " rows: " << testing::yes_no(rows > (multirate ? 20u : 50u))
+            << ")" << std::endl;
+        }
+    }
 
   // refusals
   std::vector<std::string> other = scene(parts, {"B - Material/Density=1200"});
