@@ -23,18 +23,24 @@
 // A muParser motion that is not tangential on the faces is made tangential
 // on the boundary particles (Algorithm 1 step 9): their material points stay
 // on the faces.
+// The solved motion's stress P_hat_W against its potential (45), its pair
+// force (50) against the discrete potential (power balance with (47c), the
+// pair spring's energy, the spring's sign) (issue 21, item 6; each
+// function's comment states its reference).
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
 #include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/operators/material_stress.h>
 #include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/solver/solver.h>
 
 #include <array>
+#include <random>
 
 #include "tests.h"
 
@@ -513,6 +519,254 @@ namespace
                "spring energy (43) to 1e-9: "
             << testing::yes_no(worst_spring < 1e-9) << std::endl;
   }
+
+  /** A deterministic number in [-1, 1) from the generator (the same on
+   * every platform, unlike std::uniform_real_distribution). */
+  double
+  uniform(std::mt19937 &random)
+  {
+    return 2. * (random() / 4294967296.) - 1.;
+  }
+
+  /**
+   * The material pair force T_W^ab of (50) (pair_loops::material_forces,
+   * without the upwinding: c_p = c_s = 0) against the discrete potential
+   * it comes from, on the translation patch's pair graph (M1, kernel pairs
+   * inside, boundary-consistent ones at the faces, C_ba != -C_ab there),
+   * with a distorted F_Psi (I + 0.15 of a random matrix at each node), a
+   * sheared F, random material points X_a = chi_a + 0.05 h r_a and a
+   * random W_a (|W_i| <= 1 m/s):
+   * - the stress part 1/2 (P_hat_W^a C_ab - P_hat_W^b C_ba) is the power
+   *   conjugate of (47c): with F_Psi^a(t) = F_Psi^a + t R^a, R^a =
+   *   1/Omega_a sum_b 1/2 (W_b - W_a) (x) C_ab ((47c), written out here
+   *   from the graph), sum_a W_a . T_W^a = -d/dt sum_a Omega_a
+   *   Pi_hat(F, F_Psi^a(t)) at t = 0 (Pi_hat (42)-(46) at fixed F, (44);
+   *   central differences in t). This is the semi-discrete balance of
+   *   (41), (47c), (47f): the material motion's kinetic energy plus
+   *   sum_a Omega_a Pi_hat does not change without the upwinding. Every
+   *   F-bar choice, with the volumetric term.
+   * - the pair spring (Spring stretch = pair) is minus the gradient, in
+   *   the material points, of the pair energy sum_ab gamma E / 4 ||C_ab||
+   *   |chi_b - chi_a| (ln lambda_ab)^2, lambda_ab = |X_b - X_a| / |chi_b -
+   *   chi_a|: sum_a W_a . f_a = -d/dt of it with X_a(t) = X_a + t W_a.
+   * - the node spring (the paper's lambda_Psi of (43)) equals the pair
+   *   spring, to 1e-12, where F_Psi = lambda I is a uniform isotropic
+   *   stretch and X = lambda chi (the assumption (50) is derived under: the
+   *   stretch along the pair is the node's), at lambda = 1.1 and 0.9;
+   * - the sign: one pair alone, stretched (lambda = 1.2), is pulled
+   *   together, compressed (0.8) pushed apart, by both springs.
+   * Returns {stress power error, pair spring power error, node against
+   * pair, sign}, the errors relative to sum_a |W_a . T_W^a|.
+   */
+  std::array<double, 4>
+  check_material_forces()
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=solved",
+                           "I - ALE motion/Gamma=0.5",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const PairGraph   &g = solver.graph();
+    const unsigned int n = g.n_total();
+    using M              = MaterialLayout;
+    pair_loops::MaterialPairGeometry geometry;
+    geometry.reinit(g);
+
+    std::mt19937        random(21);
+    std::vector<double> F_psi(9 * n), W(3 * n), X(3 * n);
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          for (unsigned int j = 0; j < 3; ++j)
+            F_psi[9 * a + 3 * i + j] = (i == j) + 0.15 * uniform(random);
+          W[3 * a + i] = uniform(random);
+          X[3 * a + i] = g.chi[3 * a + i] + 0.05 * g.dx * uniform(random);
+        }
+    const double F[9] = {1.3, 0.2, -0.1, 0.05, 0.8, 0.15, -0.2, 0.1, 1.6};
+    // R^a of (47c)
+    std::vector<double> R(9 * n, 0.);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+        {
+          const unsigned int b = g.col[k];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                const double dW = W[3 * b + i] - W[3 * a + i];
+                R[9 * a + 3 * i + j] += 0.5 * dW * g.c_ab[3 * k + j];
+                R[9 * b + 3 * i + j] -= 0.5 * dW * g.c_ba[3 * k + j];
+              }
+        }
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 9; ++i)
+        R[9 * a + i] /= g.volume[a];
+
+    const double E = 17e6, gE = 0.5 * E;
+    // the material records of every node and the force loop's power
+    std::vector<double> material(M::size * n), force(3 * n);
+    const auto power = [&](const MaterialMotionCoefficients &c, double &scale) {
+      pair_loops::material_forces(
+        g, geometry, material.data(), W.data(), 3, 0, c, force.data());
+      double p = 0.;
+      scale    = 0.;
+      for (unsigned int a = 0; a < g.n_owned; ++a)
+        {
+          double wf = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            wf += W[3 * a + i] * force[3 * a + i];
+          p += wf;
+          scale += std::abs(wf);
+        }
+      return p;
+    };
+    std::array<double, 4> r{{0., 0., 0., 0.}};
+
+    // the stress part, every F-bar, with the volumetric term
+    using FBar = MaterialMotionStress::FBar;
+    for (const FBar kind : {FBar::identity,
+                            FBar::axial_x,
+                            FBar::axial_y,
+                            FBar::axial_z,
+                            FBar::full,
+                            FBar::stretch_x,
+                            FBar::stretch_y,
+                            FBar::stretch_z})
+      {
+        const MaterialMotionStress m(1., 0.4 * E, 0.02 * E, kind, 0.);
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            double *rec = &material[M::size * a];
+            m.stress(F, &F_psi[9 * a], tensor::det(&F_psi[9 * a]), rec);
+            rec[M::spring]  = 0.;
+            rec[M::density] = 1100.;
+            for (unsigned int i = 0; i < 3; ++i)
+              rec[M::position + i] = X[3 * a + i];
+          }
+        MaterialMotionCoefficients c; // gamma = 0, no upwinding
+        double                     scale;
+        const double               p  = power(c, scale);
+        const auto                 Pi = [&](const double t) {
+          double sum = 0.;
+          for (unsigned int a = 0; a < g.n_owned; ++a)
+            {
+              double Ft[9];
+              for (unsigned int i = 0; i < 9; ++i)
+                Ft[i] = F_psi[9 * a + i] + t * R[9 * a + i];
+              sum += g.volume[a] * m.potential(F, Ft, tensor::det(Ft));
+            }
+          return sum;
+        };
+        const double tau = 1e-6;
+        const double dPi = (Pi(tau) - Pi(-tau)) / (2. * tau);
+        r[0]             = std::max(r[0], std::abs(p + dPi) / scale);
+      }
+
+    // the pair spring against its pair energy
+    {
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          double *rec = &material[M::size * a];
+          for (unsigned int i = 0; i < 9; ++i)
+            rec[M::stress + i] = 0.;
+          rec[M::spring] = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            rec[M::position + i] = X[3 * a + i];
+        }
+      MaterialMotionCoefficients c;
+      c.spring      = gE;
+      c.pair_spring = true;
+      double       scale;
+      const double p      = power(c, scale);
+      const auto   energy = [&](const double t) {
+        double sum = 0.;
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+            {
+              const unsigned int b  = g.col[k];
+              double             l2 = 0., d2 = 0.;
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  const double d = X[3 * b + i] - X[3 * a + i] +
+                                   t * (W[3 * b + i] - W[3 * a + i]);
+                  l2 += d * d;
+                  d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
+                }
+              const double lambda = std::sqrt(l2 / d2);
+              sum += gE / 4. * g.area[k] * std::sqrt(d2) *
+                     std::pow(std::log(lambda), 2);
+            }
+        return sum;
+      };
+      const double tau = 1e-6;
+      const double dE  = (energy(tau) - energy(-tau)) / (2. * tau);
+      r[1]             = std::abs(p + dE) / scale;
+    }
+
+    // the node spring against the pair spring, F_Psi = lambda I
+    for (const double lambda : {1.1, 0.9})
+      {
+        double Fl[9] = {lambda, 0, 0, 0, lambda, 0, 0, 0, lambda};
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            double *rec    = &material[M::size * a];
+            rec[M::spring] = MaterialMotionStress::spring_factor(Fl);
+            for (unsigned int i = 0; i < 3; ++i)
+              rec[M::position + i] = lambda * g.chi[3 * a + i];
+          }
+        MaterialMotionCoefficients c;
+        c.spring = gE;
+        double scale;
+        power(c, scale);
+        const std::vector<double> node = force;
+        c.pair_spring                  = true;
+        power(c, scale);
+        double diff = 0., size = 0.;
+        for (unsigned int i = 0; i < 3 * g.n_owned; ++i)
+          {
+            diff = std::max(diff, std::abs(node[i] - force[i]));
+            size = std::max(size, std::abs(force[i]));
+          }
+        r[2] = std::max(r[2], diff / size);
+      }
+
+    // one pair: f_a . (X_b - X_a) > 0 when stretched, < 0 when compressed
+    {
+      using S       = pair_loops::internal::MaterialSpring;
+      bool   right  = true;
+      double N[4]   = {0.6, 0.8, 0., 1. / 0.01}; // |chi_b - chi_a| = 0.01
+      double cab[3] = {6e-5, 8e-5, 0.}, cba[3] = {-6e-5, -8e-5, 0.};
+      double Wz[3]       = {0., 0., 0.};
+      double ma[M::size] = {}, mb[M::size] = {};
+      for (const double lambda : {1.2, 0.8})
+        {
+          double Fl[9]  = {lambda, 0, 0, 0, lambda, 0, 0, 0, lambda};
+          ma[M::spring] = mb[M::spring] =
+            MaterialMotionStress::spring_factor(Fl);
+          for (unsigned int i = 0; i < 3; ++i)
+            mb[M::position + i] = lambda * 0.01 * N[i];
+          double f_node[3], f_pair[3];
+          pair_loops::internal::material_pair<S::node, double>(
+            ma, mb, Wz, Wz, cab, cba, N, 1e-4, gE / 2, 0., 0., 0., f_node);
+          pair_loops::internal::material_pair<S::pair, double>(
+            ma, mb, Wz, Wz, cab, cba, N, 1e-4, gE / 2, 0., 0., 0., f_pair);
+          double along_node = 0., along_pair = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              along_node += f_node[i] * mb[M::position + i];
+              along_pair += f_pair[i] * mb[M::position + i];
+            }
+          right = right && (lambda > 1. ? along_node > 0. && along_pair > 0. :
+                                          along_node < 0. && along_pair < 0.);
+        }
+      r[3] = right ? 1. : 0.;
+    }
+    return r;
+  }
+
 } // namespace
 
 int
@@ -594,4 +848,20 @@ main(int argc, char **argv)
   deallog << "without F_Psi and J_Psi: the run breaks down: "
           << testing::yes_no(no_FJ.broke) << std::endl;
   check_material_stress();
+  {
+    const auto r = check_material_forces();
+    deallog << "material pair force (50): the stress part's power sum_a W_a "
+               ". T_W^a = -d/dt of the discrete potential sum_a Omega_a "
+               "Pi_hat(F_Psi^a) under (47c), to 1e-7, for every F-bar: "
+            << testing::yes_no(r[0] < 1e-7)
+            << "; the pair spring's power = -d/dt of its pair energy to "
+               "1e-7: "
+            << testing::yes_no(r[1] < 1e-7)
+            << "; the node spring equals the pair spring under a uniform "
+               "isotropic stretch to 1e-12: "
+            << testing::yes_no(r[2] < 1e-12)
+            << "; a stretched pair is pulled together, a compressed one "
+               "pushed apart (both springs): "
+            << testing::yes_no(r[3] == 1.) << std::endl;
+  }
 }
