@@ -25,8 +25,9 @@
 // on the faces.
 // The solved motion's stress P_hat_W against its potential (45), its pair
 // force (50) against the discrete potential (power balance with (47c), the
-// pair spring's energy, the spring's sign) (issue 21, item 6; each
-// function's comment states its reference).
+// pair spring's energy, the spring's sign), and the remap (71)-(74) of a
+// smooth eps_p convected through the patch at its observed order (issue
+// 21, item 6; each function's comment states its reference).
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
@@ -767,6 +768,90 @@ namespace
     return r;
   }
 
+  /**
+   * The remap (71)-(74) of the plastic state convecting a smooth field:
+   * the translation patch (rigid translation, F = I, no stress and so no
+   * plastic flow) of a plastic material (Hencky, linear hardening) with
+   * the prescribed material velocity W = (0, w(y), 0), w = 4 sin(pi y / 6)
+   * m/s, tangential on every face and zero on the ends y = 0, 6 m.
+   * Exactly, the material point at the particle chi is Psi = (x, y + w(y)
+   * t, z), and eps_p, carried by the material, is f(Psi(chi, t)) at the
+   * particle ((51b) with J_Psi d eps_p / dt = grad_chi eps_p . H_Psi^T W);
+   * from eps_p = f(chi) = 0.5 + 0.3 sin(2 pi y / 3) at t = 0 (C_p^{-1} = I,
+   * which the remap leaves alone), the largest |eps_p - f(Psi)| after
+   * 0.15 s (the material moved by up to 0.6 m, F_Psi,yy from 0.69 to 1.31)
+   * over the particles none of whose neighbours lies on the faces x, z =
+   * +-0.5 m (returned), and over all particles (@p all). In @p change: the
+   * largest |f(Psi) - f(chi)|.
+   *
+   * The order the method gives: the corrected gradient (72) is exact for
+   * linear fields, and second order where the particle's stencil is
+   * symmetric (the lattice's interior); the remap's time integration is
+   * explicit Euler (the gradient of t^n, g of t^n+1), first order in dt,
+   * with an error that goes with the material Courant number W dt / h, at
+   * most 0.04 here (dt is that of (70), c_p = 145 m/s). Expected: order
+   * 2; asserted: >= 1.8 from M2 to M3 and from M3 to M4 (measured 2.36
+   * and 1.89; with g = W in place of F_Psi^{-1} W, 0.37 and 0.12).
+   * Why not over all particles: next to the side faces the J_Psi of
+   * (47d), which g = H_Psi^T W / J_Psi reads, departs from det F_Psi by up
+   * to 7.6% at M1, M2 and M3 alike (its pair divergence is not exact for
+   * a linear flux where the two nodes' corrections differ, C_ba != -C_ab:
+   * 34% off for (0, y, 0) on the faces at M1), so the error there does not
+   * converge (over all particles 0.0169 / 0.0131 / 0.0115 at M2 / M3 / M4;
+   * doc/ale_plasticity.md).
+   */
+  double
+  remap_error(const std::string &resolution, double &all, double &change)
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "A - Scene/Resolution=" + resolution,
+                           "B - Material/Model=hencky_plasticity",
+                           "B - Material/Density=1100",
+                           "B - Material/Young's modulus=17e6",
+                           "B - Material/Poisson's ratio=0.3",
+                           "B - Material/Yield stress=1e5",
+                           "B - Material/Hardening modulus=1e5",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=expression",
+                           "I - ALE motion/Velocity=0; 4*sin(pi*y/6); 0",
+                           "D - Time/End time=0.15",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const PairGraph &g = solver.graph();
+    const auto       f = [](const double y) {
+      return 0.5 + 0.3 * std::sin(2. * M_PI * y / 3.);
+    };
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      solver.plastic_state(a).eps_p = f(g.chi[3 * a + 1]);
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    const auto on_side = [&](const unsigned int b) {
+      return std::abs(std::abs(g.chi[3 * b]) - 0.5) < 1e-12 ||
+             std::abs(std::abs(g.chi[3 * b + 2]) - 0.5) < 1e-12;
+    };
+    double error = 0.;
+    all = change = 0.;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double y     = g.chi[3 * a + 1];
+        const double psi   = y + 4. * std::sin(M_PI * y / 6.) * solver.time();
+        const double e     = std::abs(solver.plastic_state(a).eps_p - f(psi));
+        bool         inner = !on_side(a);
+        for (unsigned int k = g.full_row_start[a]; k < g.full_row_start[a + 1];
+             ++k)
+          inner = inner && !on_side(g.full_col[k]);
+        if (inner)
+          error = std::max(error, e);
+        all    = std::max(all, e);
+        change = std::max(change, std::abs(f(psi) - f(y)));
+      }
+    change = Utilities::MPI::max(change, MPI_COMM_WORLD);
+    all    = Utilities::MPI::max(all, MPI_COMM_WORLD);
+    return Utilities::MPI::max(error, MPI_COMM_WORLD);
+  }
 } // namespace
 
 int
@@ -863,5 +948,22 @@ main(int argc, char **argv)
             << "; a stretched pair is pulled together, a compressed one "
                "pushed apart (both springs): "
             << testing::yes_no(r[3] == 1.) << std::endl;
+  }
+  {
+    // the remap's observed order on a smooth field (remap_error())
+    const double h[3] = {1. / 6., 1. / 8., 1. / 12.};
+    double       e[3], all[3], change[3];
+    const char  *names[3] = {"M2", "M3", "M4"};
+    for (unsigned int k = 0; k < 3; ++k)
+      e[k] = remap_error(names[k], all[k], change[k]);
+    const double p12 = std::log(e[0] / e[1]) / std::log(h[0] / h[1]);
+    const double p23 = std::log(e[1] / e[2]) / std::log(h[1] / h[2]);
+    deallog << "remap (71)-(74) of a smooth eps_p in the translating patch "
+               "(W = (0, 4 sin(pi y / 6), 0) m/s, 0.15 s): the field moves "
+               "by more than 0.2: "
+            << testing::yes_no(change[0] > 0.2)
+            << ", the largest error away from the side faces falls at order "
+               ">= 1.8 from M2 to M3 and from M3 to M4: "
+            << testing::yes_no(p12 >= 1.8 && p23 >= 1.8) << std::endl;
   }
 }
