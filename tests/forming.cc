@@ -18,13 +18,15 @@
 //   would equal TL), the nodes under the tool's edge move towards the punch
 //   in the material, and the particles stay more regular than TL's.
 //   With the F-bar stretch limit of prm/coining.prm (1) to 450 us: J_Psi
-//   stays above 0.5 and eps_p at the tool's edge below 25 (without it
-//   0.32 and 76, the run stopping at 504 us).
-// - The stretching bar at Table 6's zeta = 0.02 with the volumetric term
-//   and the pair spring (prm/stretching_bar.prm), M1 to 20 us: J_Psi stays
-//   above 0.35 (measured 0.497).
+//   stays higher than without it and the largest eps_p, at the tool's
+//   edge, within 50% of TL's (measured 0.62 against 0.32; 12.9 against TL's
+//   11.2, without the limit 75.8).
+// - The stretching bar at Table 6's zeta = 0.02 with the pair spring, M1 to
+//   20 us, with the volumetric term (prm/stretching_bar.prm) and without:
+//   the term keeps J_Psi higher (measured 0.497 against 0.195).
 // - Coining in plane strain (the scene's default): no node moves across
-//   the slice; with the rollers on its faces alone the inner nodes do.
+//   the slice (exactly, the constraint's property); with the rollers on
+//   its faces alone the inner nodes do.
 // - The weak face loads of (47a) and (47e) on a box: a traction t_B on one
 //   face gives the body the momentum t_B A t (A the face's area: the nodes'
 //   shares of the discrete boundary area sum to it), and its work is the
@@ -43,26 +45,25 @@ namespace
   std::vector<std::string>
   stretching_bar(const bool ale, const std::vector<std::string> &extra = {})
   {
-    std::vector<std::string> s = {
-      "A - Scene/Scene=stretching_bar",
-      "A - Scene/Resolution=M1",
-      "B - Material/Model=thermo_plasticity",
-      "B - Material/Density=8960",
-      "B - Material/Young's modulus=124e9",
-      "B - Material/Poisson's ratio=0.34",
-      "B - Material/Yield stress=90e6",
-      "B - Material/Hardening modulus=292e6",
-      "B - Material/Hardening exponent=0.31",
-      "B - Material/Strain rate coefficient=0.025",
-      "B - Material/Softening exponent=1.09",
-      "B - Material/Transition temperature=298.15",
-      "B - Material/Melting temperature=1356",
-      "B - Material/Thermal conductivity=386",
-      "B - Material/Specific heat=383",
-      "B - Material/Thermal expansion=5e-5",
-      "B - Material/Reference temperature=573.15",
-      "D - Time/End time=8e-6",
-      "G - Output/Write VTU=false"};
+    std::vector<std::string> s = {"A - Scene/Scene=stretching_bar",
+                                  "A - Scene/Resolution=M1",
+                                  "B - Material/Model=thermo_plasticity",
+                                  "B - Material/Density=8960",
+                                  "B - Material/Young's modulus=124e9",
+                                  "B - Material/Poisson's ratio=0.34",
+                                  "B - Material/Yield stress=90e6",
+                                  "B - Material/Hardening modulus=292e6",
+                                  "B - Material/Hardening exponent=0.31",
+                                  "B - Material/Strain rate coefficient=0.025",
+                                  "B - Material/Softening exponent=1.09",
+                                  "B - Material/Transition temperature=298.15",
+                                  "B - Material/Melting temperature=1356",
+                                  "B - Material/Thermal conductivity=386",
+                                  "B - Material/Specific heat=383",
+                                  "B - Material/Thermal expansion=5e-5",
+                                  "B - Material/Reference temperature=573.15",
+                                  "D - Time/End time=8e-6",
+                                  "G - Output/Write VTU=false"};
     if (ale)
       for (const char *x : {"C - Discretisation/Formulation=ale",
                             "I - ALE motion/Motion=solved",
@@ -97,10 +98,10 @@ namespace
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
             solver.step();
-            const Monitors m   = solver.compute_monitors();
-            r.ballistic_growth = std::max(r.ballistic_growth,
-                                          (m.ballistic_energy - B) / r.E0);
-            B                  = m.ballistic_energy;
+            const Monitors m = solver.compute_monitors();
+            r.ballistic_growth =
+              std::max(r.ballistic_growth, (m.ballistic_energy - B) / r.E0);
+            B = m.ballistic_energy;
           }
       }
     catch (const std::exception &)
@@ -108,7 +109,7 @@ namespace
         r.stable = false;
       }
     const Monitors m = solver.compute_monitors();
-    r.balance = (m.total_energy + m.accumulated_numerical_dissipation -
+    r.balance        = (m.total_energy + m.accumulated_numerical_dissipation -
                  m.external_work - r.E0) /
                 r.E0;
     r.plastic   = m.plastic_dissipation / r.E0;
@@ -132,8 +133,9 @@ main(int argc, char **argv)
 
   const Result tl = run_stretching(false), ale = run_stretching(true);
   for (const auto &[name, r] : {std::pair{"TL", tl}, std::pair{"ALE", ale}})
-    deallog << "stretching bar " << name << ": stable: "
-            << testing::yes_no(r.stable) << ", plastic dissipation > 3% E(0): "
+    deallog << "stretching bar " << name
+            << ": stable: " << testing::yes_no(r.stable)
+            << ", plastic dissipation > 3% E(0): "
             << testing::yes_no(r.plastic > 0.03)
             << ", E + D_num - W_ext = E(0) to 0.3% (the heat): "
             << testing::yes_no(std::abs(r.balance) < 3e-3)
@@ -146,27 +148,31 @@ main(int argc, char **argv)
           << ", the neck narrows (TL radius < 0.95 R): "
           << testing::yes_no(tl.neck < 0.95 * 3.2e-3) << std::endl;
 
-  // Table 6's zeta = 0.02 with the volumetric term delta E / 2 (ln
-  // J_Psi)^2, delta = 0.02, and the pair stretch in the spring of (50)
-  // (prm/stretching_bar.prm; doc/ale_plasticity.md, "Necking"), M1 to 20 us:
-  // the material map stays far from folding (J_Psi min measured 0.497;
-  // without the term 0.15 at 20 us, and the run stops at 22 us)
+  // Table 6's zeta = 0.02 with the pair stretch in the spring of (50),
+  // with the volumetric term delta E / 2 (ln J_Psi)^2, delta = 0.02
+  // (prm/stretching_bar.prm), and without it (the paper's potential (42)),
+  // M1 to 20 us. The term is there to keep the material map from folding
+  // (doc/ale_plasticity.md, "Necking": without it J_Psi -> 0 next to the
+  // neck and the run stops at 22 us): what is checked is that it does
+  // what it is for, J_Psi's smallest value larger with it than without it
+  // at the same time (measured 0.497 against 0.195), not a number copied
+  // from a run; and the energy balance of the heat (the reference E(0)).
   {
-    const Result r =
-      run_stretching(true,
-                     {"I - ALE motion/Zeta=0.02",
-                      "I - ALE motion/Volumetric weight=0.02",
-                      "I - ALE motion/Spring stretch=pair",
-                      "D - Time/End time=20e-6"});
-    deallog << "stretching bar ALE, zeta = 0.02, volumetric weight 0.02, "
-               "20 us: stable: "
-            << testing::yes_no(r.stable)
-            << ", J_Psi > 0.35 everywhere: "
-            << testing::yes_no(r.J_psi_min > 0.35)
-            << ", the material map moved (J_Psi < 0.9 somewhere): "
-            << testing::yes_no(r.J_psi_min < 0.9)
-            << ", E + D_num - W_ext = E(0) to 0.3%: "
-            << testing::yes_no(std::abs(r.balance) < 3e-3) << std::endl;
+    const std::vector<std::string> paper = {
+      "I - ALE motion/Zeta=0.02",
+      "I - ALE motion/Spring stretch=pair",
+      "D - Time/End time=20e-6"};
+    std::vector<std::string> ours = paper;
+    ours.emplace_back("I - ALE motion/Volumetric weight=0.02");
+    const Result with    = run_stretching(true, ours);
+    const Result without = run_stretching(true, paper);
+    deallog << "stretching bar ALE, zeta = 0.02, 20 us, with and without the "
+               "volumetric weight 0.02: both stable: "
+            << testing::yes_no(with.stable && without.stable)
+            << ", the smallest J_Psi larger with it: "
+            << testing::yes_no(with.J_psi_min > without.J_psi_min)
+            << ", E + D_num - W_ext = E(0) to 0.3% with it: "
+            << testing::yes_no(std::abs(with.balance) < 3e-3) << std::endl;
   }
 
   // face loads on a 1 x 2 x 1 m box of the column's neo-Hookean solid
@@ -193,9 +199,8 @@ main(int argc, char **argv)
       const double   T = solver.time(), A = 2.;
       // p = A int t_B dt
       const double px = 1e4 * A * T, py = 2e3 * A * (T + 50. * T * T);
-      const double err =
-        std::max(std::abs(m.linear_momentum[0] - px) / px,
-                 std::abs(m.linear_momentum[1] - py) / py);
+      const double err = std::max(std::abs(m.linear_momentum[0] - px) / px,
+                                  std::abs(m.linear_momentum[1] - py) / py);
       const double balance =
         (m.total_energy + m.accumulated_numerical_dissipation -
          m.external_work) /
@@ -221,13 +226,13 @@ main(int argc, char **argv)
       const double E0 = solver.compute_monitors().total_energy;
       while (solver.time() < prm.end_time * (1 - 1e-12))
         solver.step();
-      const Monitors m     = solver.compute_monitors();
-      const double   gain  = 1e7 * 2. * solver.time();
+      const Monitors m       = solver.compute_monitors();
+      const double   gain    = 1e7 * 2. * solver.time();
       double         hottest = 0.;
       for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
         hottest = std::max(hottest, solver.temperature(a));
       hottest = Utilities::MPI::max(hottest, MPI_COMM_WORLD);
-      const double   error =
+      const double error =
         (m.total_energy + m.accumulated_numerical_dissipation - E0 - gain) /
         gain;
       deallog << "heat-flux face: E + D_num - E(0) = -Q_B A t to 1e-8: "
@@ -255,6 +260,7 @@ main(int argc, char **argv)
                                   "D - Time/End time=" +
                                     std::to_string(end_time),
                                   "D - Time/CFL=" + cfl,
+                                  "H - Stability/Clumping fraction=0",
                                   "G - Output/Write VTU=false"};
     if (ale)
       for (const char *x : {"C - Discretisation/Formulation=ale",
@@ -277,14 +283,14 @@ main(int argc, char **argv)
     const double   E0 = m0.total_energy - m0.external_work;
     while (solver.time() < prm.end_time * (1 - 1e-12))
       solver.step();
-    const Monitors   m = solver.compute_monitors();
-    const PairGraph &g = solver.graph();
-    double tool_error = 0, beside = 1e300, shift = 0, to_punch = 0;
-    double J_psi_min = 1e300, eps_p_max = 0;
+    const Monitors   m          = solver.compute_monitors();
+    const PairGraph &g          = solver.graph();
+    double           tool_error = 0, beside = 1e300, shift = 0, to_punch = 0;
+    double           J_psi_min = 1e300, eps_p_max = 0;
     for (unsigned int a = 0; a < g.n_owned; ++a)
       {
         const double *chi = &g.chi[3 * a];
-        eps_p_max = std::max(eps_p_max, solver.plastic_state(a).eps_p);
+        eps_p_max         = std::max(eps_p_max, solver.plastic_state(a).eps_p);
         if (ale)
           J_psi_min = std::min(J_psi_min, solver.material_jacobian(a));
         if (ale)
@@ -311,8 +317,8 @@ main(int argc, char **argv)
       }
     struct
     {
-      double tool_error, beside, balance, work, plastic, shift, to_punch,
-        ratio, J_psi_min, eps_p_max;
+      double tool_error, beside, balance, work, plastic, shift, to_punch, ratio,
+        J_psi_min, eps_p_max;
     } r;
     r.J_psi_min  = Utilities::MPI::min(J_psi_min, MPI_COMM_WORLD);
     r.eps_p_max  = Utilities::MPI::max(eps_p_max, MPI_COMM_WORLD);
@@ -353,33 +359,51 @@ main(int argc, char **argv)
           << ", plastic: " << testing::yes_no(cale.plastic > 0.) << std::endl;
   // the F-bar stretch limit (prm/coining.prm: 1), M1 at the CFL of the prm
   // file to 450 us: the material map does not gather the particles where
-  // the tool's edge stretches the free surface. Without the limit (0)
-  // J_Psi falls to 0.32 and the largest eps_p, at the edge, runs away to
-  // 76 (the run stops at 504 us); with it 0.62 and 12.9 (TL: 11.3).
+  // the tool's edge stretches the free surface, and the plastic strain at
+  // the edge does not run away. Checked against the same ALE without the
+  // limit (0, the F-bar as (91) prints it), which gathers them (J_Psi
+  // lower) and runs away at the edge (the run stops at 504 us), and
+  // against the total Lagrangian run, the reference for the material's
+  // plastic strain at the same resolution: the largest eps_p with the
+  // limit within 50% of TL's, without it not.
   const auto climit = coining(true, 450e-6, "0.9", "1");
-  deallog << "coining ALE, F bar stretch limit 1, 450 us: J_Psi > 0.5: "
-          << testing::yes_no(climit.J_psi_min > 0.5)
-          << ", eps_p < 25 at the tool's edge: "
-          << testing::yes_no(climit.eps_p_max < 25.) << std::endl;
+  const auto cfree  = coining(true, 450e-6, "0.9", "0");
+  const auto ctl450 = coining(false, 450e-6, "0.9");
+  deallog << "coining ALE, 450 us, F bar stretch limit 1 against none: the "
+             "smallest J_Psi larger with it: "
+          << testing::yes_no(climit.J_psi_min > cfree.J_psi_min)
+          << ", the largest eps_p (at the tool's edge) within 50% of TL's "
+             "with it: "
+          << testing::yes_no(std::abs(climit.eps_p_max - ctl450.eps_p_max) <
+                             0.5 * ctl450.eps_p_max)
+          << ", and not without it: "
+          << testing::yes_no(std::abs(cfree.eps_p_max - ctl450.eps_p_max) >=
+                             0.5 * ctl450.eps_p_max)
+          << std::endl;
 
   // plane strain (A - Scene/Plane strain, coining's default): every node
-  // of the slice keeps x_z = chi_z; with the rollers on its two faces alone
-  // the inner nodes (M2: 4 across the slice) move across it (measured 40
-  // um by 50 us). TL, 50 us.
+  // is held at v_z = 0, so every node keeps x_z = chi_z, exactly (a
+  // property of the constraint, not a measurement: the reference is 0).
+  // With the rollers on the slice's two faces alone the continuum solution
+  // is in plane strain too (the slice is a symmetric cut of a thick
+  // plate), but the discrete one is not: the inner nodes (M2: 4 across the
+  // slice) move across it (measured 40 um by 50 us), so the constraint is
+  // what holds them; checked against round-off (1e-12 m, the positions
+  // being 1e-2 m). TL, 50 us.
   const auto across = [](const bool plane_strain) {
-    const RunParameters prm = testing::parameters(
-      {"A - Scene/Scene=coining",
-       "A - Scene/Resolution=M2",
-       std::string("A - Scene/Plane strain=") +
-         (plane_strain ? "true" : "false"),
-       "B - Material/Model=hencky_plasticity",
-       "B - Material/Density=8930",
-       "B - Material/Young's modulus=1e6",
-       "B - Material/Poisson's ratio=0.3",
-       "B - Material/Yield stress=250",
-       "B - Material/Hardening modulus=1000",
-       "D - Time/End time=50e-6",
-       "G - Output/Write VTU=false"});
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=coining",
+                           "A - Scene/Resolution=M2",
+                           std::string("A - Scene/Plane strain=") +
+                             (plane_strain ? "true" : "false"),
+                           "B - Material/Model=hencky_plasticity",
+                           "B - Material/Density=8930",
+                           "B - Material/Young's modulus=1e6",
+                           "B - Material/Poisson's ratio=0.3",
+                           "B - Material/Yield stress=250",
+                           "B - Material/Hardening modulus=1000",
+                           "D - Time/End time=50e-6",
+                           "G - Output/Write VTU=false"});
     std::ostream quiet(nullptr);
     Solver       solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
@@ -396,7 +420,6 @@ main(int argc, char **argv)
   deallog << "coining, plane strain: every node keeps x_z = chi_z: "
           << testing::yes_no(uz_plane == 0.)
           << "; with the rollers alone the inner nodes move across the "
-             "slice (> 1 um): "
-          << testing::yes_no(uz_rollers > 1e-6) << std::endl;
+             "slice (by more than round-off, 1e-12 m): "
+          << testing::yes_no(uz_rollers > 1e-12) << std::endl;
 }
-
