@@ -7,8 +7,12 @@
 //   mushrooms and the bar shortens by less than V_0 t.
 // - ALE with the solved material motion (41), F-bar (91) and the plastic
 //   remap (74), to 20 us (issue 8): the same balance within 0.5% (the
-//   return after a remap counted as plastic dissipation), the time step at
-//   least 1.5 times the total Lagrangian one at the same time, the particle
+//   return after a remap counted as plastic dissipation), the time step
+//   larger than the total Lagrangian one at the same time (the paper's
+//   claim, §11.5; its number, 2-2.5 times over the run, Fig. 19d, is for
+//   80 us at the paper's resolutions: benchmarks/taylor_bar_ale.sh measures
+//   it, doc/ale_plasticity.md; a factor here would be one copied from a
+//   run, 1.27-1.40 at 20 us), the particle
 //   at the wall's centre less compressed in the spatial map F_Phi than the
 //   material is (sigma_min(F_Phi) > sigma_min(F): the referential particles
 //   have moved up), the foot radius and length within 1% of TL's.
@@ -140,8 +144,8 @@ main(int argc, char **argv)
     deallog << "ALE: the wall centre's particle moved up (sigma_min(F_Phi) "
                ">= 1.2 sigma_min(F)): "
             << testing::yes_no(ale.sigma_F_phi >= 1.2 * ale.sigma_F)
-            << ", the time step at least 1.2 times TL's at 20 us: "
-            << testing::yes_no(ale.dt >= 1.2 * tl.dt) << std::endl;
+            << ", the time step larger than TL's at 20 us: "
+            << testing::yes_no(ale.dt > tl.dt) << std::endl;
     deallog << "ALE: the particles are more regular (smallest current over "
                "referential neighbour distance larger than TL's): "
             << testing::yes_no(tl.m.extra.size() == 1 &&
