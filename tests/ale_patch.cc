@@ -532,8 +532,8 @@ namespace
   /**
    * The material pair force T_W^ab of (50) (pair_loops::material_forces,
    * without the upwinding: c_p = c_s = 0) against the discrete potential
-   * it comes from, on the translation patch's pair graph (M1, kernel pairs
-   * inside, boundary-consistent ones at the faces, C_ba != -C_ab there),
+   * it comes from, on the translation patch's pair graph (M1, the
+   * corrected kernel's pairs (49), whose C_ba != -C_ab next to the faces),
    * with a distorted F_Psi (I + 0.15 of a random matrix at each node), a
    * sheared F, random material points X_a = chi_a + 0.05 h r_a and a
    * random W_a (|W_i| <= 1 m/s):
