@@ -236,7 +236,9 @@ namespace alesph
       s.add("Boundary-consistent pairs",
             boundary_consistent,
             "false",
-            "Replace the kernel pseudo-area vectors by the closest "
+            "Ours, not in the paper (whose pairs are the corrected "
+            "kernel's (49)): replace the kernel pseudo-area vectors by the "
+            "closest "
             "antisymmetric ones that keep linear exactness and put "
             "the whole discrete boundary area on the boundary "
             "particles (a least-squares correction at set-up, see "
@@ -248,10 +250,11 @@ namespace alesph
             "linear",
             "Velocity jump fed to the upwind stabilisation (65)-(66): "
             "linear (linear reconstruction of v at the pair midpoint, "
-            "as in the paper's ref. [44]) | linear_limited (the same, "
+            "as in the paper's ref. [44]) | linear_limited (ours, not in "
+            "the paper: the same, "
             "limited pair by pair so that every pair dissipates, "
             "(64) >= 0 by construction, at the price of more "
-            "dissipation) | constant (first order, v_b - v_a).",
+            "dissipation) | constant (ours: first order, v_b - v_a).",
             Patterns::Selection("linear|linear_limited|constant"));
       s.add("Stabilisation factor",
             stabilisation,
@@ -371,7 +374,8 @@ namespace alesph
       s.add("Energy growth tolerance",
             energy_tolerance,
             "0.05",
-            "Stop when the total energy, net of the external work "
+            "Ours, not in the paper (a guard). Stop when the total "
+            "energy, net of the external work "
             "where that is tracked (monitor external_work), exceeds "
             "its initial value by this fraction of the larger of "
             "E(0) and the work put in [-], > 0.",
@@ -380,15 +384,16 @@ namespace alesph
       s.add("Time step collapse fraction",
             dt_collapse_fraction,
             "1e-9",
-            "Stop when the time step (70) falls below this fraction of the "
-            "first step [-], in (0, 1).",
+            "Ours, not in the paper (a guard). Stop when the time step (70) "
+            "falls below this fraction of the first step [-], in (0, 1).",
             Patterns::Double(),
             Range{[](const double x) { return x > 0. && x < 1.; },
                   "a number in the open interval (0, 1)"});
       s.add("Clumping fraction",
             clumping_fraction,
             "1e-3",
-            "Stop when some pair of neighbours comes closer than this "
+            "Ours, not in the paper (a guard). Stop when some pair of "
+            "neighbours comes closer than this "
             "fraction of its referential distance, |x_b - x_a| < f "
             "|chi_b - chi_a| (particle clumping) [-], in [0, 1); 0 = off. "
             "Checked at every step; the run's smallest ratio is printed at "

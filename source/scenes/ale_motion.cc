@@ -84,10 +84,10 @@ namespace alesph
           "sinusoidal",
           "Material velocity W for the ale formulations: none (W = 0) | "
           "sinusoidal (paper (79)-(80) on the scene's bounding box, "
-          "tangential on its faces) | expression (Velocity below) | solved "
-          "(the conservation law (41) for p_W = rho_chi W, (47f), with the "
-          "stress P_W of (42)-(46) and the parameters below; W tangential on "
-          "the boundary particles).",
+          "tangential on its faces) | expression (ours, not in the paper: "
+          "Velocity below) | solved (the conservation law (41) for p_W = "
+          "rho_chi W, (47f), with the stress P_W of (42)-(46) and the "
+          "parameters below; W tangential on the boundary particles).",
           Patterns::Selection("none|sinusoidal|expression|solved"));
     s.add("Alpha",
           alpha,
@@ -122,21 +122,23 @@ namespace alesph
           "identity",
           "F_bar(F) of (42) for Motion = solved: identity (F_bar_Phi = "
           "F_Psi) | axial_x | axial_y | axial_z (the selective (91): the "
-          "identity with the axis' diagonal entry of F, F_33 for axial_z; "
-          "F_bar_Phi is inverted where that entry is <= 0, which a "
+          "identity with the axis' diagonal entry of F, F_33 for axial_z, "
+          "the paper's; axial_x and axial_y, the same on another axis, are "
+          "ours; F_bar_Phi is inverted where that entry is <= 0, which a "
           "strongly sheared or rotated material reaches) | stretch_x | "
-          "stretch_y | stretch_z (the identity with the stretch |F e_i| of "
-          "the material fibre along the axis, > 0 always; = F_ii where F "
-          "does not shear that fibre) | full (F_bar = F, F_bar_Phi = "
-          "F_Phi).",
+          "stretch_y | stretch_z (ours, not in the paper: the identity with "
+          "the stretch |F e_i| of the material fibre along the axis, > 0 "
+          "always; = F_ii where F does not shear that fibre) | full (ours, "
+          "not in the paper: F_bar = F, F_bar_Phi = F_Phi).",
           Patterns::Selection(
             "identity|axial_x|axial_y|axial_z|stretch_x|stretch_y|stretch_z|"
             "full"));
     s.add("F bar stretch limit",
           f_bar_limit,
           "0",
-          "For F bar = axial_* or stretch_*: the largest stretch the "
-          "selective F-bar takes from F (its entry min(F_ii or |F e_i|, "
+          "Ours, not in the paper. For F bar = axial_* or stretch_*: the "
+          "largest stretch the selective F-bar takes from F (its entry "
+          "min(F_ii or |F e_i|, "
           "limit)); 0 (the default): no limit, the F-bar as (91) prints it. "
           "The F-bar asks F_Psi,ii -> 1 / stretch: where the material is "
           "compressed along the axis the particles spread over more of it, "
@@ -175,19 +177,23 @@ namespace alesph
           "physical",
           "Wave speeds of the upwinding (67)-(68) of (41) for Motion = "
           "solved: physical (the material's referential speeds, as the "
-          "printed (68) reads) | fictitious (those of the potential (42): "
+          "printed (68) reads) | fictitious (ours, not in the paper: those "
+          "of the potential (42): "
           "rho c_s^2 = zeta mu, rho c_p^2 = 4/3 zeta mu + gamma E / 6).",
           Patterns::Selection("physical|fictitious"));
     s.add("Spring stretch",
           spring_stretch,
           "node",
           "The stretch lambda and direction N_ab of the spring term of (50) "
-          "for Motion = solved: node (lambda_Psi^2 = F_Psi : F_Psi / 3 of "
-          "(43) at both nodes, averaged, along the referential pair "
-          "direction; resists a change of the mean stretch only) | pair "
-          "(the pair's own stretch |X_b - X_a| / |chi_b - chi_a| of the "
-          "material points X = Psi at the two nodes, along the material "
-          "direction N_ab = (X_b - X_a) / |X_b - X_a| that (50) prints; "
+          "for Motion = solved: node (the paper's stretch, lambda_Psi^2 = "
+          "F_Psi : F_Psi / 3 of (43) at both nodes, averaged; along the "
+          "referential pair direction of the kernel gradient its derivation "
+          "starts from, where (50) prints the material one, the two equal "
+          "under a uniform stretch; resists a change of the mean stretch "
+          "only) | pair (ours, not in the paper: the pair's own stretch "
+          "|X_b - X_a| / |chi_b - chi_a| of the material points X = Psi at "
+          "the two nodes, along the material direction N_ab = (X_b - X_a) / "
+          "|X_b - X_a| that (50) prints; "
           "ln(lambda) / lambda grows without bound as two nodes' material "
           "points approach, so the material map cannot fold). "
           "doc/ale_plasticity.md compares them.",

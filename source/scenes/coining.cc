@@ -60,8 +60,10 @@ namespace alesph
               plane_strain,
               "true",
               "Coining: hold every node at v_z = 0 (W_z = 0), the slice in "
-              "plane strain; false: only the rollers on its faces z = 0 "
-              "and z = 0.000625.",
+              "plane strain (ours, not in the paper, which models the "
+              "0.000625 m thick quarter and says nothing of its faces z = "
+              "const); false: only the rollers on its faces z = 0 and z = "
+              "0.000625 (also our reading).",
               Patterns::Bool());
       }
 

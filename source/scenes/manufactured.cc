@@ -228,7 +228,8 @@ namespace alesph
               boundary,
               "dummy_particles",
               "Where the manufactured scene's exact Dirichlet data live: "
-              "dummy_particles (a band of two kernel supports of exterior "
+              "dummy_particles (ours, not in the paper: a band of two "
+              "kernel supports of exterior "
               "particles carries them, so the cube's particles have complete "
               "neighbourhoods) | face_particles (the particles on the faces "
               "carry them and their neighbours see one-sided neighbourhoods; "

@@ -44,10 +44,11 @@ namespace alesph
         s.add("Stretching profile",
               profile,
               "uniform",
-              "Initial velocity of the stretching bar: uniform (+V_0 e_z, "
-              "the Taylor bar's inverted: the mid-plane holds and the neck "
-              "forms there) | linear (V_0 z / L e_z, a uniform stretch "
-              "rate).",
+              "Initial velocity of the stretching bar (the paper gives no "
+              "field, only the Taylor bar's \"inverted\"): uniform (+V_0 "
+              "e_z, our reading of that: the mid-plane holds and the neck "
+              "forms there) | linear (ours, not in the paper: V_0 z / L e_z, "
+              "a uniform stretch rate).",
               Patterns::Selection("uniform|linear"));
       }
 

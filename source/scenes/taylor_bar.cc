@@ -32,7 +32,8 @@ namespace alesph
               "roller",
               "The rigid wall at z = 0: roller (bilateral, frictionless: "
               "v_z = 0 on the wall face at all times, the paper's "
-              "\"(frictionless) roller support\") | contact (unilateral, "
+              "\"(frictionless) roller support\") | contact (ours, not in "
+              "the paper: unilateral, "
               "frictionless: the particles of the wall face may leave it, "
               "and their v_z is removed only while they touch it and move "
               "into it).",

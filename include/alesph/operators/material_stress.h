@@ -22,7 +22,10 @@ namespace alesph
    * + delta E ln(J_Psi) F_Psi^{-T} (tests/ale_patch checks it against a
    * finite difference of potential() for every F-bar choice). The volumetric
    * term reads the evolved J_Psi of (47d), the one the referential density
-   * uses, which equals det F_Psi up to the time integration error.
+   * uses, which equals det F_Psi up to the time integration error away
+   * from the faces; next to them (47d)'s pair divergence is not exact for
+   * a linear flux (C_ba != -C_ab), and J_Psi departs from det F_Psi by
+   * O(1) under a non-uniform W (doc/ale_plasticity.md, "Tests of item 6").
    */
   class MaterialMotionStress
   {
