@@ -798,7 +798,8 @@ namespace
    * a linear flux where the two nodes' corrections differ, C_ba != -C_ab:
    * 34% off for (0, y, 0) on the faces at M1), so the error there does not
    * converge (over all particles 0.0169 / 0.0131 / 0.0115 at M2 / M3 / M4;
-   * doc/ale_plasticity.md).
+   * with C - Discretisation/Boundary-consistent pairs = true, whose pairs
+   * are antisymmetric, 0.0147 / 0.0076 / 0.0035; doc/ale_plasticity.md).
    */
   double
   remap_error(const std::string &resolution, double &all, double &change)
