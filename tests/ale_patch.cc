@@ -23,18 +23,25 @@
 // A muParser motion that is not tangential on the faces is made tangential
 // on the boundary particles (Algorithm 1 step 9): their material points stay
 // on the faces.
+// The solved motion's stress P_hat_W against its potential (45), its pair
+// force (50) against the discrete potential (power balance with (47c), the
+// pair spring's energy, the spring's sign), and the remap (71)-(74) of a
+// smooth eps_p convected through the patch at its observed order (issue
+// 21, item 6; each function's comment states its reference).
 
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
 #include <alesph/base/exceptions.h>
 #include <alesph/base/tensor_ops.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/operators/material_stress.h>
 #include <alesph/physics/mie_gruneisen.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/solver/solver.h>
 
 #include <array>
+#include <random>
 
 #include "tests.h"
 
@@ -513,6 +520,339 @@ namespace
                "spring energy (43) to 1e-9: "
             << testing::yes_no(worst_spring < 1e-9) << std::endl;
   }
+
+  /** A deterministic number in [-1, 1) from the generator (the same on
+   * every platform, unlike std::uniform_real_distribution). */
+  double
+  uniform(std::mt19937 &random)
+  {
+    return 2. * (random() / 4294967296.) - 1.;
+  }
+
+  /**
+   * The material pair force T_W^ab of (50) (pair_loops::material_forces,
+   * without the upwinding: c_p = c_s = 0) against the discrete potential
+   * it comes from, on the translation patch's pair graph (M1, the
+   * corrected kernel's pairs (49), whose C_ba != -C_ab next to the faces),
+   * with a distorted F_Psi (I + 0.15 of a random matrix at each node), a
+   * sheared F, random material points X_a = chi_a + 0.05 h r_a and a
+   * random W_a (|W_i| <= 1 m/s):
+   * - the stress part 1/2 (P_hat_W^a C_ab - P_hat_W^b C_ba) is the power
+   *   conjugate of (47c): with F_Psi^a(t) = F_Psi^a + t R^a, R^a =
+   *   1/Omega_a sum_b 1/2 (W_b - W_a) (x) C_ab ((47c), written out here
+   *   from the graph), sum_a W_a . T_W^a = -d/dt sum_a Omega_a
+   *   Pi_hat(F, F_Psi^a(t)) at t = 0 (Pi_hat (42)-(46) at fixed F, (44);
+   *   central differences in t). This is the semi-discrete balance of
+   *   (41), (47c), (47f): the material motion's kinetic energy plus
+   *   sum_a Omega_a Pi_hat does not change without the upwinding. Every
+   *   F-bar choice, with the volumetric term.
+   * - the pair spring (Spring stretch = pair) is minus the gradient, in
+   *   the material points, of the pair energy sum_ab gamma E / 4 ||C_ab||
+   *   |chi_b - chi_a| (ln lambda_ab)^2, lambda_ab = |X_b - X_a| / |chi_b -
+   *   chi_a|: sum_a W_a . f_a = -d/dt of it with X_a(t) = X_a + t W_a.
+   * - the node spring (the paper's lambda_Psi of (43)) equals the pair
+   *   spring, to 1e-12, where F_Psi = lambda I is a uniform isotropic
+   *   stretch and X = lambda chi (the assumption (50) is derived under: the
+   *   stretch along the pair is the node's), at lambda = 1.1 and 0.9;
+   * - the sign: one pair alone, stretched (lambda = 1.2), is pulled
+   *   together, compressed (0.8) pushed apart, by both springs.
+   * Returns {stress power error, pair spring power error, node against
+   * pair, sign}, the errors relative to sum_a |W_a . T_W^a|.
+   */
+  std::array<double, 4>
+  check_material_forces()
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=solved",
+                           "I - ALE motion/Gamma=0.5",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const PairGraph   &g = solver.graph();
+    const unsigned int n = g.n_total();
+    using M              = MaterialLayout;
+    pair_loops::MaterialPairGeometry geometry;
+    geometry.reinit(g);
+
+    std::mt19937        random(21);
+    std::vector<double> F_psi(9 * n), W(3 * n), X(3 * n);
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          for (unsigned int j = 0; j < 3; ++j)
+            F_psi[9 * a + 3 * i + j] = (i == j) + 0.15 * uniform(random);
+          W[3 * a + i] = uniform(random);
+          X[3 * a + i] = g.chi[3 * a + i] + 0.05 * g.dx * uniform(random);
+        }
+    const double F[9] = {1.3, 0.2, -0.1, 0.05, 0.8, 0.15, -0.2, 0.1, 1.6};
+    // R^a of (47c)
+    std::vector<double> R(9 * n, 0.);
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+        {
+          const unsigned int b = g.col[k];
+          for (unsigned int i = 0; i < 3; ++i)
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                const double dW = W[3 * b + i] - W[3 * a + i];
+                R[9 * a + 3 * i + j] += 0.5 * dW * g.c_ab[3 * k + j];
+                R[9 * b + 3 * i + j] -= 0.5 * dW * g.c_ba[3 * k + j];
+              }
+        }
+    for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int i = 0; i < 9; ++i)
+        R[9 * a + i] /= g.volume[a];
+
+    const double E = 17e6, gE = 0.5 * E;
+    // the material records of every node and the force loop's power
+    std::vector<double> material(M::size * n), force(3 * n);
+    const auto power = [&](const MaterialMotionCoefficients &c, double &scale) {
+      pair_loops::material_forces(
+        g, geometry, material.data(), W.data(), 3, 0, c, force.data());
+      double p = 0.;
+      scale    = 0.;
+      for (unsigned int a = 0; a < g.n_owned; ++a)
+        {
+          double wf = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            wf += W[3 * a + i] * force[3 * a + i];
+          p += wf;
+          scale += std::abs(wf);
+        }
+      return p;
+    };
+    std::array<double, 4> r{{0., 0., 0., 0.}};
+
+    // the stress part, every F-bar, with the volumetric term
+    using FBar = MaterialMotionStress::FBar;
+    for (const FBar kind : {FBar::identity,
+                            FBar::axial_x,
+                            FBar::axial_y,
+                            FBar::axial_z,
+                            FBar::full,
+                            FBar::stretch_x,
+                            FBar::stretch_y,
+                            FBar::stretch_z})
+      {
+        const MaterialMotionStress m(1., 0.4 * E, 0.02 * E, kind, 0.);
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            double *rec = &material[M::size * a];
+            m.stress(F, &F_psi[9 * a], tensor::det(&F_psi[9 * a]), rec);
+            rec[M::spring]  = 0.;
+            rec[M::density] = 1100.;
+            for (unsigned int i = 0; i < 3; ++i)
+              rec[M::position + i] = X[3 * a + i];
+          }
+        MaterialMotionCoefficients c; // gamma = 0, no upwinding
+        double                     scale;
+        const double               p  = power(c, scale);
+        const auto                 Pi = [&](const double t) {
+          double sum = 0.;
+          for (unsigned int a = 0; a < g.n_owned; ++a)
+            {
+              double Ft[9];
+              for (unsigned int i = 0; i < 9; ++i)
+                Ft[i] = F_psi[9 * a + i] + t * R[9 * a + i];
+              sum += g.volume[a] * m.potential(F, Ft, tensor::det(Ft));
+            }
+          return sum;
+        };
+        const double tau = 1e-6;
+        const double dPi = (Pi(tau) - Pi(-tau)) / (2. * tau);
+        r[0]             = std::max(r[0], std::abs(p + dPi) / scale);
+      }
+
+    // the pair spring against its pair energy
+    {
+      for (unsigned int a = 0; a < n; ++a)
+        {
+          double *rec = &material[M::size * a];
+          for (unsigned int i = 0; i < 9; ++i)
+            rec[M::stress + i] = 0.;
+          rec[M::spring] = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            rec[M::position + i] = X[3 * a + i];
+        }
+      MaterialMotionCoefficients c;
+      c.spring      = gE;
+      c.pair_spring = true;
+      double       scale;
+      const double p      = power(c, scale);
+      const auto   energy = [&](const double t) {
+        double sum = 0.;
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          for (unsigned int k = g.row_start[a]; k < g.row_start[a + 1]; ++k)
+            {
+              const unsigned int b  = g.col[k];
+              double             l2 = 0., d2 = 0.;
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  const double d = X[3 * b + i] - X[3 * a + i] +
+                                   t * (W[3 * b + i] - W[3 * a + i]);
+                  l2 += d * d;
+                  d2 += std::pow(g.chi[3 * b + i] - g.chi[3 * a + i], 2);
+                }
+              const double lambda = std::sqrt(l2 / d2);
+              sum += gE / 4. * g.area[k] * std::sqrt(d2) *
+                     std::pow(std::log(lambda), 2);
+            }
+        return sum;
+      };
+      const double tau = 1e-6;
+      const double dE  = (energy(tau) - energy(-tau)) / (2. * tau);
+      r[1]             = std::abs(p + dE) / scale;
+    }
+
+    // the node spring against the pair spring, F_Psi = lambda I
+    for (const double lambda : {1.1, 0.9})
+      {
+        double Fl[9] = {lambda, 0, 0, 0, lambda, 0, 0, 0, lambda};
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            double *rec    = &material[M::size * a];
+            rec[M::spring] = MaterialMotionStress::spring_factor(Fl);
+            for (unsigned int i = 0; i < 3; ++i)
+              rec[M::position + i] = lambda * g.chi[3 * a + i];
+          }
+        MaterialMotionCoefficients c;
+        c.spring = gE;
+        double scale;
+        power(c, scale);
+        const std::vector<double> node = force;
+        c.pair_spring                  = true;
+        power(c, scale);
+        double diff = 0., size = 0.;
+        for (unsigned int i = 0; i < 3 * g.n_owned; ++i)
+          {
+            diff = std::max(diff, std::abs(node[i] - force[i]));
+            size = std::max(size, std::abs(force[i]));
+          }
+        r[2] = std::max(r[2], diff / size);
+      }
+
+    // one pair: f_a . (X_b - X_a) > 0 when stretched, < 0 when compressed
+    {
+      using S       = pair_loops::internal::MaterialSpring;
+      bool   right  = true;
+      double N[4]   = {0.6, 0.8, 0., 1. / 0.01}; // |chi_b - chi_a| = 0.01
+      double cab[3] = {6e-5, 8e-5, 0.}, cba[3] = {-6e-5, -8e-5, 0.};
+      double Wz[3]       = {0., 0., 0.};
+      double ma[M::size] = {}, mb[M::size] = {};
+      for (const double lambda : {1.2, 0.8})
+        {
+          double Fl[9]  = {lambda, 0, 0, 0, lambda, 0, 0, 0, lambda};
+          ma[M::spring] = mb[M::spring] =
+            MaterialMotionStress::spring_factor(Fl);
+          for (unsigned int i = 0; i < 3; ++i)
+            mb[M::position + i] = lambda * 0.01 * N[i];
+          double f_node[3], f_pair[3];
+          pair_loops::internal::material_pair<S::node, double>(
+            ma, mb, Wz, Wz, cab, cba, N, 1e-4, gE / 2, 0., 0., 0., f_node);
+          pair_loops::internal::material_pair<S::pair, double>(
+            ma, mb, Wz, Wz, cab, cba, N, 1e-4, gE / 2, 0., 0., 0., f_pair);
+          double along_node = 0., along_pair = 0.;
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              along_node += f_node[i] * mb[M::position + i];
+              along_pair += f_pair[i] * mb[M::position + i];
+            }
+          right = right && (lambda > 1. ? along_node > 0. && along_pair > 0. :
+                                          along_node < 0. && along_pair < 0.);
+        }
+      r[3] = right ? 1. : 0.;
+    }
+    return r;
+  }
+
+  /**
+   * The remap (71)-(74) of the plastic state convecting a smooth field:
+   * the translation patch (rigid translation, F = I, no stress and so no
+   * plastic flow) of a plastic material (Hencky, linear hardening) with
+   * the prescribed material velocity W = (0, w(y), 0), w = 4 sin(pi y / 6)
+   * m/s, tangential on every face and zero on the ends y = 0, 6 m.
+   * Exactly, the material point at the particle chi is Psi = (x, y + w(y)
+   * t, z), and eps_p, carried by the material, is f(Psi(chi, t)) at the
+   * particle ((51b) with J_Psi d eps_p / dt = grad_chi eps_p . H_Psi^T W);
+   * from eps_p = f(chi) = 0.5 + 0.3 sin(2 pi y / 3) at t = 0 (C_p^{-1} = I,
+   * which the remap leaves alone), the largest |eps_p - f(Psi)| after
+   * 0.15 s (the material moved by up to 0.6 m, F_Psi,yy from 0.69 to 1.31)
+   * over the particles none of whose neighbours lies on the faces x, z =
+   * +-0.5 m (returned), and over all particles (@p all). In @p change: the
+   * largest |f(Psi) - f(chi)|.
+   *
+   * The order the method gives: the corrected gradient (72) is exact for
+   * linear fields, and second order where the particle's stencil is
+   * symmetric (the lattice's interior); the remap's time integration is
+   * explicit Euler (the gradient of t^n, g of t^n+1), first order in dt,
+   * with an error that goes with the material Courant number W dt / h, at
+   * most 0.04 here (dt is that of (70), c_p = 145 m/s). Expected: order
+   * 2; asserted: >= 1.8 from M2 to M3 and from M3 to M4 (measured 2.36
+   * and 1.89; with g = W in place of F_Psi^{-1} W, 0.37 and 0.12).
+   * Why not over all particles: next to the side faces the J_Psi of
+   * (47d), which g = H_Psi^T W / J_Psi reads, departs from det F_Psi by up
+   * to 7.6% at M1, M2 and M3 alike (its pair divergence is not exact for
+   * a linear flux where the two nodes' corrections differ, C_ba != -C_ab:
+   * 34% off for (0, y, 0) on the faces at M1), so the error there does not
+   * converge (over all particles 0.0169 / 0.0131 / 0.0115 at M2 / M3 / M4;
+   * with C - Discretisation/Boundary-consistent pairs = true, whose pairs
+   * are antisymmetric, 0.0147 / 0.0076 / 0.0035; doc/ale_plasticity.md).
+   */
+  double
+  remap_error(const std::string &resolution, double &all, double &change)
+  {
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::parameters({"A - Scene/Scene=translation_patch",
+                           "A - Scene/Resolution=" + resolution,
+                           "B - Material/Model=hencky_plasticity",
+                           "B - Material/Density=1100",
+                           "B - Material/Young's modulus=17e6",
+                           "B - Material/Poisson's ratio=0.3",
+                           "B - Material/Yield stress=1e5",
+                           "B - Material/Hardening modulus=1e5",
+                           "C - Discretisation/Formulation=ale",
+                           "I - ALE motion/Motion=expression",
+                           "I - ALE motion/Velocity=0; 4*sin(pi*y/6); 0",
+                           "D - Time/End time=0.15",
+                           "G - Output/Write VTU=false"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const PairGraph &g = solver.graph();
+    const auto       f = [](const double y) {
+      return 0.5 + 0.3 * std::sin(2. * M_PI * y / 3.);
+    };
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      solver.plastic_state(a).eps_p = f(g.chi[3 * a + 1]);
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      solver.step();
+    const auto on_side = [&](const unsigned int b) {
+      return std::abs(std::abs(g.chi[3 * b]) - 0.5) < 1e-12 ||
+             std::abs(std::abs(g.chi[3 * b + 2]) - 0.5) < 1e-12;
+    };
+    double error = 0.;
+    all = change = 0.;
+    for (unsigned int a = 0; a < g.n_owned; ++a)
+      {
+        const double y     = g.chi[3 * a + 1];
+        const double psi   = y + 4. * std::sin(M_PI * y / 6.) * solver.time();
+        const double e     = std::abs(solver.plastic_state(a).eps_p - f(psi));
+        bool         inner = !on_side(a);
+        for (unsigned int k = g.full_row_start[a]; k < g.full_row_start[a + 1];
+             ++k)
+          inner = inner && !on_side(g.full_col[k]);
+        if (inner)
+          error = std::max(error, e);
+        all    = std::max(all, e);
+        change = std::max(change, std::abs(f(psi) - f(y)));
+      }
+    change = Utilities::MPI::max(change, MPI_COMM_WORLD);
+    all    = Utilities::MPI::max(all, MPI_COMM_WORLD);
+    return Utilities::MPI::max(error, MPI_COMM_WORLD);
+  }
 } // namespace
 
 int
@@ -594,4 +934,37 @@ main(int argc, char **argv)
   deallog << "without F_Psi and J_Psi: the run breaks down: "
           << testing::yes_no(no_FJ.broke) << std::endl;
   check_material_stress();
+  {
+    const auto r = check_material_forces();
+    deallog << "material pair force (50): the stress part's power sum_a W_a "
+               ". T_W^a = -d/dt of the discrete potential sum_a Omega_a "
+               "Pi_hat(F_Psi^a) under (47c), to 1e-7, for every F-bar: "
+            << testing::yes_no(r[0] < 1e-7)
+            << "; the pair spring's power = -d/dt of its pair energy to "
+               "1e-7: "
+            << testing::yes_no(r[1] < 1e-7)
+            << "; the node spring equals the pair spring under a uniform "
+               "isotropic stretch to 1e-12: "
+            << testing::yes_no(r[2] < 1e-12)
+            << "; a stretched pair is pulled together, a compressed one "
+               "pushed apart (both springs): "
+            << testing::yes_no(r[3] == 1.) << std::endl;
+  }
+  {
+    // the remap's observed order on a smooth field (remap_error())
+    const double h[3] = {1. / 6., 1. / 8., 1. / 12.};
+    double       e[3], all[3], change[3];
+    const char  *names[3] = {"M2", "M3", "M4"};
+    for (unsigned int k = 0; k < 3; ++k)
+      e[k] = remap_error(names[k], all[k], change[k]);
+    const double p12 = std::log(e[0] / e[1]) / std::log(h[0] / h[1]);
+    const double p23 = std::log(e[1] / e[2]) / std::log(h[1] / h[2]);
+    deallog << "remap (71)-(74) of a smooth eps_p in the translating patch "
+               "(W = (0, 4 sin(pi y / 6), 0) m/s, 0.15 s): the field moves "
+               "by more than 0.2: "
+            << testing::yes_no(change[0] > 0.2)
+            << ", the largest error away from the side faces falls at order "
+               ">= 1.8 from M2 to M3 and from M3 to M4: "
+            << testing::yes_no(p12 >= 1.8 && p23 >= 1.8) << std::endl;
+  }
 }
