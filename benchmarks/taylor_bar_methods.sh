@@ -31,13 +31,14 @@
 # first (cmake --build $B --target alesph -j2; BUILD=0 skips it).
 #
 # Load: before each case the script waits (up to WAIT seconds, default 300)
-# for the 1-minute load average to fall to MAX_LOAD (default 0.5); the run
-# just finished keeps it above that for a minute or two. If it does not,
-# the script warns and stops (exit code 4) without running the case: rerun
-# it later and it resumes. FORCE=1 runs at once at any load (for checks of
-# the script; such wall times are not timings). The load average at the
-# start of each case is recorded in the row (load_avg, 1/5/15 min) and
-# FORCE in `forced`.
+# until the CPUs are idle: at most MAX_BUSY (default 0.05) of the machine's
+# CPU time busy over 3 s (/proc/stat; the 1-minute load average lags a run
+# just finished by a minute or more, so it is not the test). If they are
+# not, the script warns and stops (exit code 4) without running the case:
+# rerun it later and it resumes. FORCE=1 runs at once at any load (for
+# checks of the script; such wall times are not timings). The busy fraction
+# and the load averages at the start of each case are recorded in the row
+# (load_avg: "busy B load L1 L5 L15", the 1/5/15-minute averages) and FORCE in `forced`.
 #
 # At the end, scripts/plot_taylor_bar_methods.py draws the chart from the
 # CSV to the same name with .png (doc/results/taylor_bar_methods.png).
@@ -50,7 +51,7 @@ LEVELS=${LEVELS:-"M1 M2 M3"}
 RANKS=${RANKS:-"1 2"}
 FORCE=${FORCE:-0}
 WAIT=${WAIT:-300}
-MAX_LOAD=${MAX_LOAD:-0.5}
+MAX_BUSY=${MAX_BUSY:-0.05}
 W=/tmp/alesph-bench/taylor_bar_methods
 PY=/usr/bin/python3
 H=scripts/taylor_bar_results.py
@@ -88,7 +89,13 @@ method_args() { # method -> prm file and --set assignments, one a line
   esac
 }
 
-load1() { cut -d' ' -f1 /proc/loadavg; }
+busy() { # busy fraction of all CPUs over 3 s
+  local a b
+  a=($(head -1 /proc/stat)); sleep 3; b=($(head -1 /proc/stat))
+  awk -v u=$((b[1] + b[2] + b[3] + b[6] + b[7] - a[1] - a[2] - a[3] - a[6] - a[7])) \
+      -v t=$((b[1] + b[2] + b[3] + b[4] + b[5] + b[6] + b[7] - a[1] - a[2] - a[3] - a[4] - a[5] - a[6] - a[7])) \
+      'BEGIN { printf "%.3f", t > 0 ? u / t : 0 }'
+}
 above() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a > b) }'; }
 
 methods=()
@@ -110,18 +117,21 @@ for m in "${methods[@]}"; do
       fi
       if [ "$FORCE" != 1 ]; then
         waited=0
-        while above "$(load1)" "$MAX_LOAD" && [ $waited -lt "$WAIT" ]; do
-          sleep 15
-          waited=$((waited + 15))
+        b=$(busy)
+        while above "$b" "$MAX_BUSY" && [ $waited -lt "$WAIT" ]; do
+          sleep 7
+          waited=$((waited + 10))
+          b=$(busy)
         done
-        if above "$(load1)" "$MAX_LOAD"; then
-          echo "WARNING: load average $(cut -d' ' -f1-3 /proc/loadavg) (1/5/15 min) is above $MAX_LOAD after ${WAIT} s of waiting: $m $M on $np rank(s) not timed, stopping; run again on an idle machine (it resumes), or FORCE=1 to time it anyway" >&2
+        if above "$b" "$MAX_BUSY"; then
+          echo "WARNING: the CPUs are $b busy (above $MAX_BUSY) after ${WAIT} s of waiting: $m $M on $np rank(s) not timed, stopping; run again on an idle machine (it resumes), or FORCE=1 to time it anyway" >&2
           exit 4
         fi
       fi
-      load=$(cut -d' ' -f1-3 /proc/loadavg)
-      if above "${load%% *}" "$MAX_LOAD"; then
-        echo "WARNING: load average $load at the start of $m $M on $np rank(s): FORCE=1, timed anyway (recorded in the row; not a timing)" >&2
+      b=$(busy)
+      load="busy $b load $(cut -d' ' -f1-3 /proc/loadavg)"
+      if above "$b" "$MAX_BUSY"; then
+        echo "WARNING: the CPUs are $b busy at the start of $m $M on $np rank(s): FORCE=1, timed anyway (recorded in the row; not a timing)" >&2
       fi
       d=$W/${m}_${M}_np$np
       rm -rf "$d"

@@ -60,6 +60,16 @@ def error_pct(radius):
     return 100 * abs(radius - REFERENCE_RADIUS_MM) / REFERENCE_RADIUS_MM
 
 
+def started_loaded(row):
+    """Whether the run started on a busy machine: its load_avg field is
+    "busy B load L1 L5 L15" (B the CPUs' busy fraction over 3 s, above
+    0.05), or, in rows before that field, a 1-minute load above 0.5."""
+    text = row["load_avg"]
+    if text.startswith("busy"):
+        return float(text.split()[1].rstrip(",")) > 0.05
+    return float(text.split()[0]) > 0.5
+
+
 def main():
     src = sys.argv[1] if len(sys.argv) > 1 else "doc/results/taylor_bar_methods.csv"
     png = sys.argv[2] if len(sys.argv) > 2 else os.path.splitext(src)[0] + ".png"
@@ -148,8 +158,7 @@ def main():
 
     commits = sorted({r["commit"] for r in rows})
     dates = sorted(r["date_utc"] for r in rows)
-    loaded = [r for r in rows if r["forced"] == "1"
-              or float(r["load_avg"].split()[0]) > 0.5]
+    loaded = [r for r in rows if r["forced"] == "1" or started_loaded(r)]
     title = ("Taylor bar (§11.5, Table 5), 227 m/s, quarter bar: foot radius "
              f"error against the {REFERENCE_RADIUS_MM} mm FE/FV consensus")
     note = (f"alesph: commit {', '.join(commits)}, {dates[0]} - {dates[-1]}"
@@ -158,7 +167,7 @@ def main():
              "0.3 mm inside its surface)")
     if loaded:
         note += (f"\nLOADED MACHINE ({len(loaded)} of {len(rows)} runs "
-                 "started at load > 0.5 or forced): these wall times are not "
+                 "started on busy CPUs or forced): these wall times are not "
                  "timings")
     ax.set_title(title + "\n" + note, fontsize=8,
                  color="C3" if loaded else "k")
