@@ -94,7 +94,7 @@ busy() { # busy fraction of all CPUs over 3 s
   a=($(head -1 /proc/stat)); sleep 3; b=($(head -1 /proc/stat))
   awk -v u=$((b[1] + b[2] + b[3] + b[6] + b[7] - a[1] - a[2] - a[3] - a[6] - a[7])) \
       -v t=$((b[1] + b[2] + b[3] + b[4] + b[5] + b[6] + b[7] - a[1] - a[2] - a[3] - a[4] - a[5] - a[6] - a[7])) \
-      'BEGIN { printf "%.3f", t > 0 ? u / t : 0 }'
+      'BEGIN { printf "%.3f", (t > 0 ? u / t : 0) }'
 }
 above() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a > b) }'; }
 

@@ -64,10 +64,15 @@ def started_loaded(row):
     """Whether the run started on a busy machine: its load_avg field is
     "busy B load L1 L5 L15" (B the CPUs' busy fraction over 3 s, above
     0.05), or, in rows before that field, a 1-minute load above 0.5."""
-    text = row["load_avg"]
-    if text.startswith("busy"):
-        return float(text.split()[1].rstrip(",")) > 0.05
-    return float(text.split()[0]) > 0.5
+    words = row["load_avg"].split()
+    if words[:1] == ["busy"]:
+        try:
+            return float(words[1]) > 0.05
+        except (IndexError, ValueError):
+            # not measured (the 2026-12-23 set, an awk bug; its runs ran
+            # back to back with nothing else on the machine: doc/comparison.md)
+            return False
+    return float(words[0]) > 0.5
 
 
 def main():
