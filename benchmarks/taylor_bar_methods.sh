@@ -16,8 +16,9 @@
 #            are recorded with status "stopped (cause)"
 #   tl_fv    prm/taylor_bar.prm, C - Discretisation/Method = fv (doc/fv.md)
 #   ale_fv   prm/taylor_bar_ale.prm, C - Discretisation/Method = fv
-#   tl_sph_multirate, tl_fv_multirate: tl_sph and tl_fv with D - Time/Time
-#            stepping = multirate (ours, doc/multirate.md)
+#   tl_sph_multirate: tl_sph with D - Time/Time stepping = multirate
+#            (ours, doc/multirate.md; the FV one is refused since the
+#            2026-12-23 set, where tl_fv_multirate stopped at M2 and M3)
 # (tl and ale are accepted for tl_sph and ale_sph.)
 #
 # Wall time: the whole `mpirun -np N alesph ...` command (on 1 rank too),
@@ -46,7 +47,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 B=${B:-build}
 CSV=${CSV:-doc/results/taylor_bar_methods.csv}
-METHODS=${METHODS:-"tl_sph ale_sph ctlf tl_fv ale_fv tl_sph_multirate tl_fv_multirate"}
+METHODS=${METHODS:-"tl_sph ale_sph ctlf tl_fv ale_fv tl_sph_multirate"}
 LEVELS=${LEVELS:-"M1 M2 M3"}
 RANKS=${RANKS:-"1 2"}
 FORCE=${FORCE:-0}
@@ -83,8 +84,6 @@ method_args() { # method -> prm file and --set assignments, one a line
     ale_fv) printf '%s\n' prm/taylor_bar_ale.prm "C - Discretisation/Method=fv" ;;
     tl_sph_multirate) printf '%s\n' prm/taylor_bar.prm "C - Discretisation/Method=sph" \
       "D - Time/Time stepping=multirate" ;;
-    tl_fv_multirate) printf '%s\n' prm/taylor_bar.prm "C - Discretisation/Method=fv" \
-      "D - Time/Time stepping=multirate" ;;
     *) return 1 ;;
   esac
 }
@@ -102,7 +101,7 @@ methods=()
 for m in $METHODS; do
   case $m in tl) m=tl_sph ;; ale) m=ale_sph ;; esac
   method_args $m >/dev/null ||
-    { echo "unknown method '$m' (tl_sph ale_sph ctlf tl_fv ale_fv tl_sph_multirate tl_fv_multirate)" >&2; exit 1; }
+    { echo "unknown method '$m' (tl_sph ale_sph ctlf tl_fv ale_fv tl_sph_multirate)" >&2; exit 1; }
   methods+=("$m")
 done
 

@@ -291,6 +291,12 @@ main(int argc, char **argv)
              "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping", "multirate", "thermal"});
+  bad_input("multirate with FV",
+            {"--set",
+             "C - Discretisation/Method=fv",
+             "--set",
+             "D - Time/Time stepping=multirate"},
+            {"D - Time/Time stepping", "multirate", "Method = fv"});
   bad_input("unknown time stepping",
             {"--set", "D - Time/Time stepping=adaptive"},
             {"Time stepping", "adaptive", "global | multirate"});

@@ -68,6 +68,11 @@ namespace alesph
         std::string why;
         if (form.ale || form.classical)
           why = "C - Discretisation/Formulation = " + prm.formulation;
+        else if (prm.method == "fv")
+          // measured: the Taylor bar TL FV M2 and M3 stop by energy growth
+          // at 6 / 5 us at CFL 0.9 (M2 runs at 0.45), doc/multirate.md
+          why = "C - Discretisation/Method = fv (multirate FV is unstable "
+                "at CFL 0.9 on the Taylor bar from M2 on)";
         else if (form.thermal)
           why = "a thermal model (B - Material/Model = " + prm.material + ")";
         else if (prm.projection)
@@ -84,7 +89,7 @@ namespace alesph
                            "multirate",
                            "global with " + why +
                              " (multirate covers total Lagrangian isothermal "
-                             "runs without body forces, tractions, the "
+                             "SPH runs without body forces, tractions, the "
                              "angular momentum projection or prescribed "
                              "strains, for now)");
       }
