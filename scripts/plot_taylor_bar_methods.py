@@ -50,7 +50,7 @@ METHODS = {  # name: (label, colour, marker)
     "ctlf": ("CTLF (classical TL SPH)", "C2", "^"),
     "tl_fv": ("TL FV", "C3", "D"),
     "ale_fv": ("ALE FV (solved motion)", "C4", "v"),
-    "tl_sph_multirate": ("TL SPH, multirate (ours)", "C5", "P"),
+    "tl_sph_multirate": ("TL SPH, multirate (ours)", "C9", "P"),
     "tl_fv_multirate": ("TL FV, multirate (ours)", "C6", "X"),
 }
 LEVELS = ["M1", "M2", "M3"]
