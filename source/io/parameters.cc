@@ -327,7 +327,8 @@ namespace alesph
             "the particles of coarser levels linearly extrapolated for the "
             "finer ones, and the pair impulses across levels refluxed so "
             "that linear momentum stays exact (doc/multirate.md). Total "
-            "Lagrangian SPH, isothermal, without body forces, "
+            "Lagrangian SPH (and FV with CFL <= 0.45), isothermal, without "
+            "body forces, "
             "tractions, the angular momentum projection or prescribed-strain "
             "layers, for now.",
             Patterns::Selection("global|multirate"));

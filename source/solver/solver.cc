@@ -68,11 +68,20 @@ namespace alesph
         std::string why;
         if (form.ale || form.classical)
           why = "C - Discretisation/Formulation = " + prm.formulation;
-        else if (prm.method == "fv")
-          // measured: the Taylor bar TL FV M2 and M3 stop by energy growth
-          // at 6 / 5 us at CFL 0.9 (M2 runs at 0.45), doc/multirate.md
-          why = "C - Discretisation/Method = fv (multirate FV is unstable "
-                "at CFL 0.9 on the Taylor bar from M2 on)";
+        else if (prm.method == "fv" && prm.cfl > 0.45)
+          // measured (doc/multirate.md): FV's stable CFL is below 1.2 (the
+          // global Taylor bar FV stops at step 8 at 1.2; SPH runs at 1.5),
+          // and a multirate particle steps at its own limit, so the Taylor
+          // bar TL FV stopped at M2 / M3 at 0.9; at 0.45 M2 and M3 run to
+          // 80 us within 0.02% of the global step's foot radius
+          why = "C - Discretisation/Method = fv and D - Time/CFL = " +
+                [](const double x) {
+                  std::ostringstream o;
+                  o << x;
+                  return o.str();
+                }(prm.cfl) +
+                " (multirate FV needs D - Time/CFL <= 0.45: it is unstable "
+                "at 0.9 on the Taylor bar from M2 on)";
         else if (form.thermal)
           why = "a thermal model (B - Material/Model = " + prm.material + ")";
         else if (prm.projection)
@@ -89,7 +98,8 @@ namespace alesph
                            "multirate",
                            "global with " + why +
                              " (multirate covers total Lagrangian isothermal "
-                             "SPH runs without body forces, tractions, the "
+                             "SPH runs, and FV runs with CFL <= 0.45, "
+                             "without body forces, tractions, the "
                              "angular momentum projection or prescribed "
                              "strains, for now)");
       }
