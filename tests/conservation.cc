@@ -44,18 +44,10 @@ main(int argc, char **argv)
         const RunParameters prm = testing::parameters(sets);
         Solver              solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
-        const Monitors m0 = solver.compute_monitors();
-        // momentum scale: sum_a Omega_a |p_a|
-        double p_scale = 0;
-        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-          {
-            const double *v = solver.velocity(a);
-            p_scale += solver.graph().volume[a] * prm.density *
-                       std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-          }
-        p_scale            = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
-        const double A0    = m0.angular_momentum[2];
-        double       max_L = 0, max_dA = 0;
+        const Monitors m0      = solver.compute_monitors();
+        const double   p_scale = testing::momentum_scale(solver, prm.density);
+        const double   A0      = m0.angular_momentum[2];
+        double         max_L = 0, max_dA = 0;
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
             solver.step();
@@ -124,31 +116,25 @@ main(int argc, char **argv)
   // balance closes as the global step's does.
   {
     const auto run = [&](const std::string &stepping) {
-      const RunParameters prm = testing::parameters(
-        {"A - Scene/Scene=box",
-         "B - Material/Density=1100",
-         "B - Material/Young's modulus=17e6",
-         "B - Material/Poisson's ratio=0.45",
-         "D - Time/End time=0.004",
-         "D - Time/Time stepping=" + stepping,
-         "E - Box/Lower corner=-0.1, 0, -0.1",
-         "E - Box/Upper corner=0.1, 1, 0.1",
-         "E - Box/Particles per direction=5, 21, 5",
-         "E - Box/Initial velocity=5 * z + 2 * y; -80 * tanh(20 * (y - 0.4)); 5 * x",
-         "G - Output/Write VTU=false"});
+      const RunParameters prm =
+        testing::parameters({"A - Scene/Scene=box",
+                             "B - Material/Density=1100",
+                             "B - Material/Young's modulus=17e6",
+                             "B - Material/Poisson's ratio=0.45",
+                             "D - Time/End time=0.004",
+                             "D - Time/Time stepping=" + stepping,
+                             "E - Box/Lower corner=-0.1, 0, -0.1",
+                             "E - Box/Upper corner=0.1, 1, 0.1",
+                             "E - Box/Particles per direction=5, 21, 5",
+                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
+                             "tanh(20 * (y - 0.4)); 5 * x",
+                             "G - Output/Write VTU=false"});
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
-      const Monitors m0      = solver.compute_monitors();
-      double         p_scale = 0;
-      for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-        {
-          const double *v = solver.velocity(a);
-          p_scale += solver.graph().volume[a] * prm.density *
-                     std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        }
-      p_scale           = Utilities::MPI::sum(p_scale, MPI_COMM_WORLD);
-      double max_p      = 0.;
-      double max_levels = 1.;
+      const Monitors m0         = solver.compute_monitors();
+      const double   p_scale    = testing::momentum_scale(solver, prm.density);
+      double         max_p      = 0.;
+      double         max_levels = 1.;
       while (solver.time() < prm.end_time * (1 - 1e-12))
         {
           solver.take_step();

@@ -60,8 +60,7 @@ namespace
     double e = 0.;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
       for (unsigned int i = 0; i < 9; ++i)
-        e = std::max(e,
-                     std::abs(solver.deformation_gradient(a)[i] - F0[i]));
+        e = std::max(e, std::abs(solver.deformation_gradient(a)[i] - F0[i]));
     return e;
   }
 
@@ -102,8 +101,7 @@ main(int argc, char **argv)
             << ", F derived: "
             << testing::yes_no(l.field("F").kind == FieldKind::derived)
             << ", x and p evolved: "
-            << testing::yes_no(l.field("position").kind ==
-                                 FieldKind::evolved &&
+            << testing::yes_no(l.field("position").kind == FieldKind::evolved &&
                                l.field("momentum").kind == FieldKind::evolved)
             << std::endl;
   }
@@ -141,7 +139,7 @@ main(int argc, char **argv)
     const double        F0[9] = {1.1, 0.2, 0, -0.1, 0.95, 0.05, 0.03, 0, 1.02};
     const RunParameters prm   = testing::parameters(
       box({"E - Box/Initial deformation=1.1, 0.2, 0, -0.1, 0.95, 0.05, 0.03, "
-             "0, 1.02"}));
+               "0, 1.02"}));
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     const double e = deformation_error(solver, F0);
@@ -164,15 +162,9 @@ main(int argc, char **argv)
         Solver solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
         const Monitors m0      = solver.compute_monitors();
-        double         p_scale = 0;
-        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-          {
-            const double *v = solver.velocity(a);
-            p_scale += solver.graph().volume[a] * prm.density *
-                       std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-          }
-        double       max_L = 0., max_dissipation = 0.;
-        unsigned int steps = 0;
+        const double   p_scale = testing::momentum_scale(solver, prm.density);
+        double         max_L = 0., max_dissipation = 0.;
+        unsigned int   steps = 0;
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
             solver.step();
@@ -204,16 +196,16 @@ main(int argc, char **argv)
     deallog << "energy error of SSP-RK3 only: below 1e-2 E(0) at CFL 0.9: "
             << testing::yes_no(energy_error[0] < 1e-2)
             << ", falls with the CFL number at order >= 2.7: "
-            << testing::yes_no(order[0] >= 2.7 && order[1] >= 2.7)
-            << std::endl;
+            << testing::yes_no(order[0] >= 2.7 && order[1] >= 2.7) << std::endl;
   }
 
   // the classical form equals the Godunov one without upwinding
   {
     const RunParameters ctlf = testing::taylor_bar_table5(
       1., {"C - Discretisation/Formulation=classical_total_lagrangian"});
-    const RunParameters tl0 = testing::taylor_bar_table5(
-      1., {"C - Discretisation/Stabilisation factor=0"});
+    const RunParameters tl0 =
+      testing::taylor_bar_table5(1.,
+                                 {"C - Discretisation/Stabilisation factor=0"});
     Solver a(ctlf, MPI_COMM_WORLD, quiet), b(tl0, MPI_COMM_WORLD, quiet);
     a.setup();
     b.setup();
@@ -222,8 +214,9 @@ main(int argc, char **argv)
       {
         a.step();
         b.step();
-        d = std::max(d, monitor_difference(a.compute_monitors(),
-                                           b.compute_monitors()));
+        d = std::max(d,
+                     monitor_difference(a.compute_monitors(),
+                                        b.compute_monitors()));
       }
     for (unsigned int p = 0; p < a.graph().n_owned; ++p)
       for (unsigned int i = 0; i < 9; ++i)
@@ -241,7 +234,7 @@ main(int argc, char **argv)
   {
     namespace fs = std::filesystem;
     fs::remove_all("ctlf-taylor");
-    std::ostringstream out, err;
+    std::ostringstream             out, err;
     const std::vector<std::string> args = {
       "--set", "A - Scene/Scene=taylor_bar",
       "--set", "A - Scene/Resolution=M1",
@@ -265,8 +258,7 @@ main(int argc, char **argv)
       at == std::string::npos ? 1. : std::stod(e.substr(at + key.size()));
     deallog << "Taylor bar M1, classical: exit code 3: "
             << testing::yes_no(code == 3) << ", cause named (clumping): "
-            << testing::yes_no(e.find("(cause: clumping)") !=
-                               std::string::npos)
+            << testing::yes_no(e.find("(cause: clumping)") != std::string::npos)
             << ", with step and particle: "
             << testing::yes_no(e.find(", step ") != std::string::npos &&
                                e.find("particle ") != std::string::npos)

@@ -92,4 +92,19 @@ namespace testing
     std::snprintf(buf, sizeof(buf), "%.*g", digits, x);
     return buf;
   }
+  /** The momentum scale sum_a Omega_a rho |v_a| of a solver's state (all
+   * ranks), against which a linear momentum at round-off is judged. */
+  template <typename SolverType>
+  inline double
+  momentum_scale(const SolverType &solver, const double density)
+  {
+    double p = 0;
+    for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+      {
+        const double *v = solver.velocity(a);
+        p += solver.graph().volume[a] * density *
+             std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      }
+    return dealii::Utilities::MPI::sum(p, MPI_COMM_WORLD);
+  }
 } // namespace testing

@@ -58,17 +58,7 @@ namespace alesph
           if (b < n)
             mr.h[b] = std::min(mr.h[b], d);
         };
-        for (unsigned int a = 0; a < n; ++a)
-          {
-            for (unsigned int q = pair_graph.sym_row_start[a];
-                 q < pair_graph.sym_row_start[a + 1];
-                 ++q)
-              visit(a, pair_graph.sym_col[q]);
-            for (unsigned int q = pair_graph.asym_row_start[a];
-                 q < pair_graph.asym_row_start[a + 1];
-                 ++q)
-              visit(a, pair_graph.asym_col[q]);
-          }
+        for_each_half_pair(pair_graph, visit);
         pair_graph.reinit_vector(mr.scalar, 1);
       }
     // c_a of (70) at every node, then the largest over each node's pairs:
@@ -87,17 +77,7 @@ namespace alesph
       if (b < n)
         mr.c_eff[b] = std::max(mr.c_eff[b], ca);
     };
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        for (unsigned int q = pair_graph.sym_row_start[a];
-             q < pair_graph.sym_row_start[a + 1];
-             ++q)
-          visit(a, pair_graph.sym_col[q]);
-        for (unsigned int q = pair_graph.asym_row_start[a];
-             q < pair_graph.asym_row_start[a + 1];
-             ++q)
-          visit(a, pair_graph.asym_col[q]);
-      }
+    for_each_half_pair(pair_graph, visit);
     mr.dt.resize(n);
     for (unsigned int a = 0; a < n; ++a)
       mr.dt[a] = prm.cfl * mr.h[a] / mr.c_eff[a];

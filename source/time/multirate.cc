@@ -104,17 +104,7 @@ namespace alesph
       if (b < n && level[b] < level[a])
         next_to[level[a]][b] = 1;
     };
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        for (unsigned int q = graph.sym_row_start[a];
-             q < graph.sym_row_start[a + 1];
-             ++q)
-          mark(a, graph.sym_col[q]);
-        for (unsigned int q = graph.asym_row_start[a];
-             q < graph.asym_row_start[a + 1];
-             ++q)
-          mark(a, graph.asym_col[q]);
-      }
+    for_each_half_pair(graph, mark);
     for (unsigned int l = 0; l < n_levels; ++l)
       {
         lower[l].assign(l, {});

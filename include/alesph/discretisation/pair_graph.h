@@ -234,4 +234,27 @@ namespace alesph
                      std::shared_ptr<const dealii::Utilities::MPI::Partitioner>>
       component_partitioners;
   };
+
+  /**
+   * Call @p f(a, b) once for every pair of the force loop's lists of
+   * @p graph, the half list (a an owned row, b owned or ghost; an
+   * owned-owned pair once, with a < b): for set-up passes over the pairs
+   * that update both ends (b only when b < n_owned).
+   */
+  template <typename F>
+  inline void
+  for_each_half_pair(const PairGraph &graph, const F &f)
+  {
+    for (unsigned int a = 0; a < graph.n_owned; ++a)
+      {
+        for (unsigned int q = graph.sym_row_start[a];
+             q < graph.sym_row_start[a + 1];
+             ++q)
+          f(a, graph.sym_col[q]);
+        for (unsigned int q = graph.asym_row_start[a];
+             q < graph.asym_row_start[a + 1];
+             ++q)
+          f(a, graph.asym_col[q]);
+      }
+  }
 } // namespace alesph
