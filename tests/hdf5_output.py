@@ -24,9 +24,9 @@ files, and scripts/render.py draws it (where ParaView is installed).
    solution.xdmf exists and opens with h5py with every field complete, and
    every .h5 under a final name does too (a torn file would be under its
    temporary name, solution_NNNN.h5.tmp, only).
-4. a bad Format is refused (exit 2, the usual message), and so is hdf5
-   on more ranks than the particles fill (a rank with none), before
-   anything is written.
+4. a bad Format is refused (exit 2, the usual message); hdf5 on more
+   ranks than the particles fill (a rank with none) writes every particle
+   once.
 5. render: scripts/render.py on an hdf5 and a vtu run gives a non-empty PNG
    if pvbatch and xvfb-run are installed (skipped with a note if not).
 """
@@ -263,16 +263,21 @@ def bad_value():
     check(r.returncode == 2 and "parameter 'G - Output/Format' has value "
           "'hdf6'; allowed: vtu | hdf5" in r.stdout + r.stderr,
           "Format = hdf6: refused, exit 2")
-    # a rank without a particle (8 particles on 3 ranks): deal.II's HDF5
-    # writer cannot write it, refused before anything is written
+    # a rank without a particle (8 particles on 3 ranks; deal.II's
+    # write_hdf5_parallel could not write that, and the run was refused
+    # before the output wrote the particle arrays itself): it writes its
+    # part of nothing, and the file holds every particle once
     out = os.path.join(work, "empty_rank")
     r = run(3, None, out, ["A - Scene/Scene=box",
                            "E - Box/Particles per direction=2,2,2",
                            "G - Output/Format=hdf5",
-                           "D - Time/Maximum steps=2"], expect=2)
-    check(r.returncode == 2 and "ranks own no particle" in
-          r.stdout + r.stderr and not os.path.exists(out),
-          "hdf5 with a rank that owns no particle: refused, exit 2")
+                           "D - Time/Maximum steps=2"])
+    check(r.returncode == 0, "hdf5 with a rank that owns no particle: exit 0")
+    check_series(out, "empty rank")
+    ids = [sorted(read_hdf5(out, index=k)[1]["particle_id"].tolist())
+           for k in range(len(output_times(out)))]
+    check(len(ids) >= 2 and all(i == list(range(8)) for i in ids),
+          "empty rank: every output holds the 8 particles once")
 
 
 def render():

@@ -374,8 +374,9 @@ namespace alesph
             "vtu = one VTU per rank and output time, a PVTU joining them "
             "and the series solution.pvd; hdf5 = one HDF5 file "
             "solution_NNNN.h5 per output time written by all ranks "
-            "together (deal.II's write_hdf5_parallel: datasets nodes, "
-            "cells and one per field), and the series solution.xdmf, "
+            "together (collective MPI-IO through deal.II's HDF5 wrappers: "
+            "datasets nodes, cells and one per field, the layout of "
+            "deal.II's write_hdf5_parallel), and the series solution.xdmf, "
             "which ParaView opens and scripts/read_hdf5.py reads. The same "
             "fields in both.",
             Patterns::Selection("vtu|hdf5"));

@@ -1,4 +1,5 @@
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/hdf5.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
@@ -15,8 +16,13 @@
 // - vtu: one VTU per rank and output time, a PVTU that joins them, and the
 //   .pvd time series;
 // - hdf5 (ours): one HDF5 file per output time that all ranks write
-//   together (deal.II's DataOutBase::write_hdf5_parallel, the particles as
-//   vertices), and the XDMF time series solution.xdmf.
+//   together, straight from the particle arrays (a hyperslab of each
+//   dataset per rank, collective MPI-IO through deal.II's HDF5 wrappers),
+//   and the XDMF time series solution.xdmf. The datasets are those of
+//   deal.II's DataOutBase::write_hdf5_parallel for vertices (nodes, cells,
+//   one per field, doubles), which this path replaced: that writer's
+//   DataOutFilter cost 5-6 s of each output at 5e6 particles
+//   (doc/large_runs.md).
 // Every file is written atomically (io/atomic_file.h): a killed run leaves
 // no torn output, and a series file names only complete files.
 
@@ -26,6 +32,30 @@ namespace alesph
 
   namespace
   {
+    /** What one output field holds (Solver::write_output()). */
+    enum class OutputQuantity
+    {
+      displacement, // Phi - Psi: the material point's displacement
+      velocity,
+      pressure, // tr(sigma) / 3, positive in tension
+      von_mises_stress,
+      jacobian,
+      particle_id,
+      temperature,
+      plastic_strain,
+      dummy,
+      material_jacobian,    // J_Psi
+      material_displacement // Psi - chi
+    };
+
+    /** One output field: its name in the files and its components. */
+    struct OutputField
+    {
+      OutputQuantity quantity;
+      std::string    name;
+      unsigned int   n_components;
+    };
+
     /** The entries of @p records (the .pvd and .xdmf series of a run, kept
      * in one list: the checkpoint's record "pvd") whose file name ends in
      * @p extension: one format's series (a resumed run may have changed
@@ -47,16 +77,16 @@ namespace alesph
     /**
      * The XDMF time series of the HDF5 files @p series (time, file name in
      * the output directory) to @p out: one Grid of @p n_particles vertices
-     * (Polyvertex) per file, with the data sets of @p filter (their names
-     * and sizes, the same in every file of a run). The entries are deal.II's
-     * XDMFEntry; the frame around them is the one of
-     * DataOutInterface::write_xdmf_file(), which needs a DataOut.
+     * (Polyvertex) per file, with the datasets @p fields (the same in every
+     * file of a run). The entries are deal.II's XDMFEntry; the frame around
+     * them is the one of DataOutInterface::write_xdmf_file(), which needs a
+     * DataOut.
      */
     void
     write_xdmf(std::ostream                                      &out,
                const std::vector<std::pair<double, std::string>> &series,
                const std::uint64_t                                n_particles,
-               const DataOutBase::DataOutFilter                  &filter)
+               const std::vector<OutputField>                    &fields)
     {
       out << "<?xml version=\"1.0\" ?>\n"
           << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
@@ -68,9 +98,8 @@ namespace alesph
         {
           // mesh and fields in one file; dim 0 (vertices) in 3d
           XDMFEntry entry(file, file, time, n_particles, n_particles, 0, 3);
-          for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
-            entry.add_attribute(filter.get_data_set_name(i),
-                                filter.get_data_set_dim(i));
+          for (const auto &field : fields)
+            entry.add_attribute(field.name, field.n_components);
           out << entry.get_xdmf_content(3, ReferenceCells::Vertex);
         }
       out << "    </Grid>\n"
@@ -80,26 +109,6 @@ namespace alesph
   } // namespace
 
   void
-  Solver::check_output_parameters() const
-  {
-    if (!prm.write_vtu || prm.output_format != "hdf5")
-      return;
-    // deal.II's HDF5 writer reads the first patch of every rank, and its
-    // filter counts no cell on a rank without one: every rank must own a
-    // particle (the partition does not change during a run)
-    const unsigned int n = pair_graph.n_owned;
-    if (Utilities::MPI::min(n, comm) == 0)
-      throw InputError(
-        "G - Output/Format",
-        prm.output_format,
-        "vtu, or fewer MPI ranks (" +
-          std::to_string(Utilities::MPI::sum(n == 0 ? 1u : 0u, comm)) +
-          " of the " + std::to_string(Utilities::MPI::n_mpi_processes(comm)) +
-          " ranks own no particle, and deal.II's HDF5 writer needs at least "
-          "one on every rank)");
-  }
-
-  void
   Solver::write_output()
   {
     TimerOutput::Scope scope(computing_timer, "output");
@@ -107,72 +116,39 @@ namespace alesph
     const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
     const unsigned int size = Utilities::MPI::n_mpi_processes(comm);
 
-    std::vector<std::string> names = {"displacement",
-                                      "displacement",
-                                      "displacement",
-                                      "velocity",
-                                      "velocity",
-                                      "velocity",
-                                      "pressure",
-                                      "von_mises_stress",
-                                      "J",
-                                      "particle_id"};
+    using Q                         = OutputQuantity;
+    std::vector<OutputField> fields = {{Q::displacement, "displacement", 3},
+                                       {Q::velocity, "velocity", 3},
+                                       {Q::pressure, "pressure", 1},
+                                       {Q::von_mises_stress,
+                                        "von_mises_stress",
+                                        1},
+                                       {Q::jacobian, "J", 1},
+                                       {Q::particle_id, "particle_id", 1}};
     if (form.thermal)
-      names.push_back("temperature");
+      fields.push_back({Q::temperature, "temperature", 1});
     if (form.plastic)
-      names.push_back("plastic_strain");
-    const bool dummies = static_cast<bool>(the_scene.dummy_region);
-    if (dummies)
-      names.push_back("dummy");
+      fields.push_back({Q::plastic_strain, "plastic_strain", 1});
+    if (the_scene.dummy_region)
+      fields.push_back({Q::dummy, "dummy", 1});
     if (form.ale)
       {
-        names.push_back("J_Psi");
-        for (unsigned int i = 0; i < 3; ++i)
-          names.push_back("material_displacement");
+        fields.push_back({Q::material_jacobian, "J_Psi", 1});
+        fields.push_back(
+          {Q::material_displacement, "material_displacement", 3});
       }
-    std::vector<
-      std::tuple<unsigned int,
-                 unsigned int,
-                 std::string,
-                 DataComponentInterpretation::DataComponentInterpretation>>
-      vectors = {{0,
-                  2,
-                  "displacement",
-                  DataComponentInterpretation::component_is_part_of_vector},
-                 {3,
-                  5,
-                  "velocity",
-                  DataComponentInterpretation::component_is_part_of_vector}};
-    if (form.ale) // Psi - chi, the last three entries
-      vectors.emplace_back(
-        names.size() - 3,
-        names.size() - 1,
-        "material_displacement",
-        DataComponentInterpretation::component_is_part_of_vector);
 
-    std::vector<DataOutBase::Patch<0, 3>> patches(n);
+    // Cauchy stress sigma = P F^T / J: pressure = tr(sigma) / 3 (mean
+    // stress, positive in tension, = kappa (J - 1) for (85)) and the von
+    // Mises stress sqrt(3/2 dev sigma : dev sigma), both of one pass
+    std::vector<double> stress(2 * n);
     for (unsigned int a = 0; a < n; ++a)
       {
-        auto         &patch = patches[a];
-        const double *x     = position(a);
-        const double *v     = velocity(a);
-        double        P[9];
+        double P[9];
         first_piola(a, P);
-        const double *Fa  = deformation_gradient(a);
-        const double  Ja  = jacobian(a);
-        patch.vertices[0] = Point<3>(x[0], x[1], x[2]);
-        patch.patch_index = a;
-        patch.data.reinit(names.size(), 1);
-        // displacement of the material point at the node, Phi - Psi
-        const double *X = material_point(a);
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            patch.data(i, 0)     = x[i] - X[i];
-            patch.data(3 + i, 0) = v[i];
-          }
-        // Cauchy stress sigma = P F^T / J; pressure = tr(sigma) / 3 (mean
-        // stress, positive in tension, = kappa (J - 1) for (85))
-        double sigma[9];
+        const double *Fa = deformation_gradient(a);
+        const double  Ja = jacobian(a);
+        double        sigma[9];
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
             {
@@ -188,25 +164,69 @@ namespace alesph
             const double d = sigma[i] - ((i % 4 == 0) ? pm : 0.);
             dd += d * d;
           }
-        patch.data(6, 0) = pm;
-        patch.data(7, 0) = std::sqrt(1.5 * dd);
-        patch.data(8, 0) = Ja;
-        patch.data(9, 0) = pair_graph.lattice_id[a];
-        unsigned int row = 10;
-        if (form.thermal)
-          patch.data(row++, 0) = temperature(a);
-        if (form.plastic)
-          patch.data(row++, 0) = plastic_strain(a);
-        if (dummies)
-          patch.data(row++, 0) = is_dummy(a);
-        if (form.ale)
-          {
-            patch.data(row++, 0) = material_jacobian(a);
-            for (unsigned int i = 0; i < 3; ++i)
-              patch.data(row++, 0) =
-                material_position(a)[i] - pair_graph.chi[3 * a + i];
-          }
+        stress[2 * a]     = pm;
+        stress[2 * a + 1] = std::sqrt(1.5 * dd);
       }
+
+    // The values of @p field at the owned particles to @p out, particle by
+    // particle (n x n_components)
+    const auto fill = [&](const OutputField &field, double *out) {
+      switch (field.quantity)
+        {
+          case Q::displacement: // of the material point at the node
+            for (unsigned int a = 0; a < n; ++a)
+              {
+                const double *x = position(a);
+                const double *X = material_point(a);
+                for (unsigned int i = 0; i < 3; ++i)
+                  out[3 * a + i] = x[i] - X[i];
+              }
+            break;
+          case Q::velocity:
+            for (unsigned int a = 0; a < n; ++a)
+              for (unsigned int i = 0; i < 3; ++i)
+                out[3 * a + i] = velocity(a)[i];
+            break;
+          case Q::pressure:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = stress[2 * a];
+            break;
+          case Q::von_mises_stress:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = stress[2 * a + 1];
+            break;
+          case Q::jacobian:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = jacobian(a);
+            break;
+          case Q::particle_id:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = pair_graph.lattice_id[a];
+            break;
+          case Q::temperature:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = temperature(a);
+            break;
+          case Q::plastic_strain:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = plastic_strain(a);
+            break;
+          case Q::dummy:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = is_dummy(a);
+            break;
+          case Q::material_jacobian:
+            for (unsigned int a = 0; a < n; ++a)
+              out[a] = material_jacobian(a);
+            break;
+          case Q::material_displacement:
+            for (unsigned int a = 0; a < n; ++a)
+              for (unsigned int i = 0; i < 3; ++i)
+                out[3 * a + i] =
+                  material_position(a)[i] - pair_graph.chi[3 * a + i];
+            break;
+        }
+    };
 
     last_output_time = t;
     const std::string base =
@@ -217,8 +237,6 @@ namespace alesph
 
     if (prm.output_format == "hdf5")
       {
-        check_output_parameters();
-
         // The file is written by all ranks under a temporary name, synced
         // by every rank (HDF5 closes it without an fsync), and renamed by
         // rank 0 once all are done; only then is it named in the XDMF
@@ -227,20 +245,59 @@ namespace alesph
         // an XDMF file that names only files that exist.
         const std::string file      = base + ".h5";
         const std::string temporary = directory + file + ".tmp";
-        // (not filtered: particles that share a position stay apart; the
-        // vectors as three components, as XDMF wants them)
-        DataOutBase::DataOutFilter filter(
-          DataOutBase::DataOutFilterFlags(false, true));
-        DataOutBase::write_filtered_data(patches, names, vectors, filter);
+        // this rank's first row: the particles of the ranks before it
+        std::uint64_t       offset = 0;
+        const std::uint64_t owned  = n;
+        MPI_Exscan(&owned, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
+        if (rank == 0)
+          offset = 0; // (MPI_Exscan leaves rank 0's result undefined)
+        const std::uint64_t n_global = Utilities::MPI::sum(owned, comm);
         try
           {
-            DataOutBase::write_hdf5_parallel(patches, filter, temporary, comm);
+            // (collective: every rank creates every dataset and writes its
+            // rows of it, none if it owns no particle)
+            HDF5::File h5(temporary, HDF5::File::FileAccessMode::create, comm);
+            std::vector<double> values;
+            values.reserve(3 * std::size_t(n));
+            const auto write = [&](const std::string &name,
+                                   const unsigned int n_components,
+                                   const auto        &data) {
+              using Number = typename std::decay_t<decltype(data)>::value_type;
+              auto dataset = h5.create_dataset<Number>(name,
+                                                       {hsize_t(n_global),
+                                                        hsize_t(n_components)});
+              if (n > 0)
+                dataset.write_hyperslab(
+                  data,
+                  std::vector<hsize_t>{hsize_t(offset), 0},
+                  std::vector<hsize_t>{hsize_t(n), hsize_t(n_components)});
+              else
+                dataset.template write_none<Number>();
+            };
+            // the particles as vertices: positions and the vertex numbers
+            values.resize(3 * std::size_t(n));
+            for (unsigned int a = 0; a < n; ++a)
+              for (unsigned int i = 0; i < 3; ++i)
+                values[3 * a + i] = position(a)[i];
+            write("nodes", 3, values);
+            {
+              std::vector<unsigned int> cells(n);
+              for (unsigned int a = 0; a < n; ++a)
+                cells[a] = static_cast<unsigned int>(offset + a);
+              write("cells", 1, cells);
+            }
+            for (const auto &field : fields)
+              {
+                values.resize(field.n_components * std::size_t(n));
+                fill(field, values.data());
+                write(field.name, field.n_components, values);
+              }
           }
         catch (const std::exception &)
           {
-            // (deal.II's ExcIO says no more than that HDF5 failed, and
-            // HDF5's own messages on the standard error seldom say why:
-            // a full disk is the usual reason, so give the free space)
+            // (deal.II's HDF5 wrappers say no more than that HDF5 failed,
+            // and HDF5's own messages on the standard error seldom say
+            // why: a full disk is the usual reason, so give the free space)
             std::error_code ec;
             const auto      space = std::filesystem::space(directory, ec);
             error = "cannot write output file '" + full_path(directory + file) +
@@ -284,8 +341,8 @@ namespace alesph
                                     [&](std::ostream &out) {
                                       write_xdmf(out,
                                                  series_of(pvd_records, ".h5"),
-                                                 pair_graph.n_global,
-                                                 filter);
+                                                 n_global,
+                                                 fields);
                                     });
             }
           catch (const OutputError &e)
@@ -296,6 +353,47 @@ namespace alesph
         ++output_number;
         return;
       }
+
+    // VTU: one patch (a vertex) per particle, the fields as its data
+    std::vector<std::string> names;
+    std::vector<
+      std::tuple<unsigned int,
+                 unsigned int,
+                 std::string,
+                 DataComponentInterpretation::DataComponentInterpretation>>
+      vectors;
+    for (const auto &field : fields)
+      {
+        if (field.n_components == 3)
+          vectors.emplace_back(
+            names.size(),
+            names.size() + 2,
+            field.name,
+            DataComponentInterpretation::component_is_part_of_vector);
+        for (unsigned int c = 0; c < field.n_components; ++c)
+          names.push_back(field.name);
+      }
+    std::vector<DataOutBase::Patch<0, 3>> patches(n);
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        auto         &patch = patches[a];
+        const double *x     = position(a);
+        patch.vertices[0]   = Point<3>(x[0], x[1], x[2]);
+        patch.patch_index   = a;
+        patch.data.reinit(names.size(), 1);
+      }
+    {
+      std::vector<double> values(3 * std::size_t(n));
+      unsigned int        row = 0;
+      for (const auto &field : fields)
+        {
+          fill(field, values.data());
+          for (unsigned int a = 0; a < n; ++a)
+            for (unsigned int c = 0; c < field.n_components; ++c)
+              patches[a].data(row + c, 0) = values[field.n_components * a + c];
+          row += field.n_components;
+        }
+    }
 
     DataOutBase::VtkFlags flags;
     flags.time  = t;

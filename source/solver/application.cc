@@ -209,7 +209,6 @@ namespace alesph
         if (resume)
           solver.resume(checkpoint);
         solver.check_time_parameters();
-        solver.check_output_parameters();
         // from here on a signal stops the run after a step, with a
         // checkpoint (exit code 4); before, it ends the set-up (exit 2)
         StopSignalScope::enter_run_phase();

@@ -123,15 +123,6 @@ namespace alesph
     void
     check_time_parameters();
 
-    /**
-     * Collective, after setup(): G - Output/Format = hdf5 needs a particle
-     * on every rank (deal.II's HDF5 writer reads each rank's first patch);
-     * else an InputError naming the parameter, before anything is written
-     * (write_output() checks it too).
-     */
-    void
-    check_output_parameters() const;
-
     /** The header line of this run's monitors.csv (its columns: probes,
      * errors, extras, the energy balance); run() writes it, resume()
      * expects it. */
