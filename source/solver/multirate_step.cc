@@ -45,20 +45,7 @@ namespace alesph
     const unsigned int n = pair_graph.n_owned;
     if (mr.h.size() != n)
       {
-        // the smallest referential distance of each node's pairs (both
-        // ends of the half list)
-        mr.h.assign(n, std::numeric_limits<double>::infinity());
-        const auto visit = [&](const unsigned int a, const unsigned int b) {
-          const double *xa = &pair_graph.chi[3 * a];
-          const double *xb = &pair_graph.chi[3 * b];
-          const double  d  = std::sqrt((xb[0] - xa[0]) * (xb[0] - xa[0]) +
-                                     (xb[1] - xa[1]) * (xb[1] - xa[1]) +
-                                     (xb[2] - xa[2]) * (xb[2] - xa[2]));
-          mr.h[a]          = std::min(mr.h[a], d);
-          if (b < n)
-            mr.h[b] = std::min(mr.h[b], d);
-        };
-        for_each_half_pair(pair_graph, visit);
+        mr.h = nearest_neighbour_distances(pair_graph);
         pair_graph.reinit_vector(mr.scalar, 1);
       }
     // c_a of (70) at every node, then the largest over each node's pairs:

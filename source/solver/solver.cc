@@ -154,20 +154,7 @@ namespace alesph
     cfl.reinit(pair_graph);
     if (prm.step_levels)
       {
-        local_h.assign(pair_graph.n_owned,
-                       std::numeric_limits<double>::infinity());
-        for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-          for (unsigned int k = pair_graph.row_start[a];
-               k < pair_graph.row_start[a + 1];
-               ++k)
-            {
-              const double *xa = &pair_graph.chi[3 * a];
-              const double *xb = &pair_graph.chi[3 * pair_graph.col[k]];
-              double        d2 = 0;
-              for (unsigned int i = 0; i < 3; ++i)
-                d2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
-              local_h[a] = std::min(local_h[a], std::sqrt(d2));
-            }
+        local_h = nearest_neighbour_distances(pair_graph);
       }
     stabilisation.rho = speeds.rho;
     stabilisation.c_p = speeds.c_p;

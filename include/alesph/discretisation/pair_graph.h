@@ -257,4 +257,29 @@ namespace alesph
           f(a, graph.asym_col[q]);
       }
   }
+
+  /**
+   * The referential distance |chi_b - chi_a| of each owned node a to its
+   * nearest neighbour b over all of a's pairs (both ends of the half list;
+   * infinity for a node without pairs): the length of the per-node step
+   * of (70) in D - Time/Time stepping = multirate and in
+   * D - Time/Step level statistics.
+   */
+  inline std::vector<double>
+  nearest_neighbour_distances(const PairGraph &graph)
+  {
+    std::vector<double> h(graph.n_owned,
+                          std::numeric_limits<double>::infinity());
+    for_each_half_pair(graph, [&](const unsigned int a, const unsigned int b) {
+      const double *xa = &graph.chi[3 * a];
+      const double *xb = &graph.chi[3 * b];
+      const double  d  = std::sqrt((xb[0] - xa[0]) * (xb[0] - xa[0]) +
+                                 (xb[1] - xa[1]) * (xb[1] - xa[1]) +
+                                 (xb[2] - xa[2]) * (xb[2] - xa[2]));
+      h[a]             = std::min(h[a], d);
+      if (b < graph.n_owned)
+        h[b] = std::min(h[b], d);
+    });
+    return h;
+  }
 } // namespace alesph
