@@ -6,6 +6,7 @@
 #include <alesph/discretisation/fv_graph_builder.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/gradient.h>
+#include <alesph/operators/plastic_heating.h>
 #include <alesph/scenes/ale_motion.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
@@ -529,11 +530,14 @@ namespace alesph
         model.visit([&](const auto &m) {
           using Model = std::decay_t<decltype(m)>;
           if constexpr (std::is_same_v<Model, ThermoPlasticity>)
-            for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-              if (!boundary.is_dummy(a) && step_heat[a] > 0.)
-                fields.entropy[a] +=
-                  (form.ale ? fields.J_psi[a] : 1.) *
-                  m.entropy_increment(step_heat[a], temperature(a));
+            plastic_heating::add_step_heat(
+              m,
+              pair_graph.n_owned,
+              step_heat.data(),
+              form.ale ? fields.J_psi.data() : nullptr,
+              [&](const unsigned int a) { return temperature(a); },
+              [&](const unsigned int a) { return boundary.is_dummy(a); },
+              fields.entropy);
         });
         plastic_stage_dt = 0.;
         dispatch_derived();
