@@ -682,7 +682,8 @@ namespace alesph
                      "Formulation = " +
                        p.formulation;
           const std::string &motion = p.ale_motion->motion;
-          if (name == "Plastic remap" || name == "Plastic remap split")
+          if (name == "Plastic remap" || name == "Plastic remap split" ||
+              name == "Plastic remap gradient")
             return p.is_plastic() ?
                      "" :
                      "the plastic remap (74) is read by the plastic models, "

@@ -83,6 +83,41 @@ namespace alesph
                      "plastic_metric | elastic_strain | logarithmic");
   }
 
+  PlasticRemap::Increment
+  PlasticRemap::parse_increment(const std::string &name)
+  {
+    if (name == "centred")
+      return Increment::centred;
+    if (name == "upwind")
+      return Increment::upwind;
+    if (name == "limited")
+      return Increment::limited;
+    throw InputError("I - ALE motion/Plastic remap gradient",
+                     name,
+                     "centred | upwind | limited");
+  }
+
+  double
+  PlasticRemap::pair_jump(const Increment increment,
+                          const double    jump,
+                          const double    slope_a,
+                          const double    slope_b)
+  {
+    const auto minmod = [](const double x, const double y) {
+      return x * y <= 0. ? 0. : (std::abs(x) < std::abs(y) ? x : y);
+    };
+    switch (increment)
+      {
+        case Increment::upwind:
+          return jump - slope_a;
+        case Increment::limited:
+          return jump - 0.5 * (minmod(slope_a, jump) + minmod(slope_b, jump));
+        case Increment::centred:
+          break;
+      }
+    return 0.;
+  }
+
   void
   PlasticRemap::values(const double                  *F,
                        const HenckyPlasticity::State &p,

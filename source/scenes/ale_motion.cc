@@ -172,6 +172,19 @@ namespace alesph
           "plastic state; no return after the step). doc/ale_plasticity.md "
           "compares them.",
           Patterns::Selection("corrector|stages"));
+    s.add("Plastic remap gradient",
+          plastic_remap_gradient,
+          "centred",
+          "The increment of the ALE remap (74) of a plastic model: centred "
+          "(the paper's dt [grad C]^n g with the corrected gradient (72)) | "
+          "upwind (ours, not in the paper: plus the pair dissipation sum_b "
+          "|C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), "
+          "the upstream difference along g, first order and exact for "
+          "linear C) | limited (ours, not in the paper: the same with the "
+          "jump of minmod-limited reconstructions at the pair midpoint, "
+          "second order where C is smooth). doc/ale_plasticity.md compares "
+          "them.",
+          Patterns::Selection("centred|upwind|limited"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
           "physical",

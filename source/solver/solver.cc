@@ -43,6 +43,8 @@ namespace alesph
         plastic_remap =
           PlasticRemap(PlasticRemap::parse(prm.ale_motion->plastic_remap));
         remap_in_stages = prm.ale_motion->plastic_remap_split == "stages";
+        remap_increment_kind =
+          PlasticRemap::parse_increment(prm.ale_motion->plastic_remap_gradient);
       }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
@@ -613,6 +615,16 @@ namespace alesph
     fields.plastic_ghosted.update_ghost_values();
     pair_loops::gradient_gather<1, 10, 10>(
       pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
+    if (remap_increment_kind != PlasticRemap::Increment::centred)
+      {
+        // the neighbours' slopes of the pair dissipation
+        if (plastic_gradient_ghosted.size() == 0)
+          pair_graph.reinit_vector(plastic_gradient_ghosted, 30);
+        std::copy(fields.plastic_gradient.begin(),
+                  fields.plastic_gradient.begin() + 30 * std::size_t(n),
+                  plastic_gradient_ghosted.begin());
+        plastic_gradient_ghosted.update_ghost_values();
+      }
   }
 
 
@@ -644,6 +656,43 @@ namespace alesph
     const double *G = &fields.plastic_gradient[30 * a];
     for (unsigned int c = 0; c < 10; ++c)
       d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
+    if (remap_increment_kind == PlasticRemap::Increment::centred)
+      return true;
+    // (ours, not in the paper) the pair dissipation sum_b |C_ab . g| /
+    // (2 Omega_a) [[C]]_ab, which makes the centred difference an upstream
+    // one (PlasticRemap::pair_jump); the values and gradients of t^n
+    const double       *v    = fields.plastic_ghosted.begin();
+    const double       *Gg   = plastic_gradient_ghosted.begin();
+    const double       *chi  = pair_graph.chi.data();
+    const unsigned int *row  = pair_graph.full_row_start.data();
+    const unsigned int *col  = pair_graph.full_col.data();
+    const double       *c    = pair_graph.full_c.data();
+    const double        half = 0.5 / pair_graph.volume[a];
+    for (unsigned int k = row[a]; k < row[a + 1]; ++k)
+      {
+        const unsigned int b  = col[k];
+        const double      *ck = c + 3 * std::size_t(k);
+        const double       w =
+          half * std::abs(ck[0] * g[0] + ck[1] * g[1] + ck[2] * g[2]);
+        if (w == 0.)
+          continue;
+        double dx[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          dx[i] = chi[3 * b + i] - chi[3 * a + i];
+        const double *Ga = Gg + 30 * std::size_t(a);
+        const double *Gb = Gg + 30 * std::size_t(b);
+        for (unsigned int m = 0; m < 10; ++m)
+          {
+            const double sa =
+              Ga[3 * m] * dx[0] + Ga[3 * m + 1] * dx[1] + Ga[3 * m + 2] * dx[2];
+            const double sb =
+              Gb[3 * m] * dx[0] + Gb[3 * m + 1] * dx[1] + Gb[3 * m + 2] * dx[2];
+            d[m] += w * PlasticRemap::pair_jump(remap_increment_kind,
+                                                v[10 * b + m] - v[10 * a + m],
+                                                sa,
+                                                sb);
+          }
+      }
     return true;
   }
 
