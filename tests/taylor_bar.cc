@@ -307,4 +307,103 @@ main(int argc, char **argv)
                "1e-12, eps_p >= 0: "
             << testing::yes_no(spd) << std::endl;
   }
+  {
+    // Plastic remap gradient = upwind (ours): the pair
+    // dissipation along g vanishes for a linear field (the same exact
+    // eps_p + dt k g_z as the centred remap), and turns the centred
+    // difference into an upstream one: a step of eps_p across the bar
+    // (0.3 below z_0, 0.6 above, next to the fastest g_z = (F_Psi^-1 W)_z)
+    // convected over half a spacing at that speed makes no new extremum beyond
+    // 2e-2 of the jump (measured 4e-3 at M1), where the centred remap
+    // overshoots by more than 0.1 of it (measured 0.23): without the
+    // dissipation the upwind line is the centred one and fails; without the
+    // linear part taken off the jump the linear check fails (next to
+    // faces; tried).
+    for (const std::string gradient : {"centred", "upwind"})
+      {
+        std::ostream        quiet(nullptr);
+        const RunParameters prm =
+          testing::taylor_bar_table5(1e-3,
+                                     {"C - Discretisation/Formulation=ale",
+                                      "I - ALE motion/Motion=solved",
+                                      "I - ALE motion/F bar=axial_z",
+                                      "I - ALE motion/Plastic remap gradient=" +
+                                        gradient});
+        Solver solver(prm, MPI_COMM_WORLD, quiet);
+        solver.setup();
+        double dt = 0;
+        for (unsigned int k = 0; k < 40; ++k)
+          dt = solver.step();
+        const unsigned int  w     = solver.state().layout().material_velocity;
+        const double        slope = 50.;
+        const unsigned int  n     = solver.graph().n_owned;
+        std::vector<double> expected(n);
+        double              g_max = 0, z_lo = 1e300, z_star = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double z                = solver.graph().chi[3 * a + 2];
+            z_lo                          = std::min(z_lo, z);
+            solver.plastic_state(a)       = HenckyPlasticity::State();
+            solver.plastic_state(a).eps_p = 0.3 + slope * z;
+            const double *W               = solver.state().node(a) + w;
+            double        H[9];
+            tensor::cofactor(&solver.state().F_psi[9 * a], H);
+            double g_z = 0;
+            for (unsigned int j = 0; j < 3; ++j)
+              g_z += H[3 * j + 2] * W[j] / solver.state().J_psi[a];
+            if (std::abs(g_z) > g_max)
+              z_star = z;
+            g_max       = std::max(g_max, std::abs(g_z));
+            expected[a] = 0.3 + slope * z + dt * slope * g_z;
+          }
+        z_lo = Utilities::MPI::min(z_lo, MPI_COMM_WORLD);
+        // the z of the fastest g_z (on the rank that has it)
+        const auto g_stat = Utilities::MPI::min_max_avg(g_max, MPI_COMM_WORLD);
+        z_star =
+          Utilities::MPI::broadcast(MPI_COMM_WORLD, z_star, g_stat.max_index);
+        solver.plastic_gradients_at_start_of_step();
+        solver.convect_plastic_state(dt);
+        double eps_error = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          eps_error =
+            std::max(eps_error,
+                     std::abs(solver.plastic_state(a).eps_p - expected[a]));
+        const double g_max_all = g_stat.max;
+        const double increment = dt * slope * g_max_all;
+        eps_error              = Utilities::MPI::max(eps_error, MPI_COMM_WORLD);
+
+        // the step, half a spacing above the particle layer of the
+        // fastest g_z
+        const double dx = solver.graph().dx;
+        const double z0 = z_lo + (std::round((z_star - z_lo) / dx) + 0.5) * dx;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            solver.plastic_state(a) = HenckyPlasticity::State();
+            solver.plastic_state(a).eps_p =
+              solver.graph().chi[3 * a + 2] < z0 ? 0.3 : 0.6;
+          }
+        solver.plastic_gradients_at_start_of_step();
+        solver.convect_plastic_state(0.5 * dx / g_max_all);
+        double overshoot = 0;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double e = solver.plastic_state(a).eps_p;
+            overshoot      = std::max({overshoot, e - 0.6, 0.3 - e});
+          }
+        overshoot = Utilities::MPI::max(overshoot, MPI_COMM_WORLD) / 0.3;
+        deallog << "ALE remap, Plastic remap gradient = " << gradient
+                << ": a linear eps_p is convected exactly (to 1e-9 of the "
+                   "largest increment, itself > 1e-6): "
+                << testing::yes_no(increment > 1e-6 &&
+                                   eps_error < 1e-9 * increment)
+                << "; a step convected over half a spacing "
+                << (gradient == "centred" ?
+                      std::string("overshoots by more than 0.1 of the jump: ") +
+                        testing::yes_no(overshoot > 0.1) :
+                      std::string("makes no new extremum beyond 2e-2 of the "
+                                  "jump: ") +
+                        testing::yes_no(overshoot < 2e-2))
+                << std::endl;
+      }
+  }
 }

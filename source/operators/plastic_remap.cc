@@ -90,32 +90,9 @@ namespace alesph
       return Increment::centred;
     if (name == "upwind")
       return Increment::upwind;
-    if (name == "limited")
-      return Increment::limited;
     throw InputError("I - ALE motion/Plastic remap gradient",
                      name,
-                     "centred | upwind | limited");
-  }
-
-  double
-  PlasticRemap::pair_jump(const Increment increment,
-                          const double    jump,
-                          const double    slope_a,
-                          const double    slope_b)
-  {
-    const auto minmod = [](const double x, const double y) {
-      return x * y <= 0. ? 0. : (std::abs(x) < std::abs(y) ? x : y);
-    };
-    switch (increment)
-      {
-        case Increment::upwind:
-          return jump - slope_a;
-        case Increment::limited:
-          return jump - 0.5 * (minmod(slope_a, jump) + minmod(slope_b, jump));
-        case Increment::centred:
-          break;
-      }
-    return 0.;
+                     "centred | upwind");
   }
 
   void

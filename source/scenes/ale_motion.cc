@@ -180,11 +180,9 @@ namespace alesph
           "upwind (ours, not in the paper: plus the pair dissipation sum_b "
           "|C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), "
           "the upstream difference along g, first order and exact for "
-          "linear C) | limited (ours, not in the paper: the same with the "
-          "jump of minmod-limited reconstructions at the pair midpoint, "
-          "second order where C is smooth). doc/ale_plasticity.md compares "
+          "linear C). doc/ale_plasticity.md (Remap candidates) measures "
           "them.",
-          Patterns::Selection("centred|upwind|limited"));
+          Patterns::Selection("centred|upwind"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
           "physical",

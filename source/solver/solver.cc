@@ -615,18 +615,7 @@ namespace alesph
     fields.plastic_ghosted.update_ghost_values();
     pair_loops::gradient_gather<1, 10, 10>(
       pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
-    if (remap_increment_kind != PlasticRemap::Increment::centred)
-      {
-        // the neighbours' slopes of the pair dissipation
-        if (plastic_gradient_ghosted.size() == 0)
-          pair_graph.reinit_vector(plastic_gradient_ghosted, 30);
-        std::copy(fields.plastic_gradient.begin(),
-                  fields.plastic_gradient.begin() + 30 * std::size_t(n),
-                  plastic_gradient_ghosted.begin());
-        plastic_gradient_ghosted.update_ghost_values();
-      }
   }
-
 
   const HenckyPlasticity &
   Solver::hencky_part() const
@@ -658,11 +647,11 @@ namespace alesph
       d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
     if (remap_increment_kind == PlasticRemap::Increment::centred)
       return true;
-    // (ours, not in the paper) the pair dissipation sum_b |C_ab . g| /
-    // (2 Omega_a) [[C]]_ab, which makes the centred difference an upstream
-    // one (PlasticRemap::pair_jump); the values and gradients of t^n
+    // (upwind; ours, not in the paper) the pair dissipation sum_b |C_ab .
+    // g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), which makes
+    // the centred difference an upstream one, exact for linear C; the
+    // values and gradient of t^n
     const double       *v    = fields.plastic_ghosted.begin();
-    const double       *Gg   = plastic_gradient_ghosted.begin();
     const double       *chi  = pair_graph.chi.data();
     const unsigned int *row  = pair_graph.full_row_start.data();
     const unsigned int *col  = pair_graph.full_col.data();
@@ -679,18 +668,11 @@ namespace alesph
         double dx[3];
         for (unsigned int i = 0; i < 3; ++i)
           dx[i] = chi[3 * b + i] - chi[3 * a + i];
-        const double *Ga = Gg + 30 * std::size_t(a);
-        const double *Gb = Gg + 30 * std::size_t(b);
         for (unsigned int m = 0; m < 10; ++m)
           {
-            const double sa =
-              Ga[3 * m] * dx[0] + Ga[3 * m + 1] * dx[1] + Ga[3 * m + 2] * dx[2];
-            const double sb =
-              Gb[3 * m] * dx[0] + Gb[3 * m + 1] * dx[1] + Gb[3 * m + 2] * dx[2];
-            d[m] += w * PlasticRemap::pair_jump(remap_increment_kind,
-                                                v[10 * b + m] - v[10 * a + m],
-                                                sa,
-                                                sb);
+            const double linear =
+              G[3 * m] * dx[0] + G[3 * m + 1] * dx[1] + G[3 * m + 2] * dx[2];
+            d[m] += w * ((v[10 * b + m] - v[10 * a + m]) - linear);
           }
       }
     return true;

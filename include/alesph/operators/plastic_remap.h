@@ -39,16 +39,15 @@ namespace alesph
    *
    * The increment (I - ALE motion/Plastic remap gradient) is the paper's
    * centred one, d = dt [grad C]^n g with the corrected gradient (72), or
-   * (ours, not in the paper) that plus a pair dissipation along g,
-   * d += sum_b |C_ab . g| / (2 Omega_a) [[C]]_ab, which with the plain
-   * jump [[C]] = C_b - C_a turns the centred difference into the upstream
+   * (upwind; ours, not in the paper) that plus the pair dissipation
+   * sum_b |C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b -
+   * chi_a)) along g, which turns the centred difference into the upstream
    * one (upstream: the neighbours b with C_ab . g > 0, the side of chi_a +
-   * dt g where C^{n+1} comes from): upwind, with the jump less the
-   * linear part grad C_a . (chi_b - chi_a), so exact for linear C
-   * (first order); limited, with the jump of MUSCL-reconstructed values at
-   * the pair midpoint, minmod-limited slopes at both ends (second order
-   * where C is smooth, first order at its extrema). Both mimic the
-   * upwinding (65)-(66) that transports F_Phi, F_Psi and J_Psi.
+   * dt g where C^{n+1} comes from; on a uniform lattice the donor-cell
+   * difference), first order, and exact for linear C (the linear part is
+   * taken off the jump, which matters next to faces, where sum_b |C_ab .
+   * g| (chi_b - chi_a) != 0). doc/ale_plasticity.md ("Remap candidates")
+   * measures it on the Taylor bar.
    */
   class PlasticRemap
   {
@@ -64,30 +63,16 @@ namespace alesph
     static Kind
     parse(const std::string &name);
 
-    /** The increment (ours but centred, not in the paper). */
+    /** The remap increment: centred (the paper's) or upwind (ours). */
     enum class Increment
     {
       centred,
-      upwind,
-      limited
+      upwind
     };
 
     /** The choice named by I - ALE motion/Plastic remap gradient. */
     static Increment
     parse_increment(const std::string &name);
-
-    /**
-     * The jump of one pair a-b in one convected value for the dissipation
-     * of Increment::upwind / limited: @p jump = C_b - C_a, @p slope_a =
-     * grad C_a . (chi_b - chi_a), @p slope_b = grad C_b . (chi_b -
-     * chi_a). upwind: jump - slope_a; limited: jump - (minmod(slope_a,
-     * jump) + minmod(slope_b, jump)) / 2; centred: 0.
-     */
-    static double
-    pair_jump(const Increment increment,
-              const double    jump,
-              const double    slope_a,
-              const double    slope_b);
 
     /** The values a particle convects (10: 9 of a 3x3 row-major tensor,
      * then eps_p) at deformation @p F. */

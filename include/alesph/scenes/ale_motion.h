@@ -68,9 +68,8 @@ namespace alesph
      * its result and a return at dt = 0) or stages (ours: each stage's
      * return starts from the state of t^n remapped over the stage's time). */
     std::string plastic_remap_split;
-    /** The remap increment: centred (the paper's (72), (74)) or, ours,
-     * with a pair dissipation along g: upwind or limited
-     * (PlasticRemap::pair_jump). */
+    /** The remap increment: centred (the paper's (72), (74)) or upwind
+     * (ours: with a pair dissipation along g, PlasticRemap). */
     std::string plastic_remap_gradient;
     /** The largest stretch the selective F-bar (axial_*, stretch_*) takes
      * from F; 0: no limit. */

@@ -546,13 +546,9 @@ namespace alesph
     std::vector<char>                    stage_remap_active;
     std::vector<HenckyPlasticity::State> remap_base;
     /** I - ALE motion/Plastic remap gradient: the paper's centred
-     * increment, or with the pair dissipation of PlasticRemap::pair_jump()
-     * (ours, not in the paper). */
+     * increment, or upwind (ours, not in the paper: remap_increment()). */
     PlasticRemap::Increment remap_increment_kind =
       PlasticRemap::Increment::centred;
-    /** Upwind or limited remap increment: a ghost copy of the gradients
-     * (72) at t^n (30 per node), for the slopes at the neighbours. */
-    dealii::LinearAlgebra::distributed::Vector<double> plastic_gradient_ghosted;
     /** The plastic (Hencky) part of the model, whose deviatoric energy
      * the remap changes (plastic models only). */
     const HenckyPlasticity &
