@@ -83,6 +83,18 @@ namespace alesph
                      "plastic_metric | elastic_strain | logarithmic");
   }
 
+  PlasticRemap::Increment
+  PlasticRemap::parse_increment(const std::string &name)
+  {
+    if (name == "centred")
+      return Increment::centred;
+    if (name == "upwind")
+      return Increment::upwind;
+    throw InputError("I - ALE motion/Plastic remap gradient",
+                     name,
+                     "centred | upwind");
+  }
+
   void
   PlasticRemap::values(const double                  *F,
                        const HenckyPlasticity::State &p,

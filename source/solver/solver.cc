@@ -44,6 +44,8 @@ namespace alesph
         plastic_remap =
           PlasticRemap(PlasticRemap::parse(prm.ale_motion->plastic_remap));
         remap_in_stages = prm.ale_motion->plastic_remap_split == "stages";
+        remap_increment_kind =
+          PlasticRemap::parse_increment(prm.ale_motion->plastic_remap_gradient);
       }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
@@ -606,7 +608,6 @@ namespace alesph
       pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
   }
 
-
   const HenckyPlasticity &
   Solver::hencky_part() const
   {
@@ -635,6 +636,36 @@ namespace alesph
     const double *G = &fields.plastic_gradient[30 * a];
     for (unsigned int c = 0; c < 10; ++c)
       d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
+    if (remap_increment_kind == PlasticRemap::Increment::centred)
+      return true;
+    // (upwind; ours, not in the paper) the pair dissipation sum_b |C_ab .
+    // g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), which makes
+    // the centred difference an upstream one, exact for linear C; the
+    // values and gradient of t^n
+    const double       *v    = fields.plastic_ghosted.begin();
+    const double       *chi  = pair_graph.chi.data();
+    const unsigned int *row  = pair_graph.full_row_start.data();
+    const unsigned int *col  = pair_graph.full_col.data();
+    const double       *c    = pair_graph.full_c.data();
+    const double        half = 0.5 / pair_graph.volume[a];
+    for (unsigned int k = row[a]; k < row[a + 1]; ++k)
+      {
+        const unsigned int b  = col[k];
+        const double      *ck = c + 3 * std::size_t(k);
+        const double       w =
+          half * std::abs(ck[0] * g[0] + ck[1] * g[1] + ck[2] * g[2]);
+        if (w == 0.)
+          continue;
+        double dx[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          dx[i] = chi[3 * b + i] - chi[3 * a + i];
+        for (unsigned int m = 0; m < 10; ++m)
+          {
+            const double linear =
+              G[3 * m] * dx[0] + G[3 * m + 1] * dx[1] + G[3 * m + 2] * dx[2];
+            d[m] += w * ((v[10 * b + m] - v[10 * a + m]) - linear);
+          }
+      }
     return true;
   }
 

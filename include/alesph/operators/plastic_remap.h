@@ -36,6 +36,18 @@ namespace alesph
    *
    * eps_p is convected alike in all three and kept >= 0 (a centred remap
    * can undershoot; Johnson-Cook needs eps_p^N).
+   *
+   * The increment (I - ALE motion/Plastic remap gradient) is the paper's
+   * centred one, d = dt [grad C]^n g with the corrected gradient (72), or
+   * (upwind; ours, not in the paper) that plus the pair dissipation
+   * sum_b |C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b -
+   * chi_a)) along g, which turns the centred difference into the upstream
+   * one (upstream: the neighbours b with C_ab . g > 0, the side of chi_a +
+   * dt g where C^{n+1} comes from; on a uniform lattice the donor-cell
+   * difference), first order, and exact for linear C (the linear part is
+   * taken off the jump, which matters next to faces, where sum_b |C_ab .
+   * g| (chi_b - chi_a) != 0). doc/ale_plasticity.md ("Remap candidates")
+   * measures it on the Taylor bar.
    */
   class PlasticRemap
   {
@@ -50,6 +62,17 @@ namespace alesph
     /** The choice named by I - ALE motion/Plastic remap. */
     static Kind
     parse(const std::string &name);
+
+    /** The remap increment: centred (the paper's) or upwind (ours). */
+    enum class Increment
+    {
+      centred,
+      upwind
+    };
+
+    /** The choice named by I - ALE motion/Plastic remap gradient. */
+    static Increment
+    parse_increment(const std::string &name);
 
     /** The values a particle convects (10: 9 of a 3x3 row-major tensor,
      * then eps_p) at deformation @p F. */

@@ -545,6 +545,10 @@ namespace alesph
     std::vector<double>                  stage_remap_increment;
     std::vector<char>                    stage_remap_active;
     std::vector<HenckyPlasticity::State> remap_base;
+    /** I - ALE motion/Plastic remap gradient: the paper's centred
+     * increment, or upwind (ours, not in the paper: remap_increment()). */
+    PlasticRemap::Increment remap_increment_kind =
+      PlasticRemap::Increment::centred;
     /** The plastic (Hencky) part of the model, whose deviatoric energy
      * the remap changes (plastic models only). */
     const HenckyPlasticity &
