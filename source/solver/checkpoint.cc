@@ -573,7 +573,7 @@ namespace alesph
                initial_angular_momentum[0],
                initial_angular_momentum[1],
                initial_angular_momentum[2],
-               double(remap_limited)});
+               double(convection.n_limited())});
     w.end_record();
     w.begin_record("budget");
     w.numbers(budget.checkpoint_values());
@@ -922,7 +922,7 @@ namespace alesph
         initial_angular_momentum[i] = s[10 + i];
       }
     // this rank's count of shortened plastic remaps (74)
-    remap_limited = static_cast<unsigned long>(s[13]);
+    convection.set_n_limited(static_cast<unsigned long>(s[13]));
     budget.restore_checkpoint_values(loaded.budget);
     probes.restore_checkpoint_values(loaded.probes);
     pvd_records = loaded.pvd;

@@ -160,7 +160,9 @@ namespace alesph
         << " s): " << where_text
         << ", so its finite-strain wave speed c_p / sigma_min(F) "
            "diverges."
-        << shortened_remaps(form.plastic && form.ale, remap_limited, comm);
+        << shortened_remaps(form.plastic && form.ale,
+                            convection.n_limited(),
+                            comm);
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))
       write_output();
     throw InstabilityError(msg.str() + " The last good state was written to " +
@@ -240,7 +242,9 @@ namespace alesph
         << " (cause: clumping): particle clumping: " << where_text
         << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
         << "."
-        << shortened_remaps(form.plastic && form.ale, remap_limited, comm);
+        << shortened_remaps(form.plastic && form.ale,
+                            convection.n_limited(),
+                            comm);
     const bool written =
       prm.write_vtu && std::filesystem::exists(prm.output_directory);
     if (written)
@@ -381,7 +385,8 @@ namespace alesph
       return;
 
     // (every rank gets here, the cause was agreed on collectively)
-    message += shortened_remaps(form.plastic && form.ale, remap_limited, comm);
+    message +=
+      shortened_remaps(form.plastic && form.ale, convection.n_limited(), comm);
     // restore the last good state (the start of this step) and write it
     restore_base_state();
     if (prm.write_vtu && std::filesystem::exists(prm.output_directory))

@@ -6,6 +6,7 @@
 #include <alesph/discretisation/fv_graph_builder.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/gradient.h>
+#include <alesph/operators/plastic_convection.h>
 #include <alesph/operators/plastic_heating.h>
 #include <alesph/scenes/ale_motion.h>
 #include <alesph/solver/solver.h>
@@ -41,11 +42,11 @@ namespace alesph
     form.classical     = prm.is_classical();
     if (form.ale)
       {
-        plastic_remap =
-          PlasticRemap(PlasticRemap::parse(prm.ale_motion->plastic_remap));
-        remap_in_stages = prm.ale_motion->plastic_remap_split == "stages";
-        remap_increment_kind =
-          PlasticRemap::parse_increment(prm.ale_motion->plastic_remap_gradient);
+        convection =
+          PlasticConvection(PlasticRemap::parse(prm.ale_motion->plastic_remap),
+                            PlasticRemap::parse_increment(
+                              prm.ale_motion->plastic_remap_gradient),
+                            prm.ale_motion->plastic_remap_split == "stages");
       }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
@@ -417,8 +418,11 @@ namespace alesph
     if (form.ale && form.plastic)
       {
         plastic_gradients_at_start_of_step();
-        if (remap_in_stages)
-          prepare_stage_remap(dt);
+        if (convection.split_in_stages())
+          budget.add_remap_energy(Utilities::MPI::sum(
+            convection.prepare_stages(
+              dt, pair_graph, boundary, hencky_part(), fields),
+            comm));
       }
     if (form.thermal && form.plastic) // Johnson-Cook's temperature, t^n
       for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
@@ -461,9 +465,9 @@ namespace alesph
           dispatch_update(stage, dt);
           t                = t_start + SspRk3::c[stage] * dt;
           plastic_stage_dt = SspRk3::c[stage] * dt;
-          if (remap_in_stages && form.ale && form.plastic)
+          if (convection.split_in_stages() && form.ale && form.plastic)
             {
-              set_stage_remap_base(SspRk3::c[stage]);
+              convection.set_stage_base(SspRk3::c[stage], fields);
               use_remap_base = true;
             }
           dispatch_derived();
@@ -495,7 +499,7 @@ namespace alesph
         commit_plastic_state();
         if (heat)
           step_heat = fields.plastic_step_dissipation;
-        if (form.ale && !remap_in_stages)
+        if (form.ale && !convection.split_in_stages())
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convect_plastic_state(dt);
@@ -597,15 +601,8 @@ namespace alesph
   void
   Solver::plastic_gradients_at_start_of_step()
   {
-    // (72): the corrected gradients of C_p^{-1} and eps_p at t^n
     TimerOutput::Scope scope(computing_timer, "plastic remap");
-    const unsigned int n = pair_graph.n_owned;
-    double            *g = fields.plastic_ghosted.begin();
-    for (unsigned int a = 0; a < n; ++a)
-      plastic_remap.values(&fields.F[9 * a], fields.plastic[a], &g[10 * a]);
-    fields.plastic_ghosted.update_ghost_values();
-    pair_loops::gradient_gather<1, 10, 10>(
-      pair_graph, g, 10, {{0u}}, {{{fields.plastic_gradient.data(), 30}}});
+    convection.gradients(pair_graph, fields);
   }
 
   const HenckyPlasticity &
@@ -616,135 +613,12 @@ namespace alesph
              model.get<HenckyPlasticity>();
   }
 
-  bool
-  Solver::remap_increment(const unsigned int a,
-                          const double       dt,
-                          double            *d) const
-  {
-    // d = dt [grad C]^n g, g = H_Psi^T W / J_Psi = F_Psi^{-1} W at the
-    // current state (the material velocity seen from the fixed particle)
-    const double *W = fields.node(a) + fields.layout().material_velocity;
-    double        H[9];
-    tensor::cofactor(&fields.F_psi[9 * a], H);
-    double       g[3] = {0, 0, 0};
-    const double s    = dt / fields.J_psi[a];
-    for (unsigned int i = 0; i < 3; ++i)
-      for (unsigned int j = 0; j < 3; ++j)
-        g[i] += s * H[3 * j + i] * W[j];
-    if (g[0] == 0. && g[1] == 0. && g[2] == 0.)
-      return false;
-    const double *G = &fields.plastic_gradient[30 * a];
-    for (unsigned int c = 0; c < 10; ++c)
-      d[c] = G[3 * c] * g[0] + G[3 * c + 1] * g[1] + G[3 * c + 2] * g[2];
-    if (remap_increment_kind == PlasticRemap::Increment::centred)
-      return true;
-    // (upwind; ours, not in the paper) the pair dissipation sum_b |C_ab .
-    // g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), which makes
-    // the centred difference an upstream one, exact for linear C; the
-    // values and gradient of t^n
-    const double       *v    = fields.plastic_ghosted.begin();
-    const double       *chi  = pair_graph.chi.data();
-    const unsigned int *row  = pair_graph.full_row_start.data();
-    const unsigned int *col  = pair_graph.full_col.data();
-    const double       *c    = pair_graph.full_c.data();
-    const double        half = 0.5 / pair_graph.volume[a];
-    for (unsigned int k = row[a]; k < row[a + 1]; ++k)
-      {
-        const unsigned int b  = col[k];
-        const double      *ck = c + 3 * std::size_t(k);
-        const double       w =
-          half * std::abs(ck[0] * g[0] + ck[1] * g[1] + ck[2] * g[2]);
-        if (w == 0.)
-          continue;
-        double dx[3];
-        for (unsigned int i = 0; i < 3; ++i)
-          dx[i] = chi[3 * b + i] - chi[3 * a + i];
-        for (unsigned int m = 0; m < 10; ++m)
-          {
-            const double linear =
-              G[3 * m] * dx[0] + G[3 * m + 1] * dx[1] + G[3 * m + 2] * dx[2];
-            d[m] += w * ((v[10 * b + m] - v[10 * a + m]) - linear);
-          }
-      }
-    return true;
-  }
-
-  void
-  Solver::prepare_stage_remap(const double dt)
-  {
-    // Plastic remap split = stages: the increments of the step at t^n; the
-    // stored energy they would change at F^n is the remap energy
-    const unsigned int      n = pair_graph.n_owned;
-    const HenckyPlasticity &m = hencky_part();
-    stage_remap_increment.assign(10 * n, 0.);
-    stage_remap_active.assign(n, 0);
-    remap_base.resize(n); // (set_stage_remap_base() fills it)
-    double remap_energy = 0.;
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        double *d = &stage_remap_increment[10 * a];
-        if (boundary.is_dummy(a) || !remap_increment(a, dt, d))
-          continue;
-        stage_remap_active[a]     = 1;
-        HenckyPlasticity::State p = fields.plastic[a];
-        double                  e[10];
-        std::copy(d, d + 10, e);
-        if (!plastic_remap.correct(&fields.F[9 * a], e, p))
-          ++remap_limited;
-        const double w_a = pair_graph.volume[a] * fields.J_psi[a];
-        remap_energy += w_a * (m.energy(&fields.F[9 * a], p) -
-                               m.energy(&fields.F[9 * a], fields.plastic[a]));
-      }
-    budget.add_remap_energy(Utilities::MPI::sum(remap_energy, comm));
-  }
-
-  void
-  Solver::set_stage_remap_base(const double fraction)
-  {
-    // the state of t^n remapped over the stage's time (the increment is
-    // linear in it); the safeguards of the choice apply
-    const unsigned int n = pair_graph.n_owned;
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        remap_base[a]   = fields.plastic[a];
-        const double *d = &stage_remap_increment[10 * a];
-        if (!stage_remap_active[a])
-          continue;
-        double e[10];
-        for (unsigned int c = 0; c < 10; ++c)
-          e[c] = fraction * d[c];
-        plastic_remap.correct(&fields.F[9 * a], e, remap_base[a]);
-      }
-  }
-
   void
   Solver::convect_plastic_state(const double dt)
   {
-    // the corrector (74): C^{n+1} = C^int + dt [grad C]^n g^{n+1},
-    // g = H_Psi^T W / J_Psi = F_Psi^{-1} W at t^n+1 (the material velocity
-    // seen from the fixed particle), with C the values of the chosen
-    // PlasticRemap (C_p^{-1}, b_e or ln C_p^{-1}) and its safeguards
-    // (eps_p >= 0, det C_p^{-1} = 1, positive definite); none acts on a
-    // uniform plastic state, which the remap leaves unchanged.
-    const unsigned int n = pair_graph.n_owned;
-    // the remap changes only the deviatoric (Hencky) part of the energy
-    const HenckyPlasticity &m            = hencky_part();
-    double                  remap_energy = 0.;
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        if (boundary.is_dummy(a))
-          continue;
-        double d[10];
-        if (!remap_increment(a, dt, d))
-          continue;
-        auto        &p   = fields.plastic[a];
-        const double w_a = pair_graph.volume[a] * fields.J_psi[a];
-        remap_energy -= w_a * m.energy(&fields.F[9 * a], p);
-        if (!plastic_remap.correct(&fields.F[9 * a], d, p))
-          ++remap_limited;
-        remap_energy += w_a * m.energy(&fields.F[9 * a], p);
-      }
-    budget.add_remap_energy(Utilities::MPI::sum(remap_energy, comm));
+    budget.add_remap_energy(Utilities::MPI::sum(
+      convection.convect(dt, pair_graph, boundary, hencky_part(), fields),
+      comm));
   }
 
   void

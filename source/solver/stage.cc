@@ -525,7 +525,7 @@ namespace alesph
           &fields.F[9 * a],
           eta_X,
           fields.plastic.empty() ? nullptr :
-          use_remap_base         ? &remap_base[a] :
+          use_remap_base         ? &convection.stage_base(a) :
                                    &fields.plastic[a],
           plastic_stage_dt,
           yield_temperature.empty() ? prm.theta_R : yield_temperature[a],

@@ -244,7 +244,7 @@ namespace alesph
          << smallest_ratio
          << " (H - Stability/Clumping fraction = " << prm.clumping_fraction
          << ")" << std::endl;
-    if (const auto limited = Utilities::MPI::sum(remap_limited, comm))
+    if (const auto limited = Utilities::MPI::sum(convection.n_limited(), comm))
       pout << "alesph: " << limited
            << " plastic remaps (74) shortened so far to "
               "keep C_p^-1 positive definite"

@@ -10,7 +10,7 @@
 #include <alesph/operators/material_forces.h>
 #include <alesph/operators/material_stress.h>
 #include <alesph/operators/momentum_projection.h>
-#include <alesph/operators/plastic_remap.h>
+#include <alesph/operators/plastic_convection.h>
 #include <alesph/operators/upwinding.h>
 #include <alesph/physics/material.h>
 #include <alesph/scenes/scene.h>
@@ -333,7 +333,7 @@ namespace alesph
     unsigned long
     n_remaps_limited() const
     {
-      return remap_limited;
+      return convection.n_limited();
     }
     /** The plastic state of owned node @p a, writable (for the tests). */
     HenckyPlasticity::State &
@@ -535,38 +535,17 @@ namespace alesph
     bool has_contact = false;
     /** D - Time/Time stepping = multirate. */
     bool multirate_on = false;
-    /** What the remap (74) convects (I - ALE motion/Plastic remap). */
-    PlasticRemap plastic_remap;
-    /** Plastic remap split = stages: the remap acts on the base state of
-     * each stage's return (remap_base, while use_remap_base) with the
-     * increments of t^n (stage_remap_increment, 10 per owned node). */
-    bool                                 remap_in_stages = false;
-    bool                                 use_remap_base  = false;
-    std::vector<double>                  stage_remap_increment;
-    std::vector<char>                    stage_remap_active;
-    std::vector<HenckyPlasticity::State> remap_base;
-    /** I - ALE motion/Plastic remap gradient: the paper's centred
-     * increment, or upwind (ours, not in the paper: remap_increment()). */
-    PlasticRemap::Increment remap_increment_kind =
-      PlasticRemap::Increment::centred;
+    /** The remap (71)-(74) of the plastic state with ALE, its choices
+     * (I - ALE motion/Plastic remap, its gradient and split) and its
+     * counter of shortened remaps (operators/plastic_convection.h). */
+    PlasticConvection convection;
+    /** Plastic remap split = stages: each stage's return starts from
+     * convection.stage_base() (set while this is true). */
+    bool use_remap_base = false;
     /** The plastic (Hencky) part of the model, whose deviatoric energy
      * the remap changes (plastic models only). */
     const HenckyPlasticity &
     hencky_part() const;
-    /** The remap increment dt [grad C]^n g of owned node @p a at the
-     * current W, F_Psi, J_Psi into @p d (10); false where g = 0. */
-    bool
-    remap_increment(const unsigned int a, const double dt, double *d) const;
-    /** Plastic remap split = stages: the increments at t^n. */
-    void
-    prepare_stage_remap(const double dt);
-    /** Plastic remap split = stages: remap_base = the state of t^n with
-     * @p fraction of the increment. */
-    void
-    set_stage_remap_base(const double fraction);
-    /** Remaps (74) whose increment was shortened to keep C_p^{-1} positive
-     * definite (this rank). */
-    unsigned long remap_limited = 0;
     /** Dissipation of the material motion's upwinding, this rank, last
      * stage (not part of the physical energy). */
     double rhs_material_dissipation      = 0;
