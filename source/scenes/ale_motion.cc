@@ -177,8 +177,9 @@ namespace alesph
           "centred",
           "The increment of the ALE remap (74) of a plastic model: centred "
           "(the paper's dt [grad C]^n g with the corrected gradient (72)) | "
-          "upwind (ours, not in the paper: plus the pair dissipation sum_b "
-          "|C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), "
+          "upwind (ours, not in the paper: plus the pair dissipation dt "
+          "sum_b |C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - "
+          "chi_a)), "
           "the upstream difference along g, first order and exact for "
           "linear C). doc/ale_plasticity.md (Remap candidates) measures "
           "them.",

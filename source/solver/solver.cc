@@ -648,7 +648,8 @@ namespace alesph
     if (remap_increment_kind == PlasticRemap::Increment::centred)
       return true;
     // (upwind; ours, not in the paper) the pair dissipation sum_b |C_ab .
-    // g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)), which makes
+    // g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b - chi_a)) (this g has
+    // the dt in it), which makes
     // the centred difference an upstream one, exact for linear C; the
     // values and gradient of t^n
     const double       *v    = fields.plastic_ghosted.begin();

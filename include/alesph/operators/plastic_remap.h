@@ -40,7 +40,7 @@ namespace alesph
    * The increment (I - ALE motion/Plastic remap gradient) is the paper's
    * centred one, d = dt [grad C]^n g with the corrected gradient (72), or
    * (upwind; ours, not in the paper) that plus the pair dissipation
-   * sum_b |C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b -
+   * dt sum_b |C_ab . g| / (2 Omega_a) (C_b - C_a - grad C_a . (chi_b -
    * chi_a)) along g, which turns the centred difference into the upstream
    * one (upstream: the neighbours b with C_ab . g > 0, the side of chi_a +
    * dt g where C^{n+1} comes from; on a uniform lattice the donor-cell
