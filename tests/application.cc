@@ -151,9 +151,9 @@ main(int argc, char **argv)
             {"--set", "A - Scene/Resolution=M7"},
             {"Resolution", "M7", "M1 | M2 | M3 | M4 | M5"});
   bad_input(
-    "a column-only resolution for the Taylor bar",
-    {"--set", "A - Scene/Scene=taylor_bar", "--set", "A - Scene/Resolution=M4"},
-    {"A - Scene/Resolution", "M4", "M1 | M2 | M3 for the copper bar"});
+    "a column-only resolution for the coining scene",
+    {"--set", "A - Scene/Scene=coining", "--set", "A - Scene/Resolution=M4"},
+    {"A - Scene/Resolution", "M4", "M1 | M2 | M3 for the coining scene"});
   bad_input("non-integer monitor interval",
             {"--set", "G - Output/Monitor interval=1e-5"},
             {"Monitor interval", "1e-5", "an integer >= 1"});

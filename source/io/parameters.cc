@@ -33,8 +33,9 @@ namespace alesph
             "M1",
             "Particle count of the paper's scenes: the columns M1 = 625, "
             "M2 = 1715, M3 = 3969 particles, and finer than the paper M4 = "
-            "12337, M5 = 28033 (columns only); the quarter Taylor bar 1530, "
-            "3692, 7371 (the paper's 1560, 3744, 7280).",
+            "12337, M5 = 28033; the quarter Taylor bar and the stretching bar "
+            "1530, 3692, 7371 (the paper's 1560, 3744, 7280), and finer "
+            "than the paper M4 = 12876, M5 = 20567; coining M1-M3 only.",
             Patterns::Selection("M1|M2|M3|M4|M5"));
       s.add("Gravity",
             gravity,

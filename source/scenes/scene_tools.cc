@@ -343,10 +343,14 @@ namespace alesph::scene_tools
       n = {{7, 71}};
     else if (resolution == "M3")
       n = {{9, 91}};
+    else if (resolution == "M4")
+      n = {{11, 111}};
+    else if (resolution == "M5")
+      n = {{13, 131}};
     else
       throw InputError("A - Scene/Resolution",
                        resolution,
-                       "M1 | M2 | M3 for the copper bar scenes");
+                       "M1 | M2 | M3 | M4 | M5 for the copper bar scenes");
     return Lattice::cylinder(
       copper_bar_radius, copper_bar_length, n[0], n[1], true);
   }

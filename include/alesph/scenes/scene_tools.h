@@ -134,7 +134,9 @@ namespace alesph::scene_tools
   /** The quarter copper bar of §11.5-11.6 (x, y >= 0, axis z from z = 0),
    * R = 3.2 mm, L = 32.4 mm, at M1 | M2 | M3: radial rings and axial
    * layers 5 x 51, 7 x 71, 9 x 91 (close to the paper's 1560 / 3744 /
-   * 7280 particles), about equal radial and axial spacing. */
+   * 7280 particles), about equal radial and axial spacing; finer than the
+   * paper, for convergence studies, M4 | M5: 11 x 111, 13 x 131 (12876 /
+   * 20567 particles). */
   Lattice
   copper_bar(const std::string &resolution);
   /** Radius and length of copper_bar() [m]. */
