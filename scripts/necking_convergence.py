@@ -216,19 +216,20 @@ for a, q, ylabel, at30 in panels:
         hn = [(float(r["h_neck_mm"]), float(r[q])) for r in s if r.get("h_neck_mm")]
         if at30 and hn:
             a.plot(*zip(*hn), mk[0] + ":", color=c, mfc="none", label="%s against h_neck (band)" % meth)
-        if at30:
-            for r in rows:
-                if r["method"] == meth and r["variant"] != "standard" and r["end_time_us"] == "30.00" \
-                        and r["variant"] != "linear":
-                    a.plot(float(r["h_mm"]), float(r[q]), "x", color=c)
-                    a.annotate(r["variant"], (float(r["h_mm"]), float(r[q])), fontsize=6,
-                               xytext=(3, -8), textcoords="offset points")
+        for var in sorted({r["variant"] for r in rows} - {"standard", "linear"}):
+            v = sorted(((float(r["h_mm"]), float(r[q])) for r in rows
+                        if r["method"] == meth and r["variant"] == var and r.get(q)
+                        and (r["end_time_us"] == "30.00" or not at30)))
+            if v:
+                a.plot(*zip(*v), "x-", color=c, lw=0.6, alpha=0.7)
+                a.annotate("%s %s" % (meth, var), v[-1], fontsize=6, xytext=(3, -8),
+                           textcoords="offset points")
     a.set_ylabel(ylabel)
     a.set_xlabel("particle spacing [mm]")
     a.invert_xaxis()
     a.grid(alpha=0.3)
     a.legend(fontsize=7)
-fig.suptitle("Stretching bar (§11.6): refinement, ALE and TL (x: variants at M2)", fontsize=10)
+fig.suptitle("Stretching bar (§11.6): refinement, ALE and TL (x: the variants, at the lattice h)", fontsize=10)
 fig.tight_layout()
 fig.savefig(os.path.join(out, "necking_convergence.png"), dpi=110)
 
@@ -236,19 +237,22 @@ fig.savefig(os.path.join(out, "necking_convergence.png"), dpi=110)
 # left the neck radius against the half bar's elongation, right the radius
 # reduction R - r against the full bar's elongation (2 x the half's)
 fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+vcolour = {"linear": "black", "alphavol": "tab:brown", "nosoft": "tab:olive", "delta005": "tab:pink"}
 colour = {"M1": "tab:blue", "M2": "tab:orange", "M3": "tab:green", "M4": "tab:red", "M5": "tab:purple"}
 for d in sorted(glob.glob(os.path.join(work, "*"))):
     m_ = re.fullmatch(r"(ale|tl)_(M\d)(?:_(\w+))?", os.path.basename(d))
-    if not m_ or not os.path.exists(os.path.join(d, "monitors.csv")):
+    if not m_ or not os.path.exists(d + ".done"):
         continue
     meth, res, variant = m_.group(1), m_.group(2), m_.group(3)
     m = monitors(d)
     u = [1e3 * x for x in m["probe_top_uz"]]
     r = [1e3 * (R + x) for x in m["probe_neck_ux"]]
-    ls = {"ale": "-", "tl": "--"}[meth] if not variant else {"ale": "-.", "tl": ":"}[meth]
+    ls = {"ale": "-", "tl": "--"}[meth]
+    c = colour[res] if not variant else vcolour.get(variant, "grey")
     lab = "%s %s%s" % (meth.upper(), res, " " + variant if variant else "")
-    ax[0].plot(u, r, ls, color=colour[res], label=lab, lw=1.2)
-    ax[1].plot([2 * x for x in u], [1e3 * R - y for y in r], ls, color=colour[res], label=lab, lw=1.2)
+    lw = 1.2 if not variant else 0.8
+    ax[0].plot(u, r, ls, color=c, label=lab, lw=lw)
+    ax[1].plot([2 * x for x in u], [1e3 * R - y for y in r], ls, color=c, label=lab, lw=lw)
 ax[0].set_xlabel("elongation of the half bar [mm]")
 ax[0].set_ylabel("neck radius r [mm]")
 ax[1].set_xlabel("elongation of the full bar [mm]")
