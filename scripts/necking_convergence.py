@@ -222,7 +222,7 @@ for a, q, ylabel, at30 in panels:
                         and (r["end_time_us"] == "30.00" or not at30)))
             if v:
                 a.plot(*zip(*v), "x-", color=c, lw=0.6, alpha=0.7)
-                a.annotate("%s %s" % (meth, var), v[-1], fontsize=6, xytext=(3, -8),
+                a.annotate("%s %s" % (meth, var), v[0], fontsize=6, xytext=(3, -8),
                            textcoords="offset points")
     a.set_ylabel(ylabel)
     a.set_xlabel("particle spacing [mm]")
