@@ -56,7 +56,9 @@ main(int argc, char **argv)
 
   std::vector<std::string> sets = {
     "G - Output/Write VTU=false",
-    "D - Time/End time=1e9",
+    // an end time the steps do not reach, within 1e12 steps of the box's
+    // dt (a smaller step is a time step collapse, issue 24)
+    "D - Time/End time=1e3",
     "A - Scene/Scene=box",
     "E - Box/Lower corner=0, 0, 0",
     "E - Box/Upper corner=1, 1, 1",
@@ -88,7 +90,7 @@ main(int argc, char **argv)
   const double setup =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
       .count();
-  const double setup_cpu = SetupProfile::process_cpu_seconds() - cpu0;
+  const double setup_cpu  = SetupProfile::process_cpu_seconds() - cpu0;
   const double peak_setup = memory::peak_resident_bytes();
 
   const PairGraph &g     = solver.graph();
@@ -100,9 +102,9 @@ main(int argc, char **argv)
   const auto state_bytes = state.memory_breakdown();
 
   // ghost traffic of one update of a vector with n components
-  const auto  &part     = *g.partitioner;
-  const double messages = sum_over(part.import_targets().size());
-  const double imported = sum_over(part.n_import_indices());
+  const auto        &part      = *g.partitioner;
+  const double       messages  = sum_over(part.import_targets().size());
+  const double       imported  = sum_over(part.n_import_indices());
   const unsigned int node_size = state.layout().node_size;
   const unsigned int grad_size = state.layout().gradient_size;
 
@@ -137,8 +139,7 @@ main(int argc, char **argv)
   out.emplace_back("setup_s", max_over(setup));
   out.emplace_back("setup_us_per_particle", 1e6 * max_over(setup) / np);
   out.emplace_back("setup_cpu_s", max_over(setup_cpu));
-  out.emplace_back("setup_cpu_us_per_particle",
-                   1e6 * max_over(setup_cpu) / np);
+  out.emplace_back("setup_cpu_us_per_particle", 1e6 * max_over(setup_cpu) / np);
   out.emplace_back("rss_base", max_over(rss_base));
   out.emplace_back("peak_setup", max_over(peak_setup));
   out.emplace_back("peak_run", max_over(peak_run));
@@ -161,7 +162,8 @@ main(int argc, char **argv)
   out.emplace_back("graph_bytes_per_particle", graph_total);
   out.emplace_back("state_bytes_per_particle", state_total);
   out.emplace_back("ghosts_max", max_over(g.n_ghost));
-  out.emplace_back("ghosts_mean", sum_over(g.n_ghost) / Utilities::MPI::n_mpi_processes(comm));
+  out.emplace_back("ghosts_mean",
+                   sum_over(g.n_ghost) / Utilities::MPI::n_mpi_processes(comm));
   out.emplace_back("owned_max", max_over(g.n_owned));
   out.emplace_back("messages_per_update", messages);
   out.emplace_back("bytes_per_stage",

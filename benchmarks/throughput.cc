@@ -38,8 +38,11 @@ main(int argc, char **argv)
   const unsigned                   steps = argc > 3 ? std::stoi(argv[3]) : 20;
   const std::string                form  = argc > 4 ? argv[4] : "tl";
 
-  std::vector<std::string> sets = {"G - Output/Write VTU=false",
-                                   "D - Time/End time=1e9"};
+  std::vector<std::string> sets = {
+    "G - Output/Write VTU=false",
+    // an end time the steps do not reach, within 1e12 steps of the
+    // box's dt (a smaller step is a time step collapse)
+    "D - Time/End time=1e3"};
   const bool copper =
     form == "tl-copper" || form == "tl-plastic" || form == "ale-plastic";
   const bool plastic = form == "tl-plastic" || form == "ale-plastic";
@@ -74,10 +77,10 @@ main(int argc, char **argv)
                  "I - ALE motion/Period=0.1"});
   if (form == "ale-thermal")
     sets.push_back("B - Material/Model=mie_gruneisen");
-  const RunParameters   prm = parse_parameters("", sets);
-  std::ostream          quiet(nullptr);
-  Solver solver(prm, comm, quiet);
-  const auto            t0 = std::chrono::steady_clock::now();
+  const RunParameters prm = parse_parameters("", sets);
+  std::ostream        quiet(nullptr);
+  Solver              solver(prm, comm, quiet);
+  const auto          t0 = std::chrono::steady_clock::now();
   solver.setup();
   const auto t1 = std::chrono::steady_clock::now();
   solver.step(); // warm-up
