@@ -5,8 +5,9 @@ hdf5 (ours, not from the paper) into numpy arrays.
 A run directory holds solution.xdmf, the time series, and one
 solution_NNNN.h5 per output time (the layout of deal.II's
 DataOutBase::write_hdf5_parallel: the datasets 'nodes', the particles'
-current positions, n x 3; 'cells', the vertex numbers; and one dataset per field, n x 3 for the vectors
-displacement, velocity and material_displacement, n x 1 for the scalars).
+current positions, n x 3; 'cells', the vertex numbers; and one dataset per
+field, n x 3 for the vectors displacement, velocity, material_velocity and
+material_displacement, n x 1 for the scalars).
 The particles are in rank order, not sorted: use 'particle_id' to match
 them across times or runs.
 

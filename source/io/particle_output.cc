@@ -45,6 +45,7 @@ namespace alesph
       plastic_strain,
       dummy,
       material_jacobian,    // J_Psi
+      material_velocity,    // W
       material_displacement // Psi - chi
     };
 
@@ -134,6 +135,7 @@ namespace alesph
     if (form.ale)
       {
         fields.push_back({Q::material_jacobian, "J_Psi", 1});
+        fields.push_back({Q::material_velocity, "material_velocity", 3});
         fields.push_back(
           {Q::material_displacement, "material_displacement", 3});
       }
@@ -218,6 +220,12 @@ namespace alesph
           case Q::material_jacobian:
             for (unsigned int a = 0; a < n; ++a)
               out[a] = material_jacobian(a);
+            break;
+          case Q::material_velocity: // W = dPsi/dt at fixed chi (6)
+            for (unsigned int a = 0; a < n; ++a)
+              for (unsigned int i = 0; i < 3; ++i)
+                out[3 * a + i] = this->fields.node(
+                  a)[this->fields.layout().material_velocity + i];
             break;
           case Q::material_displacement:
             for (unsigned int a = 0; a < n; ++a)
