@@ -31,7 +31,8 @@ namespace alesph
     // A - Scene
     /** Name of a registered scene (scene_registry). */
     std::string scene;
-    /** M1 | M2 | M3, particle count of the paper's scenes. */
+    /** M1 | M2 | M3 (the paper's scenes; M4 | M5 for the column and copper
+     * bar scenes, ours): the particle count. */
     std::string resolution;
     /** Gravitational acceleration g: body force rho_X g per unit material
      * volume, any scene [m/s^2]. */
