@@ -177,6 +177,83 @@ main(int argc, char **argv)
             << testing::yes_no(obj < 1e-12 && cp_obj < 1e-12) << std::endl;
   }
 
+  // scale_elastic_deviator (the energy-consistent remap's correction):
+  // from a plastic state, the deviatoric energy becomes scale^2 times its
+  // value, the volumetric part, det C_p^{-1} = 1 and eps_p stay, scale 1
+  // is the identity; and the radial return (73) is this map with scale =
+  // tau_bar / tau_bar_trial (its own code path: a shared helper that broke
+  // would fail one of the two)
+  {
+    std::mt19937                           gen(11);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    double dev_err = 0, vol_err = 0, det_err = 0, id_err = 0, return_err = 0;
+    unsigned int tried = 0;
+    for (unsigned int trial = 0; trial < 20; ++trial)
+      {
+        double F[9], G[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          {
+            F[i] = (i % 4 == 0 ? 1. : 0.) + u(gen);
+            G[i] = (i % 4 == 0 ? 1. : 0.) + 0.5 * u(gen);
+          }
+        if (tensor::det(F) < 0.5 || tensor::det(G) < 0.5)
+          continue;
+        ++tried;
+        // a plastic state from F, then seen at G (a trial that is off the
+        // yield surface)
+        HenckyPlasticity::State s0, s1;
+        double                  P[9];
+        m.stress(F, s0, dt, theta, s1, P);
+        const double dev = m.deviatoric_energy(G, s1);
+        const double vol = m.energy(G, s1) - dev;
+        for (const double scale : {0., 0.3, 1., 1.7})
+          {
+            HenckyPlasticity::State s2 = s1;
+            m.scale_elastic_deviator(G, scale, s2);
+            dev_err = std::max(
+              dev_err,
+              std::abs(m.deviatoric_energy(G, s2) - scale * scale * dev) / dev);
+            vol_err = std::max(vol_err,
+                               std::abs(m.energy(G, s2) -
+                                        m.deviatoric_energy(G, s2) - vol) /
+                                 std::max(vol, dev));
+            det_err = std::max(det_err, std::abs(tensor::det(s2.Cp_inv) - 1.));
+            if (scale == 1.)
+              for (unsigned int i = 0; i < 9; ++i)
+                id_err =
+                  std::max(id_err, std::abs(s2.Cp_inv[i] - s1.Cp_inv[i]));
+            if (s2.eps_p != s1.eps_p)
+              det_err = 1.;
+          }
+        // the return from s1 at G over dt
+        HenckyPlasticity::State  s3;
+        HenckyPlasticity::Update info;
+        m.stress(G, s1, dt, theta, s3, P, &info);
+        if (info.delta_gamma > 0.)
+          {
+            const double tau_trial = 2. * m.mu * std::sqrt(1.5 * dev / m.mu);
+            HenckyPlasticity::State s4 = s1;
+            m.scale_elastic_deviator(G, info.tau_bar / tau_trial, s4);
+            for (unsigned int i = 0; i < 9; ++i)
+              return_err =
+                std::max(return_err, std::abs(s4.Cp_inv[i] - s3.Cp_inv[i]));
+          }
+        else
+          return_err = 1.;
+      }
+    deallog << "scale_elastic_deviator ("
+            << (tried >= 10 ? "at least 10" : "too few")
+            << " states): deviatoric energy times scale^2 to 1e-10: "
+            << testing::yes_no(dev_err < 1e-10)
+            << ", volumetric energy, det C_p^-1 = 1 and eps_p kept to 1e-12: "
+            << testing::yes_no(vol_err < 1e-12 && det_err < 1e-12)
+            << ", scale 1 the identity to 1e-12: "
+            << testing::yes_no(id_err < 1e-12)
+            << ", the radial return is the map with scale tau_bar / "
+               "tau_bar_trial to 1e-12: "
+            << testing::yes_no(return_err < 1e-12) << std::endl;
+  }
+
   // isochoric uniaxial stretch to lambda = 1.2 in 1 and in 50 increments
   {
     const double lambda = 1.2;

@@ -158,6 +158,55 @@ main(int argc, char **argv)
             << std::endl;
   }
   {
+    // Plastic remap energy = consistent (ours): the convection of the
+    // plastic state makes no deviatoric stored energy. Summed over the
+    // particles, the stages' work of the convected F at the fixed plastic
+    // state and the remap's change with its correction are sum_a dt T_a,
+    // the conservative pair flux, zero to round-off (measured 6e-14 of the
+    // stages' |work|; with the correction left out, 7e-2); the correction
+    // acts (more than 1e-3 of the remap's energy), and the balance holds
+    // as with the paper's remap
+    std::ostream        quiet(nullptr);
+    const RunParameters prm =
+      testing::taylor_bar_table5(10e-6,
+                                 {"C - Discretisation/Formulation=ale",
+                                  "I - ALE motion/Motion=solved",
+                                  "I - ALE motion/F bar=axial_z",
+                                  "I - ALE motion/Plastic remap energy="
+                                  "consistent"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const Monitors m0       = solver.compute_monitors();
+    const double   E0       = m0.total_energy - m0.external_work;
+    double         residual = 0, work = 0;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        residual += solver.plastic_convection().last_convection_residual();
+        work += solver.plastic_convection().last_convection_work();
+      }
+    residual         = Utilities::MPI::sum(residual, MPI_COMM_WORLD);
+    work             = Utilities::MPI::sum(work, MPI_COMM_WORLD);
+    const Monitors m = solver.compute_monitors();
+    const double   balance =
+      (m.total_energy + m.accumulated_numerical_dissipation +
+       m.plastic_dissipation - m.external_work - E0) /
+      E0;
+    // extra: remap energy, after the remap, correction, volumetric
+    // convection work, ...
+    const bool columns = m.extra.size() == 6;
+    deallog << "ALE, Plastic remap energy = consistent, to 10 us: the "
+               "convection of the plastic state makes no deviatoric energy "
+               "(to 1e-9 of the stages' |work|, itself > 1e-3 E(0)): "
+            << testing::yes_no(work > 1e-3 * E0 &&
+                               std::abs(residual) < 1e-9 * work)
+            << ", the correction acts (|correction| > 1e-3 |remap energy|): "
+            << testing::yes_no(columns && std::abs(m.extra[2]) >
+                                            1e-3 * std::abs(m.extra[0]))
+            << ", E + D_num + D_plastic - W_ext = E(0) to 0.5%: "
+            << testing::yes_no(std::abs(balance) < 5e-3) << std::endl;
+  }
+  {
     // the wall as unilateral contact (A - Scene/Wall = contact): the wall
     // face's particles never go through the plane z = 0 by more than
     // round-off (1e-12 m), some leave it, the balance holds as with the

@@ -512,6 +512,25 @@ namespace alesph
                            "material stress (45) needs F_Psi of (47c) and "
                            "J_Psi of (47d))");
       }
+    if (is_plastic() && is_ale() &&
+        ale_motion->plastic_remap_energy == "consistent")
+      {
+        if (material != "hencky_plasticity")
+          throw InputError("I - ALE motion/Plastic remap energy",
+                           ale_motion->plastic_remap_energy,
+                           "free with B - Material/Model = " + material +
+                             " (consistent corrects the Hencky stored "
+                             "energy only: B - Material/Model = "
+                             "hencky_plasticity)");
+        if (ale_motion->plastic_remap_split != "corrector")
+          throw InputError("I - ALE motion/Plastic remap energy",
+                           ale_motion->plastic_remap_energy,
+                           "free with I - ALE motion/Plastic remap split = " +
+                             ale_motion->plastic_remap_split +
+                             " (consistent corrects the corrector (74) "
+                             "after the step: Plastic remap split = "
+                             "corrector)");
+      }
     if (is_plastic() && is_ale() && formulation != "ale")
       throw InputError("C - Discretisation/Formulation",
                        formulation,
@@ -684,7 +703,8 @@ namespace alesph
                        p.formulation;
           const std::string &motion = p.ale_motion->motion;
           if (name == "Plastic remap" || name == "Plastic remap split" ||
-              name == "Plastic remap gradient")
+              name == "Plastic remap gradient" ||
+              name == "Plastic remap energy")
             return p.is_plastic() ?
                      "" :
                      "the plastic remap (74) is read by the plastic models, "

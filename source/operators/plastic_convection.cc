@@ -127,6 +127,129 @@ namespace alesph
       }
   }
 
+  void
+  PlasticConvection::start_step(const PairGraph          &graph,
+                                const BoundaryConditions &boundary,
+                                const HenckyPlasticity   &model,
+                                State                    &fields)
+  {
+    const unsigned int n = graph.n_owned;
+    work.assign(n, 0.);
+    flux.assign(n, 0.);
+    correction      = 0.;
+    volumetric_work = 0.;
+    // (re-made each step: the graph may have been rebuilt since)
+    graph.reinit_vector(psi, 1);
+    for (unsigned int a = 0; a < n; ++a)
+      psi.local_element(a) =
+        boundary.is_dummy(a) ?
+          0. :
+          model.deviatoric_energy(&fields.F[9 * a], fields.plastic[a]);
+    psi.update_ghost_values();
+    // T_a = sum_b 1/2 (psi_a g_a . C_ab - psi_b g_b . C_ba) over the half
+    // list, as the J_Psi flux of (47d) (pair_loops::transport_fluxes)
+    const double       *nodes  = fields.nodes.begin();
+    const unsigned int  stride = fields.layout().node_size;
+    const unsigned int  go     = fields.layout().transport;
+    const double       *e      = psi.begin();
+    const unsigned int *col    = graph.col.data();
+    const double       *cab    = graph.c_ab.data();
+    const double       *cba    = graph.c_ba.data();
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const double *ga = nodes + stride * a + go;
+        for (unsigned int k = graph.row_start[a]; k < graph.row_start[a + 1];
+             ++k)
+          {
+            const unsigned int b  = col[k];
+            const double      *gb = nodes + stride * b + go;
+            const double      *c1 = cab + 3 * std::size_t(k);
+            const double      *c2 = cba + 3 * std::size_t(k);
+            const double       f =
+              0.5 * (e[a] * (ga[0] * c1[0] + ga[1] * c1[1] + ga[2] * c1[2]) -
+                     e[b] * (gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2]));
+            flux[a] += f;
+            if (b < n)
+              flux[b] -= f;
+          }
+      }
+  }
+
+  void
+  PlasticConvection::add_stage_work(const double              weight_dt,
+                                    const PairGraph          &graph,
+                                    const BoundaryConditions &boundary,
+                                    const HenckyPlasticity   &model,
+                                    const double              density,
+                                    const State              &fields)
+  {
+    const FieldLayout &l  = fields.layout();
+    const unsigned int n  = graph.n_owned;
+    const double      *gr = fields.gradients.begin();
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        if (boundary.is_dummy(a))
+          continue;
+        const double *node = fields.node(a);
+        const double *Pchi = node + l.flux;
+        const double *v    = node + l.velocity;
+        const double *g    = node + l.transport;
+        const double *gvh  = &fields.ale_gradients[18 * a];
+        const double *gW   = &fields.ale_gradients[18 * a + 9];
+        const double *gv   = gr + l.gradient_size * a + l.velocity_gradient;
+        const double *F    = &fields.F[9 * a];
+        // psi' dJ_Psi/dt Omega (rate_J_psi holds Omega dJ_Psi/dt) + Omega
+        // dev(tau) J_Psi : A F_Phi^{-1}, with Q = P H_Psi = P_chi - p_X (x)
+        // g, tau = P F^T = Q F_Phi^T / J_Psi and Q : A = J_Psi tau : A
+        // F_Phi^{-1}: the whole power less its pressure part. The stage's
+        // stress gives psi' too: dev tau = 2 mu dev(ln V_e) after the
+        // return, so psi' = dev tau : dev tau / (4 mu)
+        double Q[9], A[9], Fphi_inv[9];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+            {
+              const double FgW = F[3 * i] * gW[j] + F[3 * i + 1] * gW[3 + j] +
+                                 F[3 * i + 2] * gW[6 + j];
+              Q[3 * i + j] = Pchi[3 * i + j] - density * v[i] * g[j];
+              A[3 * i + j] = gvh[3 * i + j] - gv[3 * i + j] - FgW;
+            }
+        const double *Fphi = &fields.F_phi[9 * a];
+        tensor::invert(Fphi, Fphi_inv);
+        double inner = 0., tr_AFinv = 0., tauJ[9];
+        for (unsigned int i = 0; i < 9; ++i)
+          inner += Q[i] * A[i];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              tr_AFinv += A[3 * i + k] * Fphi_inv[3 * k + i];
+              tauJ[3 * i + k] = Q[3 * i] * Fphi[3 * k] +
+                                Q[3 * i + 1] * Fphi[3 * k + 1] +
+                                Q[3 * i + 2] * Fphi[3 * k + 2];
+            }
+        const double tr_tauJ = tauJ[0] + tauJ[4] + tauJ[8]; // J_Psi tr tau
+        double       dev2    = 0.;
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int k = 0; k < 3; ++k)
+            {
+              const double t = tauJ[3 * i + k] - (i == k ? tr_tauJ / 3. : 0.);
+              dev2 += t * t;
+            }
+        const double J_psi   = fields.J_psi[a];
+        const double psi_dev = dev2 / (J_psi * J_psi * 4. * model.mu);
+        const double power =
+          psi_dev * fields.rate_J_psi[a] +
+          graph.volume[a] * (inner - tr_tauJ * tr_AFinv / 3.);
+        work[a] += weight_dt * power;
+        // the volumetric part, which no remap touches: psi_vol dJ_Psi/dt
+        // Omega + Omega J_Psi (tr tau / 3) tr(A F_Phi^{-1}), psi_vol =
+        // kappa / 2 (ln J)^2 (J_e = J: det C_p^{-1} = 1)
+        const double lnJ = std::log(tensor::det(F));
+        volumetric_work +=
+          weight_dt * (0.5 * model.kappa * lnJ * lnJ * fields.rate_J_psi[a] +
+                       graph.volume[a] * tr_tauJ * tr_AFinv / 3.);
+      }
+  }
+
   double
   PlasticConvection::convect(const double              dt,
                              const PairGraph          &graph,
@@ -143,19 +266,51 @@ namespace alesph
     // changes only the deviatoric (Hencky) part of the energy.
     const unsigned int n            = graph.n_owned;
     double             remap_energy = 0.;
+    correction                      = 0.;
+    residual                        = 0.;
+    work_scale                      = 0.;
     for (unsigned int a = 0; a < n; ++a)
       {
         if (boundary.is_dummy(a))
           continue;
-        double d[10];
-        if (!increment(a, dt, graph, fields, d))
+        double     d[10];
+        const bool moved = increment(a, dt, graph, fields, d);
+        if (!moved && !consistent)
           continue;
-        auto        &p   = fields.plastic[a];
-        const double w_a = graph.volume[a] * fields.J_psi[a];
-        remap_energy -= w_a * model.energy(&fields.F[9 * a], p);
-        if (!remap.correct(&fields.F[9 * a], d, p))
+        auto         &p     = fields.plastic[a];
+        const double *F     = &fields.F[9 * a];
+        const double  w_a   = graph.volume[a] * fields.J_psi[a];
+        const double  e_int = model.energy(F, p);
+        const double  d_int = consistent ? model.deviatoric_energy(F, p) : 0.;
+        if (moved && !remap.correct(F, d, p))
           ++limited;
-        remap_energy += w_a * model.energy(&fields.F[9 * a], p);
+        if (!consistent)
+          {
+            // (accumulated as before: - e_int, then + the new energy)
+            remap_energy -= w_a * e_int;
+            remap_energy += w_a * model.energy(F, p);
+            continue;
+          }
+        // the deviatoric stored energy the convection left at a, the
+        // stages' work at the fixed plastic state plus this remap's change,
+        // made the flux dt T_a by the deviator's scale (its energy goes as
+        // the square); a target below zero removes the deviator
+        const double dev    = model.deviatoric_energy(F, p);
+        const double e_new  = model.energy(F, p);
+        const double target = d_int + (dt * flux[a] - work[a]) / w_a;
+        double       e_end  = e_new;
+        if (dev > 0. && target != dev)
+          {
+            const double scale = std::sqrt(std::max(target, 0.) / dev);
+            if (model.scale_elastic_deviator(F, scale, p))
+              e_end = model.energy(F, p);
+          }
+        correction += w_a * (e_end - e_new);
+        // the deviatoric energy the convection made at a: its stages'
+        // work and the remap's change, dt T_a where the target is reached
+        residual += work[a] + w_a * (e_end - (e_new - dev) - d_int);
+        work_scale += std::abs(work[a]);
+        remap_energy += w_a * (e_end - e_int);
       }
     return remap_energy;
   }

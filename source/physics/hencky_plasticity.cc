@@ -377,6 +377,76 @@ namespace alesph
         for (unsigned int j = 0; j < 3; ++j)
           Cp_inv[3 * i + j] = 0.5 * (C[3 * i + j] + C[3 * j + i]);
     }
+
+    /**
+     * The plastic metric C_p^{-1} = F^{-1} b_e F^{-T} whose b_e has the
+     * volumetric part of the trial @p S and its deviatoric logarithmic
+     * stretches scaled by @p scale: b_e = exp(2 ln J_e / 3 + 2 scale
+     * dev(ln V_e)) on the trial's principal frame (the radial return's
+     * (73) with scale = 1 - 3 mu Delta gamma / tau_bar_trial).
+     */
+    void
+    scaled_plastic_metric(const ElasticStretch &S,
+                          const double         *Finv,
+                          const double          scale,
+                          double               *Cp_inv)
+    {
+      if (S.series)
+        {
+          // b_e^{n+1} = J_e^{2/3} exp(Y), Y = 2 scale D (traceless, small),
+          // as the series sum Y^k / k!
+          const double *D = S.D;
+          double        D2[6];
+          D2[0]             = D[0] * D[0] + D[3] * D[3] + D[4] * D[4];
+          D2[1]             = D[3] * D[3] + D[1] * D[1] + D[5] * D[5];
+          D2[2]             = D[4] * D[4] + D[5] * D[5] + D[2] * D[2];
+          D2[3]             = D[0] * D[3] + D[3] * D[1] + D[4] * D[5];
+          D2[4]             = D[0] * D[4] + D[3] * D[5] + D[4] * D[2];
+          D2[5]             = D[3] * D[4] + D[1] * D[5] + D[5] * D[2];
+          const double detD = D[0] * (D[1] * D[2] - D[5] * D[5]) -
+                              D[3] * (D[3] * D[2] - D[5] * D[4]) +
+                              D[4] * (D[3] * D[5] - D[1] * D[4]);
+          const double y  = 2. * scale;
+          const double s2 = 0.5 * y * y * (D2[0] + D2[1] + D2[2]);
+          double       c[3];
+          power_series(s2,
+                       y * y * y * detD,
+                       2. * std::sqrt(s2 / 3.),
+                       series_weights.exp,
+                       true,
+                       1.,
+                       c);
+          const double J23 = std::exp(2. * S.lnJ / 3.);
+          double       be_s[6], be[9];
+          for (unsigned int k = 0; k < 6; ++k)
+            be_s[k] = J23 * (c[1] * y * D[k] + c[2] * y * y * D2[k] +
+                             (k < 3 ? c[0] : 0.));
+          unpack(be_s, be);
+          plastic_right_cauchy_green(Finv, be, Cp_inv);
+        }
+      else
+        {
+          // b_e^{n+1} = exp(2 e^{n+1}) on the principal frame of the trial
+          // b_e: f(lambda) = exp(2 ln J_e / 3 + 2 scale e'(lambda)); its
+          // divided differences from f_i - f_{i+1} = f_{i+1} expm1(x_i),
+          // x_i = 2 scale (e_i - e_{i+1})
+          double f[3], df[2];
+          f[0] = std::exp(2. * S.lnJ / 3. + 2. * scale * S.e_dev[0]);
+          for (unsigned int i = 0; i < 2; ++i)
+            {
+              const double x = 2. * scale * S.de[i];
+              const double a = expm1_over(x);
+              f[i + 1]       = f[i] / (1. + x * a);
+              df[i]          = f[i + 1] * 2. * scale * a * S.dd[i];
+            }
+          const double c2 =
+            S.anisotropic ? (df[0] - df[1]) / (S.m[0] - S.m[2]) : 0.;
+          double be_s[6], be[9];
+          spectral(S, f[0], df[0], c2, be_s);
+          unpack(be_s, be);
+          plastic_right_cauchy_green(Finv, be, Cp_inv);
+        }
+    }
   } // namespace
 
   double
@@ -384,6 +454,28 @@ namespace alesph
   {
     const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
     return mu * S.dev2 + 0.5 * kappa * S.lnJ * S.lnJ;
+  }
+
+  double
+  HenckyPlasticity::deviatoric_energy(const double *F, const State &state) const
+  {
+    return mu * elastic_stretch(F, state.Cp_inv).dev2;
+  }
+
+  bool
+  HenckyPlasticity::scale_elastic_deviator(const double *F,
+                                           const double  scale,
+                                           State        &state) const
+  {
+    double Finv[9];
+    if (!(tensor::invert(F, Finv) > 0.) || !(scale >= 0.))
+      return false;
+    const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
+    double               Cp_inv[9];
+    scaled_plastic_metric(S, Finv, scale, Cp_inv);
+    for (unsigned int i = 0; i < 9; ++i)
+      state.Cp_inv[i] = Cp_inv[i];
+    return true;
   }
 
   double
@@ -438,9 +530,8 @@ namespace alesph
                   break;
                 (r > 0. ? lo : hi) = dg;
                 const double drdg =
-                  -3. * mu -
-                  hd.yield_stress_derivative(
-                    old.eps_p, dg, step, theta, rate_floor);
+                  -3. * mu - hd.yield_stress_derivative(
+                               old.eps_p, dg, step, theta, rate_floor);
                 double next = dg - r / drdg;
                 if (!(next > lo && next <= hi)) // safeguard: bisect
                   next = 0.5 * (lo + hi);
@@ -469,61 +560,8 @@ namespace alesph
                        tau[3 * i + 1] * Finv[3 * j + 1] +
                        tau[3 * i + 2] * Finv[3 * j + 2];
     updated.eps_p = old.eps_p + dg; // (73b)
-    if (dg > 0. && S.series)
-      {
-        // b_e^{n+1} = J_e^{2/3} exp(Y), Y = 2 scale D (traceless, small),
-        // as the series sum Y^k / k!
-        const double *D = S.D;
-        double        D2[6];
-        D2[0]             = D[0] * D[0] + D[3] * D[3] + D[4] * D[4];
-        D2[1]             = D[3] * D[3] + D[1] * D[1] + D[5] * D[5];
-        D2[2]             = D[4] * D[4] + D[5] * D[5] + D[2] * D[2];
-        D2[3]             = D[0] * D[3] + D[3] * D[1] + D[4] * D[5];
-        D2[4]             = D[0] * D[4] + D[3] * D[5] + D[4] * D[2];
-        D2[5]             = D[3] * D[4] + D[1] * D[5] + D[5] * D[2];
-        const double detD = D[0] * (D[1] * D[2] - D[5] * D[5]) -
-                            D[3] * (D[3] * D[2] - D[5] * D[4]) +
-                            D[4] * (D[3] * D[5] - D[1] * D[4]);
-        const double y  = 2. * scale;
-        const double s2 = 0.5 * y * y * (D2[0] + D2[1] + D2[2]);
-        double       c[3];
-        power_series(s2,
-                     y * y * y * detD,
-                     2. * std::sqrt(s2 / 3.),
-                     series_weights.exp,
-                     true,
-                     1.,
-                     c);
-        const double J23 = std::exp(2. * S.lnJ / 3.);
-        double       be_s[6], be[9];
-        for (unsigned int k = 0; k < 6; ++k)
-          be_s[k] = J23 * (c[1] * y * D[k] + c[2] * y * y * D2[k] +
-                           (k < 3 ? c[0] : 0.));
-        unpack(be_s, be);
-        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
-      }
-    else if (dg > 0.)
-      {
-        // b_e^{n+1} = exp(2 e^{n+1}) on the principal frame of the trial
-        // b_e: f(lambda) = exp(2 ln J_e / 3 + 2 scale e'(lambda)); its
-        // divided differences from f_i - f_{i+1} = f_{i+1} expm1(x_i),
-        // x_i = 2 scale (e_i - e_{i+1})
-        double f[3], df[2];
-        f[0] = std::exp(2. * S.lnJ / 3. + 2. * scale * S.e_dev[0]);
-        for (unsigned int i = 0; i < 2; ++i)
-          {
-            const double x = 2. * scale * S.de[i];
-            const double a = expm1_over(x);
-            f[i + 1]       = f[i] / (1. + x * a);
-            df[i]          = f[i + 1] * 2. * scale * a * S.dd[i];
-          }
-        const double c2 =
-          S.anisotropic ? (df[0] - df[1]) / (S.m[0] - S.m[2]) : 0.;
-        double be_s[6], be[9];
-        spectral(S, f[0], df[0], c2, be_s);
-        unpack(be_s, be);
-        plastic_right_cauchy_green(Finv, be, updated.Cp_inv);
-      }
+    if (dg > 0.)
+      scaled_plastic_metric(S, Finv, scale, updated.Cp_inv);
     else
       for (unsigned int i = 0; i < 9; ++i)
         updated.Cp_inv[i] = old.Cp_inv[i];

@@ -184,6 +184,22 @@ namespace alesph
           "linear C). doc/ale_plasticity.md (Remap candidates) measures "
           "them.",
           Patterns::Selection("centred|upwind"));
+    s.add("Plastic remap energy",
+          plastic_remap_energy,
+          "free",
+          "The stored energy of the ALE remap (74) of a plastic model: free "
+          "(the paper's: what the remapped state stores) | consistent (ours, "
+          "not in the paper: after the remap each particle's deviatoric "
+          "elastic stretches are scaled so that the deviatoric stored energy "
+          "its convection changed over the step, the stages' work of the "
+          "convected F at the fixed plastic state plus the remap's change, "
+          "equals the conservative pair flux of that energy psi' H_Psi^T W, "
+          "as (47d) carries J_Psi; the convection of the plastic state then "
+          "makes no energy). With Model = hencky_plasticity and Plastic remap "
+          "split = "
+          "corrector. doc/ale_plasticity.md (The energy-consistent remap) "
+          "measures it.",
+          Patterns::Selection("free|consistent"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
           "physical",

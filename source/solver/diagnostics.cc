@@ -74,6 +74,11 @@ namespace alesph
       {
         names.emplace_back("plastic_remap_energy");
         names.emplace_back("plastic_dissipation_after_remap");
+        if (convection.energy_consistent())
+          {
+            names.emplace_back("plastic_remap_correction");
+            names.emplace_back("volumetric_convection_work");
+          }
       }
     if (form.solved_motion)
       names.emplace_back("material_motion_dissipation");
@@ -167,6 +172,11 @@ namespace alesph
       {
         m.extra.push_back(budget.remap_energy());
         m.extra.push_back(budget.plastic_remap_dissipation());
+        if (convection.energy_consistent())
+          {
+            m.extra.push_back(budget.plastic_remap_correction());
+            m.extra.push_back(budget.volumetric_convection_work());
+          }
       }
     if (form.solved_motion)
       m.extra.push_back(budget.material_dissipation());

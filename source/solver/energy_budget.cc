@@ -151,26 +151,30 @@ namespace alesph
   void
   EnergyBudget::save()
   {
-    accumulated0       = accumulated;
-    plastic0           = plastic;
-    remap0             = remap;
-    remap_dissipation0 = remap_dissipation;
-    projection0        = projection;
-    material0          = material;
-    work0              = work;
-    max_work0          = max_work;
+    accumulated0           = accumulated;
+    plastic0               = plastic;
+    remap0                 = remap;
+    remap_dissipation0     = remap_dissipation;
+    remap_correction0      = remap_correction;
+    volumetric_convection0 = volumetric_convection;
+    projection0            = projection;
+    material0              = material;
+    work0                  = work;
+    max_work0              = max_work;
   }
 
   void
   EnergyBudget::restore()
   {
-    accumulated       = accumulated0;
-    plastic           = plastic0;
-    remap             = remap0;
-    remap_dissipation = remap_dissipation0;
-    projection        = projection0;
-    material          = material0;
-    work              = work0;
-    max_work          = max_work0;
+    accumulated           = accumulated0;
+    plastic               = plastic0;
+    remap                 = remap0;
+    remap_dissipation     = remap_dissipation0;
+    remap_correction      = remap_correction0;
+    volumetric_convection = volumetric_convection0;
+    projection            = projection0;
+    material              = material0;
+    work                  = work0;
+    max_work              = max_work0;
   }
 } // namespace alesph

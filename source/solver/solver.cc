@@ -42,11 +42,11 @@ namespace alesph
     form.classical     = prm.is_classical();
     if (form.ale)
       {
-        convection =
-          PlasticConvection(PlasticRemap::parse(prm.ale_motion->plastic_remap),
-                            PlasticRemap::parse_increment(
-                              prm.ale_motion->plastic_remap_gradient),
-                            prm.ale_motion->plastic_remap_split == "stages");
+        convection = PlasticConvection(
+          PlasticRemap::parse(prm.ale_motion->plastic_remap),
+          PlasticRemap::parse_increment(prm.ale_motion->plastic_remap_gradient),
+          prm.ale_motion->plastic_remap_split == "stages",
+          prm.ale_motion->plastic_remap_energy == "consistent");
       }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
@@ -418,6 +418,11 @@ namespace alesph
     if (form.ale && form.plastic)
       {
         plastic_gradients_at_start_of_step();
+        if (convection.energy_consistent())
+          {
+            TimerOutput::Scope scope(computing_timer, "plastic remap");
+            convection.start_step(pair_graph, boundary, hencky_part(), fields);
+          }
         if (convection.split_in_stages())
           budget.add_remap_energy(Utilities::MPI::sum(
             convection.prepare_stages(
@@ -456,6 +461,16 @@ namespace alesph
                            0.);
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
+        if (form.ale && form.plastic && convection.energy_consistent())
+          {
+            TimerOutput::Scope scope(computing_timer, "plastic remap");
+            convection.add_stage_work(dt * SspRk3::weight[stage],
+                                      pair_graph,
+                                      boundary,
+                                      hencky_part(),
+                                      model.density(),
+                                      fields);
+          }
         if (prm.projection)
           budget.set_stage_projection(
             stage,
@@ -619,6 +634,13 @@ namespace alesph
     budget.add_remap_energy(Utilities::MPI::sum(
       convection.convect(dt, pair_graph, boundary, hencky_part(), fields),
       comm));
+    if (convection.energy_consistent())
+      {
+        budget.add_remap_correction(
+          Utilities::MPI::sum(convection.last_correction(), comm));
+        budget.add_volumetric_convection(
+          Utilities::MPI::sum(convection.last_volumetric_work(), comm));
+      }
   }
 
   void

@@ -34,11 +34,22 @@ namespace alesph
 
     PlasticConvection(const PlasticRemap::Kind      kind,
                       const PlasticRemap::Increment increment,
-                      const bool                    in_stages)
+                      const bool                    in_stages,
+                      const bool                    energy_consistent = false)
         : remap(kind)
         , increment_kind(increment)
         , in_stages(in_stages)
+        , consistent(energy_consistent)
     {
+    }
+
+    /** Plastic remap energy = consistent (ours, not in the paper): the
+     * corrector (74) is followed by the correction of the stored energy
+     * that start_step(), add_stage_work() and convect() describe. */
+    bool
+    energy_consistent() const
+    {
+      return consistent;
     }
 
     /** The remap splits into the stages (Plastic remap split = stages). */
@@ -59,13 +70,96 @@ namespace alesph
      * @p fields (t^n+1) on every owned particle but the dummies: C^{n+1} =
      * C^int + dt [grad C]^n g, g = F_Psi^{-1} W (the material velocity
      * seen from the fixed particle), and the choice's safeguards. Returns
-     * this rank's change of the stored (Hencky) energy of @p model. */
+     * this rank's change of the stored (Hencky) energy of @p model.
+     *
+     * With Plastic remap energy = consistent (ours) every owned particle
+     * but the dummies then has its deviatoric elastic stretches scaled
+     * (HenckyPlasticity::scale_elastic_deviator) so that the deviatoric
+     * stored energy its convection changed over the step, the stages'
+     * work at the fixed plastic state plus this remap's change, is the
+     * flux dt T_a: the convection of the plastic state through the
+     * particles then moves deviatoric energy between them and makes none,
+     * as the exact convection does. Where the target is negative the
+     * deviator is removed (the rest is not reached). */
     double
     convect(const double              dt,
             const PairGraph          &graph,
             const BoundaryConditions &boundary,
             const HenckyPlasticity   &model,
             State                    &fields);
+
+    /**
+     * Plastic remap energy = consistent, at t^n (after gradients()): the
+     * deviatoric stored energy psi' = mu dev(ln V_e) : dev(ln V_e) (per
+     * unit material volume, at F^n and the plastic state of t^n; the part
+     * of the Hencky energy that C_p^{-1} sets) of every owned particle,
+     * ghosted, and its conservative pair flux, the flux of the J_Psi
+     * equation (47d) carrying psi' as (47e) carries the entropy (the
+     * stored-energy flux psi' H_Psi^T W of the energy conservation law
+     * behind (9)): T_a = sum_b 1/2 (psi'_a g_a . C_ab - psi'_b g_b .
+     * C_ba), g = H_Psi^T W, which sums to zero over the body (W . N = 0 on
+     * its faces). Zeroes the stage work. Collective.
+     */
+    void
+    start_step(const PairGraph          &graph,
+               const BoundaryConditions &boundary,
+               const HenckyPlasticity   &model,
+               State                    &fields);
+
+    /**
+     * Plastic remap energy = consistent, at each stage (after its right
+     * hand side): add @p weight_dt times the deviatoric power of the
+     * stage's convection of F at the fixed plastic state of the particle,
+     * psi' dJ_Psi/dt Omega + Omega J_Psi dev(tau) : A F_Phi^{-1},
+     * A = grad v_hat - grad v - F grad W (what (47b)-(47c) change F by
+     * beyond the material's deformation grad v F_Psi^{-1}: the referential
+     * rate of F is (grad v_hat - F grad W) F_Psi^{-1}). With Q = P H_Psi =
+     * P_chi - p_X (x) g: J_Psi P : A F_Psi^{-1} = Q : A, tau = P F^T =
+     * Q F_Phi^T / J_Psi; the pressure part (tr tau / 3) tr(A F_Phi^{-1})
+     * J_Psi is left out (the volumetric energy depends on F alone, which
+     * the remap does not touch). With @p density rho_X.
+     */
+    void
+    add_stage_work(const double              weight_dt,
+                   const PairGraph          &graph,
+                   const BoundaryConditions &boundary,
+                   const HenckyPlasticity   &model,
+                   const double              density,
+                   const State              &fields);
+
+    /** The stored energy the last convect() added by its correction
+     * (Plastic remap energy = consistent; this rank) [J]. */
+    double
+    last_correction() const
+    {
+      return correction;
+    }
+    /** The deviatoric stored energy the last step's convection of the
+     * plastic state made on this rank, sum_a of the stages' work and the
+     * remap's change with the correction [J] (sum_a dt T_a, zero up to
+     * round-off, where every target is reached), and the sum of the
+     * stages' |work| that scales it. */
+    double
+    last_convection_residual() const
+    {
+      return residual;
+    }
+    double
+    last_convection_work() const
+    {
+      return work_scale;
+    }
+    /** The volumetric stored energy the stages' convection of F made over
+     * the last step on this rank [J]: sum_a of psi_vol dJ_Psi/dt Omega +
+     * Omega J_Psi (tr tau / 3) tr(A F_Phi^{-1}), psi_vol = kappa / 2 (ln
+     * J)^2. The exact convection makes none; the remap cannot act on it
+     * (J_e = det F), so with the deviatoric part made conservative it is
+     * what the convection still adds to the energy balance. */
+    double
+    last_volumetric_work() const
+    {
+      return volumetric_work;
+    }
 
     /** Plastic remap split = stages: the increments over @p dt at t^n;
      * returns this rank's change of the stored energy they would make at
@@ -116,6 +210,14 @@ namespace alesph
     PlasticRemap            remap;
     PlasticRemap::Increment increment_kind = PlasticRemap::Increment::centred;
     bool                    in_stages      = false;
+    bool                    consistent     = false;
+    /** Plastic remap energy = consistent: psi^n (ghosted), the flux T_a of
+     * start_step() and the stage work of add_stage_work() per owned
+     * particle, and the last correction [J]. */
+    State::Vector       psi;
+    std::vector<double> flux, work;
+    double              correction = 0., residual = 0., work_scale = 0.;
+    double              volumetric_work = 0.;
     /** Plastic remap split = stages: the increments of t^n (10 per owned
      * particle), which particles have one, and the stage's base states. */
     std::vector<double>                  stage_increment;

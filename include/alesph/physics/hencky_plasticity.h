@@ -160,5 +160,22 @@ namespace alesph
      * plastic state @p state: psi(b_e), b_e = F C_p^{-1} F^T. */
     double
     energy(const double *F, const State &state) const;
+
+    /** Its deviatoric part mu dev(ln V_e) : dev(ln V_e) (the part a
+     * change of C_p^{-1} at fixed F can change: det C_p^{-1} = 1 keeps
+     * J_e = det F). */
+    double
+    deviatoric_energy(const double *F, const State &state) const;
+
+    /** Scale the deviatoric logarithmic elastic stretches of @p state at
+     * @p F by @p scale >= 0, keeping their principal frame and J_e (so
+     * det C_p^{-1}) and eps_p: the deviatoric energy becomes scale^2 times
+     * deviatoric_energy(). The radial return (73) is this map with scale =
+     * 1 - 3 mu Delta gamma / tau_bar_trial. False (state unchanged) for
+     * det F <= 0 or a negative scale. */
+    bool
+    scale_elastic_deviator(const double *F,
+                           const double  scale,
+                           State        &state) const;
   };
 } // namespace alesph

@@ -71,6 +71,7 @@ namespace alesph
     /** The remap increment: centred (the paper's (72), (74)) or upwind
      * (ours: with a pair dissipation along g, PlasticRemap). */
     std::string plastic_remap_gradient;
+    std::string plastic_remap_energy;
     /** The largest stretch the selective F-bar (axial_*, stretch_*) takes
      * from F; 0: no limit. */
     double f_bar_limit;

@@ -153,6 +153,31 @@ namespace alesph
     {
       return remap;
     }
+    /** Add the part of a remap's stored-energy change (global) [J] that
+     * the stored-energy correction of Plastic remap energy = consistent
+     * made (in remap_energy() too). */
+    void
+    add_remap_correction(const double e)
+    {
+      remap_correction += e;
+    }
+    double
+    plastic_remap_correction() const
+    {
+      return remap_correction;
+    }
+    /** Add the volumetric stored energy the convection of F made in a step
+     * (global) [J] (PlasticConvection::last_volumetric_work()). */
+    void
+    add_volumetric_convection(const double e)
+    {
+      volumetric_convection += e;
+    }
+    double
+    volumetric_convection_work() const
+    {
+      return volumetric_convection;
+    }
     /** Add the material motion's upwinding dissipation of a step (global,
      * RK-weighted) [J]. */
     void
@@ -262,7 +287,9 @@ namespace alesph
               remap,
               material,
               remap_dissipation,
-              projection};
+              projection,
+              remap_correction,
+              volumetric_convection};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -276,8 +303,10 @@ namespace alesph
       remap          = v.at(6);
       material       = v.at(7);
       // (checkpoints of before the remap's dissipation was booked apart)
-      remap_dissipation = v.size() > 8 ? v.at(8) : 0.;
-      projection        = v.size() > 9 ? v.at(9) : 0.;
+      remap_dissipation     = v.size() > 8 ? v.at(8) : 0.;
+      projection            = v.size() > 9 ? v.at(9) : 0.;
+      remap_correction      = v.size() > 10 ? v.at(10) : 0.;
+      volumetric_convection = v.size() > 11 ? v.at(11) : 0.;
     }
 
     /** Total energy at t = 0 [J]. */
@@ -286,24 +315,27 @@ namespace alesph
   private:
     Accounting  mode = Accounting::closed;
     std::string reason;
-    double      stage_dissipation[3] = {0, 0, 0};
-    double      stage_power[3]       = {0, 0, 0};
-    double      rate                 = 0;
-    double      accumulated          = 0;
-    double      plastic              = 0;
-    double      remap                = 0;
-    double      remap_dissipation    = 0;
-    double      projection           = 0;
-    bool        projection_on        = false;
-    double      stage_projection[3]  = {0, 0, 0};
-    bool        thermal_model        = false;
-    double      step_exchange        = 0;
-    double      material             = 0;
-    double      work                 = 0;
-    double      max_work             = 0;
+    double      stage_dissipation[3]  = {0, 0, 0};
+    double      stage_power[3]        = {0, 0, 0};
+    double      rate                  = 0;
+    double      accumulated           = 0;
+    double      plastic               = 0;
+    double      remap                 = 0;
+    double      remap_dissipation     = 0;
+    double      remap_correction      = 0;
+    double      volumetric_convection = 0;
+    double      projection            = 0;
+    bool        projection_on         = false;
+    double      stage_projection[3]   = {0, 0, 0};
+    bool        thermal_model         = false;
+    double      step_exchange         = 0;
+    double      material              = 0;
+    double      work                  = 0;
+    double      max_work              = 0;
     // at the start of the step
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
     double remap0 = 0, material0 = 0, remap_dissipation0 = 0;
+    double remap_correction0 = 0, volumetric_convection0 = 0;
     double projection0 = 0;
   };
 } // namespace alesph

@@ -49,7 +49,12 @@ namespace alesph
      * Solver::extra_monitor_names(): ALE plasticity: plastic_remap_energy
      * (the change of stored energy the remap (74) made, accumulated [J])
      * and plastic_dissipation_after_remap (the share of
-     * plastic_dissipation of the return after the remap, accumulated [J]);
+     * plastic_dissipation of the return after the remap, accumulated [J]),
+     * with Plastic remap energy = consistent also plastic_remap_correction
+     * (the part of plastic_remap_energy its correction made [J]) and
+     * volumetric_convection_work (the volumetric stored energy the
+     * convection of F made, accumulated [J]: what the convection still adds
+     * to energy_balance);
      * solved ALE motion: material_motion_dissipation (what the upwinding
      * (67) of (41) took from the material motion, accumulated [J]; not
      * part of the physical energy); plasticity: min_neighbour_distance_ratio

@@ -335,6 +335,12 @@ namespace alesph
     {
       return convection.n_limited();
     }
+    /** The ALE remap of the plastic state (for the tests). */
+    const PlasticConvection &
+    plastic_convection() const
+    {
+      return convection;
+    }
     /** The plastic state of owned node @p a, writable (for the tests). */
     HenckyPlasticity::State &
     plastic_state(const unsigned int a)
