@@ -214,9 +214,52 @@ namespace alesph
             "p, F the corrected gradient of the current positions, no "
             "upwinding (Stabilisation factor and Reconstruction do not "
             "apply); isothermal models and Method = sph only "
-            "(doc/ctlf.md).",
+            "(doc/ctlf.md) | velocity_shifting: the total Lagrangian "
+            "form with velocity perturbation (19) of §4.1, F_Psi = I (not "
+            "carried), W = -F^-1 c with the shifting velocity c of "
+            "Shifting law, unknowns p, F, the mass per referential volume "
+            "(19c) (as J_Psi rho_X) and the position (19e); I - ALE motion "
+            "is not read (doc/forms.md).",
             Patterns::Selection("total_lagrangian|ale|ale_without_J|"
-                                "ale_without_F_J|classical_total_lagrangian"));
+                                "ale_without_F_J|classical_total_lagrangian|"
+                                "velocity_shifting"));
+      s.add("Shifting law",
+            shifting_law,
+            "fickian",
+            "Ours, not in the paper (whose §4.1 leaves c open): the "
+            "shifting velocity c of Formulation = velocity_shifting. none: "
+            "c = 0 (the total Lagrangian system, bit for bit) | fickian: "
+            "the concentration-gradient shift of SPH particle shifting "
+            "(Lind, Xu, Stansby & Rogers, J. Comput. Phys. 231 (2012) "
+            "1499; the velocity scaling of the diffusion coefficient after "
+            "Skillen et al., CMAME 265 (2013) 163): the particles move "
+            "with v - c (19e), down the concentration gradient relative to "
+            "the material, c_a = A h |v_a| (grad C_a - F_a^-T grad C_a^0), "
+            "grad C_a = sum_b Omega_b grad W(x_a - x_b) over the pairs at "
+            "the current positions, grad C_a^0 the same on the referential "
+            "lattice, frozen over each step's three stages, W = -F^-1 c "
+            "tangential on the faces (doc/forms.md). Method = sph only.",
+            Patterns::Selection("none|fickian"));
+      s.add("Shifting coefficient",
+            shifting_coefficient,
+            "0.01",
+            "Ours: A of Shifting law = fickian [-], >= 0 (0: c = 0). "
+            "Small, because the form has no F_Psi to take the shift: F is "
+            "strained by -grad c, which puts energy in (the Taylor bar "
+            "stops for energy growth with A = 1, and with A >= 0.03 and "
+            "Shifting velocity scale = maximum; doc/forms.md).",
+            Patterns::Double(),
+            non_negative());
+      s.add("Shifting velocity scale",
+            shifting_scale,
+            "local",
+            "Ours: the speed U that replaces |v_a| in Shifting law = "
+            "fickian, c_a = A h U (...): local (U = |v_a|, the velocity "
+            "scaling of Skillen et al. 2013) | maximum (U = the largest "
+            "|v| over the body at t^n, as the delta+-SPH shift of Sun et "
+            "al. scales with the largest velocity; it keeps shifting where "
+            "the material has stopped).",
+            Patterns::Selection("local|maximum"));
       s.add("Kernel",
             kernel,
             "wendland_c2",
@@ -497,7 +540,7 @@ namespace alesph
                            "0 (no limit) or a number >= 1, with I - ALE "
                            "motion/F bar = axial_* or stretch_* (F bar = " +
                              ale_motion->f_bar + ")");
-        if (!is_ale())
+        if (!uses_ale_motion())
           throw InputError("I - ALE motion/Motion",
                            ale_motion->motion,
                            "none, sinusoidal or expression (ignored) with "
@@ -512,7 +555,21 @@ namespace alesph
                            "material stress (45) needs F_Psi of (47c) and "
                            "J_Psi of (47d))");
       }
-    if (is_plastic() && is_ale() && formulation != "ale")
+    if (is_velocity_shifting() && method != "sph" && shifting_law == "fickian")
+      throw InputError("C - Discretisation/Shifting law",
+                       shifting_law,
+                       "none with C - Discretisation/Method = " + method +
+                         " (the Fickian law evaluates the SPH kernel at the "
+                         "particles' current positions; the FV dual has no "
+                         "kernel)");
+    if (is_velocity_shifting() && projection)
+      throw InputError("D - Time/Angular momentum projection",
+                       "true",
+                       "false with C - Discretisation/Formulation = "
+                       "velocity_shifting (the projection's stage positions "
+                       "(75) assume the particles move with v; here they "
+                       "move with v - c, and mass flows between them)");
+    if (is_plastic() && uses_ale_motion() && formulation != "ale")
       throw InputError("C - Discretisation/Formulation",
                        formulation,
                        "ale or total_lagrangian with B - Material/Model = " +
@@ -668,13 +725,26 @@ namespace alesph
                    p.material;
           return "";
         }
+      if ((path == "C - Discretisation/Shifting law" ||
+           path == "C - Discretisation/Shifting coefficient" ||
+           path == "C - Discretisation/Shifting velocity scale") &&
+          !p.is_velocity_shifting())
+        return "it is read with C - Discretisation/Formulation = "
+               "velocity_shifting, and Formulation = " +
+               p.formulation;
+      if ((path == "C - Discretisation/Shifting coefficient" ||
+           path == "C - Discretisation/Shifting velocity scale") &&
+          p.shifting_law != "fickian")
+        return "it is read with C - Discretisation/Shifting law = fickian, "
+               "and Shifting law = " +
+               p.shifting_law;
       if (section == "C - Discretisation" && p.method == "fv" &&
           (name == "Kernel" || name == "h over dx" || name == "Correction"))
         return "the SPH kernel's entries do not apply to "
                "C - Discretisation/Method = fv (median-dual pair vectors)";
       if (section == "I - ALE motion" && p.ale_motion)
         {
-          if (!p.is_ale())
+          if (!p.uses_ale_motion())
             // (Motion = none is the documented way to turn the section
             // off for the total Lagrangian twin of an ALE prm file)
             return name == "Motion" ?
@@ -783,7 +853,7 @@ namespace alesph
     // total_lagrangian --set Motion = none)
     const bool motion_off =
       parameters.ale_motion && parameters.ale_motion->motion == "none";
-    if (!parameters.is_ale() && !motion_off)
+    if (!parameters.uses_ale_motion() && !motion_off)
       for (const auto &path : declarations.changed())
         if (path.rfind("I - ALE motion/", 0) == 0)
           throw InputError(path,
@@ -792,7 +862,9 @@ namespace alesph
                              ") with C - Discretisation/Formulation = " +
                              parameters.formulation +
                              ": the ALE motion is used by the ale "
-                             "formulations only");
+                             "formulations only (velocity_shifting takes "
+                             "its W from C - Discretisation/Shifting "
+                             "law)");
     // the classical form has no upwinding: a stabilisation entry set for it
     // would silently do nothing
     if (parameters.is_classical())

@@ -31,7 +31,7 @@ namespace alesph
     // current state (the material velocity seen from the fixed particle)
     const double *W = fields.node(a) + fields.layout().material_velocity;
     double        H[9];
-    tensor::cofactor(&fields.F_psi[9 * a], H);
+    tensor::cofactor(fields.material_deformation(a), H);
     double       g[3] = {0, 0, 0};
     const double s    = dt / fields.J_psi[a];
     for (unsigned int i = 0; i < 3; ++i)

@@ -77,6 +77,9 @@ namespace alesph
       }
     if (form.solved_motion)
       names.emplace_back("material_motion_dissipation");
+    if (form.variant == Formulation::Variant::velocity_shifting)
+      for (const char *name : {"max_shifting_speed", "min_J_psi", "max_J_psi"})
+        names.emplace_back(name);
     if (form.plastic)
       names.emplace_back("min_neighbour_distance_ratio");
     if (form.plastic && form.thermal)
@@ -170,6 +173,25 @@ namespace alesph
       }
     if (form.solved_motion)
       m.extra.push_back(budget.material_dissipation());
+    if (form.variant == Formulation::Variant::velocity_shifting)
+      {
+        // (19): the largest shifting speed |c| of the step, and the range
+        // of the mass per referential volume over rho_X (19c)
+        double c_max = 0., J_min = std::numeric_limits<double>::max(),
+               J_max = 0.;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double *c = &shift_velocity[3 * a];
+            c_max =
+              std::max(c_max,
+                       std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+            J_min = std::min(J_min, fields.J_psi[a]);
+            J_max = std::max(J_max, fields.J_psi[a]);
+          }
+        m.extra.push_back(Utilities::MPI::max(c_max, comm));
+        m.extra.push_back(Utilities::MPI::min(J_min, comm));
+        m.extra.push_back(Utilities::MPI::max(J_max, comm));
+      }
     if (form.plastic)
       m.extra.push_back(current_ratio);
     if (form.plastic && form.thermal)

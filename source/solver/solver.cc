@@ -6,6 +6,7 @@
 #include <alesph/discretisation/fv_graph_builder.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/gradient.h>
+#include <alesph/operators/particle_shifting.h>
 #include <alesph/operators/plastic_convection.h>
 #include <alesph/operators/plastic_heating.h>
 #include <alesph/scenes/ale_motion.h>
@@ -53,6 +54,8 @@ namespace alesph
                      (prm.formulation == "ale_without_F_J" ?
                         Formulation::Variant::without_F_J :
                         Formulation::Variant::complete);
+    if (prm.is_velocity_shifting())
+      form.variant = Formulation::Variant::velocity_shifting;
 
     check_memory(prm, comm); // before the lattice is allocated
     the_scene = make_scene(prm);
@@ -178,7 +181,9 @@ namespace alesph
                               form.thermal,
                               form.plastic,
                               form.solved_motion,
-                              form.classical));
+                              form.classical,
+                              form.variant ==
+                                Formulation::Variant::velocity_shifting));
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
@@ -264,7 +269,25 @@ namespace alesph
     }
     if (prm.projection)
       projection.reinit(n);
-    if (form.ale && the_scene.ale_space)
+    if (form.variant == Formulation::Variant::velocity_shifting)
+      {
+        // (19): c = 0 until the first step's law; grad C^0 of the lattice
+        shift_velocity.assign(3 * n, 0.);
+        if (prm.shifting_law == "fickian")
+          {
+            AssertDimension(pair_graph.volume.size(), pair_graph.n_total());
+            shift_h = pair_graph.h;
+            reference_concentration_gradient.resize(3 * n);
+            pair_loops::concentration_gradient(
+              pair_graph,
+              Kernel(Kernel::parse(prm.kernel), shift_h),
+              nullptr,
+              0,
+              0,
+              reference_concentration_gradient.data());
+          }
+      }
+    else if (form.ale && the_scene.ale_space)
       {
         const unsigned int nm = the_scene.ale_n_modes;
         ale_modes.resize(3 * nm * n);
@@ -295,7 +318,8 @@ namespace alesph
               fields.F_phi[9 * a + 4 * i] = 1.;
             if (form.ale)
               {
-                fields.F_psi[9 * a + 4 * i]         = 1.;
+                if (!fields.F_psi.empty())
+                  fields.F_psi[9 * a + 4 * i] = 1.;
                 fields.material_position[3 * a + i] = chi[i];
               }
           }
@@ -404,6 +428,14 @@ namespace alesph
   Solver::step()
   {
     double dt;
+    if (form.variant == Formulation::Variant::velocity_shifting &&
+        prm.shifting_law != "none")
+      {
+        // (19): the step's c from the state at t^n (before the time step,
+        // which bounds |F W| = |c| with it)
+        TimerOutput::Scope scope(computing_timer, "particle shifting");
+        update_shifting_velocity();
+      }
     {
       TimerOutput::Scope scope(computing_timer, "time step (CFL)");
       // also brings ghosts up to date for stage 1
@@ -566,7 +598,8 @@ namespace alesph
   {
     if (!form.ale || form.variant == Formulation::Variant::without_F_J)
       return nullptr;
-    if (form.variant == Formulation::Variant::complete)
+    if (form.variant == Formulation::Variant::complete ||
+        form.variant == Formulation::Variant::velocity_shifting)
       return fields.rate_J_psi.data();
     // (only the driven nodes' entries are read)
     mass_rate_scratch.resize(pair_graph.n_owned);
@@ -656,12 +689,108 @@ namespace alesph
           for (unsigned int j = 0; j < 3; ++j)
             A[3 * i + j] =
               Pchi[3 * i + j] - model.density() * node[l.velocity + i] * g[j];
-        tensor::cofactor(&fields.F_psi[9 * a], H);
+        tensor::cofactor(fields.material_deformation(a), H);
         tensor::invert(H, Hinv);
         tensor::mult(A, Hinv, P);
       }
     else
       for (unsigned int i = 0; i < 9; ++i)
         P[i] = node[l.flux + i];
+  }
+} // namespace alesph
+
+namespace alesph
+{
+  void
+  Solver::shifted_material_velocity(const unsigned int a,
+                                    const double      *F,
+                                    double            *W) const
+  {
+    // W = -F^{-1} c (§4.1; (8) with F_Psi = I), none on the dummy
+    // particles; tangential on the faces (Algorithm 1 step 9), so that no
+    // mass crosses the free surface
+    double Finv[9];
+    tensor::invert(F, Finv);
+    const double *c = &shift_velocity[3 * a];
+    for (unsigned int i = 0; i < 3; ++i)
+      W[i] = boundary.is_dummy(a) ?
+               0. :
+               -(Finv[3 * i] * c[0] + Finv[3 * i + 1] * c[1] +
+                 Finv[3 * i + 2] * c[2]);
+    boundary.make_tangential(a, W);
+  }
+
+  void
+  Solver::update_shifting_velocity()
+  {
+    // The Fickian law (doc/forms.md; ours in this form, the law of SPH
+    // particle shifting): c_a = A h |v_a| (grad C_a - F_a^-T grad C_a^0),
+    // with grad C at the positions of t^n; the particles move with
+    // v_hat = v - c (19e), i.e. down the concentration gradient relative
+    // to the material (Fickian diffusion of the particles). The subtracted F^-T
+    // grad C^0 is the lattice's own gradient (non-zero within 2h of a face)
+    // carried by the deformation: zero c for a rigid motion of the lattice (the
+    // patch test), and no push across a free surface
+    const FieldLayout &l = fields.layout();
+    const unsigned int n = pair_graph.n_owned;
+    fields.nodes.update_ghost_values();
+    pair_loops::concentration_gradient(pair_graph,
+                                       Kernel(Kernel::parse(prm.kernel),
+                                              shift_h),
+                                       fields.nodes.begin(),
+                                       l.node_size,
+                                       l.position,
+                                       shift_velocity.data());
+    const double rho   = model.density();
+    const auto   speed = [&](const unsigned int a) {
+      const double *v = fields.node(a) + l.velocity;
+      return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    };
+    // U: |v_a| (local) or the body's largest |v| (maximum)
+    double U_max = 0.;
+    if (prm.shifting_scale == "maximum")
+      {
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a))
+            U_max = std::max(U_max, speed(a));
+        U_max = Utilities::MPI::max(U_max, comm);
+      }
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        double       *node = fields.node(a);
+        const double *v    = node + l.velocity;
+        const double *Fa   = &fields.F[9 * a];
+        const double  U    = prm.shifting_scale == "maximum" ? U_max : speed(a);
+        double        Finv[9];
+        tensor::invert(Fa, Finv);
+        const double *g0 = &reference_concentration_gradient[3 * a];
+        double       *c  = &shift_velocity[3 * a];
+        const double  s  = prm.shifting_coefficient * shift_h * U;
+        for (unsigned int i = 0; i < 3; ++i) // F^-T grad C^0
+          c[i] = s * (c[i] - (Finv[i] * g0[0] + Finv[3 + i] * g0[1] +
+                              Finv[6 + i] * g0[2]));
+        // the derived node data of t^n with the new W: v_hat = v + F W,
+        // H_Psi^T W = W, the upwinding's w = W, P_chi = P + rho v (x) W
+        // (P from the old P_chi and W)
+        double *W = node + l.material_velocity;
+        double  W_old[3];
+        for (unsigned int i = 0; i < 3; ++i)
+          W_old[i] = W[i];
+        shifted_material_velocity(a, Fa, W);
+        for (unsigned int i = 0; i < 3; ++i)
+          {
+            node[l.v_hat + i] =
+              v[i] +
+              (Fa[3 * i] * W[0] + Fa[3 * i + 1] * W[1] + Fa[3 * i + 2] * W[2]);
+            node[l.transport + i] = W[i];
+            for (unsigned int j = 0; j < 3; ++j)
+              node[l.flux + 3 * i + j] += rho * v[i] * (W[j] - W_old[j]);
+          }
+        pair_loops::upwind_metric(fields.material_deformation(a),
+                                  fields.J_psi[a],
+                                  W,
+                                  rho,
+                                  node + l.upwind_metric);
+      }
   }
 } // namespace alesph

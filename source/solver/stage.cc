@@ -124,14 +124,26 @@ namespace alesph
           // (66): ALE with the pair averages of rho_chi and of the
           // referential speeds (18); total Lagrangian with rho_X, c_p, c_s
           constexpr unsigned int um = ALE ? N::upwind_metric : 0;
-          rhs_dissipation = pair_loops::internal_forces<N::size, G::size, um>(
-            pair_graph,
-            s,
-            N::size,
-            g,
-            G::size,
-            stabilisation,
-            fields.force.data());
+          if (ALE && form.variant == Formulation::Variant::velocity_shifting)
+            // (19): F_Psi = I, speeds U_X + |W . n| (referential_speeds())
+            rhs_dissipation =
+              pair_loops::internal_forces<N::size, G::size, um, ALE>(
+                pair_graph,
+                s,
+                N::size,
+                g,
+                G::size,
+                stabilisation,
+                fields.force.data());
+          else
+            rhs_dissipation = pair_loops::internal_forces<N::size, G::size, um>(
+              pair_graph,
+              s,
+              N::size,
+              g,
+              G::size,
+              stabilisation,
+              fields.force.data());
         }
       }
     if constexpr (ALE)
@@ -264,12 +276,12 @@ namespace alesph
     const unsigned int n  = pair_graph.n_owned;
     double            *s  = fields.nodes.begin();
     const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
-    const double      *g    = fields.gradients.begin();
-    const bool evolve_F_psi = form.variant != Formulation::Variant::without_F_J;
-    const bool evolve_J_psi = form.variant == Formulation::Variant::complete;
-    double    *p            = fields.momentum.data();
-    double    *F_phi        = fields.F_phi.data();
-    const double *p0        = fields.base("momentum").data();
+    const double      *g            = fields.gradients.begin();
+    const bool         evolve_F_psi = form.evolves_F_psi();
+    const bool         evolve_J_psi = form.evolves_J_psi();
+    double            *p            = fields.momentum.data();
+    double            *F_phi        = fields.F_phi.data();
+    const double      *p0           = fields.base("momentum").data();
     // (the classical form has no F_Phi law: F follows from the positions)
     const double *F0  = CLASSICAL ? nullptr : fields.base("F_phi").data();
     const double *x0  = fields.base("position").data();
@@ -278,7 +290,7 @@ namespace alesph
     const double *psi0 =
       ALE ? fields.base("material_position").data() : nullptr;
     double       *F_psi  = ALE ? fields.F_psi.data() : nullptr;
-    const double *F_psi0 = ALE ? fields.base("F_psi").data() : nullptr;
+    const double *F_psi0 = evolve_F_psi ? fields.base("F_psi").data() : nullptr;
     const double *J0     = ALE ? fields.base("J_psi").data() : nullptr;
     const double *eta0   = THERMAL ? fields.base("entropy").data() : nullptr;
     const double *pW0    = ALE && form.solved_motion ?
@@ -409,7 +421,7 @@ namespace alesph
             double        Fex[9];
             the_scene.dirichlet_deformation(Point<3>(X[0], X[1], X[2]), t, Fex);
             if constexpr (ALE)
-              tensor::mult(Fex, &fields.F_psi[9 * a], &F_phi[9 * a]);
+              tensor::mult(Fex, fields.material_deformation(a), &F_phi[9 * a]);
             else
               for (unsigned int i = 0; i < 9; ++i)
                 F_phi[9 * a + i] = Fex[i];
@@ -417,6 +429,19 @@ namespace alesph
         if constexpr (ALE)
           {
             double *W = s + N::size * a + N::material_velocity;
+            if (form.variant == Formulation::Variant::velocity_shifting)
+              {
+                // (19): F = F_Phi (F_Psi = I, not carried), W = -F^{-1} c
+                // with the step's shifting velocity, tangential on the
+                // faces
+                for (unsigned int i = 0; i < 9; ++i)
+                  Fa[i] = F_phi[9 * a + i];
+                shifted_material_velocity(a, Fa, W);
+                Jp = fields.J_psi[a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
+                continue;
+              }
             if (form.solved_motion)
               {
                 // W = p_W / rho_chi, rho_chi = J_Psi rho_X (41); none on
@@ -548,18 +573,16 @@ namespace alesph
             tensor::vmult(&fields.F[9 * a], W, FW);
             for (unsigned int i = 0; i < 3; ++i)
               node[N::v_hat + i] = node[N::velocity + i] + FW[i];
-            double H[9];
-            tensor::cofactor(&fields.F_psi[9 * a], H);
+            const double *F_psi_a = fields.material_deformation(a);
+            double        H[9];
+            tensor::cofactor(F_psi_a, H);
             double g[3] = {0, 0, 0}; // H^T W
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int j = 0; j < 3; ++j)
                 g[i] += H[3 * j + i] * W[j];
             // the upwinding's referential speeds (18), (66)
-            pair_loops::upwind_metric(&fields.F_psi[9 * a],
-                                      fields.J_psi[a],
-                                      W,
-                                      rho,
-                                      node + N::upwind_metric);
+            pair_loops::upwind_metric(
+              F_psi_a, fields.J_psi[a], W, rho, node + N::upwind_metric);
             // P_chi = P H_Psi + p_X (x) g, p_X = rho v
             double PH[9];
             tensor::mult(P, H, PH);

@@ -33,17 +33,23 @@ namespace alesph
                            const bool thermal,
                            const bool plastic,
                            const bool solved_motion,
-                           const bool classical)
+                           const bool classical,
+                           const bool shifting)
       : ale(ale)
       , thermal(thermal)
       , plastic(plastic)
       , solved_motion(ale && solved_motion)
       , classical(classical)
+      , shifting(shifting)
   {
     if (classical && (ale || thermal))
       throw std::logic_error(
         "alesph: the classical formulation is total Lagrangian and "
         "isothermal");
+    if (shifting && (!ale || solved_motion))
+      throw std::logic_error(
+        "alesph: the velocity-shifting form is ALE with a shifting law, not "
+        "a solved motion");
     if (ale)
       thermal ? set_offsets<true, true>(*this) :
                 set_offsets<true, false>(*this);
@@ -79,7 +85,8 @@ namespace alesph
     node("position", 3, K::evolved, position);
     if (ale)
       {
-        owned("F_psi", 9, K::evolved);
+        if (!shifting) // (19): F_Psi = I, not carried
+          owned("F_psi", 9, K::evolved);
         owned("J_psi", 1, K::evolved);
         owned("material_position", 3, K::evolved);
         if (this->solved_motion)

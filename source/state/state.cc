@@ -43,7 +43,7 @@ namespace alesph
     sized(F, 9, true);
     sized(J, 1, true, 1.);
     sized(force, 3, true);
-    sized(F_psi, 9, layout.ale);
+    sized(F_psi, 9, layout.ale && !layout.shifting);
     sized(J_psi, 1, layout.ale, 1.);
     sized(material_position, 3, layout.ale);
     sized(rate_J_psi, 1, layout.ale);
@@ -67,7 +67,8 @@ namespace alesph
       add("F_phi", F_phi);
     if (layout.ale)
       {
-        add("F_psi", F_psi);
+        if (!layout.shifting)
+          add("F_psi", F_psi);
         add("J_psi", J_psi);
         add("material_position", material_position);
         if (layout.solved_motion)

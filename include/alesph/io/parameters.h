@@ -70,6 +70,16 @@ namespace alesph
     std::string reconstruction;
     bool        boundary_consistent;
     double      stabilisation;
+    /** Ours (doc/forms.md): none | fickian, the shifting velocity c of the
+     * velocity-shifting form (19) (C - Discretisation/Shifting law). */
+    std::string shifting_law = "fickian";
+    /** Ours: A of the Fickian law c = A h |v| (grad C - F^-T grad C_0)
+     * [-] (C - Discretisation/Shifting coefficient). */
+    double shifting_coefficient = 0.01;
+    /** Ours: local | maximum, the speed U of the Fickian law, |v_a| or
+     * the body's largest |v| (C - Discretisation/Shifting velocity
+     * scale). */
+    std::string shifting_scale = "local";
 
     // D - Time
     double       end_time;
@@ -144,6 +154,22 @@ namespace alesph
     is_ale() const
     {
       return formulation != "total_lagrangian" && !is_classical();
+    }
+    /** The velocity-shifting form (19) of the ALE system (paper §4.1):
+     * F_Psi = I, W = -F^-1 c with c from the shifting law
+     * (doc/forms.md). An ALE formulation (is_ale()) that does not read
+     * the prescribed or solved motion of I - ALE motion. */
+    bool
+    is_velocity_shifting() const
+    {
+      return formulation == "velocity_shifting";
+    }
+    /** An ALE formulation whose W is that of I - ALE motion (prescribed or
+     * solved): ale, ale_without_J, ale_without_F_J. */
+    bool
+    uses_ale_motion() const
+    {
+      return is_ale() && !is_velocity_shifting();
     }
     /** The classical displacement-based total Lagrangian SPH (the paper's
      * CTLF, ref. [86]): F from the positions, no upwinding (doc/ctlf.md). */

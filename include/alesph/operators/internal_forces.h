@@ -28,12 +28,16 @@ namespace alesph
      * UPWIND = false: (48) alone, T_ab = 1/2 (P_a C_ab - P_b C_ba), the
      * classical form's force (doc/ctlf.md); @p grad and @p stab are not
      * read (null and anything), and the dissipation returned is 0.
+     *
+     * UNIT_PSI (with UM != 0): F_Psi = I, the velocity-shifting form (19)
+     * (referential_speeds<true>()).
      */
     template <Stabilisation::Reconstruction RECONSTRUCTION,
-              unsigned int                  VS     = 0,
-              unsigned int                  GS     = 0,
-              unsigned int                  UM     = 0,
-              bool                          UPWIND = true>
+              unsigned int                  VS       = 0,
+              unsigned int                  GS       = 0,
+              unsigned int                  UM       = 0,
+              bool                          UPWIND   = true,
+              bool                          UNIT_PSI = false>
     inline double
     internal_forces_with(const PairGraph     &graph,
                          const double        *vp,
@@ -96,7 +100,7 @@ namespace alesph
             // (66) with the ALE pair averages: s = 1/2 factor rho_chi^Ave
             // ||C||, c_s^Ave and c_p^Ave - c_s^Ave
             Number rho, cp_ave, cs_ave;
-            referential_speeds(
+            referential_speeds<UNIT_PSI>(
               ua, ub, nv, stab.c_p, stab.c_s, rho, cp_ave, cs_ave);
             s  = 0.5 * stab.factor * rho * area;
             c1 = cs_ave;
@@ -286,8 +290,12 @@ namespace alesph
       return dissipation;
     }
     /** internal_forces_with() for the reconstruction of @p stab (one
-     * dispatch per loop). */
-    template <unsigned int VS = 0, unsigned int GS = 0, unsigned int UM = 0>
+     * dispatch per loop); UNIT_PSI: the velocity-shifting form's
+     * referential speeds (referential_speeds()). */
+    template <unsigned int VS       = 0,
+              unsigned int GS       = 0,
+              unsigned int UM       = 0,
+              bool         UNIT_PSI = false>
     inline double
     internal_forces(const PairGraph     &graph,
                     const double        *vp,
@@ -299,18 +307,28 @@ namespace alesph
     {
       using R = Stabilisation::Reconstruction;
       if (!(stab.factor > 0.)) // no upwinding: (48) alone, no dissipation
-        return internal_forces_with<R::constant, VS, GS, UM, false>(
+        return internal_forces_with<R::constant, VS, GS, UM, false, UNIT_PSI>(
           graph, vp, vp_stride, grad, grad_stride, stab, force);
       switch (stab.reconstruction)
         {
           case R::linear:
-            return internal_forces_with<R::linear, VS, GS, UM>(
+            return internal_forces_with<R::linear, VS, GS, UM, true, UNIT_PSI>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
           case R::linear_limited:
-            return internal_forces_with<R::linear_limited, VS, GS, UM>(
+            return internal_forces_with<R::linear_limited,
+                                        VS,
+                                        GS,
+                                        UM,
+                                        true,
+                                        UNIT_PSI>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
           default:
-            return internal_forces_with<R::constant, VS, GS, UM>(
+            return internal_forces_with<R::constant,
+                                        VS,
+                                        GS,
+                                        UM,
+                                        true,
+                                        UNIT_PSI>(
               graph, vp, vp_stride, grad, grad_stride, stab, force);
         }
     }

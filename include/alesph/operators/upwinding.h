@@ -53,8 +53,13 @@ namespace alesph
      * rho_chi = J_Psi rho_X (1). Writes the pair averages
      * [.]^Ave = ([.]_a + [.]_b) / 2 of (66): @p rho, @p c_p, @p c_s. With
      * F_Psi = I and W = 0 they are rho_X, c_p and c_s.
+     *
+     * UNIT_PSI: the velocity-shifting form (19), where F_Psi = I is not
+     * carried: sqrt(n . B n) = 1 exactly (not the rounded |n|), so that
+     * with W = 0 the speeds are c_p and c_s bit for bit (the total
+     * Lagrangian upwinding), and U_chi = U_X + |W . n|.
      */
-    template <typename Number>
+    template <bool UNIT_PSI = false, typename Number>
     ALESPH_PAIR_INLINE void
     referential_speeds(const Number *ua,
                        const Number *ub,
@@ -71,7 +76,9 @@ namespace alesph
                           2. * (B[3] * nv[0] * nv[1] + B[4] * nv[0] * nv[2] +
                                 B[5] * nv[1] * nv[2]));
       };
-      const Number la = stretch(ua), lb = stretch(ub);
+      const Number one = simd::constant_like(ua[9], 1.);
+      const Number la  = UNIT_PSI ? one : stretch(ua);
+      const Number lb  = UNIT_PSI ? one : stretch(ub);
       const Number wa =
         simd::abs(ua[6] * nv[0] + ua[7] * nv[1] + ua[8] * nv[2]);
       const Number wb =
@@ -99,8 +106,8 @@ namespace alesph
       const double det = F_psi[0] * h[0] + F_psi[1] * h[1] + F_psi[2] * h[2];
       const double inv = 1. / det;
       const auto   hth = [&](const unsigned int i, const unsigned int j) {
-        return (h[i] * h[j] + h[3 + i] * h[3 + j] + h[6 + i] * h[6 + j]) *
-               inv * inv;
+        return (h[i] * h[j] + h[3 + i] * h[3 + j] + h[6 + i] * h[6 + j]) * inv *
+               inv;
       };
       u[0] = hth(0, 0);
       u[1] = hth(1, 1);

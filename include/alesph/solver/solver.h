@@ -40,10 +40,51 @@ namespace alesph
     bool ale = false;
     enum class Variant
     {
-      complete,   ///< F_Psi by (47c) and J_Psi by (47d)
-      without_J,  ///< J_Psi = det F_Psi
-      without_F_J ///< F_Psi = I and J_Psi = 1 while the particles move
+      complete,    ///< F_Psi by (47c) and J_Psi by (47d)
+      without_J,   ///< J_Psi = det F_Psi
+      without_F_J, ///< F_Psi = I and J_Psi = 1 while the particles move
+      /**
+       * The velocity-shifting form (19) of §4.1 (doc/forms.md). With
+       * {F_Psi, H_Psi, J_Psi} ~ {I, I, 1} but W != 0, (8) gives
+       * W = -F^{-1} c for the shifting velocity c = v - v_hat, and the ALE
+       * system (9) becomes:
+       * - (9a) -> (19a): the momentum flux (P + p_X (x) W) H_Psi =
+       *   P - (p_X (x) c) F^{-T}; the pair force (48) with
+       *   P_chi = P + rho_X v (x) W, evolved p_chi = J_Psi rho_X v;
+       * - (9b) -> (19b): F_Phi = F (F_Psi = I) by (47b) with
+       *   v_hat = v + F W = v - c: F is strained by -grad c, the
+       *   approximation of the form (it has no F_Psi to take the shift);
+       * - (9c) is dropped: F_Psi is not carried (FieldLayout::shifting);
+       * - (9d) -> (19c): the mass per referential volume J_Psi rho_X by
+       *   (47d) with H_Psi^T W = W: J_Psi is kept as that density over
+       *   rho_X (not a det F_Psi), so v = p_chi / (J_Psi rho_X);
+       * - (9e) -> (19d): the entropy flux eta_X W of (47e);
+       * - (53a) -> (19e): the particles move with v_hat = v - c; the
+       *   material points Psi with W (what the scene's functions of X
+       *   read).
+       * The upwinding (66) takes the referential speeds (18) with
+       * F_Psi = I, U_X + |W . n| (referential_speeds<true>), the CFL (70)
+       * (c_p + |F W|) / sigma_min(F). With c = 0 every term above reduces
+       * to the total Lagrangian one exactly (test ale_patch).
+       */
+      velocity_shifting
     } variant = Variant::complete;
+    /** F_Psi by (47c): the complete and the without_J ALE systems. */
+    bool
+    evolves_F_psi() const
+    {
+      return ale &&
+             (variant == Variant::complete || variant == Variant::without_J);
+    }
+    /** J_Psi by (47d): the complete ALE system, and the velocity-shifting
+     * form, whose J_Psi rho_X is the mass per referential volume of (19c)
+     * (H_Psi = I in the flux). */
+    bool
+    evolves_J_psi() const
+    {
+      return ale && (variant == Variant::complete ||
+                     variant == Variant::velocity_shifting);
+    }
     /** Entropy, temperature and heat conduction (Mie-Gruneisen). */
     bool thermal = false;
     /** Hencky von Mises plasticity: C_p^{-1} and eps_p per particle. */
@@ -249,11 +290,19 @@ namespace alesph
     {
       return fields.J[a];
     }
-    /** F_Psi and J_Psi of owned node a (ALE only). */
+    /** F_Psi and J_Psi of owned node a (ALE only; F_Psi = I in the
+     * velocity-shifting form, which does not carry it). */
     const double *
     material_deformation_gradient(const unsigned int a) const
     {
-      return &fields.F_psi[9 * a];
+      return fields.material_deformation(a);
+    }
+    /** The velocity-shifting form (19): the shifting velocity c of owned
+     * node a over the current step (3; empty otherwise). */
+    const double *
+    shifting_velocity(const unsigned int a) const
+    {
+      return &shift_velocity[3 * a];
     }
     double
     material_jacobian(const unsigned int a) const
@@ -513,6 +562,25 @@ namespace alesph
     std::vector<double> mass_rate_scratch;
     /** Tabulated spatial modes of a separable prescribed W. */
     std::vector<double> ale_modes;
+    /** The velocity-shifting form (19), Shifting law = fickian: the
+     * kernel's smoothing length h, grad C^0 of the referential lattice (3
+     * per owned node, set-up), and the shifting velocity c of the current
+     * step (3 per owned node; zero with Shifting law = none), which
+     * update_derived() turns into W = -F^{-1} c. */
+    double              shift_h = 0.;
+    std::vector<double> reference_concentration_gradient;
+    std::vector<double> shift_velocity;
+    /** c at the start of a step from the state at t^n (the Fickian law of
+     * doc/forms.md, particle_shifting.h), and the derived node data of
+     * t^n that depend on W (v_hat, H_Psi^T W, the upwind metric, P_chi). */
+    void
+    update_shifting_velocity();
+    /** W = -F^{-1} c of owned node @p a from its F (the velocity-shifting
+     * form), tangential on the faces; 0 on dummy particles. */
+    void
+    shifted_material_velocity(const unsigned int a,
+                              const double      *F,
+                              double            *W) const;
     /** Solved ALE motion: the constants of (50), (68), and alpha, mu_hat
      * and the F-bar axis of (42)-(46) (-1: identity, 3: full F). */
     MaterialMotionCoefficients material_motion;

@@ -79,9 +79,9 @@ namespace alesph
      * (66) (pair_loops::referential_speeds()): the symmetric
      * B = F_Psi^-1 F_Psi^-T (6: xx, yy, zz, xy, xz, yz), w = F_Psi^-1 W (3)
      * and rho_chi = J_Psi rho_X (1). */
-    static constexpr unsigned int upwind_metric     = 24;
-    static constexpr unsigned int temperature       = ALE ? 34 : 15;
-    static constexpr unsigned int entropy           = temperature + 1;
+    static constexpr unsigned int upwind_metric = 24;
+    static constexpr unsigned int temperature   = ALE ? 34 : 15;
+    static constexpr unsigned int entropy       = temperature + 1;
     static constexpr unsigned int size = (ALE ? 34 : 15) + (THERMAL ? 2 : 0);
   };
 
@@ -124,7 +124,8 @@ namespace alesph
                 const bool thermal,
                 const bool plastic,
                 const bool solved_motion = false,
-                const bool classical     = false);
+                const bool classical     = false,
+                const bool shifting      = false);
 
     bool ale     = false;
     bool thermal = false;
@@ -136,6 +137,10 @@ namespace alesph
      * derived from the positions) and there is no gradient block (no
      * upwinding, so no grad v). Never with ale or thermal. */
     bool classical = false;
+    /** The velocity-shifting form (19) (doc/forms.md): ALE with
+     * F_Psi = I, which is not carried (no F_psi field); J_Psi carries the
+     * mass per referential volume of (19c) over rho_X. Always with ale. */
+    bool shifting = false;
 
     /** Doubles per node in the node, gradient and material vectors. */
     unsigned int node_size     = 0;

@@ -80,7 +80,7 @@ namespace alesph
     // evolved, owned (the RK unknowns besides the position Phi in `nodes`)
     std::vector<double> momentum;          ///< p_chi, 3 per node
     std::vector<double> F_phi;             ///< F_Phi, 9
-    std::vector<double> F_psi;             ///< F_Psi, 9 (ALE)
+    std::vector<double> F_psi;             ///< F_Psi, 9 (ALE but (19))
     std::vector<double> J_psi;             ///< J_Psi, 1 (ALE)
     std::vector<double> material_position; ///< Psi, 3 (ALE)
     std::vector<double> entropy;           ///< eta_chi, 1 (thermal)
@@ -106,6 +106,15 @@ namespace alesph
     std::vector<double> material_force;       ///< T_W (50), 3 (solved)
     /** grad_chi of C_p^{-1} and eps_p at t^n, (72): 10 x 3 (ALE plastic). */
     std::vector<double> plastic_gradient;
+
+    /** F_Psi of owned node @p a (9, row-major): the identity where the
+     * formulation does not carry it (the velocity-shifting form (19)). */
+    const double *
+    material_deformation(const unsigned int a) const
+    {
+      static constexpr double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      return F_psi.empty() ? identity : &F_psi[9 * a];
+    }
 
     /** Copy the evolved and history fields into the base state U^n. */
     void
