@@ -199,16 +199,22 @@ namespace
   Result
   run(const std::string &formulation)
   {
-    std::ostream        quiet(nullptr);
-    const RunParameters prm =
-      testing::parameters({"A - Scene/Scene=translation_patch",
-                           "B - Material/Model=mie_gruneisen",
-                           "B - Material/Poisson's ratio=0.3",
-                           "C - Discretisation/Formulation=" + formulation,
-                           "I - ALE motion/Period=0.5",
-                           "D - Time/End time=0.5",
-                           "G - Output/Write VTU=false"});
-    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    std::ostream             quiet(nullptr);
+    std::vector<std::string> sets = {"A - Scene/Scene=translation_patch",
+                                     "B - Material/Model=mie_gruneisen",
+                                     "B - Material/Poisson's ratio=0.3",
+                                     "C - Discretisation/Formulation=" +
+                                       formulation,
+                                     "D - Time/End time=0.5",
+                                     "G - Output/Write VTU=false"};
+    // (the velocity-shifting form takes W from its shifting law, Fickian
+    // by default, and reads no I - ALE motion)
+    if (formulation != "velocity_shifting")
+      sets.push_back("I - ALE motion/Period=0.5");
+    else // (a strong shift: 100 times the default coefficient)
+      sets.push_back("C - Discretisation/Shifting coefficient=1");
+    const RunParameters prm = testing::parameters(sets);
+    Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     Result r;
     try
@@ -855,6 +861,60 @@ namespace
   }
 } // namespace
 
+namespace
+{
+  /**
+   * The velocity-shifting form (19) with c = 0 against the total
+   * Lagrangian form: run @p steps steps of the twisting column (M1, with
+   * the model @p model) with the sets @p a and @p b each, and return the
+   * largest difference of the positions, momenta, F and (thermal)
+   * entropies, relative to the largest magnitude of each.
+   */
+  double
+  difference_after(const std::string              &model,
+                   const std::vector<std::string> &a,
+                   const std::vector<std::string> &b,
+                   const unsigned int              steps)
+  {
+    std::ostream                     quiet(nullptr);
+    std::vector<std::vector<double>> fields[2];
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        std::vector<std::string> sets = {"A - Scene/Scene=twisting_column",
+                                         "A - Scene/Resolution=M1",
+                                         "B - Material/Model=" + model,
+                                         "G - Output/Write VTU=false"};
+        for (const auto &x : k == 0 ? a : b)
+          sets.push_back(x);
+        const RunParameters prm = testing::parameters(sets);
+        Solver              solver(prm, MPI_COMM_WORLD, quiet);
+        solver.setup();
+        for (unsigned int i = 0; i < steps; ++i)
+          solver.step();
+        const State        &st = solver.state();
+        const unsigned int  n  = solver.graph().n_owned;
+        std::vector<double> x(3 * n);
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int d = 0; d < 3; ++d)
+            x[3 * i + d] = solver.position(i)[d];
+        fields[k] = {x, st.momentum, st.F, st.entropy};
+      }
+    double diff = 0.;
+    for (unsigned int f = 0; f < fields[0].size(); ++f)
+      {
+        double scale = 0., d = 0.;
+        for (unsigned int i = 0; i < fields[0][f].size(); ++i)
+          {
+            scale = std::max(scale, std::abs(fields[0][f][i]));
+            d     = std::max(d, std::abs(fields[0][f][i] - fields[1][f][i]));
+          }
+        if (d > 0.)
+          diff = std::max(diff, d / scale);
+      }
+    return Utilities::MPI::max(diff, MPI_COMM_WORLD);
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
@@ -929,6 +989,56 @@ main(int argc, char **argv)
             << testing::yes_no(r[3] > 0.005)
             << ", material points moved by more than 5e-4 m: "
             << testing::yes_no(r[4] > 5e-4) << std::endl;
+  }
+  {
+    // The velocity-shifting form (19) (doc/forms.md) with the Fickian law
+    // (A = 1): on the rigidly translating lattice its shift
+    // c = A h |v| (grad C - F^-T grad C^0) vanishes to round-off (the
+    // lattice's own grad C^0, non-zero within 2h of a face, is carried
+    // along), so W = -F^-1 c, the mass, momentum and entropy fluxes and
+    // F's rate -grad c do too, and the errors stay at round-off. Fails
+    // without the grad C^0 term (the faces' particles shift, grad c
+    // strains F: errors of 1e-3 and more).
+    const Result vs = run("velocity_shifting");
+    deallog << "velocity-shifting form (19), Fickian law: velocity, stress "
+               "and temperature errors below 1e-10 at every step: "
+            << testing::yes_no(!vs.broke && vs.error_v < 1e-10 &&
+                               vs.error_P < 1e-10 && vs.error_theta < 1e-10)
+            << std::endl;
+  }
+  {
+    // c = 0 (Shifting law = none, or fickian with A = 0) is the total
+    // Lagrangian form (§4.1): F_Psi = I exactly (not carried), W = 0,
+    // J_Psi = 1, v_hat = v, P_chi = P, and the upwinding's speeds c_p, c_s
+    // exactly (referential_speeds<true>). With heat both forms gather
+    // their gradients over the full pair list: bit for bit after 40 steps
+    // of the twisting column. Isothermal, the total Lagrangian form uses
+    // the half list (another summation order), so the two agree to
+    // round-off. Fails with the general referential speeds
+    // sqrt(n . B n) with B = I (1 only to round-off), or with any W-term
+    // not vanishing at c = 0.
+    const std::vector<std::string> tl = {
+      "C - Discretisation/Formulation=total_lagrangian"};
+    const std::vector<std::string> none = {
+      "C - Discretisation/Formulation=velocity_shifting",
+      "C - Discretisation/Shifting law=none"};
+    const std::vector<std::string> zero = {
+      "C - Discretisation/Formulation=velocity_shifting",
+      "C - Discretisation/Shifting law=fickian",
+      "C - Discretisation/Shifting coefficient=0"};
+    const double d_none   = difference_after("mie_gruneisen", tl, none, 40);
+    const double d_zero   = difference_after("mie_gruneisen", tl, zero, 40);
+    const double d_iso    = difference_after("neo_hookean", tl, none, 40);
+    const double d_iso_vs = difference_after("neo_hookean", none, zero, 40);
+    deallog << "velocity-shifting form (19) with c = 0, twisting column M1, "
+               "40 steps: Mie-Gruneisen equal to total Lagrangian bit for "
+               "bit (Shifting law = none: "
+            << testing::yes_no(d_none == 0.)
+            << ", fickian with A = 0: " << testing::yes_no(d_zero == 0.)
+            << "); neo-Hookean within 1e-12 relative of total Lagrangian: "
+            << testing::yes_no(d_iso < 1e-12)
+            << ", and none and A = 0 bit for bit: "
+            << testing::yes_no(d_iso_vs == 0.) << std::endl;
   }
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "
