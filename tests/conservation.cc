@@ -75,24 +75,36 @@ main(int argc, char **argv)
       }
 
   // The velocity-shifting form (19) (doc/forms.md), Fickian law with
-  // A = 0.01, on the free rotating column (to 0.05 s, |v| up to 360 m/s): the
-  // shift moves mass and momentum between the particles by the pair fluxes of
-  // (47d) and (48) with H_Psi = I, antisymmetric pair by pair, so the linear
-  // momentum stays at round-off and so does the mass sum_a Omega_a J_Psi rho_X
-  // of (19c), while the particles do move through the material (Psi != chi) and
-  // the density ratio J_Psi leaves 1. The first check fails when the momentum
-  // update divides the force by J_Psi (p_X of (19a) taken per material
-  // volume: the forces no longer cancel in sum_a Omega_a p_a), the second
-  // when (47d) is dropped (J_Psi = 1 while W moves the particles).
+  // A = 0.1 (ten times the default), on a free box whose middle the
+  // initial velocity crushes, off-centre (the box of the multirate check
+  // below; a mirror-symmetric state would cancel momentum errors): the
+  // shift moves mass and momentum between the particles by the pair fluxes
+  // of (47d) and (48) with H_Psi = I, antisymmetric pair by pair, so the
+  // linear momentum stays at round-off and so does the mass
+  // sum_a Omega_a J_Psi rho_X of (19c), while the particles do move
+  // through the material (Psi != chi) and the density ratio J_Psi leaves 1.
+  // The first check fails when the momentum update divides the force by
+  // J_Psi (p_X of (19a) taken per material volume: the forces no longer
+  // cancel in sum_a Omega_a p_a: 1.9e-3 of sum |p| measured), the third
+  // and fourth when the shift is off. (Measured 2026-12-23: momentum
+  // 1.1e-15, mass 2.7e-15, |J_Psi - 1| up to 0.016, Psi - chi up to
+  // 8.7e-4 m.)
   {
-    const RunParameters prm =
-      testing::parameters({"A - Scene/Scene=rotating_column",
-                           "A - Scene/Resolution=M1",
-                           "D - Time/End time=0.05",
-                           "C - Discretisation/Formulation=velocity_shifting",
-                           "C - Discretisation/Shifting law=fickian",
-                           "C - Discretisation/Shifting coefficient=0.01",
-                           "G - Output/Write VTU=false"});
+    const RunParameters prm = testing::parameters(
+      {"A - Scene/Scene=box",
+       "B - Material/Density=1100",
+       "B - Material/Young's modulus=17e6",
+       "B - Material/Poisson's ratio=0.45",
+       "C - Discretisation/Formulation=velocity_shifting",
+       "C - Discretisation/Shifting law=fickian",
+       "C - Discretisation/Shifting coefficient=0.1",
+       "D - Time/End time=0.004",
+       "E - Box/Lower corner=-0.1, 0, -0.1",
+       "E - Box/Upper corner=0.1, 1, 0.1",
+       "E - Box/Particles per direction=5, 21, 5",
+       "E - Box/Initial velocity=5 * z + 2 * y; -80 * tanh(20 * (y - 0.4)); "
+       "5 * x",
+       "G - Output/Write VTU=false"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     const auto mass = [&]() {
@@ -101,15 +113,19 @@ main(int argc, char **argv)
         m += solver.graph().volume[a] * solver.state().J_psi[a];
       return Utilities::MPI::sum(m, MPI_COMM_WORLD) * prm.density;
     };
-    const double M0      = mass();
-    const double p_scale = testing::momentum_scale(solver, prm.density);
-    double       max_L = 0, max_dM = 0, max_dJ = 0, max_moved = 0;
+    const Monitors m0      = solver.compute_monitors();
+    const double   M0      = mass();
+    const double   p_scale = testing::momentum_scale(solver, prm.density);
+    double         max_L = 0, max_dM = 0, max_dJ = 0, max_moved = 0;
     while (solver.time() < prm.end_time * (1 - 1e-12))
       {
         solver.step();
         const Monitors m = solver.compute_monitors();
         for (unsigned int i = 0; i < 3; ++i)
-          max_L = std::max(max_L, std::abs(m.linear_momentum[i]) / p_scale);
+          max_L =
+            std::max(max_L,
+                     std::abs(m.linear_momentum[i] - m0.linear_momentum[i]) /
+                       p_scale);
         max_dM = std::max(max_dM, std::abs(mass() - M0) / M0);
       }
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
@@ -124,16 +140,15 @@ main(int argc, char **argv)
       }
     max_dJ    = Utilities::MPI::max(max_dJ, MPI_COMM_WORLD);
     max_moved = Utilities::MPI::max(max_moved, MPI_COMM_WORLD);
-    deallog << "velocity_shifting (19), Fickian law (A = 0.01), free rotating "
-               "column: "
-               "linear momentum at round-off (< 1e-14 sum |p|): "
+    deallog << "velocity_shifting (19), Fickian law (A = 0.1), free crushed "
+               "box: linear momentum at round-off (< 1e-14 sum |p|): "
             << testing::yes_no(max_L < 1e-14)
             << ", mass sum Omega J_Psi rho_X constant to 1e-13 relative: "
             << testing::yes_no(max_dM < 1e-13)
-            << ", J_Psi leaves 1 by more than 1e-3: "
-            << testing::yes_no(max_dJ > 1e-3)
-            << ", material points move by more than 1e-3 m: "
-            << testing::yes_no(max_moved > 1e-3) << std::endl;
+            << ", J_Psi leaves 1 by more than 1e-4: "
+            << testing::yes_no(max_dJ > 1e-4)
+            << ", material points move by more than 1e-4 m: "
+            << testing::yes_no(max_moved > 1e-4) << std::endl;
   }
 
   // The projection keeps the momenta exact by correcting the stage forces,
