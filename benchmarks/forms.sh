@@ -44,6 +44,6 @@ for V in 227 300 400; do
 done
 for d in $W/*/; do
   n=$(basename $d)
-  [ -f $d/monitors.csv ] && /usr/bin/python3 scripts/thin_monitors.py $d/monitors.csv $OUT/forms_$n.csv
+  [ -f $d/monitors.csv ] && /usr/bin/python3 scripts/thin_monitors.py $d/monitors.csv $OUT/forms_$n.csv 100
 done
 /usr/bin/python3 scripts/plot_forms.py $W $OUT "$(date -u +%Y-%m-%d), $(nproc) cores, commit $(git rev-parse --short HEAD), RES=$RES"

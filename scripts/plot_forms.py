@@ -40,7 +40,7 @@ for name, rc in runs:
     if rc == "0":
         outcome = "completed"
     else:
-        m = re.search(r"cause: ([a-z ]+)\)", (work / (name + ".log")).read_text())
+        m = re.search(r"cause: ([^)]+)\)", (work / (name + ".log")).read_text())
         outcome = "stopped (" + (m.group(1) if m else "exit " + rc) + ")"
     shift = ["", "", ""]
     if "max_shifting_speed" in x:
@@ -58,6 +58,7 @@ for name, rc in runs:
 fig, ax = plt.subplots(1, 2, figsize=(11, 4))
 for name in [n for n, _ in runs if n.endswith("_227")]:
     R = data[name]
+    R = [r for r in R if r["dt"] > 0]
     t = [r["time"] * 1e6 for r in R]
     ax[0].plot(t, [r["dt"] * 1e9 for r in R], label=name[:-4])
     ax[1].semilogy(t, [r["min_neighbour_distance_ratio"] for r in R],
