@@ -125,16 +125,8 @@ namespace alesph
           // referential speeds (18); total Lagrangian with rho_X, c_p, c_s
           constexpr unsigned int um = ALE ? N::upwind_metric : 0;
           if (ALE && form.variant == Formulation::Variant::velocity_shifting)
-            // (19): F_Psi = I, speeds U_X + |W . n| (referential_speeds())
-            rhs_dissipation =
-              pair_loops::internal_forces<N::size, G::size, um, ALE>(
-                pair_graph,
-                s,
-                N::size,
-                g,
-                G::size,
-                stabilisation,
-                fields.force.data());
+            // (19): F_Psi = I, speeds U_X + |W . n| (shifting.cc)
+            rhs_dissipation = velocity_shifting_forces();
           else
             rhs_dissipation = pair_loops::internal_forces<N::size, G::size, um>(
               pair_graph,
@@ -573,16 +565,35 @@ namespace alesph
             tensor::vmult(&fields.F[9 * a], W, FW);
             for (unsigned int i = 0; i < 3; ++i)
               node[N::v_hat + i] = node[N::velocity + i] + FW[i];
-            const double *F_psi_a = fields.material_deformation(a);
-            double        H[9];
-            tensor::cofactor(F_psi_a, H);
+            if (form.variant == Formulation::Variant::velocity_shifting)
+              {
+                // (19): H_Psi = I, so H^T W = W and P_chi = P + p_X (x) W
+                pair_loops::upwind_metric(fields.material_deformation(a),
+                                          fields.J_psi[a],
+                                          W,
+                                          rho,
+                                          node + N::upwind_metric);
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    node[N::transport + i] = W[i];
+                    for (unsigned int j = 0; j < 3; ++j)
+                      node[N::flux + 3 * i + j] =
+                        P[3 * i + j] + rho * node[N::velocity + i] * W[j];
+                  }
+                continue;
+              }
+            double H[9];
+            tensor::cofactor(&fields.F_psi[9 * a], H);
             double g[3] = {0, 0, 0}; // H^T W
             for (unsigned int i = 0; i < 3; ++i)
               for (unsigned int j = 0; j < 3; ++j)
                 g[i] += H[3 * j + i] * W[j];
             // the upwinding's referential speeds (18), (66)
-            pair_loops::upwind_metric(
-              F_psi_a, fields.J_psi[a], W, rho, node + N::upwind_metric);
+            pair_loops::upwind_metric(&fields.F_psi[9 * a],
+                                      fields.J_psi[a],
+                                      W,
+                                      rho,
+                                      node + N::upwind_metric);
             // P_chi = P H_Psi + p_X (x) g, p_X = rho v
             double PH[9];
             tensor::mult(P, H, PH);

@@ -575,6 +575,13 @@ namespace alesph
      * t^n that depend on W (v_hat, H_Psi^T W, the upwind metric, P_chi). */
     void
     update_shifting_velocity();
+    /** The internal forces (48), (54a) of the velocity-shifting form
+     * (referential speeds at F_Psi = I, referential_speeds<true>) into
+     * State::force; returns this rank's dissipation rate (64). In its own
+     * translation unit (shifting.cc), so that the other forms' stage code
+     * compiles as before. */
+    double
+    velocity_shifting_forces();
     /** W = -F^{-1} c of owned node @p a from its F (the velocity-shifting
      * form), tangential on the faces; 0 on dummy particles. */
     void
