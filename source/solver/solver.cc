@@ -6,6 +6,7 @@
 #include <alesph/discretisation/fv_graph_builder.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/gradient.h>
+#include <alesph/operators/particle_shifting.h>
 #include <alesph/operators/plastic_convection.h>
 #include <alesph/operators/plastic_heating.h>
 #include <alesph/scenes/ale_motion.h>
@@ -53,6 +54,8 @@ namespace alesph
                      (prm.formulation == "ale_without_F_J" ?
                         Formulation::Variant::without_F_J :
                         Formulation::Variant::complete);
+    if (prm.is_velocity_shifting())
+      form.variant = Formulation::Variant::velocity_shifting;
 
     check_memory(prm, comm); // before the lattice is allocated
     the_scene = make_scene(prm);
@@ -178,7 +181,9 @@ namespace alesph
                               form.thermal,
                               form.plastic,
                               form.solved_motion,
-                              form.classical));
+                              form.classical,
+                              form.variant ==
+                                Formulation::Variant::velocity_shifting));
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
@@ -264,7 +269,25 @@ namespace alesph
     }
     if (prm.projection)
       projection.reinit(n);
-    if (form.ale && the_scene.ale_space)
+    if (form.variant == Formulation::Variant::velocity_shifting)
+      {
+        // (19): c = 0 until the first step's law; grad C^0 of the lattice
+        shift_velocity.assign(3 * n, 0.);
+        if (prm.shifting_law == "fickian")
+          {
+            AssertDimension(pair_graph.volume.size(), pair_graph.n_total());
+            shift_h = pair_graph.h;
+            reference_concentration_gradient.resize(3 * n);
+            pair_loops::concentration_gradient(
+              pair_graph,
+              Kernel(Kernel::parse(prm.kernel), shift_h),
+              nullptr,
+              0,
+              0,
+              reference_concentration_gradient.data());
+          }
+      }
+    else if (form.ale && the_scene.ale_space)
       {
         const unsigned int nm = the_scene.ale_n_modes;
         ale_modes.resize(3 * nm * n);
@@ -295,7 +318,8 @@ namespace alesph
               fields.F_phi[9 * a + 4 * i] = 1.;
             if (form.ale)
               {
-                fields.F_psi[9 * a + 4 * i]         = 1.;
+                if (!fields.F_psi.empty())
+                  fields.F_psi[9 * a + 4 * i] = 1.;
                 fields.material_position[3 * a + i] = chi[i];
               }
           }
@@ -404,6 +428,14 @@ namespace alesph
   Solver::step()
   {
     double dt;
+    if (form.variant == Formulation::Variant::velocity_shifting &&
+        prm.shifting_law != "none")
+      {
+        // (19): the step's c from the state at t^n (before the time step,
+        // which bounds |F W| = |c| with it)
+        TimerOutput::Scope scope(computing_timer, "particle shifting");
+        update_shifting_velocity();
+      }
     {
       TimerOutput::Scope scope(computing_timer, "time step (CFL)");
       // also brings ghosts up to date for stage 1
@@ -581,7 +613,8 @@ namespace alesph
   {
     if (!form.ale || form.variant == Formulation::Variant::without_F_J)
       return nullptr;
-    if (form.variant == Formulation::Variant::complete)
+    if (form.variant == Formulation::Variant::complete ||
+        form.variant == Formulation::Variant::velocity_shifting)
       return fields.rate_J_psi.data();
     // (only the driven nodes' entries are read)
     mass_rate_scratch.resize(pair_graph.n_owned);
@@ -678,7 +711,7 @@ namespace alesph
           for (unsigned int j = 0; j < 3; ++j)
             A[3 * i + j] =
               Pchi[3 * i + j] - model.density() * node[l.velocity + i] * g[j];
-        tensor::cofactor(&fields.F_psi[9 * a], H);
+        tensor::cofactor(fields.material_deformation(a), H);
         tensor::invert(H, Hinv);
         tensor::mult(A, Hinv, P);
       }
