@@ -142,6 +142,8 @@ namespace alesph
             TimerOutput::Scope scope(computing_timer, "ghost exchange");
             fields.material.update_ghost_values();
           }
+          // isothermal: with the J_Psi flux of (47d) in the same pass over
+          // the half list (transport_fluxes() below is then not run)
           TimerOutput::Scope scope(computing_timer, "pair loop: material");
           rhs_material_dissipation =
             pair_loops::material_forces(pair_graph,
@@ -151,7 +153,10 @@ namespace alesph
                                         N::size,
                                         N::material_velocity,
                                         material_motion,
-                                        fields.material_force.data());
+                                        fields.material_force.data(),
+                                        N::transport,
+                                        THERMAL ? nullptr :
+                                                  fields.rate_J_psi.data());
         }
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
@@ -194,19 +199,21 @@ namespace alesph
           }
       }
     if constexpr (ALE || THERMAL)
-      {
-        TimerOutput::Scope scope(computing_timer, "pair loop: transport");
-        pair_loops::transport_fluxes<ALE, THERMAL>(pair_graph,
-                                                   s,
-                                                   N::size,
-                                                   N::transport,
-                                                   N::entropy,
-                                                   N::temperature,
-                                                   g,
-                                                   G::size,
-                                                   fields.rate_J_psi.data(),
-                                                   fields.rate_entropy.data());
-      }
+      if (THERMAL || !form.solved_motion) // (else in the material loop)
+        {
+          TimerOutput::Scope scope(computing_timer, "pair loop: transport");
+          pair_loops::transport_fluxes<ALE, THERMAL>(
+            pair_graph,
+            s,
+            N::size,
+            N::transport,
+            N::entropy,
+            N::temperature,
+            g,
+            G::size,
+            fields.rate_J_psi.data(),
+            fields.rate_entropy.data());
+        }
     if constexpr (THERMAL)
       if (the_scene.entropy_source)
         {

@@ -205,8 +205,16 @@ namespace alesph
      * lanes past the row's end repeating its last pair), then the sums in
      * the pair order (pass 2), so that the results are those of the pair
      * by pair loop.
+     *
+     * With @p rate_J_psi (FLUX = true) the same pass also sums the J_Psi
+     * flux of (47d), 1/2 (g_a . C_ab - g_b . C_ba) with g = H_Psi^T W at
+     * offset @p g_offset of @p nodes, into @p rate_J_psi (owned nodes,
+     * overwritten): the isothermal ALE part of transport_fluxes(), which
+     * walks the same half list in the same order, with its arithmetic
+     * (the same bits), so that the solved motion's stage reads the pairs
+     * once for both.
      */
-    template <internal::MaterialSpring SPRING>
+    template <internal::MaterialSpring SPRING, bool FLUX = false>
     inline double
     material_forces_with(const PairGraph                  &graph,
                          const MaterialPairGeometry       &geometry,
@@ -215,7 +223,9 @@ namespace alesph
                          const unsigned int                node_stride,
                          const unsigned int                w_offset,
                          const MaterialMotionCoefficients &coefficients,
-                         double                           *force)
+                         double                           *force,
+                         const unsigned int                g_offset   = 0,
+                         double                           *rate_J_psi = nullptr)
     {
       using M = MaterialLayout;
       using simd::vdouble;
@@ -223,14 +233,21 @@ namespace alesph
       const unsigned int     n = graph.n_owned;
       for (unsigned int i = 0; i < 3 * n; ++i)
         force[i] = 0.;
-      const double *const       dir     = geometry.direction.data();
-      const double *const       c_ab    = graph.c_ab.data();
-      const double *const       c_ba    = graph.c_ba.data();
-      const double *const       area    = graph.area.data();
-      const unsigned int *const row     = graph.row_start.data();
-      const unsigned int *const col     = graph.col.data();
-      const std::size_t         n_pairs = graph.n_pairs();
-      const double              half_gE = 0.5 * coefficients.spring;
+      if constexpr (FLUX)
+        for (unsigned int a = 0; a < n; ++a)
+          rate_J_psi[a] = 0.;
+      else
+        (void)rate_J_psi;
+      // g_b[3] may be read (as W_b[3]) when it lies in b's record
+      const bool                g_overread = g_offset + 3 < node_stride;
+      const double *const       dir        = geometry.direction.data();
+      const double *const       c_ab       = graph.c_ab.data();
+      const double *const       c_ba       = graph.c_ba.data();
+      const double *const       area       = graph.area.data();
+      const unsigned int *const row        = graph.row_start.data();
+      const unsigned int *const col        = graph.col.data();
+      const std::size_t         n_pairs    = graph.n_pairs();
+      const double              half_gE    = 0.5 * coefficients.spring;
       const double              s0 = 0.5 * 0.5 * coefficients.factor; // rho^Ave
       const double              cs = coefficients.c_s;
       const double              cpcs = coefficients.c_p - coefficients.c_s;
@@ -245,15 +262,19 @@ namespace alesph
 
       constexpr unsigned int chunk = 64;
       alignas(64) double     t0[chunk], t1[chunk], t2[chunk], td[chunk];
+      alignas(64) double     tj[FLUX ? chunk : 1];
       for (unsigned int a = 0; a < n; ++a)
         {
           const double *ma = material + M::size * a;
           const double *Wa = nodes + node_stride * std::size_t(a) + w_offset;
-          vdouble       ma_v[M::size], Wa_v[3];
+          const double *ga = nodes + node_stride * std::size_t(a) + g_offset;
+          vdouble       ma_v[M::size], Wa_v[3], ga_v[3];
           for (unsigned int i = 0; i < M::size; ++i)
             ma_v[i] = simd::broadcast(ma[i]);
           for (unsigned int i = 0; i < 3; ++i)
             Wa_v[i] = simd::broadcast(Wa[i]);
+          for (unsigned int i = 0; i < 3; ++i)
+            ga_v[i] = simd::broadcast(FLUX ? ga[i] : 0.);
           const unsigned int k_end = row[a + 1];
           for (unsigned int k0 = row[a]; k0 < k_end; k0 += chunk)
             {
@@ -261,6 +282,7 @@ namespace alesph
               for (unsigned int j = 0; j < m; j += W)
                 {
                   const double *pm[W], *pw[W], *pab[W], *pba[W], *pd[W];
+                  const double *pg[W];
                   double        ar[W];
                   for (unsigned int l = 0; l < W; ++l)
                     {
@@ -268,6 +290,7 @@ namespace alesph
                       const std::size_t b = col[k];
                       pm[l]               = material + M::size * b;
                       pw[l]               = nodes + node_stride * b + w_offset;
+                      pg[l]               = nodes + node_stride * b + g_offset;
                       pab[l]              = c_ab + 3 * k;
                       pba[l]              = c_ba + 3 * k;
                       pd[l]               = dir + 4 * k;
@@ -311,11 +334,28 @@ namespace alesph
                   simd::store(f[1], t1 + j);
                   simd::store(f[2], t2 + j);
                   simd::store(d_ab, td + j);
+                  if constexpr (FLUX)
+                    {
+                      // (47d): transport_fluxes()'s fa, fb and fj
+                      vdouble gb_v[3];
+                      if (g_overread)
+                        simd::gather3_overread(pg, gb_v);
+                      else
+                        simd::gather<3>(pg, gb_v);
+                      const vdouble fa = ga_v[0] * cab_v[0] +
+                                         ga_v[1] * cab_v[1] +
+                                         ga_v[2] * cab_v[2];
+                      const vdouble fb = gb_v[0] * cba_v[0] +
+                                         gb_v[1] * cba_v[1] +
+                                         gb_v[2] * cba_v[2];
+                      simd::store(0.5 * (fa - fb), tj + j);
+                    }
                 }
               // node a's sum in registers (b != a: no aliasing), the
               // same additions in the same order as into force[3 a]
               double *const fa  = force + 3 * std::size_t(a);
               double        fa0 = fa[0], fa1 = fa[1], fa2 = fa[2];
+              double        dJa = FLUX ? rate_J_psi[a] : 0.;
               for (unsigned int j = 0; j < m; ++j)
                 {
                   const unsigned int b = col[k0 + j];
@@ -323,24 +363,31 @@ namespace alesph
                   fa0 += t0[j];
                   fa1 += t1[j];
                   fa2 += t2[j];
+                  if constexpr (FLUX)
+                    dJa += tj[j];
                   if (b < n)
                     {
                       double *fb = force + 3 * std::size_t(b);
                       fb[0] -= t0[j];
                       fb[1] -= t1[j];
                       fb[2] -= t2[j];
+                      if constexpr (FLUX)
+                        rate_J_psi[b] -= tj[j];
                     }
                 }
               fa[0] = fa0;
               fa[1] = fa1;
               fa[2] = fa2;
+              if constexpr (FLUX)
+                rate_J_psi[a] = dJa;
             }
         }
       return dissipation;
     }
 
     /** material_forces_with() for the spring of @p coefficients (one
-     * dispatch per loop). */
+     * dispatch per loop); with @p rate_J_psi also the J_Psi flux of (47d)
+     * (g = H_Psi^T W at @p g_offset), in the same pass. */
     inline double
     material_forces(const PairGraph                  &graph,
                     const MaterialPairGeometry       &geometry,
@@ -349,21 +396,34 @@ namespace alesph
                     const unsigned int                node_stride,
                     const unsigned int                w_offset,
                     const MaterialMotionCoefficients &coefficients,
-                    double                           *force)
+                    double                           *force,
+                    const unsigned int                g_offset   = 0,
+                    double                           *rate_J_psi = nullptr)
     {
       Assert(geometry.matches(graph),
              dealii::ExcMessage("MaterialPairGeometry::reinit() not called "
                                 "for this pair graph"));
       using S        = internal::MaterialSpring;
       const auto run = [&](auto spring) {
-        return material_forces_with<decltype(spring)::value>(graph,
-                                                             geometry,
-                                                             material,
-                                                             nodes,
-                                                             node_stride,
-                                                             w_offset,
-                                                             coefficients,
-                                                             force);
+        constexpr S s = decltype(spring)::value;
+        return rate_J_psi ? material_forces_with<s, true>(graph,
+                                                          geometry,
+                                                          material,
+                                                          nodes,
+                                                          node_stride,
+                                                          w_offset,
+                                                          coefficients,
+                                                          force,
+                                                          g_offset,
+                                                          rate_J_psi) :
+                            material_forces_with<s, false>(graph,
+                                                           geometry,
+                                                           material,
+                                                           nodes,
+                                                           node_stride,
+                                                           w_offset,
+                                                           coefficients,
+                                                           force);
       };
       if (coefficients.spring == 0.)
         return run(std::integral_constant<S, S::none>());
