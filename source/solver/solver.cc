@@ -512,8 +512,10 @@ namespace alesph
         // remapped plastic state (a return at dt = 0 if the remap left it
         // outside the yield surface, kept as the state at t^n+1)
         TimerOutput::Scope scope(computing_timer, "update");
-        plastic_stage_dt = 0.;
+        plastic_stage_dt        = 0.;
+        material_record_current = true;
         dispatch_derived();
+        material_record_current = false;
         if (form.plastic)
           {
             // the return the remap made necessary dissipates too (without
@@ -545,8 +547,10 @@ namespace alesph
               [&](const unsigned int a) { return boundary.is_dummy(a); },
               fields.entropy);
         });
-        plastic_stage_dt = 0.;
+        plastic_stage_dt        = 0.;
+        material_record_current = true;
         dispatch_derived();
+        material_record_current = false;
         // the state already satisfies the yield condition at the yield
         // temperature of t^n: this return is elastic up to round-off
         commit_plastic_state();

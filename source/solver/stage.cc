@@ -577,7 +577,7 @@ namespace alesph
                   node[N::flux + 3 * i + j] =
                     PH[3 * i + j] + rho * node[N::velocity + i] * g[j];
               }
-            if (form.solved_motion)
+            if (form.solved_motion && !material_record_current)
               material_stress(&fields.F[9 * a],
                               &fields.F_psi[9 * a],
                               fields.J_psi[a],

@@ -542,6 +542,13 @@ namespace alesph
     /** Plastic remap split = stages: each stage's return starts from
      * convection.stage_base() (set while this is true). */
     bool use_remap_base = false;
+    /** The material-motion record (MaterialLayout: P_hat_W, the spring
+     * factor, rho_chi, Psi) of the solved motion is current: set while
+     * step() derives the state again after the plastic remap or the heat
+     * of the step, which change none of its inputs (F, F_Psi, J_Psi,
+     * Psi), so update_derived() keeps it (the same bits) instead of
+     * evaluating the stress of (45) a fourth time. */
+    bool material_record_current = false;
     /** The plastic (Hencky) part of the model, whose deviatoric energy
      * the remap changes (plastic models only). */
     const HenckyPlasticity &
