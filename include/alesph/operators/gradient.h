@@ -3,8 +3,10 @@
 #include <alesph/base/simd.h>
 #include <alesph/discretisation/pair_graph.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 namespace alesph
 {
@@ -95,58 +97,94 @@ namespace alesph
           idx[NC * g + i] = offsets[g] + i;
       for (unsigned int t = 0; t < NT; ++t)
         idx[NF + t] = scalar_offsets[t];
-      const auto chunks = [&](const double *node, vdouble *out) {
-        for (unsigned int h = 0; h < NH; ++h)
+      // One field of NC consecutive values (the remap's 10 of (72), the
+      // classical form's positions): chunk h is instead the W contiguous
+      // doubles of the record from start[h] = offset + W h (the last one
+      // moved back to end in the record), one load and no lane inserts,
+      // and value i is lane lane_of[i] % W of chunk lane_of[i] / W; the
+      // other lanes sum record values nobody reads. Each value's lane does
+      // the same operations on the same numbers as in the lane-by-lane
+      // chunks (the same bits). (With several fields at offsets known at
+      // compile time, the ALE stage's v, v_hat, W, GCC already loads the
+      // runs whole: measured, the lane-by-lane chunks are no slower there.)
+      unsigned int start[NH]       = {};
+      unsigned int lane_of[NH * W] = {};
+      const bool   contiguous      = NG == 1 && NT == 0 && stride >= W;
+      if (contiguous)
+        for (unsigned int i = 0; i < NV; ++i)
           {
-            double v[W];
-            for (unsigned int l = 0; l < W; ++l)
-              v[l] = W * h + l < NV ? node[idx[W * h + l]] : 0.;
-            out[h] = vdouble{v[0], v[1], v[2], v[3]};
+            const unsigned int h = i / W, o = offsets[0] + i;
+            start[h]   = std::min(offsets[0] + W * h, stride - W);
+            lane_of[i] = W * h + (o - start[h]);
+          }
+      // the row loop, once per way of loading (no branch in the pair loop)
+      const auto rows = [&](auto contiguous_loads) {
+        constexpr bool CONTIGUOUS = decltype(contiguous_loads)::value;
+        const auto     chunks     = [&](const double *node, vdouble *out) {
+          if constexpr (CONTIGUOUS)
+            for (unsigned int h = 0; h < NH; ++h)
+              out[h] = simd::load(node + start[h]);
+          else
+            for (unsigned int h = 0; h < NH; ++h)
+              {
+                double v[W];
+                for (unsigned int l = 0; l < W; ++l)
+                  v[l] = W * h + l < NV ? node[idx[W * h + l]] : 0.;
+                out[h] = vdouble{v[0], v[1], v[2], v[3]};
+              }
+        };
+        const auto lane = [&](const unsigned int i) {
+          return CONTIGUOUS ? lane_of[i] : i;
+        };
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            vdouble Fa[NH], acc[3][NH];
+            chunks(nodes + stride * a, Fa);
+            for (unsigned int j = 0; j < 3; ++j)
+              for (unsigned int h = 0; h < NH; ++h)
+                acc[j][h] = simd::broadcast(0.);
+            for (unsigned int k = row[a]; k < row[a + 1]; ++k)
+              {
+                const double *nb = nodes + stride * col[k];
+                const double *ck = c + 3 * std::size_t(k);
+                vdouble       d[NH];
+                chunks(nb, d);
+                for (unsigned int h = 0; h < NH; ++h)
+                  d[h] -= Fa[h];
+                for (unsigned int j = 0; j < 3; ++j)
+                  {
+                    const vdouble cj = simd::broadcast(ck[j]);
+                    for (unsigned int h = 0; h < NH; ++h)
+                      acc[j][h] += d[h] * cj;
+                  }
+              }
+            double sum[3][NH * W];
+            for (unsigned int j = 0; j < 3; ++j)
+              for (unsigned int h = 0; h < NH; ++h)
+                simd::store(acc[j][h], sum[j] + W * h);
+            const double s = 0.5 / graph.volume[a];
+            for (unsigned int g = 0; g < NG; ++g)
+              {
+                double *out = targets[g].data + targets[g].stride * a;
+                for (unsigned int i = 0; i < NC; ++i)
+                  for (unsigned int j = 0; j < 3; ++j)
+                    out[3 * i + j] = s * sum[j][lane(NC * g + i)];
+              }
+            if constexpr (NT > 0)
+              for (unsigned int t = 0; t < NT; ++t)
+                {
+                  double *out =
+                    scalar_targets[t].data + scalar_targets[t].stride * a;
+                  for (unsigned int j = 0; j < 3; ++j)
+                    out[j] = s * sum[j][lane(NF + t)];
+                }
           }
       };
       static_assert(W == 4, "the chunks' initialiser has 4 lanes");
-      for (unsigned int a = 0; a < n; ++a)
-        {
-          vdouble Fa[NH], acc[3][NH];
-          chunks(nodes + stride * a, Fa);
-          for (unsigned int j = 0; j < 3; ++j)
-            for (unsigned int h = 0; h < NH; ++h)
-              acc[j][h] = simd::broadcast(0.);
-          for (unsigned int k = row[a]; k < row[a + 1]; ++k)
-            {
-              const double *nb = nodes + stride * col[k];
-              const double *ck = c + 3 * std::size_t(k);
-              vdouble       d[NH];
-              chunks(nb, d);
-              for (unsigned int h = 0; h < NH; ++h)
-                d[h] -= Fa[h];
-              for (unsigned int j = 0; j < 3; ++j)
-                {
-                  const vdouble cj = simd::broadcast(ck[j]);
-                  for (unsigned int h = 0; h < NH; ++h)
-                    acc[j][h] += d[h] * cj;
-                }
-            }
-          double sum[3][NH * W];
-          for (unsigned int j = 0; j < 3; ++j)
-            for (unsigned int h = 0; h < NH; ++h)
-              simd::store(acc[j][h], sum[j] + W * h);
-          const double s = 0.5 / graph.volume[a];
-          for (unsigned int g = 0; g < NG; ++g)
-            {
-              double *out = targets[g].data + targets[g].stride * a;
-              for (unsigned int i = 0; i < NC; ++i)
-                for (unsigned int j = 0; j < 3; ++j)
-                  out[3 * i + j] = s * sum[j][NC * g + i];
-            }
-          for (unsigned int t = 0; t < NT; ++t)
-            {
-              double *out =
-                scalar_targets[t].data + scalar_targets[t].stride * a;
-              for (unsigned int j = 0; j < 3; ++j)
-                out[j] = s * sum[j][NF + t];
-            }
-        }
+      if (contiguous)
+        rows(std::true_type());
+      else
+        rows(std::false_type());
     }
 
     /**
