@@ -119,6 +119,7 @@ namespace alesph
       // scalar loop). Rows longer than the buffers go in chunks.
       constexpr unsigned int chunk   = 64;
       const std::size_t      n_sym   = graph.sym_col.size();
+      const std::size_t      n_asym  = graph.asym_col.size();
       const std::size_t      n_nodes = graph.chi.size() / 3;
       alignas(64) double     t0[chunk], t1[chunk], t2[chunk], td[chunk];
       // node a's data, and the neighbours' (v, P, the ALE data), gathered
@@ -137,7 +138,6 @@ namespace alesph
         {
           const unsigned int a   = graph.row_subset ? graph.rows[r] : r;
           const double      *va  = vp + vp_stride * a;
-          const double      *Pa  = va + 3;
           const double      *Ga  = grad + grad_stride * a;
           const double      *xa  = chi + 3 * a;
           double             fa0 = 0, fa1 = 0, fa2 = 0;
@@ -157,128 +157,145 @@ namespace alesph
                 fb[2] -= f2;
               }
           };
-          // pairs with C_ba = -C_ab (to 1e-12 relative): C_ab = ||C|| n,
-          // T_ab = 1/2 (P_a + P_b) C_ab
-          const unsigned int q_end = sym_row[a + 1];
-          if (sym_row[a] < q_end)
-            {
-              vdouble na_v[NA], Ga_v[9], xa_v[3];
+          // W pairs of one list side by side (pass 1), then their sums in
+          // the pair order (pass 2). ASYM = false: the pairs with
+          // C_ba = -C_ab (to 1e-12 relative), C_ab = ||C|| n,
+          // T_ab = 1/2 (P_a + P_b) C_ab; ASYM = true: the others (next to
+          // the boundary), T_ab = 1/2 (P_a C_ab - P_b C_ba) with their own
+          // C_ab, C_ba. Every lane does the pair-by-pair loop's operations
+          // in its order, and pass 2 adds in the pair order (the same bits
+          // as one pair at a time).
+          // node a's data in every lane, for both lists
+          vdouble na_v[NA], Ga_v[9], xa_v[3];
+          {
+            double na_s[NA];
+            load_node(va, va + UM, na_s);
+            for (unsigned int i = 0; i < NA; ++i)
+              na_v[i] = simd::broadcast(na_s[i]);
+            for (unsigned int i = 0; i < 9; ++i)
+              Ga_v[i] = simd::broadcast(UPWIND ? Ga[i] : 0.);
+            for (unsigned int i = 0; i < 3; ++i)
+              xa_v[i] = simd::broadcast(xa[i]);
+          }
+          const auto pairs = [&](auto asym_tag) {
+            constexpr bool      ASYM   = decltype(asym_tag)::value;
+            const unsigned int *l_row  = ASYM ? asym_row : sym_row;
+            const unsigned int *l_col  = ASYM ? asym_col : sym_col;
+            const double       *l_n    = ASYM ? asym_n : sym_n;
+            const double       *l_area = ASYM ? asym_ar : sym_area;
+            const std::size_t   l_size = ASYM ? n_asym : n_sym;
+            const unsigned int  q_end  = l_row[a + 1];
+            if (!(l_row[a] < q_end))
+              return;
+            for (unsigned int q0 = l_row[a]; q0 < q_end; q0 += chunk)
               {
-                double na_s[NA];
-                load_node(va, va + UM, na_s);
-                for (unsigned int i = 0; i < NA; ++i)
-                  na_v[i] = simd::broadcast(na_s[i]);
-                for (unsigned int i = 0; i < 9; ++i)
-                  Ga_v[i] = simd::broadcast(UPWIND ? Ga[i] : 0.);
-                for (unsigned int i = 0; i < 3; ++i)
-                  xa_v[i] = simd::broadcast(xa[i]);
+                const unsigned int m = q_end - q0 < chunk ? q_end - q0 : chunk;
+                for (unsigned int k = 0; k < m; k += W)
+                  {
+                    const double *pb[W], *pu[W], *pg[W], *px[W], *pn[W];
+                    const double *pab[W], *pba[W];
+                    double        area[W];
+                    std::size_t   b_max = 0;
+                    for (unsigned int l = 0; l < W; ++l)
+                      {
+                        const unsigned int q = q0 + (k + l < m ? k + l : m - 1);
+                        const std::size_t  b = l_col[q];
+                        pb[l]                = vp + vp_stride * b;
+                        pu[l]                = pb[l] + UM;
+                        pg[l]                = grad + grad_stride * b;
+                        px[l]                = chi + 3 * b;
+                        pn[l]                = l_n + 3 * std::size_t(q);
+                        if constexpr (ASYM)
+                          {
+                            pab[l] = asym_cab + 3 * std::size_t(q);
+                            pba[l] = asym_cba + 3 * std::size_t(q);
+                          }
+                        area[l] = l_area[q];
+                        b_max   = b > b_max ? b : b_max;
+                      }
+                    vdouble nb_v[NA], nv[3];
+                    simd::gather_transpose<12>(pb, nb_v);
+                    if constexpr (UM != 0)
+                      simd::gather_transpose<10>(pu, nb_v + 12);
+                    // (the 4-value reads of the last pair or node would
+                    // pass the end of the arrays)
+                    const bool last = !(q0 + m < l_size);
+                    if (!last)
+                      simd::gather3_overread(pn, nv);
+                    else
+                      simd::gather<3>(pn, nv);
+                    const vdouble  ar   = simd::load(area);
+                    const vdouble *Pa_v = na_v + 3, *Pb_v = nb_v + 3;
+                    vdouble        f[3];
+                    if constexpr (ASYM)
+                      {
+                        vdouble cab[3], cba[3];
+                        if (!last)
+                          {
+                            simd::gather3_overread(pab, cab);
+                            simd::gather3_overread(pba, cba);
+                          }
+                        else
+                          {
+                            simd::gather<3>(pab, cab);
+                            simd::gather<3>(pba, cba);
+                          }
+                        for (unsigned int i = 0; i < 3; ++i)
+                          f[i] =
+                            0.5 *
+                            (Pa_v[3 * i] * cab[0] + Pa_v[3 * i + 1] * cab[1] +
+                             Pa_v[3 * i + 2] * cab[2] - Pb_v[3 * i] * cba[0] -
+                             Pb_v[3 * i + 1] * cba[1] -
+                             Pb_v[3 * i + 2] * cba[2]);
+                      }
+                    else
+                      {
+                        (void)pab;
+                        (void)pba;
+                        const vdouble h    = 0.5 * ar;
+                        const vdouble c[3] = {h * nv[0], h * nv[1], h * nv[2]};
+                        for (unsigned int i = 0; i < 3; ++i)
+                          f[i] = (Pa_v[3 * i] + Pb_v[3 * i]) * c[0] +
+                                 (Pa_v[3 * i + 1] + Pb_v[3 * i + 1]) * c[1] +
+                                 (Pa_v[3 * i + 2] + Pb_v[3 * i + 2]) * c[2];
+                      }
+                    vdouble d_ab = simd::broadcast(0.);
+                    if constexpr (UPWIND)
+                      {
+                        vdouble Gb_v[9], xb_v[3];
+                        simd::gather_transpose<9>(pg, Gb_v);
+                        if (b_max + 1 < n_nodes)
+                          simd::gather3_overread(px, xb_v);
+                        else
+                          simd::gather<3>(px, xb_v);
+                        d_ab = upwind(na_v,
+                                      nb_v,
+                                      na_v + 12,
+                                      nb_v + 12,
+                                      Ga_v,
+                                      Gb_v,
+                                      xa_v,
+                                      xb_v,
+                                      nv,
+                                      ar,
+                                      f);
+                      }
+                    simd::store(f[0], t0 + k);
+                    simd::store(f[1], t1 + k);
+                    simd::store(f[2], t2 + k);
+                    simd::store(d_ab, td + k);
+                  }
+                for (unsigned int k = 0; k < m; ++k)
+                  {
+                    const unsigned int b = l_col[q0 + k];
+                    if constexpr (UPWIND)
+                      dissipation += (b < n) ? td[k] : 0.5 * td[k];
+                    add_pair(t0[k], t1[k], t2[k], b);
+                  }
               }
-              for (unsigned int q0 = sym_row[a]; q0 < q_end; q0 += chunk)
-                {
-                  const unsigned int m =
-                    q_end - q0 < chunk ? q_end - q0 : chunk;
-                  for (unsigned int k = 0; k < m; k += W)
-                    {
-                      const double *pb[W], *pu[W], *pg[W], *px[W], *pn[W];
-                      double        area[W];
-                      std::size_t   b_max = 0;
-                      for (unsigned int l = 0; l < W; ++l)
-                        {
-                          const unsigned int q =
-                            q0 + (k + l < m ? k + l : m - 1);
-                          const std::size_t b = sym_col[q];
-                          pb[l]               = vp + vp_stride * b;
-                          pu[l]               = pb[l] + UM;
-                          pg[l]               = grad + grad_stride * b;
-                          px[l]               = chi + 3 * b;
-                          pn[l]               = sym_n + 3 * std::size_t(q);
-                          area[l]             = sym_area[q];
-                          b_max               = b > b_max ? b : b_max;
-                        }
-                      vdouble nb_v[NA], nv[3];
-                      simd::gather_transpose<12>(pb, nb_v);
-                      if constexpr (UM != 0)
-                        simd::gather_transpose<10>(pu, nb_v + 12);
-                      // (the 4-value reads of the last pair or node would
-                      // pass the end of the arrays)
-                      if (q0 + m < n_sym)
-                        simd::gather3_overread(pn, nv);
-                      else
-                        simd::gather<3>(pn, nv);
-                      const vdouble  ar   = simd::load(area);
-                      const vdouble  h    = 0.5 * ar;
-                      const vdouble  c[3] = {h * nv[0], h * nv[1], h * nv[2]};
-                      const vdouble *Pa_v = na_v + 3, *Pb_v = nb_v + 3;
-                      vdouble        f[3];
-                      for (unsigned int i = 0; i < 3; ++i)
-                        f[i] = (Pa_v[3 * i] + Pb_v[3 * i]) * c[0] +
-                               (Pa_v[3 * i + 1] + Pb_v[3 * i + 1]) * c[1] +
-                               (Pa_v[3 * i + 2] + Pb_v[3 * i + 2]) * c[2];
-                      vdouble d_ab = simd::broadcast(0.);
-                      if constexpr (UPWIND)
-                        {
-                          vdouble Gb_v[9], xb_v[3];
-                          simd::gather_transpose<9>(pg, Gb_v);
-                          if (b_max + 1 < n_nodes)
-                            simd::gather3_overread(px, xb_v);
-                          else
-                            simd::gather<3>(px, xb_v);
-                          d_ab = upwind(na_v,
-                                        nb_v,
-                                        na_v + 12,
-                                        nb_v + 12,
-                                        Ga_v,
-                                        Gb_v,
-                                        xa_v,
-                                        xb_v,
-                                        nv,
-                                        ar,
-                                        f);
-                        }
-                      simd::store(f[0], t0 + k);
-                      simd::store(f[1], t1 + k);
-                      simd::store(f[2], t2 + k);
-                      simd::store(d_ab, td + k);
-                    }
-                  for (unsigned int k = 0; k < m; ++k)
-                    {
-                      const unsigned int b = sym_col[q0 + k];
-                      if constexpr (UPWIND)
-                        dissipation += (b < n) ? td[k] : 0.5 * td[k];
-                      add_pair(t0[k], t1[k], t2[k], b);
-                    }
-                }
-            }
-          // the other pairs (next to the boundary), one at a time
-          for (unsigned int q = asym_row[a]; q < asym_row[a + 1]; ++q)
-            {
-              const unsigned int b   = asym_col[q];
-              const double      *vb  = vp + vp_stride * b;
-              const double      *Pb  = vb + 3;
-              const double      *cab = asym_cab + 3 * q;
-              const double      *cba = asym_cba + 3 * q;
-              double             f[3];
-              for (unsigned int i = 0; i < 3; ++i)
-                f[i] = 0.5 * (Pa[3 * i] * cab[0] + Pa[3 * i + 1] * cab[1] +
-                              Pa[3 * i + 2] * cab[2] - Pb[3 * i] * cba[0] -
-                              Pb[3 * i + 1] * cba[1] - Pb[3 * i + 2] * cba[2]);
-              if constexpr (UPWIND)
-                {
-                  const double d_ab = upwind(va,
-                                             vb,
-                                             va + UM,
-                                             vb + UM,
-                                             Ga,
-                                             grad + grad_stride * b,
-                                             xa,
-                                             chi + 3 * b,
-                                             asym_n + 3 * q,
-                                             asym_ar[q],
-                                             f);
-                  dissipation += (b < n) ? d_ab : 0.5 * d_ab;
-                }
-              add_pair(f[0], f[1], f[2], b);
-            }
+          };
+          pairs(std::false_type());
+          pairs(std::true_type());
           force[3 * a] += fa0;
           force[3 * a + 1] += fa1;
           force[3 * a + 2] += fa2;
