@@ -279,78 +279,88 @@ namespace alesph
           for (unsigned int k0 = row[a]; k0 < k_end; k0 += chunk)
             {
               const unsigned int m = k_end - k0 < chunk ? k_end - k0 : chunk;
-              for (unsigned int j = 0; j < m; j += W)
-                {
-                  const double *pm[W], *pw[W], *pab[W], *pba[W], *pd[W];
-                  const double *pg[W];
-                  double        ar[W];
-                  for (unsigned int l = 0; l < W; ++l)
-                    {
-                      const std::size_t k = k0 + (j + l < m ? j + l : m - 1);
-                      const std::size_t b = col[k];
-                      pm[l]               = material + M::size * b;
-                      pw[l]               = nodes + node_stride * b + w_offset;
-                      pg[l]               = nodes + node_stride * b + g_offset;
-                      pab[l]              = c_ab + 3 * k;
-                      pba[l]              = c_ba + 3 * k;
-                      pd[l]               = dir + 4 * k;
-                      ar[l]               = area[k];
-                    }
-                  vdouble mb_v[M::size], Wb_v[3], cab_v[3], cba_v[3], nd_v[4];
-                  simd::gather_transpose<NM>(pm, mb_v);
-                  if (w_overread)
-                    simd::gather3_overread(pw, Wb_v);
-                  else
-                    simd::gather<3>(pw, Wb_v);
-                  // (the 4-value reads of the last pair would pass the end
-                  // of the arrays)
-                  if (k0 + m < n_pairs)
-                    {
-                      simd::gather3_overread(pab, cab_v);
-                      simd::gather3_overread(pba, cba_v);
-                    }
-                  else
-                    {
-                      simd::gather<3>(pab, cab_v);
-                      simd::gather<3>(pba, cba_v);
-                    }
-                  simd::gather_transpose<4>(pd, nd_v);
-                  vdouble       f[3];
-                  const vdouble d_ab =
-                    internal::material_pair<SPRING>(ma_v,
-                                                    mb_v,
-                                                    Wa_v,
-                                                    Wb_v,
-                                                    cab_v,
-                                                    cba_v,
-                                                    nd_v,
+              // W pairs from j: FULL, all in the row (k0 + j + l, the
+              // per-pair data at consecutive k: fixed offsets from one
+              // base), or the row's last ones (the lanes past its end
+              // repeating its last pair)
+              const auto group = [&](const unsigned int j, auto full_tag) {
+                constexpr bool FULL = decltype(full_tag)::value;
+                const double  *pm[W], *pw[W], *pab[W], *pba[W], *pd[W];
+                const double  *pg[W];
+                double         ar[W];
+                for (unsigned int l = 0; l < W; ++l)
+                  {
+                    const std::size_t k =
+                      k0 + (FULL || j + l < m ? j + l : m - 1);
+                    const std::size_t b = col[k];
+                    pm[l]               = material + M::size * b;
+                    pw[l]               = nodes + node_stride * b + w_offset;
+                    pg[l]               = nodes + node_stride * b + g_offset;
+                    pab[l]              = c_ab + 3 * k;
+                    pba[l]              = c_ba + 3 * k;
+                    pd[l]               = dir + 4 * k;
+                    ar[l]               = area[k];
+                  }
+                vdouble mb_v[M::size], Wb_v[3], cab_v[3], cba_v[3], nd_v[4];
+                simd::gather_transpose<NM>(pm, mb_v);
+                if (w_overread)
+                  simd::gather3_overread(pw, Wb_v);
+                else
+                  simd::gather<3>(pw, Wb_v);
+                // (the 4-value reads of the last pair would pass the end
+                // of the arrays)
+                if (k0 + m < n_pairs)
+                  {
+                    simd::gather3_overread(pab, cab_v);
+                    simd::gather3_overread(pba, cba_v);
+                  }
+                else
+                  {
+                    simd::gather<3>(pab, cab_v);
+                    simd::gather<3>(pba, cba_v);
+                  }
+                simd::gather_transpose<4>(pd, nd_v);
+                vdouble       f[3];
+                const vdouble d_ab =
+                  internal::material_pair<SPRING>(ma_v,
+                                                  mb_v,
+                                                  Wa_v,
+                                                  Wb_v,
+                                                  cab_v,
+                                                  cba_v,
+                                                  nd_v,
+                                                  FULL ?
+                                                    simd::load(area + k0 + j) :
                                                     simd::load(ar),
-                                                    half_gE,
-                                                    s0,
-                                                    cs,
-                                                    cpcs,
-                                                    f);
-                  simd::store(f[0], t0 + j);
-                  simd::store(f[1], t1 + j);
-                  simd::store(f[2], t2 + j);
-                  simd::store(d_ab, td + j);
-                  if constexpr (FLUX)
-                    {
-                      // (47d): transport_fluxes()'s fa, fb and fj
-                      vdouble gb_v[3];
-                      if (g_overread)
-                        simd::gather3_overread(pg, gb_v);
-                      else
-                        simd::gather<3>(pg, gb_v);
-                      const vdouble fa = ga_v[0] * cab_v[0] +
-                                         ga_v[1] * cab_v[1] +
-                                         ga_v[2] * cab_v[2];
-                      const vdouble fb = gb_v[0] * cba_v[0] +
-                                         gb_v[1] * cba_v[1] +
-                                         gb_v[2] * cba_v[2];
-                      simd::store(0.5 * (fa - fb), tj + j);
-                    }
-                }
+                                                  half_gE,
+                                                  s0,
+                                                  cs,
+                                                  cpcs,
+                                                  f);
+                simd::store(f[0], t0 + j);
+                simd::store(f[1], t1 + j);
+                simd::store(f[2], t2 + j);
+                simd::store(d_ab, td + j);
+                if constexpr (FLUX)
+                  {
+                    // (47d): transport_fluxes()'s fa, fb and fj
+                    vdouble gb_v[3];
+                    if (g_overread)
+                      simd::gather3_overread(pg, gb_v);
+                    else
+                      simd::gather<3>(pg, gb_v);
+                    const vdouble fa = ga_v[0] * cab_v[0] + ga_v[1] * cab_v[1] +
+                                       ga_v[2] * cab_v[2];
+                    const vdouble fb = gb_v[0] * cba_v[0] + gb_v[1] * cba_v[1] +
+                                       gb_v[2] * cba_v[2];
+                    simd::store(0.5 * (fa - fb), tj + j);
+                  }
+              };
+              unsigned int j = 0;
+              for (; j + W <= m; j += W)
+                group(j, std::true_type());
+              if (j < m)
+                group(j, std::false_type());
               // node a's sum in registers (b != a: no aliasing), the
               // same additions in the same order as into force[3 a]
               double *const fa  = force + 3 * std::size_t(a);
