@@ -280,8 +280,9 @@ namespace alesph
         auto         &p     = fields.plastic[a];
         const double *F     = &fields.F[9 * a];
         const double  w_a   = graph.volume[a] * fields.J_psi[a];
-        const double  e_int = model.energy(F, p);
-        const double  d_int = consistent ? model.deviatoric_energy(F, p) : 0.;
+        double        d_int = 0.;
+        const double  e_int =
+          consistent ? model.energy(F, p, d_int) : model.energy(F, p);
         if (moved && !remap.correct(F, d, p))
           ++limited;
         if (!consistent)
@@ -295,13 +296,15 @@ namespace alesph
         // stages' work at the fixed plastic state plus this remap's change,
         // made the flux dt T_a by the deviator's scale (its energy goes as
         // the square); a target below zero removes the deviator
-        const double dev    = model.deviatoric_energy(F, p);
-        const double e_new  = model.energy(F, p);
+        double       dev    = 0.;
+        const double e_new  = model.energy(F, p, dev);
         const double target = d_int + (dt * flux[a] - work[a]) / w_a;
         double       e_end  = e_new;
         if (dev > 0. && target != dev)
           {
             const double scale = std::sqrt(std::max(target, 0.) / dev);
+            // (evaluated again, not taken as scale^2: the residual below
+            // is then a check of the scaling, tests/taylor_bar)
             if (model.scale_elastic_deviator(F, scale, p))
               e_end = model.energy(F, p);
           }

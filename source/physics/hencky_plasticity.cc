@@ -457,6 +457,16 @@ namespace alesph
   }
 
   double
+  HenckyPlasticity::energy(const double *F,
+                           const State  &state,
+                           double       &deviatoric) const
+  {
+    const ElasticStretch S = elastic_stretch(F, state.Cp_inv);
+    deviatoric             = mu * S.dev2;
+    return deviatoric + 0.5 * kappa * S.lnJ * S.lnJ;
+  }
+
+  double
   HenckyPlasticity::deviatoric_energy(const double *F, const State &state) const
   {
     return mu * elastic_stretch(F, state.Cp_inv).dev2;

@@ -166,6 +166,10 @@ namespace alesph
      * J_e = det F). */
     double
     deviatoric_energy(const double *F, const State &state) const;
+    /** energy() and, into @p deviatoric, deviatoric_energy() from one
+     * evaluation of the elastic stretches. */
+    double
+    energy(const double *F, const State &state, double &deviatoric) const;
 
     /** Scale the deviatoric logarithmic elastic stretches of @p state at
      * @p F by @p scale >= 0, keeping their principal frame and J_e (so
