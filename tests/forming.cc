@@ -8,7 +8,8 @@
 //   without it, E + D_num - W_ext = E(0) to 0.3% (an isothermal
 //   bookkeeping would be off by the plastic dissipation); the Ballistic
 //   energy (31) never grows (Fig. 23a); the neck heats; the neck radius of
-//   ALE lies within 3% of TL's.
+//   ALE lies within 3% of TL's. ALE with Plastic remap energy = consistent:
+//   the convection of the plastic state makes no deviatoric energy.
 // - Coining (§11.7, Table 7), M1, total Lagrangian, to 100 us: the nodes of
 //   the top face under the tool (X <= 0.01) follow it exactly, those beside
 //   it do not, and E + D_num + D_plastic - W_ext = E(0) to 1% of the work
@@ -69,7 +70,8 @@ namespace
                             "I - ALE motion/Motion=solved",
                             "I - ALE motion/Gamma=0.005",
                             "I - ALE motion/Zeta=0.005",
-                            "I - ALE motion/F bar=axial_z"})
+                            "I - ALE motion/F bar=axial_z",
+                            "I - ALE motion/Plastic remap energy=consistent"})
         s.emplace_back(x);
     s.insert(s.end(), extra.begin(), extra.end());
     return s;
@@ -79,6 +81,10 @@ namespace
   {
     double E0 = 0, balance = 0, plastic = 0, ballistic_growth = 0;
     double theta_max = 0, neck = 0, J_psi_min = 1;
+    /** ALE: the deviatoric energy the convection of the plastic state made
+     * (PlasticConvection::last_convection_residual()) and the stages'
+     * |work| that scales it, summed over the run. */
+    double convection_residual = 0, convection_work = 0;
     bool   stable = true;
   };
 
@@ -98,6 +104,13 @@ namespace
         while (solver.time() < prm.end_time * (1 - 1e-12))
           {
             solver.step();
+            if (ale)
+              {
+                r.convection_residual +=
+                  solver.plastic_convection().last_convection_residual();
+                r.convection_work +=
+                  solver.plastic_convection().last_convection_work();
+              }
             const Monitors m = solver.compute_monitors();
             r.ballistic_growth =
               std::max(r.ballistic_growth, (m.ballistic_energy - B) / r.E0);
@@ -117,6 +130,10 @@ namespace
     r.neck      = 3.2e-3 + m.probes[4]; // R + u_x of probe "neck"
     if (ale)
       {
+        r.convection_residual =
+          Utilities::MPI::sum(r.convection_residual, MPI_COMM_WORLD);
+        r.convection_work =
+          Utilities::MPI::sum(r.convection_work, MPI_COMM_WORLD);
         for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
           r.J_psi_min = std::min(r.J_psi_min, solver.material_jacobian(a));
         r.J_psi_min = Utilities::MPI::min(r.J_psi_min, MPI_COMM_WORLD);
@@ -143,6 +160,18 @@ main(int argc, char **argv)
             << testing::yes_no(r.ballistic_growth < 1e-9)
             << ", the neck heats by > 20 K: "
             << testing::yes_no(r.theta_max > 573.15 + 20.) << std::endl;
+  // I - ALE motion/Plastic remap energy = consistent with thermo-plasticity
+  // (its deviatoric part is Hencky's): the stages' work of the convected F
+  // at the fixed plastic state and the remap's change with its correction
+  // sum to the conservative pair flux, zero to round-off (measured 4e-14 of
+  // the stages' |work| at 8 us; without the correction, 2.4e-2)
+  deallog << "stretching bar ALE (Plastic remap energy = consistent): the "
+             "convection of the plastic state makes no deviatoric energy "
+             "(to 1e-9 of the stages' |work|, itself > 1e-4 E(0)): "
+          << testing::yes_no(ale.convection_work > 1e-4 * ale.E0 &&
+                             std::abs(ale.convection_residual) <
+                               1e-9 * ale.convection_work)
+          << std::endl;
   deallog << "stretching bar: ALE neck radius within 3% of TL's: "
           << testing::yes_no(std::abs(ale.neck - tl.neck) < 0.03 * tl.neck)
           << ", the neck narrows (TL radius < 0.95 R): "

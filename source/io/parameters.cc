@@ -558,13 +558,6 @@ namespace alesph
     if (is_plastic() && uses_ale_motion() &&
         ale_motion->plastic_remap_energy == "consistent")
       {
-        if (material != "hencky_plasticity")
-          throw InputError("I - ALE motion/Plastic remap energy",
-                           ale_motion->plastic_remap_energy,
-                           "free with B - Material/Model = " + material +
-                             " (consistent corrects the Hencky stored "
-                             "energy only: B - Material/Model = "
-                             "hencky_plasticity)");
         if (ale_motion->plastic_remap_split != "corrector")
           throw InputError("I - ALE motion/Plastic remap energy",
                            ale_motion->plastic_remap_energy,

@@ -181,11 +181,47 @@ namespace alesph
                                     const BoundaryConditions &boundary,
                                     const HenckyPlasticity   &model,
                                     const double              density,
-                                    const State              &fields)
+                                    const State              &fields,
+                                    const ThermoPlasticity   *thermo)
   {
     const FieldLayout &l  = fields.layout();
     const unsigned int n  = graph.n_owned;
     const double      *gr = fields.gradients.begin();
+    if (thermo)
+      {
+        // the convective entropy flux of (47e) alone, T^eta_a = sum_b 1/2
+        // (eta_a g_a . C_ab - eta_b g_b . C_ba) with eta = eta_X of the
+        // stage's (ghosted) nodes, as pair_loops::transport_fluxes sums it
+        entropy_flux.assign(n, 0.);
+        const double       *nodes  = fields.nodes.begin();
+        const unsigned int  stride = l.node_size;
+        const unsigned int *col    = graph.col.data();
+        const double       *cab    = graph.c_ab.data();
+        const double       *cba    = graph.c_ba.data();
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double *na = nodes + stride * a;
+            const double *ga = na + l.transport;
+            for (unsigned int k = graph.row_start[a];
+                 k < graph.row_start[a + 1];
+                 ++k)
+              {
+                const unsigned int b  = col[k];
+                const double      *nb = nodes + stride * b;
+                const double      *gb = nb + l.transport;
+                const double      *c1 = cab + 3 * std::size_t(k);
+                const double      *c2 = cba + 3 * std::size_t(k);
+                const double       f =
+                  0.5 * (na[l.entropy] *
+                           (ga[0] * c1[0] + ga[1] * c1[1] + ga[2] * c1[2]) -
+                         nb[l.entropy] *
+                           (gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2]));
+                entropy_flux[a] += f;
+                if (b < n)
+                  entropy_flux[b] -= f;
+              }
+          }
+      }
     for (unsigned int a = 0; a < n; ++a)
       {
         if (boundary.is_dummy(a))
@@ -243,10 +279,29 @@ namespace alesph
         // the volumetric part, which no remap touches: psi_vol dJ_Psi/dt
         // Omega + Omega J_Psi (tr tau / 3) tr(A F_Phi^{-1}), psi_vol =
         // kappa / 2 (ln J)^2 (J_e = J: det C_p^{-1} = 1)
-        const double lnJ = std::log(tensor::det(F));
-        volumetric_work +=
-          weight_dt * (0.5 * model.kappa * lnJ * lnJ * fields.rate_J_psi[a] +
-                       graph.volume[a] * tr_tauJ * tr_AFinv / 3.);
+        const double J = tensor::det(F);
+        double       power_vol =
+          graph.volume[a] * tr_tauJ * tr_AFinv / 3.; // (the pressure part)
+        if (thermo)
+          {
+            // with heat the convected entropy changes the energy too:
+            // Omega J_Psi d eta_X|conv = T^eta_a - eta_X Omega dJ_Psi/dt,
+            // so the volumetric and thermal part is (e_v - theta eta_X)
+            // Omega dJ_Psi/dt + the pressure part + theta T^eta_a, e_v the
+            // Mie-Gruneisen energy at the stage's eta_X (the free energy
+            // e_v - theta eta_X multiplies the volume change)
+            const double eta_X = node[l.entropy];
+            const double theta = node[l.temperature];
+            power_vol += (thermo->volumetric_energy(J, eta_X) - theta * eta_X) *
+                           fields.rate_J_psi[a] +
+                         theta * entropy_flux[a];
+          }
+        else
+          {
+            const double lnJ = std::log(J);
+            power_vol += 0.5 * model.kappa * lnJ * lnJ * fields.rate_J_psi[a];
+          }
+        volumetric_work += weight_dt * power_vol;
       }
   }
 

@@ -195,9 +195,10 @@ namespace alesph
           "convected F at the fixed plastic state plus the remap's change, "
           "equals the conservative pair flux of that energy psi' H_Psi^T W, "
           "as (47d) carries J_Psi; the convection of the plastic state then "
-          "makes no energy). With Model = hencky_plasticity and Plastic remap "
-          "split = "
-          "corrector. doc/ale_plasticity.md (The energy-consistent remap) "
+          "makes no energy). With Plastic remap split = corrector; with "
+          "Model = hencky_plasticity or thermo_plasticity (their deviatoric "
+          "part is the same Hencky energy). doc/ale_plasticity.md (The "
+          "energy-consistent remap) "
           "measures it.",
           Patterns::Selection("free|consistent"));
     s.add("Stabilisation speeds",

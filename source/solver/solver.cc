@@ -501,7 +501,11 @@ namespace alesph
                                       boundary,
                                       hencky_part(),
                                       model.density(),
-                                      fields);
+                                      fields,
+                                      std::holds_alternative<ThermoPlasticity>(
+                                        model.model_variant()) ?
+                                        &model.get<ThermoPlasticity>() :
+                                        nullptr);
           }
         if (prm.projection)
           budget.set_stage_projection(

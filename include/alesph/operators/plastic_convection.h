@@ -4,6 +4,7 @@
 #include <alesph/operators/boundary_conditions.h>
 #include <alesph/operators/plastic_remap.h>
 #include <alesph/physics/hencky_plasticity.h>
+#include <alesph/physics/thermo_plasticity.h>
 #include <alesph/state/state.h>
 
 #include <vector>
@@ -117,7 +118,10 @@ namespace alesph
      * P_chi - p_X (x) g: J_Psi P : A F_Psi^{-1} = Q : A, tau = P F^T =
      * Q F_Phi^T / J_Psi; the pressure part (tr tau / 3) tr(A F_Phi^{-1})
      * J_Psi is left out (the volumetric energy depends on F alone, which
-     * the remap does not touch). With @p density rho_X.
+     * the remap does not touch). With @p density rho_X. @p thermo, the
+     * thermo-plastic model whose deviatoric part @p model is (nullptr for
+     * Hencky plasticity), gives the volumetric energy of the volumetric
+     * column at the particle's entropy (last_volumetric_work()).
      */
     void
     add_stage_work(const double              weight_dt,
@@ -125,7 +129,8 @@ namespace alesph
                    const BoundaryConditions &boundary,
                    const HenckyPlasticity   &model,
                    const double              density,
-                   const State              &fields);
+                   const State              &fields,
+                   const ThermoPlasticity   *thermo = nullptr);
 
     /** The stored energy the last convect() added by its correction
      * (Plastic remap energy = consistent; this rank) [J]. */
@@ -152,7 +157,12 @@ namespace alesph
     /** The volumetric stored energy the stages' convection of F made over
      * the last step on this rank [J]: sum_a of psi_vol dJ_Psi/dt Omega +
      * Omega J_Psi (tr tau / 3) tr(A F_Phi^{-1}), psi_vol = kappa / 2 (ln
-     * J)^2. The exact convection makes none; the remap cannot act on it
+     * J)^2; with thermo-plasticity the volumetric and thermal part, with
+     * the energy the convection of the entropy (47e) makes: (e_v - theta
+     * eta_X) Omega dJ_Psi/dt + Omega J_Psi (tr tau / 3) tr(A F_Phi^{-1})
+     * + theta T^eta_a, e_v = ThermoPlasticity::volumetric_energy(J, eta_X)
+     * and T^eta_a the convective entropy flux of (47e) at the stage. The
+     * exact convection makes none; the remap cannot act on it
      * (J_e = det F), so with the deviatoric part made conservative it is
      * what the convection still adds to the energy balance. */
     double
@@ -216,6 +226,9 @@ namespace alesph
      * particle, and the last correction [J]. */
     State::Vector       psi;
     std::vector<double> flux, work;
+    /** With thermo-plasticity: the stage's convective entropy flux of
+     * (47e) per owned particle (add_stage_work()). */
+    std::vector<double> entropy_flux;
     double              correction = 0., residual = 0., work_scale = 0.;
     double              volumetric_work = 0.;
     /** Plastic remap split = stages: the increments of t^n (10 per owned

@@ -132,6 +132,21 @@ namespace alesph
       return J;
     }
 
+    /** The part of energy() that the plastic state does not set, per unit
+     * material volume: the Mie-Gruneisen volumetric and thermal energy
+     * 1/2 kappa (J-1)^2 + c_v Gamma_0 theta_R (J-1) + c_v theta_R
+     * (e^{(eta - etabar(J))/c_v} - 1) at (J, eta) (energy() less the
+     * deviatoric Hencky energy). */
+    double
+    volumetric_energy(const double J, const double eta) const
+    {
+      return 0.5 * thermal.kappa * (J - 1.) * (J - 1.) +
+             thermal.c_v * thermal.gamma0 * thermal.theta_R * (J - 1.) +
+             thermal.c_v * thermal.theta_R *
+               (std::exp((eta - thermal.entropy_reference(J)) / thermal.c_v) -
+                1.);
+    }
+
     /** Internal energy per unit material volume at (F, state, eta). */
     double
     energy(const double                  *F,
