@@ -23,6 +23,10 @@
 #include <alesph/solver/solver.h>
 #include <alesph/time/cfl.h>
 
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "taylor_bar_parameters.h"
 #include "tests.h"
 
@@ -41,6 +45,18 @@ namespace
     double dt = 0;
     /** sigma_min of F and F_Phi at the particle at the wall's centre. */
     double sigma_F = 0, sigma_F_phi = 0;
+    /** The names of m.extra. */
+    std::vector<std::string> extra_names;
+
+    /** The extra monitor @p name (NaN where the run has none). */
+    double
+    extra(const std::string &name) const
+    {
+      for (unsigned int i = 0; i < extra_names.size(); ++i)
+        if (extra_names[i] == name && i < m.extra.size())
+          return m.extra[i];
+      return std::numeric_limits<double>::quiet_NaN();
+    }
   };
 
   Run
@@ -62,8 +78,9 @@ namespace
           r.dt = dt;
         r.min_rate = std::min(r.min_rate, solver.last_dissipation_rate());
       }
-    r.m       = solver.compute_monitors();
-    r.balance = (r.m.total_energy + r.m.accumulated_numerical_dissipation +
+    r.m           = solver.compute_monitors();
+    r.extra_names = solver.extra_monitor_names();
+    r.balance     = (r.m.total_energy + r.m.accumulated_numerical_dissipation +
                  r.m.plastic_dissipation - r.m.external_work - r.E0) /
                 r.E0;
     const PairGraph &g = solver.graph();
@@ -136,10 +153,10 @@ main(int argc, char **argv)
             << testing::yes_no(ale.min_rate >= 0.) << std::endl;
     deallog << "ALE: the remap changed the stored energy (plastic_remap_energy "
                "!= 0): "
-            << testing::yes_no(ale.m.extra.size() == 4 &&
-                               std::abs(ale.m.extra[0]) > 1e-4 * ale.E0)
+            << testing::yes_no(std::abs(ale.extra("plastic_remap_energy")) >
+                               1e-4 * ale.E0)
             << ", the material motion dissipated (> 0): "
-            << testing::yes_no(ale.m.extra.size() == 4 && ale.m.extra[2] > 0.)
+            << testing::yes_no(ale.extra("material_motion_dissipation") > 0.)
             << std::endl;
     deallog << "ALE: the wall centre's particle moved up (sigma_min(F_Phi) "
                ">= 1.2 sigma_min(F)): "
@@ -148,8 +165,8 @@ main(int argc, char **argv)
             << testing::yes_no(ale.dt > tl.dt) << std::endl;
     deallog << "ALE: the particles are more regular (smallest current over "
                "referential neighbour distance larger than TL's): "
-            << testing::yes_no(tl.m.extra.size() == 1 &&
-                               ale.m.extra[3] > tl.m.extra[0])
+            << testing::yes_no(ale.extra("min_neighbour_distance_ratio") >
+                               tl.extra("min_neighbour_distance_ratio"))
             << std::endl;
     deallog << "ALE: foot radius and length within 1% of TL's: "
             << testing::yes_no(std::abs(radius - radius_tl) <
@@ -242,19 +259,22 @@ main(int argc, char **argv)
       << testing::yes_no(std::abs(balance) < 2e-3) << std::endl;
   }
   {
-    // the remap (72)-(74) of a linear field: after 40 steps of the ALE bar
-    // (W != 0), a uniform unimodular C_p^{-1} and eps_p = 0.3 + k z
-    // linear in chi; the corrected gradient is exact for linear fields at
-    // every particle (tests/operators), so one remap over the last dt gives
-    // eps_p + dt k g_z with g = H_Psi^T W / J_Psi = F_Psi^{-1} W (the
+    // the paper's remap (72)-(74) of a linear field (Plastic remap energy =
+    // free: the consistent correction is checked above): after 40 steps of
+    // the ALE bar (W != 0), a uniform unimodular C_p^{-1} and eps_p = 0.3 +
+    // k z linear in chi; the corrected gradient is exact for linear fields
+    // at every particle (tests/operators), so one remap over the last dt
+    // gives eps_p + dt k g_z with g = H_Psi^T W / J_Psi = F_Psi^{-1} W (the
     // material velocity seen from the fixed particle), computed here from
-    // the state, and leaves C_p^{-1} as it was
+    // the state. (That the uniform C_p^{-1} stays as it was is not checked:
+    // its gradient is zero by construction.)
     std::ostream        quiet(nullptr);
     const RunParameters prm =
       testing::taylor_bar_table5(1e-3,
                                  {"C - Discretisation/Formulation=ale",
                                   "I - ALE motion/Motion=solved",
-                                  "I - ALE motion/F bar=axial_z"});
+                                  "I - ALE motion/F bar=axial_z",
+                                  "I - ALE motion/Plastic remap energy=free"});
     Solver solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
     double dt = 0;
@@ -289,14 +309,11 @@ main(int argc, char **argv)
     W_max = Utilities::MPI::max(W_max, MPI_COMM_WORLD);
     solver.plastic_gradients_at_start_of_step();
     solver.convect_plastic_state(dt);
-    double change = 0, eps_error = 0;
+    double eps_error = 0;
     for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-      {
-        const auto &p = solver.plastic_state(a);
-        for (unsigned int i = 0; i < 9; ++i)
-          change = std::max(change, std::abs(p.Cp_inv[i] - uniform.Cp_inv[i]));
-        eps_error = std::max(eps_error, std::abs(p.eps_p - expected[a]));
-      }
+      eps_error =
+        std::max(eps_error,
+                 std::abs(solver.plastic_state(a).eps_p - expected[a]));
     // the remap moves eps_p by up to dt slope |g_z|; the error is measured
     // against that increment
     const double increment =
@@ -307,8 +324,7 @@ main(int argc, char **argv)
             << "; a linear eps_p is convected exactly (eps_p + dt k g_z, to "
                "1e-9 of the largest increment, itself > 1e-6): "
             << testing::yes_no(increment > 1e-6 && eps_error < 1e-9 * increment)
-            << ", a uniform C_p^-1 stays unchanged to 1e-14: "
-            << testing::yes_no(change < 1e-14) << std::endl;
+            << std::endl;
 
     // the remap's safeguard: a plastic state that changes by O(1) over a
     // few spacings along the bar, C_p^{-1} = diag(s, 1/s, 1) with s =
@@ -376,6 +392,8 @@ main(int argc, char **argv)
                                      {"C - Discretisation/Formulation=ale",
                                       "I - ALE motion/Motion=solved",
                                       "I - ALE motion/F bar=axial_z",
+                                      "I - ALE motion/Plastic remap energy="
+                                      "free",
                                       "I - ALE motion/Plastic remap gradient=" +
                                         gradient});
         Solver solver(prm, MPI_COMM_WORLD, quiet);

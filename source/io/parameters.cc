@@ -563,9 +563,9 @@ namespace alesph
                            ale_motion->plastic_remap_energy,
                            "free with I - ALE motion/Plastic remap split = " +
                              ale_motion->plastic_remap_split +
-                             " (consistent corrects the corrector (74) "
-                             "after the step: Plastic remap split = "
-                             "corrector)");
+                             " (consistent, the default, corrects the "
+                             "corrector (74) after the step: Plastic remap "
+                             "split = corrector)");
       }
     if (is_velocity_shifting() && method != "sph" && shifting_law == "fickian")
       throw InputError("C - Discretisation/Shifting law",

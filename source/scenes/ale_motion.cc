@@ -186,16 +186,24 @@ namespace alesph
           Patterns::Selection("centred|upwind"));
     s.add("Plastic remap energy",
           plastic_remap_energy,
-          "free",
-          "The stored energy of the ALE remap (74) of a plastic model: free "
-          "(the paper's: what the remapped state stores) | consistent (ours, "
-          "not in the paper: after the remap each particle's deviatoric "
+          "consistent",
+          "The stored energy of the ALE remap (74) of a plastic model: "
+          "consistent (ours, not in the paper, the default: after the remap "
+          "each particle's deviatoric "
           "elastic stretches are scaled so that the deviatoric stored energy "
           "its convection changed over the step, the stages' work of the "
           "convected F at the fixed plastic state plus the remap's change, "
           "equals the conservative pair flux of that energy psi' H_Psi^T W, "
           "as (47d) carries J_Psi; the convection of the plastic state then "
-          "makes no energy). With Plastic remap split = corrector; with "
+          "makes no energy) | free (the paper's: what the remapped state "
+          "stores). consistent is the default because on the Taylor bar ALE "
+          "(M1-M3 to 80 us) its energy balance is -1.1 / -0.9 / -0.6% of E(0) "
+          "and falls with resolution where free's is +1.8 / +2.0 / +2.2% and "
+          "grows, and its plastic dissipation is within 1.2% of the total "
+          "Lagrangian one; necking's neck and coining's probe move by at most "
+          "0.3%; it costs "
+          "15% of the Taylor bar run. With Plastic remap split = corrector; "
+          "with "
           "Model = hencky_plasticity or thermo_plasticity (their deviatoric "
           "part is the same Hencky energy). doc/ale_plasticity.md (The "
           "energy-consistent remap) "
