@@ -209,10 +209,12 @@ namespace
                                      "G - Output/Write VTU=false"};
     // (the velocity-shifting form takes W from its shifting law, Fickian
     // by default, and reads no I - ALE motion)
-    if (formulation != "velocity_shifting")
-      sets.push_back("I - ALE motion/Period=0.5");
-    else // (a strong shift: 100 times the default coefficient)
+    // (the updated reference form has W = 0 and reads none either)
+    if (formulation == "velocity_shifting")
+      // (a strong shift: 100 times the default coefficient)
       sets.push_back("C - Discretisation/Shifting coefficient=1");
+    else if (formulation != "updated_reference")
+      sets.push_back("I - ALE motion/Period=0.5");
     const RunParameters prm = testing::parameters(sets);
     Solver              solver(prm, MPI_COMM_WORLD, quiet);
     solver.setup();
@@ -1039,6 +1041,38 @@ main(int argc, char **argv)
             << testing::yes_no(d_iso < 1e-12)
             << ", and none and A = 0 bit for bit: "
             << testing::yes_no(d_iso_vs == 0.) << std::endl;
+  }
+  {
+    // The updated reference form (20) with F_bar_Psi = I (doc/forms.md):
+    // W = 0, J_Psi = det F_bar_Psi = 1, F = F_Phi F_bar_Psi^-1 = F_Phi and
+    // P_chi = P H_bar_Psi = P are exact, so the only differences from the
+    // total Lagrangian form are round-off: the upwinding's referential
+    // stretch sqrt(n . B n) with B = F_bar^-1 F_bar^-T = I (1 to an ulp,
+    // the general ALE speeds of (18)) and, isothermal, the summation order
+    // (full pair list against the total Lagrangian half list). Measured
+    // 2026-12-23 (twisting column M1, 40 steps, with the application's
+    // monitors): 2.8e-14 of the largest column magnitude, see
+    // doc/forms.md. Checked to fail (both "no") when the form's particles
+    // are not moved (moves_particles() false for it).
+    const std::vector<std::string> tl = {
+      "C - Discretisation/Formulation=total_lagrangian"};
+    const std::vector<std::string> ur = {
+      "C - Discretisation/Formulation=updated_reference"};
+    const double d_thermal = difference_after("mie_gruneisen", tl, ur, 40);
+    const double d_iso     = difference_after("neo_hookean", tl, ur, 40);
+    deallog << "updated reference form (20) with F_bar_Psi = I, twisting "
+               "column M1, 40 steps: within 1e-12 relative of total "
+               "Lagrangian (Mie-Gruneisen: "
+            << testing::yes_no(d_thermal < 1e-12)
+            << ", neo-Hookean: " << testing::yes_no(d_iso < 1e-12) << ")"
+            << std::endl;
+    const Result ur_patch = run("updated_reference");
+    deallog << "updated reference form (20), translation patch: velocity, "
+               "stress and temperature errors below 1e-10 at every step: "
+            << testing::yes_no(!ur_patch.broke && ur_patch.error_v < 1e-10 &&
+                               ur_patch.error_P < 1e-10 &&
+                               ur_patch.error_theta < 1e-10)
+            << std::endl;
   }
   const Result no_FJ = run("ale_without_F_J");
   deallog << "without F_Psi and J_Psi: the run breaks down: "

@@ -581,6 +581,66 @@ main(int argc, char **argv)
              "--set",
              "C - Discretisation/h over dx=0.01"},
             {"C - Discretisation/h over dx", "0.01", "neighbours"});
+  // the forms of §4 (doc/forms.md): the Eulerian form refuses a scene
+  // the material could leave (a free or velocity face, or a scene with
+  // free faces of its own), and its plastic and projection cases; the
+  // updated reference form reads no ALE motion and has no plasticity
+  const std::vector<std::string> rollers = {
+    "--set",
+    "A - Scene/Scene=box",
+    "--set",
+    "C - Discretisation/Formulation=eulerian",
+    "--set",
+    "E - Box/Face x-/Condition=roller",
+    "--set",
+    "E - Box/Face x+/Condition=roller",
+    "--set",
+    "E - Box/Face y-/Condition=clamped",
+    "--set",
+    "E - Box/Face z-/Condition=roller",
+    "--set",
+    "E - Box/Face z+/Condition=roller"};
+  {
+    std::vector<std::string> a = rollers;
+    a.insert(a.end(), {"--set", "E - Box/Face y+/Condition=free"});
+    bad_input("eulerian, a box with a free face",
+              a,
+              {"E - Box/Face y+/Condition", "free", "clamped or roller"});
+    a = rollers;
+    a.insert(a.end(),
+             {"--set",
+              "E - Box/Face y+/Condition=velocity",
+              "--set",
+              "E - Box/Face y+/Velocity=0; -1; 0"});
+    bad_input("eulerian, a box with a velocity (inflow) face",
+              a,
+              {"E - Box/Face y+/Condition", "velocity", "not carried"});
+  }
+  bad_input("eulerian, the twisting column (free faces)",
+            {"--set", "C - Discretisation/Formulation=eulerian"},
+            {"A - Scene/Scene",
+             "twisting_column",
+             "face 0",
+             "free",
+             "leave the fixed particle set"});
+  bad_input("eulerian with plasticity",
+            {"--set",
+             "C - Discretisation/Formulation=eulerian",
+             "--set",
+             "B - Material/Model=hencky_plasticity"},
+            {"C - Discretisation/Formulation", "eulerian", "not built"});
+  bad_input("eulerian with the angular momentum projection",
+            {"--set",
+             "C - Discretisation/Formulation=eulerian",
+             "--set",
+             "D - Time/Angular momentum projection=true"},
+            {"D - Time/Angular momentum projection", "true", "do not move"});
+  bad_input("updated_reference with an ALE motion entry",
+            {"--set",
+             "C - Discretisation/Formulation=updated_reference",
+             "--set",
+             "I - ALE motion/Period=0.5"},
+            {"I - ALE motion/Period", "0.5", "updated_reference has W = 0"});
   // a parameter given twice in one file, and a bad --set with
   // --print-parameters
   {

@@ -14,6 +14,8 @@
 
 #include <alesph/solver/solver.h>
 
+#include <memory>
+
 #include "taylor_bar_parameters.h"
 #include "tests.h"
 
@@ -149,6 +151,110 @@ main(int argc, char **argv)
             << testing::yes_no(max_dJ > 1e-4)
             << ", material points move by more than 1e-4 m: "
             << testing::yes_no(max_moved > 1e-4) << std::endl;
+  }
+
+  // The Eulerian form (22) (doc/forms.md) in the box with rollers on all six
+  // faces (no mass crosses them), a standing longitudinal wave and a shear
+  // velocity tangential to the walls: the particles do not move (positions
+  // equal to chi and F_Phi = I bit for bit), the material flows through
+  // them (Psi != chi, J_Psi != 1), the mass sum Omega_a J_Psi rho_X is
+  // constant to round-off, the energy balance closes, and the kinetic
+  // energy follows the total Lagrangian run of the same scene (the two
+  // forms differ by O(displacement / wavelength) here). Measured
+  // 2026-12-23 (23 steps to 4 ms): mass 3.0e-15, |J_Psi - 1| up to 0.055,
+  // |Psi - chi| up to 9.0e-3 m, balance up to 5.7e-3 E(0) (the total
+  // Lagrangian run's: 5.4e-3), kinetic and total energy 1.6e-3 and 1.4e-3
+  // E(0) from the total Lagrangian ones. Checked to fail: the positions
+  // check when the particles are integrated (with v_hat = 0 the RK
+  // combinations 3/4 x + 1/4 x alone move them by round-off), the J_Psi
+  // check when J_Psi is not evolved, and the run stops for energy growth
+  // at step 1 when W = +F_Psi v (the wrong sign).
+  {
+    const auto run = [&](const std::string &formulation) {
+      const RunParameters prm = testing::parameters(
+        {"A - Scene/Scene=box",
+         "B - Material/Density=1100",
+         "B - Material/Young's modulus=17e6",
+         "B - Material/Poisson's ratio=0.45",
+         "C - Discretisation/Formulation=" + formulation,
+         "D - Time/End time=0.004",
+         "E - Box/Lower corner=-0.1, 0, -0.1",
+         "E - Box/Upper corner=0.1, 1, 0.1",
+         "E - Box/Particles per direction=5, 21, 5",
+         "E - Box/Initial velocity=8 * cos(5 * pi * x) * sin(pi * y); "
+         "20 * sin(pi * y); 0",
+         "E - Box/Face x-/Condition=roller",
+         "E - Box/Face x+/Condition=roller",
+         "E - Box/Face y-/Condition=roller",
+         "E - Box/Face y+/Condition=roller",
+         "E - Box/Face z-/Condition=roller",
+         "E - Box/Face z+/Condition=roller",
+         "G - Output/Write VTU=false"});
+      auto solver = std::make_unique<Solver>(prm, MPI_COMM_WORLD, quiet);
+      solver->setup();
+      return std::make_pair(prm, std::move(solver));
+    };
+    auto [prm, eulerian]  = run("eulerian");
+    auto [prm_tl, tl]     = run("total_lagrangian");
+    const Solver &e       = *eulerian;
+    const double  density = prm.density;
+    const auto    mass    = [&]() {
+      double m = 0.;
+      for (unsigned int a = 0; a < e.graph().n_owned; ++a)
+        m += e.graph().volume[a] * e.state().J_psi[a];
+      return Utilities::MPI::sum(m, MPI_COMM_WORLD) * density;
+    };
+    const double E0     = e.compute_monitors().total_energy;
+    const double M0     = mass();
+    double       max_dM = 0., max_balance = 0.;
+    bool         fixed = true;
+    while (eulerian->time() < prm.end_time * (1 - 1e-12))
+      {
+        eulerian->step();
+        const Monitors m = e.compute_monitors();
+        max_dM           = std::max(max_dM, std::abs(mass() - M0) / M0);
+        max_balance = std::max(max_balance, std::abs(m.energy_balance) / E0);
+        for (unsigned int a = 0; a < e.graph().n_owned; ++a)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              fixed = fixed && e.position(a)[i] == e.graph().chi[3 * a + i];
+            for (unsigned int i = 0; i < 9; ++i)
+              fixed =
+                fixed && e.state().F_phi[9 * a + i] == (i % 4 == 0 ? 1. : 0.);
+          }
+      }
+    while (tl->time() < prm_tl.end_time * (1 - 1e-12))
+      tl->step();
+    const Monitors me = e.compute_monitors(), mt = tl->compute_monitors();
+    const double   dK = std::abs(me.kinetic_energy - mt.kinetic_energy) / E0;
+    const double   dE = std::abs(me.total_energy - mt.total_energy) / E0;
+    double         max_dJ = 0., max_moved = 0.;
+    for (unsigned int a = 0; a < e.graph().n_owned; ++a)
+      {
+        max_dJ   = std::max(max_dJ, std::abs(e.state().J_psi[a] - 1.));
+        double d = 0.;
+        for (unsigned int i = 0; i < 3; ++i)
+          d +=
+            std::pow(e.material_position(a)[i] - e.graph().chi[3 * a + i], 2);
+        max_moved = std::max(max_moved, std::sqrt(d));
+      }
+    fixed     = Utilities::MPI::min(fixed ? 1 : 0, MPI_COMM_WORLD) == 1;
+    max_dJ    = Utilities::MPI::max(max_dJ, MPI_COMM_WORLD);
+    max_moved = Utilities::MPI::max(max_moved, MPI_COMM_WORLD);
+    deallog << "eulerian (22), box with rollers on every face: positions and "
+               "F_Phi equal to chi and I bit for bit at every step: "
+            << testing::yes_no(fixed)
+            << ", mass sum Omega J_Psi rho_X constant to 1e-13 relative: "
+            << testing::yes_no(max_dM < 1e-13)
+            << ", J_Psi leaves 1 by more than 1e-2: "
+            << testing::yes_no(max_dJ > 1e-2)
+            << ", material points move by more than 5e-3 m: "
+            << testing::yes_no(max_moved > 5e-3)
+            << ", energy balance within 1e-2 E(0): "
+            << testing::yes_no(max_balance < 1e-2)
+            << ", kinetic and total energy at 4 ms within 1e-2 E(0) of the "
+               "total Lagrangian run: "
+            << testing::yes_no(dK < 1e-2 && dE < 1e-2) << std::endl;
   }
 
   // The projection keeps the momenta exact by correcting the stage forces,

@@ -219,10 +219,22 @@ namespace alesph
             "carried), W = -F^-1 c with the shifting velocity c of "
             "Shifting law, unknowns p, F, the mass per referential volume "
             "(19c) (as J_Psi rho_X) and the position (19e); I - ALE motion "
-            "is not read (doc/forms.md).",
+            "is not read (doc/forms.md) | updated_reference: the updated "
+            "reference Lagrangian form (20) of §4.2, W = 0, F_Psi = "
+            "F_bar_Psi a history field (not evolved; F_bar_Psi = I, "
+            "ours, the only F bar law built, the paper leaving it open: "
+            "the total Lagrangian system to round-off), J_Psi = det "
+            "F_bar_Psi (not evolved), the flux "
+            "P H_bar_Psi, unknowns p, F_Phi | eulerian: the Eulerian form "
+            "(22) of §4.3, the particles fixed (chi = x, F_Phi = I, "
+            "neither evolved), F_Psi = F^-1 by (47c), the mass J_Psi rho_X "
+            "by (47d), W = -F^-1 v; ours: every face of the scene must be "
+            "clamped or roller (no free surface, no inflow), elastic "
+            "models only (doc/forms.md).",
             Patterns::Selection("total_lagrangian|ale|ale_without_J|"
                                 "ale_without_F_J|classical_total_lagrangian|"
-                                "velocity_shifting"));
+                                "velocity_shifting|updated_reference|"
+                                "eulerian"));
       s.add("Shifting law",
             shifting_law,
             "fickian",
@@ -588,6 +600,21 @@ namespace alesph
                        "velocity_shifting (the projection's stage positions "
                        "(75) assume the particles move with v; here they "
                        "move with v - c, and mass flows between them)");
+    if (is_plastic() && (is_updated_reference() || is_eulerian()))
+      throw InputError("C - Discretisation/Formulation",
+                       formulation,
+                       "total_lagrangian, ale or velocity_shifting with "
+                       "B - Material/Model = " +
+                         material +
+                         " (the plastic state of the updated reference and "
+                         "Eulerian forms is not built; doc/forms.md)");
+    if (is_eulerian() && projection)
+      throw InputError("D - Time/Angular momentum projection",
+                       "true",
+                       "false with C - Discretisation/Formulation = "
+                       "eulerian (the particles do not move: the "
+                       "projection's stage positions (75) assume they move "
+                       "with v)");
     if (is_plastic() && uses_ale_motion() && formulation != "ale")
       throw InputError("C - Discretisation/Formulation",
                        formulation,
@@ -884,7 +911,8 @@ namespace alesph
                              ": the ALE motion is used by the ale "
                              "formulations only (velocity_shifting takes "
                              "its W from C - Discretisation/Shifting "
-                             "law)");
+                             "law, updated_reference has W = 0, eulerian "
+                             "W = -F^-1 v)");
     // the classical form has no upwinding: a stabilisation entry set for it
     // would silently do nothing
     if (parameters.is_classical())

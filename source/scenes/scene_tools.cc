@@ -217,6 +217,7 @@ namespace alesph::scene_tools
                              "a thermal model: mie_gruneisen or "
                              "thermo_plasticity)");
         // the face's particles, where a prescribed velocity must be finite
+        faces[f].name = face + "/Condition";
         std::vector<Point<3>> on_face;
         if (p.type == "velocity" || p.type == "traction" ||
             p.thermal == "heat_flux")

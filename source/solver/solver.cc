@@ -56,9 +56,15 @@ namespace alesph
                         Formulation::Variant::complete);
     if (prm.is_velocity_shifting())
       form.variant = Formulation::Variant::velocity_shifting;
+    if (prm.is_updated_reference())
+      form.variant = Formulation::Variant::updated_reference;
+    if (prm.is_eulerian())
+      form.variant = Formulation::Variant::eulerian;
 
     check_memory(prm, comm); // before the lattice is allocated
     the_scene = make_scene(prm);
+    if (form.variant == Formulation::Variant::eulerian)
+      check_eulerian_scene();
     if (prm.projection && the_scene.has_essential_conditions())
       throw InputError("D - Time/Angular momentum projection",
                        "true",
@@ -176,14 +182,16 @@ namespace alesph
            Stabilisation::Reconstruction::constant);
 
     // only the fields the formulation needs
-    fields.reinit(pair_graph,
-                  FieldLayout(form.ale,
-                              form.thermal,
-                              form.plastic,
-                              form.solved_motion,
-                              form.classical,
-                              form.variant ==
-                                Formulation::Variant::velocity_shifting));
+    fields.reinit(
+      pair_graph,
+      FieldLayout(form.ale,
+                  form.thermal,
+                  form.plastic,
+                  form.solved_motion,
+                  form.classical,
+                  form.variant == Formulation::Variant::velocity_shifting,
+                  form.variant == Formulation::Variant::updated_reference,
+                  form.variant == Formulation::Variant::eulerian));
     if (form.solved_motion)
       {
         // (42)-(46), (50), (68): alpha, mu_hat = zeta mu, gamma E, F-bar
@@ -615,10 +623,12 @@ namespace alesph
   const double *
   Solver::mass_rate()
   {
-    if (!form.ale || form.variant == Formulation::Variant::without_F_J)
-      return nullptr;
+    if (!form.ale || form.variant == Formulation::Variant::without_F_J ||
+        form.variant == Formulation::Variant::updated_reference)
+      return nullptr; // (20c): the mass per referential volume is constant
     if (form.variant == Formulation::Variant::complete ||
-        form.variant == Formulation::Variant::velocity_shifting)
+        form.variant == Formulation::Variant::velocity_shifting ||
+        form.variant == Formulation::Variant::eulerian)
       return fields.rate_J_psi.data();
     // (only the driven nodes' entries are read)
     mass_rate_scratch.resize(pair_graph.n_owned);

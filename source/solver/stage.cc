@@ -203,7 +203,9 @@ namespace alesph
           }
       }
     if constexpr (ALE || THERMAL)
-      if (THERMAL || !form.solved_motion) // (else in the material loop)
+      // (else in the material loop; (20) has no mass flux)
+      if (THERMAL || (!form.solved_motion &&
+                      form.variant != Formulation::Variant::updated_reference))
         {
           TimerOutput::Scope scope(computing_timer, "pair loop: transport");
           pair_loops::transport_fluxes<ALE, THERMAL>(
@@ -282,7 +284,10 @@ namespace alesph
     double            *F_phi        = fields.F_phi.data();
     const double      *p0           = fields.base("momentum").data();
     // (the classical form has no F_Phi law: F follows from the positions)
-    const double *F0  = CLASSICAL ? nullptr : fields.base("F_phi").data();
+    // (22): the Eulerian particles stay at chi, F_Phi = I
+    const bool    move_particles = form.moves_particles();
+    const double *F0 =
+      CLASSICAL || !move_particles ? nullptr : fields.base("F_phi").data();
     const double *x0  = fields.base("position").data();
     const double *vw  = ALE ? fields.ale_gradients.data() : nullptr;
     double       *psi = ALE ? fields.material_position.data() : nullptr;
@@ -290,7 +295,7 @@ namespace alesph
       ALE ? fields.base("material_position").data() : nullptr;
     double       *F_psi  = ALE ? fields.F_psi.data() : nullptr;
     const double *F_psi0 = evolve_F_psi ? fields.base("F_psi").data() : nullptr;
-    const double *J0     = ALE ? fields.base("J_psi").data() : nullptr;
+    const double *J0     = evolve_J_psi ? fields.base("J_psi").data() : nullptr;
     const double *eta0   = THERMAL ? fields.base("entropy").data() : nullptr;
     const double *pW0    = ALE && form.solved_motion ?
                              fields.base("material_momentum").data() :
@@ -307,16 +312,18 @@ namespace alesph
             const double rate =
               ALE ? s[N::size * a + N::v_hat + i] : s[N::size * a + i];
             double &x = s[N::size * a + N::position + i];
-            x         = ac * x0[3 * a + i] + bc * (x + dt * rate);
+            if (!ALE || move_particles)
+              x = ac * x0[3 * a + i] + bc * (x + dt * rate);
           }
         // (47b): F_Phi from grad v_hat (ALE) or grad v
         if constexpr (!CLASSICAL)
-          {
-            const double *gphi = ALE ? vw + 18 * a : g + G::size * a;
-            for (unsigned int i = 0; i < 9; ++i)
-              F_phi[9 * a + i] =
-                ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
-          }
+          if (!ALE || move_particles)
+            {
+              const double *gphi = ALE ? vw + 18 * a : g + G::size * a;
+              for (unsigned int i = 0; i < 9; ++i)
+                F_phi[9 * a + i] =
+                  ac * F0[9 * a + i] + bc * (F_phi[9 * a + i] + dt * gphi[i]);
+            }
         if constexpr (ALE)
           {
             for (unsigned int i = 0; i < 3; ++i)
@@ -436,6 +443,35 @@ namespace alesph
                 for (unsigned int i = 0; i < 9; ++i)
                   Fa[i] = F_phi[9 * a + i];
                 shifted_material_velocity(a, Fa, W);
+                Jp = fields.J_psi[a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
+                continue;
+              }
+            if (form.variant == Formulation::Variant::updated_reference)
+              {
+                // (20): W = 0, F = F_Phi F_bar_Psi^{-1} with the history
+                // field F_bar_Psi, J_Psi = det F_bar_Psi by (20c); with
+                // F_bar_Psi = I each of these is exact (F = F_Phi bit for
+                // bit, J_Psi = 1)
+                for (unsigned int i = 0; i < 3; ++i)
+                  W[i] = 0.;
+                const double *F_bar = &fields.F_psi[9 * a];
+                fields.J_psi[a]     = tensor::det(F_bar);
+                double F_bar_inv[9];
+                tensor::invert(F_bar, F_bar_inv);
+                tensor::mult(&F_phi[9 * a], F_bar_inv, Fa);
+                Jp = fields.J_psi[a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
+                continue;
+              }
+            if (form.variant == Formulation::Variant::eulerian)
+              {
+                // (22): F_Phi = I, so F = F_Psi^{-1}; v = p_chi / (J_Psi
+                // rho_X), the spatial momentum over the spatial density
+                // (21); W = -F_Psi v after the strong conditions (below)
+                tensor::invert(&fields.F_psi[9 * a], Fa);
                 Jp = fields.J_psi[a];
                 for (unsigned int i = 0; i < 3; ++i)
                   s[N::size * a + N::velocity + i] = p[3 * a + i] / (Jp * rho);
@@ -567,11 +603,27 @@ namespace alesph
           fields.plastic_step_dissipation[a] = r.dissipation;
         if constexpr (ALE)
           {
+            if (form.variant == Formulation::Variant::eulerian)
+              {
+                // (22): W = -F^{-1} v = -F_Psi v of the constrained v (on a
+                // wall v . n = 0, so the mass flux rho_X H_Psi^T W . N =
+                // -rho_X J_Psi v . N vanishes there), and v_hat = 0
+                double *W_e = node + N::material_velocity;
+                tensor::vmult(&fields.F_psi[9 * a], node + N::velocity, W_e);
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    W_e[i]             = -W_e[i];
+                    node[N::v_hat + i] = 0.;
+                  }
+              }
             const double *W = node + N::material_velocity;
-            double        FW[3];
-            tensor::vmult(&fields.F[9 * a], W, FW);
-            for (unsigned int i = 0; i < 3; ++i)
-              node[N::v_hat + i] = node[N::velocity + i] + FW[i];
+            if (form.variant != Formulation::Variant::eulerian)
+              {
+                double FW[3];
+                tensor::vmult(&fields.F[9 * a], W, FW);
+                for (unsigned int i = 0; i < 3; ++i)
+                  node[N::v_hat + i] = node[N::velocity + i] + FW[i];
+              }
             if (form.variant == Formulation::Variant::velocity_shifting)
               {
                 // (19): H_Psi = I, so H^T W = W and P_chi = P + p_X (x) W

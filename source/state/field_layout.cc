@@ -34,14 +34,23 @@ namespace alesph
                            const bool plastic,
                            const bool solved_motion,
                            const bool classical,
-                           const bool shifting)
+                           const bool shifting,
+                           const bool updated_reference,
+                           const bool eulerian)
       : ale(ale)
       , thermal(thermal)
       , plastic(plastic)
       , solved_motion(ale && solved_motion)
       , classical(classical)
       , shifting(shifting)
+      , updated_reference(updated_reference)
+      , eulerian(eulerian)
   {
+    if ((updated_reference || eulerian) &&
+        (!ale || solved_motion || shifting || (updated_reference && eulerian)))
+      throw std::logic_error(
+        "alesph: the updated reference and Eulerian forms are ALE forms of "
+        "their own, without a solved motion or a shifting law");
     if (classical && (ale || thermal))
       throw std::logic_error(
         "alesph: the classical formulation is total Lagrangian and "
@@ -81,13 +90,17 @@ namespace alesph
     // the unknowns of (47), then what the stages derive from them
     owned("momentum", 3, K::evolved);
     if (!classical) // the classical form derives F from the positions
-      owned("F_phi", 9, K::evolved);
-    node("position", 3, K::evolved, position);
+      // (22): F_Phi = I, the constant identity
+      owned("F_phi", 9, eulerian ? K::derived : K::evolved);
+    // (22): chi = x, the positions stay the lattice's
+    node("position", 3, eulerian ? K::derived : K::evolved, position);
     if (ale)
       {
         if (!shifting) // (19): F_Psi = I, not carried
-          owned("F_psi", 9, K::evolved);
-        owned("J_psi", 1, K::evolved);
+          // (20): F_bar_Psi, set by its law, not evolved
+          owned("F_psi", 9, updated_reference ? K::history : K::evolved);
+        // (20c): J_Psi = det F_bar_Psi
+        owned("J_psi", 1, updated_reference ? K::derived : K::evolved);
         owned("material_position", 3, K::evolved);
         if (this->solved_motion)
           owned("material_momentum", 3, K::evolved);

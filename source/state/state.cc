@@ -63,13 +63,14 @@ namespace alesph
       owned_evolved.push_back({name, &v, {}});
     };
     add("momentum", momentum);
-    if (!layout.classical)
+    if (!layout.classical && !layout.eulerian) // (22): F_Phi = I
       add("F_phi", F_phi);
     if (layout.ale)
       {
-        if (!layout.shifting)
+        if (!layout.shifting) // (20): F_bar_Psi, a history field
           add("F_psi", F_psi);
-        add("J_psi", J_psi);
+        if (!layout.updated_reference) // (20c): J_Psi = det F_bar_Psi
+          add("J_psi", J_psi);
         add("material_position", material_position);
         if (layout.solved_motion)
           add("material_momentum", material_momentum);

@@ -164,12 +164,34 @@ namespace alesph
     {
       return formulation == "velocity_shifting";
     }
+    /** The updated reference Lagrangian form (20) of §4.2: W = 0,
+     * F_Psi = F_bar_Psi a history field, J_Psi = det F_bar_Psi
+     * (doc/forms.md). */
+    bool
+    is_updated_reference() const
+    {
+      return formulation == "updated_reference";
+    }
+    /** The Eulerian form (22) of §4.3: v_hat = 0, F_Phi = I, chi = x,
+     * W = -F^-1 v (doc/forms.md). */
+    bool
+    is_eulerian() const
+    {
+      return formulation == "eulerian";
+    }
+    /** One of the forms of §4 (19), (20), (22): an ALE formulation whose
+     * W follows from the form, not from I - ALE motion. */
+    bool
+    is_section4_form() const
+    {
+      return is_velocity_shifting() || is_updated_reference() || is_eulerian();
+    }
     /** An ALE formulation whose W is that of I - ALE motion (prescribed or
      * solved): ale, ale_without_J, ale_without_F_J. */
     bool
     uses_ale_motion() const
     {
-      return is_ale() && !is_velocity_shifting();
+      return is_ale() && !is_section4_form();
     }
     /** The classical displacement-based total Lagrangian SPH (the paper's
      * CTLF, ref. [86]): F from the positions, no upwinding (doc/ctlf.md). */

@@ -18,6 +18,9 @@ namespace alesph
   /** Strong (essential) condition on the particles of one boundary face. */
   struct FaceCondition
   {
+    /** The parameter path of the face's condition ("E - Box/Face y+/
+     * Condition"), for messages; empty for a scene's own faces. */
+    std::string name;
     enum class Type
     {
       free,

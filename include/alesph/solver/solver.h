@@ -67,14 +67,62 @@ namespace alesph
        * (c_p + |F W|) / sigma_min(F). With c = 0 every term above reduces
        * to the total Lagrangian one exactly (test ale_patch).
        */
-      velocity_shifting
+      velocity_shifting,
+      /**
+       * The updated reference Lagrangian form (20) of §4.2
+       * (doc/forms.md): W = 0 (so v_hat = v), F_Psi = F_bar_Psi, which the
+       * form does not evolve: a history field (saved and restored with the
+       * step, checkpointed) set by an F bar law. The ALE system (9)
+       * becomes:
+       * - (9a) -> (20a): the momentum J_bar_Psi p_X (the evolved
+       *   p_chi = J_Psi rho_X v) with the flux P H_bar_Psi (P_chi of (48)
+       *   with W = 0);
+       * - (9b) -> (20b): F_Phi by (47b) with v_hat = v;
+       * - (9c) -> F_bar_Psi of the law (W = 0 makes (47c) zero);
+       * - (9d) -> (20c): d(J_bar_Psi rho_X)/dt = 0: J_Psi is derived,
+       *   J_Psi = det F_bar_Psi, not evolved (no (47d));
+       * - (9e) -> (20d): the entropy without its convective flux;
+       * - (53a) -> (20e): the particles move with v; the material points
+       *   stay Psi = chi (W = 0; still carried, as in every ALE form).
+       * F = F_Phi F_bar_Psi^{-1}; the upwinding (66) takes the referential
+       * speeds (18) at W = 0 (B = F_bar^{-1} F_bar^{-T}). The printed
+       * (20a) and (20d) write "p_chi", "eta_chi" where, from (9), the
+       * material densities p_X, eta_X are meant (the PDF extraction
+       * drops the subscripts; J_bar_Psi p_X is the momentum per
+       * referential volume). The only F bar law built is F_bar_Psi = I
+       * (the total Lagrangian system, to round-off: test ale_patch).
+       */
+      updated_reference,
+      /**
+       * The Eulerian form (22) of §4.3 (doc/forms.md): v_hat = 0 and
+       * F_Phi = I, so chi = x (the particles do not move: the positions
+       * and F_Phi are not integrated), F_Psi = F^{-1}, W = -F^{-1} v =
+       * -F_Psi v. In the ALE system (9):
+       * - (9a) -> (22b): the momentum p_chi = J_Psi rho_X v (the spatial
+       *   momentum density, J_Psi = J^{-1}) by (48) with
+       *   P_chi = (P + p_X (x) W) H_Psi = sigma - p (x) v (with
+       *   H_Psi = J^{-1} F^T, P H_Psi = sigma);
+       * - (9b): dropped (F_Phi = I);
+       * - (9c) -> (22c): F_Psi = F^{-1} by (47c) with grad W;
+       * - (9d) -> (22a): the spatial density J_Psi rho_X by (47d), the
+       *   flux rho_X H_Psi^T W = -rho v;
+       * - (9e) -> (22d); (53a) -> (22e): the material points Psi move
+       *   with W.
+       * W is a function of the state, set after the strong conditions on
+       * v (so that v . n = 0 on a wall gives H_Psi^T W . N = 0: no mass
+       * crosses it); v_hat = 0 exactly. Only scenes whose every face is
+       * clamped or roller are accepted (Solver::setup()).
+       */
+      eulerian
     } variant = Variant::complete;
-    /** F_Psi by (47c): the complete and the without_J ALE systems. */
+    /** F_Psi by (47c): the complete and the without_J ALE systems and
+     * the Eulerian form (22c). */
     bool
     evolves_F_psi() const
     {
       return ale &&
-             (variant == Variant::complete || variant == Variant::without_J);
+             (variant == Variant::complete || variant == Variant::without_J ||
+              variant == Variant::eulerian);
     }
     /** J_Psi by (47d): the complete ALE system, and the velocity-shifting
      * form, whose J_Psi rho_X is the mass per referential volume of (19c)
@@ -83,7 +131,15 @@ namespace alesph
     evolves_J_psi() const
     {
       return ale && (variant == Variant::complete ||
-                     variant == Variant::velocity_shifting);
+                     variant == Variant::velocity_shifting ||
+                     variant == Variant::eulerian);
+    }
+    /** The positions Phi and F_Phi are integrated (all but the Eulerian
+     * form (22), where chi = x). */
+    bool
+    moves_particles() const
+    {
+      return variant != Variant::eulerian;
     }
     /** Entropy, temperature and heat conduction (Mie-Gruneisen). */
     bool thermal = false;
@@ -588,6 +644,14 @@ namespace alesph
      * compiles as before. */
     double
     velocity_shifting_forces();
+    /** The Eulerian form (22) (forms.cc): refuse, with an InputError
+     * naming the face's parameter (or the scene), its condition and what
+     * is allowed, a scene that the material could leave or enter: a free,
+     * traction, contact or velocity face, dummy particles, a
+     * prescribed-strain layer, or an initial position or deformation
+     * (the particles must start at chi = x with F_Phi = I). */
+    void
+    check_eulerian_scene() const;
     /** W = -F^{-1} c of owned node @p a from its F (the velocity-shifting
      * form), tangential on the faces; 0 on dummy particles. */
     void

@@ -123,9 +123,11 @@ namespace alesph
     FieldLayout(const bool ale,
                 const bool thermal,
                 const bool plastic,
-                const bool solved_motion = false,
-                const bool classical     = false,
-                const bool shifting      = false);
+                const bool solved_motion     = false,
+                const bool classical         = false,
+                const bool shifting          = false,
+                const bool updated_reference = false,
+                const bool eulerian          = false);
 
     bool ale     = false;
     bool thermal = false;
@@ -141,6 +143,15 @@ namespace alesph
      * F_Psi = I, which is not carried (no F_psi field); J_Psi carries the
      * mass per referential volume of (19c) over rho_X. Always with ale. */
     bool shifting = false;
+    /** The updated reference form (20) (doc/forms.md): ALE with W = 0,
+     * F_Psi = F_bar_Psi a history field (not evolved) and J_Psi =
+     * det F_bar_Psi derived (not evolved). Always with ale. */
+    bool updated_reference = false;
+    /** The Eulerian form (22) (doc/forms.md): ALE with the particles
+     * fixed (chi = x): the positions and F_Phi = I are not evolved (F_Phi
+     * is kept as the constant identity that the heat flux and the CFL
+     * read); F_Psi = F^{-1} and J_Psi evolved. Always with ale. */
+    bool eulerian = false;
 
     /** Doubles per node in the node, gradient and material vectors. */
     unsigned int node_size     = 0;
