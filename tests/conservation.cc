@@ -29,9 +29,19 @@ main(int argc, char **argv)
   testing::initlog();
   std::ostream quiet(nullptr);
 
-  for (const std::string formulation : {"total_lagrangian", "ale"})
+  // (and the forms of §4, doc/forms.md: the updated reference form (20)
+  // with F_bar_Psi = I takes the total Lagrangian stage positions of the
+  // projection, W = 0, and gives its energy to round-off (measured
+  // 2026-12-23, to 0.05 s: 1e-14 relative; with the ALE stage positions,
+  // equivalent for the momenta, 4e-4 of E(0) apart, which this check
+  // caught); the velocity-shifting form (19) refuses the projection)
+  double tl_energy = 0.;
+  for (const std::string formulation :
+       {"total_lagrangian", "ale", "updated_reference", "velocity_shifting"})
     for (const bool projection : {true, false})
       {
+        if (formulation == "velocity_shifting" && projection)
+          continue;
         std::vector<std::string> sets = {
           "A - Scene/Scene=rotating_column",
           "A - Scene/Resolution=M1",
@@ -64,10 +74,18 @@ main(int argc, char **argv)
                                     std::abs(A0));
               }
           }
+        const double E = solver.compute_monitors().total_energy;
+        if (formulation == "total_lagrangian" && projection)
+          tl_energy = E;
         deallog << formulation << (projection ? ", with" : ", without")
                 << " projection";
         deallog << ": linear momentum at round-off (< 1e-14 sum |p|): "
                 << testing::yes_no(max_L < 1e-14);
+        if (formulation == "updated_reference" && projection)
+          deallog << ", energy equal to the total Lagrangian run's to "
+                     "1e-12 relative: "
+                  << testing::yes_no(std::abs(E - tl_energy) <
+                                     1e-12 * std::abs(tl_energy));
         if (projection)
           deallog << ", angular momentum constant to 1e-12 relative: "
                   << testing::yes_no(max_dA < 1e-12) << std::endl;

@@ -145,7 +145,10 @@ namespace alesph
     const std::vector<double> &x0    = state.base("position");
     std::vector<double>       &X     = scratch;
     std::vector<double>       &force = state.force;
-    const bool                 ale   = state.layout().ale;
+    // (the updated reference form (20) has W = 0: its particles move
+    // with v, as the total Lagrangian ones do, and it takes their stage
+    // positions)
+    const bool ale = state.layout().ale && !state.layout().updated_reference;
     if (ale)
       // (75) derived for Phi moving with v_hat (doc/ale.md): with V =
       // v_hat^n + v_hat* + 4 v_hat** and F = f^n + f* + 4 f**, A^{n+1} - A^n
