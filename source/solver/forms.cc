@@ -48,8 +48,8 @@ namespace alesph
                            the_scene.name + " is " + value +
                            ": the material could leave the fixed particle "
                            "set; the generic box, A - Scene/Scene = box, "
-                           "with E - Box/Face */Condition = roller or "
-                           "clamped on all six faces qualifies)");
+                           "with the Condition of all six faces roller or "
+                           "clamped qualifies)");
       }
     const auto refuse = [&](const std::string &what) {
       throw InputError("A - Scene/Scene",
