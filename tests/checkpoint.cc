@@ -305,6 +305,82 @@ main(int argc, char **argv)
         }
     }
 
+  // the forms of §4 (doc/forms.md): the Eulerian form (its particles fixed,
+  // F_Phi not stored, J_Psi and F_Psi evolved) on the box with rollers, and
+  // the updated reference form (F_bar_Psi a history field, J_Psi derived)
+  // on the thermal twisting column; each resumed run ends as the
+  // uninterrupted one, byte for byte. (Checked to fail for the Eulerian
+  // box when J_Psi is left out of the checkpoint.)
+  for (const bool eulerian : {true, false})
+    {
+      std::vector<std::string> sets;
+      if (eulerian)
+        {
+          sets = {"A - Scene/Scene=box",
+                  "C - Discretisation/Formulation=eulerian",
+                  "B - Material/Density=1100",
+                  "B - Material/Young's modulus=17e6",
+                  "B - Material/Poisson's ratio=0.45",
+                  "E - Box/Lower corner=-0.1, 0, -0.1",
+                  "E - Box/Upper corner=0.1, 1, 0.1",
+                  "E - Box/Particles per direction=5, 21, 5",
+                  "E - Box/Initial velocity=8 * cos(5 * pi * x) * sin(pi * "
+                  "y); 20 * sin(pi * y); 0",
+                  "D - Time/End time=0.006",
+                  "J - Checkpoint/Interval=0.003"};
+          for (const char *f : {"x-", "x+", "y-", "y+", "z-", "z+"})
+            sets.push_back(std::string("E - Box/Face ") + f +
+                           "/Condition=roller");
+        }
+      else
+        sets = {"A - Scene/Scene=twisting_column",
+                "A - Scene/Resolution=M1",
+                "B - Material/Model=mie_gruneisen",
+                "C - Discretisation/Formulation=updated_reference",
+                "D - Time/End time=0.03",
+                "J - Checkpoint/Interval=0.005"};
+      sets.push_back("G - Output/Write VTU=false");
+      const auto form_args = [&](const std::string              &dir,
+                                 const std::vector<std::string> &more) {
+        std::vector<std::string> args;
+        for (const auto &x : sets)
+          args.insert(args.end(), {"--set", x});
+        for (const auto &m : more)
+          args.insert(args.end(), {"--set", m});
+        args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
+        return args;
+      };
+      const std::string name = eulerian ? "eulerian_" : "updated_reference_";
+      const std::string fw = name + "whole_" + tag, fp = name + "parts_" + tag;
+      if (root)
+        for (const auto &d : {fw, fp})
+          std::filesystem::remove_all(d);
+      MPI_Barrier(MPI_COMM_WORLD);
+      const int                fa = run(form_args(fw, {}), msg);
+      const int                fb = run(form_args(fp,
+                                   {eulerian ? "D - Time/Maximum steps=20" :
+                                                              "D - Time/Maximum steps=30"}),
+                         msg);
+      std::vector<std::string> fr = form_args(fp, {});
+      fr.push_back("--resume");
+      const int fc = run(fr, msg);
+      if (root)
+        {
+          const std::string m1 = contents(fw + "/monitors.csv"),
+                            m2 = contents(fp + "/monitors.csv");
+          deallog << (eulerian ? "Eulerian box" :
+                                 "updated reference twisting column")
+                  << ": runs complete: "
+                  << testing::yes_no(fa == 0 && fb == 0 && fc == 0)
+                  << ", resumed monitors.csv equals the uninterrupted one, "
+                     "byte for byte: "
+                  << testing::yes_no(!m1.empty() && m1 == m2) << " (more than "
+                  << (eulerian ? 30 : 90) << " rows: "
+                  << testing::yes_no(lines(m1) > (eulerian ? 30u : 90u)) << ")"
+                  << std::endl;
+        }
+    }
+
   // refusals
   std::vector<std::string> other = scene(parts, {"B - Material/Density=1200"});
   other.push_back("--resume");
