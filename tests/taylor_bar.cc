@@ -224,6 +224,61 @@ main(int argc, char **argv)
             << testing::yes_no(std::abs(balance) < 5e-3) << std::endl;
   }
   {
+    // Volumetric convection energy = consistent (ours): the convection of
+    // F makes no volumetric stored energy either. Summed over the
+    // particles whose target is reached, the stages' volumetric work and
+    // the isotropic scaling's change are dt T^vol_a, to round-off (measured
+    // 1e-13 of the stages' |volumetric work|; with the scaling left out,
+    // 0.99); where the target lies below zero (J = 1 is taken) the rest
+    // is small (measured 1.8e-4); the deviatoric part stays closed as
+    // without it, and the balance holds
+    std::ostream        quiet(nullptr);
+    const RunParameters prm = testing::taylor_bar_table5(
+      10e-6,
+      {"C - Discretisation/Formulation=ale",
+       "I - ALE motion/Motion=solved",
+       "I - ALE motion/F bar=axial_z",
+       "I - ALE motion/Plastic remap energy=consistent",
+       "I - ALE motion/Volumetric convection energy=consistent"});
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const Monitors m0       = solver.compute_monitors();
+    const double   E0       = m0.total_energy - m0.external_work;
+    double         residual = 0, work = 0, residual_dev = 0, work_dev = 0,
+           unreached = 0;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.step();
+        const PlasticConvection &c = solver.plastic_convection();
+        residual += c.last_volumetric_residual();
+        unreached += c.last_volumetric_unreached();
+        work += std::abs(c.last_volumetric_work());
+        residual_dev += c.last_convection_residual();
+        work_dev += c.last_convection_work();
+      }
+    residual         = Utilities::MPI::sum(residual, MPI_COMM_WORLD);
+    work             = Utilities::MPI::sum(work, MPI_COMM_WORLD);
+    residual_dev     = Utilities::MPI::sum(residual_dev, MPI_COMM_WORLD);
+    unreached        = Utilities::MPI::sum(unreached, MPI_COMM_WORLD);
+    work_dev         = Utilities::MPI::sum(work_dev, MPI_COMM_WORLD);
+    const Monitors m = solver.compute_monitors();
+    const double   balance =
+      (m.total_energy + m.accumulated_numerical_dissipation +
+       m.plastic_dissipation - m.external_work - E0) /
+      E0;
+    deallog << "ALE, Volumetric convection energy = consistent, to 10 us: "
+               "the convection of F makes no volumetric energy (to 1e-9 of "
+               "the stages' |volumetric work|, itself > 1e-4 E(0)): "
+            << testing::yes_no(work > 1e-4 * E0 &&
+                               std::abs(residual) < 1e-9 * work)
+            << ", what it cannot remove (J = 1) below 1e-3 of it: "
+            << testing::yes_no(unreached < 1e-3 * work)
+            << ", nor deviatoric (1e-9): "
+            << testing::yes_no(std::abs(residual_dev) < 1e-9 * work_dev)
+            << ", E + D_num + D_plastic - W_ext = E(0) to 0.5%: "
+            << testing::yes_no(std::abs(balance) < 5e-3) << std::endl;
+  }
+  {
     // the wall as unilateral contact (A - Scene/Wall = contact): the wall
     // face's particles never go through the plane z = 0 by more than
     // round-off (1e-12 m), some leave it, the balance holds as with the

@@ -567,6 +567,25 @@ namespace alesph
                              "corrector (74) after the step: Plastic remap "
                              "split = corrector)");
       }
+    if (is_plastic() && uses_ale_motion() &&
+        ale_motion->volumetric_convection_energy == "consistent")
+      {
+        if (ale_motion->plastic_remap_energy != "consistent")
+          throw InputError("I - ALE motion/Volumetric convection energy",
+                           ale_motion->volumetric_convection_energy,
+                           "free with I - ALE motion/Plastic remap energy = " +
+                             ale_motion->plastic_remap_energy +
+                             " (the volumetric correction completes the "
+                             "deviatoric one: Plastic remap energy = "
+                             "consistent)");
+        if (material != "hencky_plasticity")
+          throw InputError("I - ALE motion/Volumetric convection energy",
+                           ale_motion->volumetric_convection_energy,
+                           "free with B - Material/Model = " + material +
+                             " (the correction solves for J in the Hencky "
+                             "volumetric energy kappa / 2 (ln J)^2: Model = "
+                             "hencky_plasticity)");
+      }
     if (is_velocity_shifting() && method != "sph" && shifting_law == "fickian")
       throw InputError("C - Discretisation/Shifting law",
                        shifting_law,
@@ -767,7 +786,8 @@ namespace alesph
           const std::string &motion = p.ale_motion->motion;
           if (name == "Plastic remap" || name == "Plastic remap split" ||
               name == "Plastic remap gradient" ||
-              name == "Plastic remap energy")
+              name == "Plastic remap energy" ||
+              name == "Volumetric convection energy")
             return p.is_plastic() ?
                      "" :
                      "the plastic remap (74) is read by the plastic models, "

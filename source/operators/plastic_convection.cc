@@ -146,6 +146,24 @@ namespace alesph
           0. :
           model.deviatoric_energy(&fields.F[9 * a], fields.plastic[a]);
     psi.update_ghost_values();
+    if (volumetric)
+      {
+        // the volumetric energy of t^n, which the same flux carries
+        graph.reinit_vector(psi_vol, 1);
+        flux_vol.assign(n, 0.);
+        work_vol.assign(n, 0.);
+        volumetric_correction = 0.;
+        volumetric_residual   = 0.;
+        volumetric_unreached  = 0.;
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double lnJ = std::log(tensor::det(&fields.F[9 * a]));
+            psi_vol.local_element(a) =
+              boundary.is_dummy(a) ? 0. : 0.5 * model.kappa * lnJ * lnJ;
+          }
+        psi_vol.update_ghost_values();
+      }
+    const double *e_vol = volumetric ? psi_vol.begin() : nullptr;
     // T_a = sum_b 1/2 (psi_a g_a . C_ab - psi_b g_b . C_ba) over the half
     // list, as the J_Psi flux of (47d) (pair_loops::transport_fluxes)
     const double       *nodes  = fields.nodes.begin();
@@ -171,6 +189,16 @@ namespace alesph
             flux[a] += f;
             if (b < n)
               flux[b] -= f;
+            if (e_vol)
+              {
+                const double fv =
+                  0.5 *
+                  (e_vol[a] * (ga[0] * c1[0] + ga[1] * c1[1] + ga[2] * c1[2]) -
+                   e_vol[b] * (gb[0] * c2[0] + gb[1] * c2[1] + gb[2] * c2[2]));
+                flux_vol[a] += fv;
+                if (b < n)
+                  flux_vol[b] -= fv;
+              }
           }
       }
   }
@@ -302,6 +330,8 @@ namespace alesph
             power_vol += 0.5 * model.kappa * lnJ * lnJ * fields.rate_J_psi[a];
           }
         volumetric_work += weight_dt * power_vol;
+        if (volumetric)
+          work_vol[a] += weight_dt * power_vol;
       }
   }
 
@@ -369,6 +399,34 @@ namespace alesph
         residual += work[a] + w_a * (e_end - (e_new - dev) - d_int);
         work_scale += std::abs(work[a]);
         remap_energy += w_a * (e_end - e_int);
+        if (volumetric)
+          {
+            // the volumetric energy the convection of F left at a made the
+            // flux dt T^vol_a by an isotropic scaling of F_Phi (F = F_Phi
+            // F_Psi^{-1} by s, J by s^3; b_e by s^2, its deviator kept),
+            // ln J on its side of J = 1
+            double      *Fm     = &fields.F[9 * a];
+            const double lnJ    = std::log(tensor::det(Fm));
+            const double now    = 0.5 * model.kappa * lnJ * lnJ;
+            const double raw    = now + (dt * flux_vol[a] - work_vol[a]) / w_a;
+            const double target = std::max(raw, 0.);
+            const double lnJ_new =
+              (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
+            const double s = std::exp((lnJ_new - lnJ) / 3.);
+            for (unsigned int i = 0; i < 9; ++i)
+              {
+                Fm[i] *= s;
+                fields.F_phi[9 * a + i] *= s;
+              }
+            const double lnJ_end = std::log(tensor::det(Fm));
+            const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
+            volumetric_correction += w_a * done;
+            if (raw >= 0.)
+              volumetric_residual +=
+                work_vol[a] + w_a * done - dt * flux_vol[a];
+            else // (J = 1: the energy below zero is not removed)
+              volumetric_unreached -= w_a * raw;
+          }
       }
     return remap_energy;
   }

@@ -209,6 +209,21 @@ namespace alesph
           "energy-consistent remap) "
           "measures it.",
           Patterns::Selection("free|consistent"));
+    s.add("Volumetric convection energy",
+          volumetric_convection_energy,
+          "free",
+          "The volumetric stored energy kappa / 2 (ln J)^2 that the "
+          "convection of F through the fixed particles changes ((47b)-(47d): "
+          "the column volumetric_convection_work): free (the paper's: what "
+          "the stages leave) | consistent (ours, not in the paper; with "
+          "Plastic remap energy = consistent and Model = hencky_plasticity: "
+          "after the step each particle's F_Phi is scaled isotropically, "
+          "which changes J and leaves the deviatoric elastic stretches, so "
+          "that the volumetric energy its convection changed equals the "
+          "conservative pair flux of that energy at t^n, as the deviatoric "
+          "correction does). doc/ale_plasticity.md (The volumetric "
+          "correction) measures it.",
+          Patterns::Selection("free|consistent"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
           "physical",

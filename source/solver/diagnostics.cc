@@ -78,6 +78,8 @@ namespace alesph
           {
             names.emplace_back("plastic_remap_correction");
             names.emplace_back("volumetric_convection_work");
+            if (convection.volumetric_consistent())
+              names.emplace_back("volumetric_convection_correction");
           }
       }
     if (form.solved_motion)
@@ -179,6 +181,8 @@ namespace alesph
           {
             m.extra.push_back(budget.plastic_remap_correction());
             m.extra.push_back(budget.volumetric_convection_work());
+            if (convection.volumetric_consistent())
+              m.extra.push_back(budget.volumetric_convection_correction());
           }
       }
     if (form.solved_motion)

@@ -157,6 +157,7 @@ namespace alesph
     remap_dissipation0     = remap_dissipation;
     remap_correction0      = remap_correction;
     volumetric_convection0 = volumetric_convection;
+    volumetric_correction0 = volumetric_correction;
     projection0            = projection;
     material0              = material;
     work0                  = work;
@@ -172,6 +173,7 @@ namespace alesph
     remap_dissipation     = remap_dissipation0;
     remap_correction      = remap_correction0;
     volumetric_convection = volumetric_convection0;
+    volumetric_correction = volumetric_correction0;
     projection            = projection0;
     material              = material0;
     work                  = work0;

@@ -47,7 +47,8 @@ namespace alesph
           PlasticRemap::parse(prm.ale_motion->plastic_remap),
           PlasticRemap::parse_increment(prm.ale_motion->plastic_remap_gradient),
           prm.ale_motion->plastic_remap_split == "stages",
-          prm.ale_motion->plastic_remap_energy == "consistent");
+          prm.ale_motion->plastic_remap_energy == "consistent",
+          prm.ale_motion->volumetric_convection_energy == "consistent");
       }
     form.variant = prm.formulation == "ale_without_J" ?
                      Formulation::Variant::without_J :
@@ -563,8 +564,10 @@ namespace alesph
         // remapped plastic state (a return at dt = 0 if the remap left it
         // outside the yield surface, kept as the state at t^n+1)
         TimerOutput::Scope scope(computing_timer, "update");
-        plastic_stage_dt        = 0.;
-        material_record_current = true;
+        plastic_stage_dt = 0.;
+        // (the material stress (45) reads F, which only the volumetric
+        // correction changes)
+        material_record_current = !convection.volumetric_consistent();
         dispatch_derived();
         material_record_current = false;
         if (form.plastic)
@@ -681,6 +684,9 @@ namespace alesph
           Utilities::MPI::sum(convection.last_correction(), comm));
         budget.add_volumetric_convection(
           Utilities::MPI::sum(convection.last_volumetric_work(), comm));
+        if (convection.volumetric_consistent())
+          budget.add_volumetric_correction(
+            Utilities::MPI::sum(convection.last_volumetric_correction(), comm));
       }
   }
 

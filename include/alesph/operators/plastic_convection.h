@@ -36,11 +36,13 @@ namespace alesph
     PlasticConvection(const PlasticRemap::Kind      kind,
                       const PlasticRemap::Increment increment,
                       const bool                    in_stages,
-                      const bool                    energy_consistent = false)
+                      const bool                    energy_consistent = false,
+                      const bool volumetric_consistent                = false)
         : remap(kind)
         , increment_kind(increment)
         , in_stages(in_stages)
         , consistent(energy_consistent)
+        , volumetric(energy_consistent && volumetric_consistent)
     {
     }
 
@@ -51,6 +53,15 @@ namespace alesph
     energy_consistent() const
     {
       return consistent;
+    }
+
+    /** Volumetric convection energy = consistent (ours, with Plastic remap
+     * energy = consistent): convect() also scales each particle's F_Phi
+     * isotropically, see there. */
+    bool
+    volumetric_consistent() const
+    {
+      return volumetric;
     }
 
     /** The remap splits into the stages (Plastic remap split = stages). */
@@ -81,7 +92,17 @@ namespace alesph
      * flux dt T_a: the convection of the plastic state through the
      * particles then moves deviatoric energy between them and makes none,
      * as the exact convection does. Where the target is negative the
-     * deviator is removed (the rest is not reached). */
+     * deviator is removed (the rest is not reached).
+     *
+     * With Volumetric convection energy = consistent (ours) each such
+     * particle's F_Phi (and F) is then scaled by s, J by s^3, so that the
+     * volumetric energy kappa / 2 (ln J)^2 its convection changed, the
+     * stages' volumetric work plus the scaling's change, is the flux dt
+     * T^vol_a of that energy at t^n (start_step()); ln J keeps its sign
+     * (the root of the energy on the particle's side of J = 1), a negative
+     * target gives J = 1. The deviatoric elastic stretches do not change
+     * (b_e goes to s^2 b_e). The energy it adds: last_volumetric_correction().
+     * Needs F_Phi of @p fields and rederiving the state after it. */
     double
     convect(const double              dt,
             const PairGraph          &graph,
@@ -170,6 +191,29 @@ namespace alesph
     {
       return volumetric_work;
     }
+    /** The stored energy the volumetric scaling of the last convect() added
+     * on this rank [J] (Volumetric convection energy = consistent). */
+    double
+    last_volumetric_correction() const
+    {
+      return volumetric_correction;
+    }
+    /** The volumetric energy the last step's convection of F made on this
+     * rank with the scaling, less the flux, over the particles whose target
+     * was reached: sum_a (stages' work + the scaling's change - dt
+     * T^vol_a), zero up to round-off. */
+    double
+    last_volumetric_residual() const
+    {
+      return volumetric_residual;
+    }
+    /** The energy the last step's scaling could not remove on this rank
+     * (targets below zero, where J = 1 is taken) [J]. */
+    double
+    last_volumetric_unreached() const
+    {
+      return volumetric_unreached;
+    }
 
     /** Plastic remap split = stages: the increments over @p dt at t^n;
      * returns this rank's change of the stored energy they would make at
@@ -221,6 +265,7 @@ namespace alesph
     PlasticRemap::Increment increment_kind = PlasticRemap::Increment::centred;
     bool                    in_stages      = false;
     bool                    consistent     = false;
+    bool                    volumetric     = false;
     /** Plastic remap energy = consistent: psi^n (ghosted), the flux T_a of
      * start_step() and the stage work of add_stage_work() per owned
      * particle, and the last correction [J]. */
@@ -229,8 +274,15 @@ namespace alesph
     /** With thermo-plasticity: the stage's convective entropy flux of
      * (47e) per owned particle (add_stage_work()). */
     std::vector<double> entropy_flux;
-    double              correction = 0., residual = 0., work_scale = 0.;
-    double              volumetric_work = 0.;
+    /** Volumetric convection energy = consistent: psi_vol^n (ghosted), its
+     * pair flux T^vol_a and the stages' volumetric work per owned
+     * particle, the last scaling's energy and residual. */
+    State::Vector       psi_vol;
+    std::vector<double> flux_vol, work_vol;
+    double              volumetric_correction = 0., volumetric_residual = 0.,
+           volumetric_unreached = 0.;
+    double correction = 0., residual = 0., work_scale = 0.;
+    double volumetric_work = 0.;
     /** Plastic remap split = stages: the increments of t^n (10 per owned
      * particle), which particles have one, and the stage's base states. */
     std::vector<double>                  stage_increment;

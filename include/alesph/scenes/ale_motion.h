@@ -71,7 +71,13 @@ namespace alesph
     /** The remap increment: centred (the paper's (72), (74)) or upwind
      * (ours: with a pair dissipation along g, PlasticRemap). */
     std::string plastic_remap_gradient;
+    /** free (the paper's remap) or consistent (ours: the deviatoric
+     * stored energy the convection changes made conservative). */
     std::string plastic_remap_energy;
+    /** free (the paper's) or consistent (ours: with Plastic remap energy =
+     * consistent, the volumetric stored energy the convection of F changes
+     * made conservative too, by an isotropic scaling of F_Phi). */
+    std::string volumetric_convection_energy;
     /** The largest stretch the selective F-bar (axial_*, stretch_*) takes
      * from F; 0: no limit. */
     double f_bar_limit;

@@ -178,6 +178,19 @@ namespace alesph
     {
       return volumetric_convection;
     }
+    /** The stored energy the volumetric correction of I - ALE
+     * motion/Volumetric convection energy = consistent (ours) added, since
+     * t = 0 [J]. */
+    void
+    add_volumetric_correction(const double e)
+    {
+      volumetric_correction += e;
+    }
+    double
+    volumetric_convection_correction() const
+    {
+      return volumetric_correction;
+    }
     /** Add the material motion's upwinding dissipation of a step (global,
      * RK-weighted) [J]. */
     void
@@ -289,7 +302,8 @@ namespace alesph
               remap_dissipation,
               projection,
               remap_correction,
-              volumetric_convection};
+              volumetric_convection,
+              volumetric_correction};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -307,6 +321,7 @@ namespace alesph
       projection            = v.size() > 9 ? v.at(9) : 0.;
       remap_correction      = v.size() > 10 ? v.at(10) : 0.;
       volumetric_convection = v.size() > 11 ? v.at(11) : 0.;
+      volumetric_correction = v.size() > 12 ? v.at(12) : 0.;
     }
 
     /** Total energy at t = 0 [J]. */
@@ -324,6 +339,7 @@ namespace alesph
     double      remap_dissipation     = 0;
     double      remap_correction      = 0;
     double      volumetric_convection = 0;
+    double      volumetric_correction = 0;
     double      projection            = 0;
     bool        projection_on         = false;
     double      stage_projection[3]   = {0, 0, 0};
@@ -336,6 +352,7 @@ namespace alesph
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
     double remap0 = 0, material0 = 0, remap_dissipation0 = 0;
     double remap_correction0 = 0, volumetric_convection0 = 0;
-    double projection0 = 0;
+    double volumetric_correction0 = 0;
+    double projection0            = 0;
   };
 } // namespace alesph
