@@ -279,12 +279,28 @@ main(int argc, char **argv)
   bad_input("projection with a clamped face",
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
-  bad_input("multirate with ALE",
+  // (multirate ALE covers the solved motion, isothermal, with the paper's
+  // remap (74); the prescribed motions and the other remaps are refused)
+  bad_input("multirate with a prescribed ALE motion",
             {"--set",
              "C - Discretisation/Formulation=ale",
              "--set",
              "D - Time/Time stepping=multirate"},
-            {"D - Time/Time stepping", "multirate", "Formulation = ale"});
+            {"D - Time/Time stepping", "multirate", "Motion = solved"});
+  bad_input("multirate with the consistent remap energy",
+            {"--set",
+             "C - Discretisation/Formulation=ale",
+             "--set",
+             "I - ALE motion/Motion=solved",
+             "--set",
+             "B - Material/Model=hencky_plasticity",
+             "--set",
+             "I - ALE motion/Plastic remap energy=consistent",
+             "--set",
+             "D - Time/Time stepping=multirate"},
+            {"D - Time/Time stepping",
+             "multirate",
+             "Plastic remap energy = consistent"});
   bad_input("multirate with heat",
             {"--set",
              "B - Material/Model=mie_gruneisen",

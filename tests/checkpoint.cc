@@ -247,8 +247,12 @@ main(int argc, char **argv)
   // Lagrangian bar with multirate steps (ours; the first stages read the
   // neighbours' grad v: before it was computed at every macro step's
   // start, a resumed run differed from its step after the checkpoint on)
-  for (const bool multirate : {false, true})
+  // (and the ALE bar with multirate steps: its checkpoint at 5 us, step 60,
+  // falls where the steps span 2 levels; the levels' first stages read the
+  // neighbours' grad v, grad v_hat and grad W of the macro step's start)
+  for (const int kind : {0, 1, 2})
     {
+      const bool multirate = kind > 0, ale = kind != 1;
       // (multirate: the steps span 2 levels from 4.4 us on, the
       // checkpoint at 5 us among them)
       std::vector<std::string> bar =
@@ -258,11 +262,12 @@ main(int argc, char **argv)
                    {"D - Time/Time stepping=multirate",
                     "J - Checkpoint/Interval=5e-6"});
       else
+        bar.push_back("J - Checkpoint/Interval=2e-6");
+      if (ale)
         bar.insert(bar.end(),
                    {"C - Discretisation/Formulation=ale",
                     "I - ALE motion/Motion=solved",
-                    "I - ALE motion/F bar=axial_z",
-                    "J - Checkpoint/Interval=2e-6"});
+                    "I - ALE motion/F bar=axial_z"});
       const auto bar_args = [&](const std::string              &dir,
                                 const std::vector<std::string> &more) {
         std::vector<std::string> args;
@@ -273,16 +278,18 @@ main(int argc, char **argv)
         args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
         return args;
       };
-      const std::string name = multirate ? "multirate_" : "ale_";
+      const std::string name =
+        kind == 0 ? "ale_" : (kind == 1 ? "multirate_" : "multirate_ale_");
       const std::string bw = name + "whole_" + tag, bp = name + "parts_" + tag;
       if (root)
         for (const auto &d : {bw, bp})
           std::filesystem::remove_all(d);
       MPI_Barrier(MPI_COMM_WORLD);
-      const int         ba = run(bar_args(bw, {}), msg);
-      const std::string max_steps =
-        multirate ? "D - Time/Maximum steps=70" : "D - Time/Maximum steps=35";
-      const int                bb = run(bar_args(bp, {max_steps}), msg);
+      const int         ba        = run(bar_args(bw, {}), msg);
+      const std::string max_steps = kind == 0 ? "D - Time/Maximum steps=35" :
+                                    kind == 1 ? "D - Time/Maximum steps=70" :
+                                                "D - Time/Maximum steps=80";
+      const int         bb        = run(bar_args(bp, {max_steps}), msg);
       std::vector<std::string> br = bar_args(bp, {});
       br.push_back("--resume");
       const int bc = run(br, msg);
@@ -292,9 +299,12 @@ main(int argc, char **argv)
                             m2    = contents(bp + "/monitors.csv");
           const unsigned int rows = lines(m1);
           deallog
-            << (multirate ?
+            << (kind == 0 ?
+                  "ALE Taylor bar, solved motion, plastic: runs complete: " :
+                kind == 1 ?
                   "Taylor bar, multirate steps, plastic: runs complete: " :
-                  "ALE Taylor bar, solved motion, plastic: runs complete: ")
+                  "ALE Taylor bar, multirate steps, solved motion, plastic: "
+                  "runs complete: ")
             << testing::yes_no(ba == 0 && bb == 0 && bc == 0)
             << ", resumed monitors.csv equals the uninterrupted one, byte "
                "for byte: "

@@ -238,39 +238,129 @@ main(int argc, char **argv)
             << std::endl;
   }
 
-  // The Taylor bar (Table 5, M1) to 30 us: the foot radius and the length
-  // within 0.3% of the global step's (issue 22), on 3 or more levels (the
-  // wall's corner particles at 1/4 of the macro step or less)
+  // The same crushed box with ALE: the solved material motion (41) (with
+  // the spring and the full F-bar, so that W moves) and Hencky plasticity
+  // with the remap (74) once per level step. The
+  // internal pair forces, the material pair forces (50) and the J_Psi flux
+  // of (47d) are refluxed: the linear momentum stays at round-off (without
+  // the reflux this check fails) and so does sum_a Omega_a J_Psi,a, the
+  // body's volume in the referential map (the flux (47d) is a pair sum;
+  // without the reflux it drifts). The p_W sum is no such check: W is made
+  // tangential on the faces (Algorithm 1 step 9), in the global step too.
   {
     const auto run = [&](const std::string &stepping) {
       const RunParameters prm =
-        testing::taylor_bar_table5(30e-6,
-                                   {"D - Time/Time stepping=" + stepping});
+        testing::parameters({"A - Scene/Scene=box",
+                             "B - Material/Model=hencky_plasticity",
+                             "B - Material/Density=1100",
+                             "B - Material/Young's modulus=17e6",
+                             "B - Material/Poisson's ratio=0.45",
+                             "B - Material/Yield stress=0.5e6",
+                             "B - Material/Hardening modulus=0.1e6",
+                             "C - Discretisation/Formulation=ale",
+                             "I - ALE motion/Motion=solved",
+                             "I - ALE motion/Gamma=0.5",
+                             "I - ALE motion/F bar=full",
+                             "D - Time/End time=0.004",
+                             "D - Time/Time stepping=" + stepping,
+                             "E - Box/Lower corner=-0.1, 0, -0.1",
+                             "E - Box/Upper corner=0.1, 1, 0.1",
+                             "E - Box/Particles per direction=5, 21, 5",
+                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
+                             "tanh(20 * (y - 0.4)); 5 * x",
+                             "G - Output/Write VTU=false"});
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
-      const double E0     = solver.compute_monitors().total_energy;
-      double       levels = 1.;
+      const Monitors m0      = solver.compute_monitors();
+      const double   p_scale = testing::momentum_scale(solver, prm.density);
+      const auto     volume  = [&]() {
+        double v = 0.;
+        for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+          v += solver.graph().volume[a] * solver.state().J_psi[a];
+        return Utilities::MPI::sum(v, MPI_COMM_WORLD);
+      };
+      const double V0         = volume();
+      double       max_p      = 0.;
+      double       max_V      = 0.;
+      double       max_levels = 1.;
       while (solver.time() < prm.end_time * (1 - 1e-12))
         {
           solver.take_step();
+          const Monitors m = solver.compute_monitors();
+          for (unsigned int i = 0; i < 3; ++i)
+            max_p =
+              std::max(max_p,
+                       std::abs(m.linear_momentum[i] - m0.linear_momentum[i]) /
+                         p_scale);
+          max_V = std::max(max_V, std::abs(volume() - V0) / V0);
           if (stepping == "multirate")
-            levels = std::max(levels, solver.compute_monitors().extra.back());
+            max_levels = std::max(max_levels, m.extra.back());
         }
       const Monitors m = solver.compute_monitors();
-      // probes: top (0, 0, L) then foot (R, 0, 0), 4 values each
-      return std::array<double, 4>{{3.2e-3 + m.probes[4],
-                                    32.4e-3 + m.probes[2],
-                                    m.energy_balance / E0,
-                                    levels}};
+      return std::array<double, 4>{
+        {max_p, max_levels, m.energy_balance / m0.total_energy, max_V}};
     };
     const auto global = run("global"), multirate = run("multirate");
-    deallog << "multirate, Taylor bar M1 to 30 us: 3 or more levels: "
-            << testing::yes_no(multirate[3] >= 3.)
-            << ", foot radius and length within 0.3% of the global step's: "
-            << testing::yes_no(
-                 std::abs(multirate[0] - global[0]) < 3e-3 * global[0] &&
-                 std::abs(multirate[1] - global[1]) < 3e-3 * global[1])
-            << ", balance within 0.2% of E(0): "
-            << testing::yes_no(std::abs(multirate[2]) < 2e-3) << std::endl;
+    deallog << "multirate ALE, free crushed box: 2 or more levels: "
+            << testing::yes_no(multirate[1] >= 2.)
+            << ", linear momentum at round-off (< 1e-14 sum |p|): "
+            << testing::yes_no(multirate[0] < 1e-14)
+            << ", sum Omega J_Psi at round-off (< 1e-14): "
+            << testing::yes_no(multirate[3] < 1e-14)
+            << ", energy balance within 2e-4 E(0) of the global step's: "
+            << testing::yes_no(std::abs(multirate[2] - global[2]) < 2e-4)
+            << std::endl;
   }
+
+  // The Taylor bar (Table 5, M1) to 30 us: the foot radius and the length
+  // within 0.3% of the global step's (issue 22), on 3 or more levels (the
+  // wall's corner particles at 1/4 of the macro step or less)
+  // (also with ALE: prm/taylor_bar_ale.prm's solved motion)
+  for (const bool ale : {false, true})
+    {
+      const auto run = [&](const std::string &stepping) {
+        std::vector<std::string> more = {"D - Time/Time stepping=" + stepping};
+        if (ale)
+          more.insert(more.end(),
+                      {"C - Discretisation/Formulation=ale",
+                       "I - ALE motion/Motion=solved",
+                       "I - ALE motion/Alpha=1",
+                       "I - ALE motion/Gamma=0",
+                       "I - ALE motion/Zeta=0.02",
+                       "I - ALE motion/F bar=axial_z"});
+        const RunParameters prm = testing::taylor_bar_table5(30e-6, more);
+        Solver              solver(prm, MPI_COMM_WORLD, quiet);
+        solver.setup();
+        const double E0     = solver.compute_monitors().total_energy;
+        double       levels = 1.;
+        while (solver.time() < prm.end_time * (1 - 1e-12))
+          {
+            solver.take_step();
+            if (stepping == "multirate")
+              levels = std::max(levels, solver.compute_monitors().extra.back());
+          }
+        const Monitors m = solver.compute_monitors();
+        // probes: top (0, 0, L) then foot (R, 0, 0), 4 values each
+        return std::array<double, 4>{{3.2e-3 + m.probes[4],
+                                      32.4e-3 + m.probes[2],
+                                      m.energy_balance / E0,
+                                      levels}};
+      };
+      const auto global = run("global"), multirate = run("multirate");
+      deallog << (ale ? "multirate ALE" : "multirate")
+              << ", Taylor bar M1 to 30 us: 3 or more levels: "
+              << testing::yes_no(multirate[3] >= 3.)
+              << ", foot radius and length within 0.3% of the global step's: "
+              << testing::yes_no(
+                   std::abs(multirate[0] - global[0]) < 3e-3 * global[0] &&
+                   std::abs(multirate[1] - global[1]) < 3e-3 * global[1])
+              << ", balance within " << (ale ? "0.3" : "0.2") << "% of E(0): "
+              << testing::yes_no(std::abs(multirate[2]) < (ale ? 3e-3 : 2e-3));
+      // (ALE: the global step's own balance is -0.25% of E(0) at 30 us, the
+      // paper's remap (74) makes energy; multirate's is within 1e-5 of it)
+      if (ale)
+        deallog << ", within 1e-4 E(0) of the global step's: "
+                << testing::yes_no(std::abs(multirate[2] - global[2]) < 1e-4);
+      deallog << std::endl;
+    }
 }

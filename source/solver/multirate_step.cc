@@ -2,6 +2,7 @@
 
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>
+#include <alesph/operators/material_forces.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
 
@@ -10,7 +11,8 @@
 #include <limits>
 
 // Multirate time stepping (ours, not in the paper: D - Time/Time stepping
-// = multirate; doc/multirate.md). Total Lagrangian, isothermal.
+// = multirate; doc/multirate.md). Total Lagrangian or ALE with the solved
+// material motion (41), isothermal.
 //
 // A macro step H advances level l's nodes by 2^l SSP-RK3 steps (69) of
 // H / 2^l, finest first inside each coarser step:
@@ -28,6 +30,13 @@
 //    (refluxing, Berger and Colella 1989): linear momentum stays exact to
 //    round-off. The numerical dissipation of a pair is integrated at its
 //    level, the external work of a driven node at the node's.
+//  - ALE adds the evolved Psi, F_Psi, J_Psi and p_W, extrapolated and
+//    updated as p, Phi and F_Phi are (with v_hat, grad v_hat for Phi, F_Phi
+//    and W, grad W for Psi, F_Psi); the material pair forces (50) and the
+//    J_Psi flux of (47d) are pair sums, refluxed as the internal forces
+//    are, so p_W's pair exchange and J_Psi stay conservative; the remap
+//    (71)-(74) runs once per level step, with the gradients (72) at its
+//    start and the level's step.
 
 namespace alesph
 {
@@ -35,8 +44,12 @@ namespace alesph
 
   namespace
   {
-    using N = NodeLayout<false, false>;
-    using G = GradientLayout<false>;
+    using N  = NodeLayout<false, false>;
+    using NA = NodeLayout<true, false>;
+    using G  = GradientLayout<false>;
+    using M  = MaterialLayout;
+    static_assert(N::position == NA::position && N::velocity == NA::velocity,
+                  "the multirate updates read Phi and v at one offset");
   } // namespace
 
   void
@@ -50,9 +63,20 @@ namespace alesph
       }
     // c_a of (70) at every node, then the largest over each node's pairs:
     // a pair's force acts on both of its nodes
+    const double c_material = cfl.material_motion_speed();
     for (unsigned int a = 0; a < n; ++a)
-      mr.scalar.local_element(a) =
-        referential_wave_speed(fields, a, wave_speed);
+      {
+        double c = referential_wave_speed(fields, a, wave_speed);
+        // (D - Time/Material motion CFL, as CflCondition::time_step())
+        if (c_material > 0. && form.solved_motion)
+          c =
+            std::max(c,
+                     c_material /
+                       (std::sqrt(std::max(fields.J_psi[a], 1e-300)) *
+                        std::max(smallest_singular_value(&fields.F_psi[9 * a]),
+                                 1e-300)));
+        mr.scalar.local_element(a) = c;
+      }
     mr.scalar.update_ghost_values();
     mr.c_eff.resize(n);
     for (unsigned int a = 0; a < n; ++a)
@@ -80,7 +104,10 @@ namespace alesph
         pair_graph, mr.dt, prm.multirate_levels, prm.end_time - t, mr.scalar);
     }
     if (multirate.n_levels == 1)
-      return step(); // (70) and (69) as they are
+      {
+        mr.particle_stages += 3 * (unsigned long)pair_graph.n_owned;
+        return step(); // (70) and (69) as they are
+      }
     const double       H = multirate.macro_step;
     const unsigned int L = multirate.n_levels - 1;
     fields.nodes.update_ghost_values();
@@ -100,17 +127,55 @@ namespace alesph
     mr.snapshot_gradients.resize(multirate.n_levels);
     mr.level_start.assign(multirate.n_levels, t);
     mr.dissipation = mr.work = mr.plastic = 0.;
+    mr.material = mr.remap = mr.remap_plastic = 0.;
+    if (form.ale)
+      {
+        for (auto *v : {&mr.psi0, &mr.pW0, &mr.W0, &mr.fW0, &mr.force_W_up})
+          v->resize(3 * n);
+        for (auto *v : {&mr.F_psi0, &mr.GW0})
+          v->resize(9 * n);
+        for (auto *v : {&mr.J0, &mr.rJ0, &mr.rate_J_up, &mr.level_step_rate})
+          v->resize(n);
+        for (auto *v : {&mr.fine_W, &mr.coarse_W})
+          v->assign(3 * n, 0.);
+        for (auto *v : {&mr.fine_J, &mr.coarse_J})
+          v->assign(n, 0.);
+        mr.ale_gradient_scratch.resize(18 * n);
+        mr.snapshot_material.resize(multirate.n_levels);
+        if (form.solved_motion && mr.generation != multirate.generation)
+          {
+            // the material loop's pair constants of the restricted lists
+            mr.material_all.resize(multirate.n_levels);
+            mr.material_up.resize(multirate.n_levels);
+            for (unsigned int l = 0; l < multirate.n_levels; ++l)
+              {
+                mr.material_all[l].reinit(multirate.all[l]);
+                mr.material_up[l].reinit(multirate.up[l]);
+              }
+            mr.generation = multirate.generation;
+          }
+      }
 
     {
       // grad v of every node at t: the levels' first stages read their
       // neighbours' (a run resumed from a checkpoint continues bit for bit)
       TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
-      pair_loops::gradient_gather<1, 3, N::size>(pair_graph,
-                                                 fields.nodes.begin(),
-                                                 N::size,
-                                                 {{N::velocity}},
-                                                 {{{fields.gradients.begin(),
-                                                    G::size}}});
+      if (form.ale) // with grad v_hat and grad W (47b)-(47c)
+        pair_loops::gradient_gather<3, 3, NA::size>(
+          pair_graph,
+          fields.nodes.begin(),
+          NA::size,
+          {{NA::velocity, NA::v_hat, NA::material_velocity}},
+          {{{fields.gradients.begin(), G::size},
+            {fields.ale_gradients.data(), 18},
+            {fields.ale_gradients.data() + 9, 18}}});
+      else
+        pair_loops::gradient_gather<1, 3, N::size>(pair_graph,
+                                                   fields.nodes.begin(),
+                                                   N::size,
+                                                   {{N::velocity}},
+                                                   {{{fields.gradients.begin(),
+                                                      G::size}}});
       fields.gradients.update_ghost_values();
     }
     const double t_start = t;
@@ -118,7 +183,21 @@ namespace alesph
     t = t_start + H;
     ++step_number;
     dt_last = H;
-    budget.add_plastic_dissipation(Utilities::MPI::sum(mr.plastic, comm));
+    {
+      double sums[4] = {mr.plastic, mr.material, mr.remap, mr.remap_plastic};
+      Utilities::MPI::sum(ArrayView<const double>(sums, 4),
+                          comm,
+                          ArrayView<double>(sums, 4));
+      budget.add_plastic_dissipation(sums[0]);
+      if (form.solved_motion)
+        budget.add_material_dissipation(sums[1]);
+      if (form.ale && form.plastic)
+        {
+          // the remaps (74) of the levels' steps and the returns after them
+          budget.add_remap_energy(sums[2]);
+          budget.add_remap_dissipation(sums[3]);
+        }
+    }
     budget.finish_macro_step(H, mr.dissipation, mr.work, comm);
 
     check_state();
@@ -133,8 +212,12 @@ namespace alesph
                                 const unsigned int               l,
                                 const double                     time)
   {
-    const double delta = time - mr.level_start[l];
-    double      *s     = fields.nodes.begin();
+    const double       delta  = time - mr.level_start[l];
+    double            *s      = fields.nodes.begin();
+    const unsigned int stride = fields.layout().node_size;
+    const bool         ale    = form.ale;
+    const bool         F_psi  = form.evolves_F_psi();
+    const bool         J_psi  = form.evolves_J_psi();
     for (const unsigned int a : list)
       {
         const double w = delta / pair_graph.volume[a];
@@ -142,11 +225,27 @@ namespace alesph
           {
             fields.momentum[3 * a + i] =
               mr.p0[3 * a + i] + w * mr.f0[3 * a + i];
-            s[N::size * a + N::position + i] =
+            // (v_hat with ALE, (53a))
+            s[stride * a + N::position + i] =
               mr.x0[3 * a + i] + delta * mr.v0[3 * a + i];
           }
         for (unsigned int i = 0; i < 9; ++i)
           fields.F_phi[9 * a + i] = mr.F0[9 * a + i] + delta * mr.G0[9 * a + i];
+        if (!ale)
+          continue;
+        for (unsigned int i = 0; i < 3; ++i)
+          fields.material_position[3 * a + i] =
+            mr.psi0[3 * a + i] + delta * mr.W0[3 * a + i];
+        if (F_psi) // (47c)
+          for (unsigned int i = 0; i < 9; ++i)
+            fields.F_psi[9 * a + i] =
+              mr.F_psi0[9 * a + i] + delta * mr.GW0[9 * a + i];
+        if (J_psi) // (47d)
+          fields.J_psi[a] = mr.J0[a] + w * mr.rJ0[a];
+        if (form.solved_motion) // (47f)
+          for (unsigned int i = 0; i < 3; ++i)
+            fields.material_momentum[3 * a + i] =
+              mr.pW0[3 * a + i] + w * mr.fW0[3 * a + i];
       }
     t                = time;
     plastic_stage_dt = delta;
@@ -156,30 +255,40 @@ namespace alesph
   void
   Solver::multirate_swap_snapshot(const unsigned int l)
   {
+    // the rows the pair loops read at a neighbour: the node and gradient
+    // rows, and the material rows of the solved motion (50)
     double              *s  = fields.nodes.begin();
     double              *g  = fields.gradients.begin();
+    const unsigned int   NS = fields.layout().node_size;
+    const unsigned int   MS = form.solved_motion ? M::size : 0;
+    double              *m  = MS ? fields.material.begin() : nullptr;
     const auto          &f  = multirate.finer[l];
     std::vector<double> &sn = mr.snapshot_nodes[l],
                         &sg = mr.snapshot_gradients[l];
-    if (sn.size() != N::size * f.size())
+    std::vector<double> &sm = MS ? mr.snapshot_material[l] : sg;
+    if (sn.size() != NS * f.size())
       {
-        sn.resize(N::size * f.size());
+        sn.resize(NS * f.size());
         sg.resize(G::size * f.size());
+        if (MS)
+          sm.resize(MS * f.size());
         for (unsigned int k = 0; k < f.size(); ++k)
           {
-            std::copy_n(s + N::size * f[k], N::size, &sn[N::size * k]);
+            std::copy_n(s + NS * f[k], NS, &sn[NS * k]);
             std::copy_n(g + G::size * f[k], G::size, &sg[G::size * k]);
+            if (MS)
+              std::copy_n(m + MS * f[k], MS, &sm[MS * k]);
           }
         return;
       }
     for (unsigned int k = 0; k < f.size(); ++k)
       {
-        std::swap_ranges(s + N::size * f[k],
-                         s + N::size * (f[k] + 1),
-                         &sn[N::size * k]);
+        std::swap_ranges(s + NS * f[k], s + NS * (f[k] + 1), &sn[NS * k]);
         std::swap_ranges(g + G::size * f[k],
                          g + G::size * (f[k] + 1),
                          &sg[G::size * k]);
+        if (MS)
+          std::swap_ranges(m + MS * f[k], m + MS * (f[k] + 1), &sm[MS * k]);
       }
   }
 
@@ -195,34 +304,79 @@ namespace alesph
     // a finer level's stage is short, and a section costs two getrusage()
     TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
     fields.nodes.update_ghost_values();
-    // grad v of the level's nodes over their pairs (the other nodes'
-    // gradients: frozen at the start of their step, coarser; the current,
-    // finer)
-    pair_loops::gradient_gather<1, 3, N::size>(multirate.all[l],
-                                               s,
-                                               N::size,
-                                               {{N::velocity}},
-                                               {{{mr.gradient_scratch.data(),
-                                                  G::size}}});
-    for (const unsigned int a : level_nodes)
-      std::copy_n(&mr.gradient_scratch[G::size * a], G::size, g + G::size * a);
-    fields.gradients.update_ghost_values();
-    const double d_all =
-      pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
-                                                       s,
-                                                       N::size,
-                                                       g,
-                                                       G::size,
-                                                       stabilisation,
-                                                       fields.force.data());
-    const double d_up =
-      pair_loops::internal_forces<N::size, G::size, 0>(multirate.up[l],
-                                                       s,
-                                                       N::size,
-                                                       g,
-                                                       G::size,
-                                                       stabilisation,
-                                                       mr.force_up.data());
+    // grad v (ALE: with grad v_hat and grad W, (47b)-(47c)) of the level's
+    // nodes over their pairs (the other nodes' gradients: frozen at the
+    // start of their step, coarser; the current, finer)
+    double d_all = 0., d_up = 0.;
+    if (form.ale)
+      {
+        double *ag = mr.ale_gradient_scratch.data();
+        pair_loops::gradient_gather<3, 3, NA::size>(
+          multirate.all[l],
+          s,
+          NA::size,
+          {{NA::velocity, NA::v_hat, NA::material_velocity}},
+          {{{mr.gradient_scratch.data(), G::size}, {ag, 18}, {ag + 9, 18}}});
+        for (const unsigned int a : level_nodes)
+          {
+            std::copy_n(&mr.gradient_scratch[G::size * a],
+                        G::size,
+                        g + G::size * a);
+            std::copy_n(ag + 18 * std::size_t(a),
+                        18,
+                        &fields.ale_gradients[18 * std::size_t(a)]);
+          }
+        fields.gradients.update_ghost_values();
+        // (66) with the pair averages of rho_chi and of the speeds (18)
+        d_all =
+          pair_loops::internal_forces<NA::size, G::size, NA::upwind_metric>(
+            multirate.all[l],
+            s,
+            NA::size,
+            g,
+            G::size,
+            stabilisation,
+            fields.force.data());
+        d_up =
+          pair_loops::internal_forces<NA::size, G::size, NA::upwind_metric>(
+            multirate.up[l],
+            s,
+            NA::size,
+            g,
+            G::size,
+            stabilisation,
+            mr.force_up.data());
+      }
+    else
+      {
+        pair_loops::gradient_gather<1, 3, N::size>(
+          multirate.all[l],
+          s,
+          N::size,
+          {{N::velocity}},
+          {{{mr.gradient_scratch.data(), G::size}}});
+        for (const unsigned int a : level_nodes)
+          std::copy_n(&mr.gradient_scratch[G::size * a],
+                      G::size,
+                      g + G::size * a);
+        fields.gradients.update_ghost_values();
+        d_all =
+          pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
+                                                           s,
+                                                           N::size,
+                                                           g,
+                                                           G::size,
+                                                           stabilisation,
+                                                           fields.force.data());
+        d_up =
+          pair_loops::internal_forces<N::size, G::size, 0>(multirate.up[l],
+                                                           s,
+                                                           N::size,
+                                                           g,
+                                                           G::size,
+                                                           stabilisation,
+                                                           mr.force_up.data());
+      }
     const double weight = h * SspRk3::weight[stage];
     mr.dissipation += weight * (d_all - d_up);
     // the pairs with finer nodes: this stage's estimate of their impulse
@@ -234,17 +388,63 @@ namespace alesph
       for (const unsigned int c : multirate.lower[l][lc])
         for (unsigned int i = 0; i < 3; ++i)
           mr.fine[3 * c + i] += weight * fields.force[3 * c + i];
+    if (form.solved_motion)
+      {
+        // (47f): the material forces (50), (54b) and the J_Psi flux of
+        // (47d) in one pass over the level's half list, then over the
+        // pairs with finer nodes; both are pair sums, refluxed as T is
+        fields.material.update_ghost_values();
+        const double dm_all =
+          pair_loops::material_forces(multirate.all[l],
+                                      mr.material_all[l],
+                                      fields.material.begin(),
+                                      s,
+                                      NA::size,
+                                      NA::material_velocity,
+                                      material_motion,
+                                      fields.material_force.data(),
+                                      NA::transport,
+                                      fields.rate_J_psi.data());
+        const double dm_up =
+          pair_loops::material_forces(multirate.up[l],
+                                      mr.material_up[l],
+                                      fields.material.begin(),
+                                      s,
+                                      NA::size,
+                                      NA::material_velocity,
+                                      material_motion,
+                                      mr.force_W_up.data(),
+                                      NA::transport,
+                                      mr.rate_J_up.data());
+        mr.material += weight * (dm_all - dm_up);
+        for (const unsigned int a : level_nodes)
+          {
+            for (unsigned int i = 0; i < 3; ++i)
+              mr.coarse_W[3 * a + i] += weight * mr.force_W_up[3 * a + i];
+            mr.coarse_J[a] += weight * mr.rate_J_up[a];
+          }
+        for (unsigned int lc = 0; lc < l; ++lc)
+          for (const unsigned int c : multirate.lower[l][lc])
+            {
+              for (unsigned int i = 0; i < 3; ++i)
+                mr.fine_W[3 * c + i] +=
+                  weight * fields.material_force[3 * c + i];
+              mr.fine_J[c] += weight * fields.rate_J_psi[c];
+            }
+      }
     if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
-      mr.work += weight * budget.external_power(fields,
-                                                boundary,
-                                                pair_graph,
-                                                model.density(),
-                                                t,
-                                                prm.end_time,
-                                                0.,
-                                                nullptr,
-                                                multirate.level.data(),
-                                                l);
+      mr.work +=
+        weight *
+        budget.external_power(fields,
+                              boundary,
+                              pair_graph,
+                              model.density(),
+                              t,
+                              prm.end_time,
+                              0.,
+                              form.ale ? fields.rate_J_psi.data() : nullptr,
+                              multirate.level.data(),
+                              l);
   }
 
   void
@@ -252,15 +452,25 @@ namespace alesph
                             const double       t0,
                             const double       h)
   {
-    const std::vector<unsigned int> &level_nodes = multirate.nodes[l];
-    const bool                       has_finer   = l + 1 < multirate.n_levels;
-    double                          *s           = fields.nodes.begin();
-    const double                    *g           = fields.gradients.begin();
-    const auto                       coarser_to  = [&](const double time) {
+    const std::vector<unsigned int> &level_nodes  = multirate.nodes[l];
+    const bool                       has_finer    = l + 1 < multirate.n_levels;
+    const bool                       ale          = form.ale;
+    const bool                       evolve_F_psi = form.evolves_F_psi();
+    const bool                       evolve_J_psi = form.evolves_J_psi();
+    const bool                       solved       = form.solved_motion;
+    const unsigned int               NS           = fields.layout().node_size;
+    double                          *s            = fields.nodes.begin();
+    const double                    *g            = fields.gradients.begin();
+    const double                    *ag           = fields.ale_gradients.data();
+    const auto                       coarser_to   = [&](const double time) {
       for (unsigned int lc = 0; lc < l; ++lc)
         if (!multirate.lower[l][lc].empty())
-          multirate_extrapolate(multirate.lower[l][lc], lc, time);
+          {
+            mr.extrapolated += multirate.lower[l][lc].size();
+            multirate_extrapolate(multirate.lower[l][lc], lc, time);
+          }
     };
+    mr.particle_stages += 3 * (unsigned long)level_nodes.size();
     // stage 1 at t0
     mr.level_start[l] = t0;
     for (const unsigned int a : level_nodes)
@@ -268,21 +478,50 @@ namespace alesph
         for (unsigned int i = 0; i < 3; ++i)
           {
             mr.p0[3 * a + i] = fields.momentum[3 * a + i];
-            mr.x0[3 * a + i] = s[N::size * a + N::position + i];
+            mr.x0[3 * a + i] = s[NS * a + N::position + i];
           }
         std::copy_n(&fields.F_phi[9 * a], 9, &mr.F0[9 * a]);
+        if (!ale)
+          continue;
+        std::copy_n(&fields.material_position[3 * a], 3, &mr.psi0[3 * a]);
+        if (evolve_F_psi)
+          std::copy_n(&fields.F_psi[9 * a], 9, &mr.F_psi0[9 * a]);
+        mr.J0[a] = fields.J_psi[a];
+        if (solved)
+          std::copy_n(&fields.material_momentum[3 * a], 3, &mr.pW0[3 * a]);
       }
     coarser_to(t0);
     t = t0;
+    if (ale && form.plastic)
+      {
+        // (72) of the level's nodes at the start of its step
+        TimerOutput::Scope scope(computing_timer, "plastic remap");
+        convection.level_gradients(multirate.all[l],
+                                   level_nodes,
+                                   fields,
+                                   mr.plastic_gradient_scratch);
+      }
     multirate_evaluate(l, 0, h);
     for (const unsigned int a : level_nodes)
       {
+        // the rates R(U0): Phi and F_Phi move with v_hat and grad v_hat
+        // (ALE) or v and grad v (total Lagrangian), (53a), (47b)
+        const unsigned int rate = ale ? NA::v_hat : N::velocity;
         for (unsigned int i = 0; i < 3; ++i)
           {
             mr.f0[3 * a + i] = fields.force[3 * a + i];
-            mr.v0[3 * a + i] = s[N::size * a + N::velocity + i];
+            mr.v0[3 * a + i] = s[NS * a + rate + i];
           }
-        std::copy_n(g + G::size * a, 9, &mr.G0[9 * a]);
+        std::copy_n(ale ? ag + 18 * std::size_t(a) : g + G::size * a,
+                    9,
+                    &mr.G0[9 * a]);
+        if (!ale)
+          continue;
+        std::copy_n(s + NS * a + NA::material_velocity, 3, &mr.W0[3 * a]);
+        std::copy_n(ag + 18 * std::size_t(a) + 9, 9, &mr.GW0[9 * a]);
+        mr.rJ0[a] = fields.rate_J_psi[a];
+        if (solved)
+          std::copy_n(&fields.material_force[3 * a], 3, &mr.fW0[3 * a]);
       }
     if (has_finer)
       {
@@ -298,8 +537,10 @@ namespace alesph
       multirate_extrapolate(level_nodes, l, t0 + h);
       coarser_to(t0 + h);
     }
+    // (69) for the level's nodes: U = a U0 + b (U + h R(U)), as rk_update()
     const auto update = [&](const unsigned int stage) {
-      const double ac = SspRk3::a[stage], bc = SspRk3::b[stage];
+      const double       ac = SspRk3::a[stage], bc = SspRk3::b[stage];
+      const unsigned int rate = ale ? NA::v_hat : N::velocity;
       for (const unsigned int a : level_nodes)
         {
           const double w = h / pair_graph.volume[a];
@@ -308,15 +549,40 @@ namespace alesph
               double &p = fields.momentum[3 * a + i];
               p =
                 ac * mr.p0[3 * a + i] + bc * (p + w * fields.force[3 * a + i]);
-              double &x = s[N::size * a + N::position + i];
-              x         = ac * mr.x0[3 * a + i] +
-                  bc * (x + h * s[N::size * a + N::velocity + i]);
+              double &x = s[NS * a + N::position + i];
+              x = ac * mr.x0[3 * a + i] + bc * (x + h * s[NS * a + rate + i]);
             }
+          const double *gphi = ale ? ag + 18 * std::size_t(a) : g + G::size * a;
           for (unsigned int i = 0; i < 9; ++i)
             {
               double &F = fields.F_phi[9 * a + i];
-              F = ac * mr.F0[9 * a + i] + bc * (F + h * g[G::size * a + i]);
+              F         = ac * mr.F0[9 * a + i] + bc * (F + h * gphi[i]);
             }
+          if (!ale)
+            continue;
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              double &psi = fields.material_position[3 * a + i];
+              psi         = ac * mr.psi0[3 * a + i] +
+                    bc * (psi + h * s[NS * a + NA::material_velocity + i]);
+            }
+          if (evolve_F_psi) // (47c)
+            for (unsigned int i = 0; i < 9; ++i)
+              {
+                double &F = fields.F_psi[9 * a + i];
+                F         = ac * mr.F_psi0[9 * a + i] +
+                    bc * (F + h * ag[18 * std::size_t(a) + 9 + i]);
+              }
+          if (evolve_J_psi) // (47d)
+            fields.J_psi[a] =
+              ac * mr.J0[a] + bc * (fields.J_psi[a] + w * fields.rate_J_psi[a]);
+          if (solved) // (47f)
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                double &pW = fields.material_momentum[3 * a + i];
+                pW         = ac * mr.pW0[3 * a + i] +
+                     bc * (pW + w * fields.material_force[3 * a + i]);
+              }
         }
     };
     multirate_evaluate(l, 1, h);
@@ -337,7 +603,8 @@ namespace alesph
       TimerOutput::Scope scope(computing_timer, "update");
       update(2);
       // refluxing: the pairs with finer nodes carry the impulse the finer
-      // steps gave them, in place of this step's estimate
+      // steps gave them, in place of this step's estimate (ALE: of the
+      // material forces (50) and the J_Psi flux (47d) too)
       for (const unsigned int a : level_nodes)
         {
           const double inv_vol = 1. / pair_graph.volume[a];
@@ -348,28 +615,81 @@ namespace alesph
               mr.force_up[3 * a + i] = d; // (scratch: for the work below)
               mr.fine[3 * a + i] = mr.coarse[3 * a + i] = 0.;
             }
+          if (!ale)
+            continue;
+          if (solved)
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                fields.material_momentum[3 * a + i] +=
+                  inv_vol * (mr.fine_W[3 * a + i] - mr.coarse_W[3 * a + i]);
+                mr.fine_W[3 * a + i] = mr.coarse_W[3 * a + i] = 0.;
+              }
+          const double dJ = mr.fine_J[a] - mr.coarse_J[a];
+          if (evolve_J_psi)
+            fields.J_psi[a] += inv_vol * dJ;
+          mr.rate_J_up[a] = dJ; // (scratch: for the work below)
+          mr.fine_J[a] = mr.coarse_J[a] = 0.;
         }
       if (has_finer)
         multirate_swap_snapshot(l);
       t                = t0 + h;
       plastic_stage_dt = h;
       dispatch_derived(&level_nodes);
-      // a driven node's support takes the refluxed impulse: its work
+      // a driven node's support takes the refluxed impulse (ALE: and
+      // moves the refluxed mass, rho Omega dJ_Psi, at its velocity): its
+      // work, as external_power() counts the stages'
       if (budget.accounting() == EnergyBudget::Accounting::work_tracked)
         for (const unsigned int a : boundary.driven_nodes())
           if (multirate.level[a] == l)
-            for (unsigned int i = 0; i < 3; ++i)
-              mr.work -=
-                s[N::size * a + N::velocity + i] * mr.force_up[3 * a + i];
+            {
+              const double *v = s + NS * a + N::velocity;
+              const double  dm =
+                ale && evolve_J_psi ? model.density() * mr.rate_J_up[a] : 0.;
+              for (unsigned int i = 0; i < 3; ++i)
+                mr.work += v[i] * (dm * v[i] - mr.force_up[3 * a + i]);
+            }
       // the step's return mapping is the plastic state at t0 + h
       if (form.plastic)
-        for (const unsigned int a : level_nodes)
-          {
-            fields.plastic[a] = fields.plastic_trial[a];
-            if (!boundary.is_dummy(a))
-              mr.plastic +=
-                pair_graph.volume[a] * fields.plastic_step_dissipation[a];
-          }
+        {
+          const auto commit = [&](double &also) {
+            for (const unsigned int a : level_nodes)
+              {
+                fields.plastic[a] = fields.plastic_trial[a];
+                if (!boundary.is_dummy(a))
+                  {
+                    const double d = pair_graph.volume[a] *
+                                     (ale ? fields.J_psi[a] : 1.) *
+                                     fields.plastic_step_dissipation[a];
+                    mr.plastic += d;
+                    also += d;
+                  }
+              }
+          };
+          double none = 0.;
+          if (ale)
+            for (const unsigned int a : level_nodes)
+              mr.level_step_rate[a] =
+                (fields.plastic_trial[a].eps_p - fields.plastic[a].eps_p) / h;
+          commit(none);
+          if (ale)
+            {
+              // the remap (74) over the level's step, then the return at
+              // dt = 0 it may make necessary (Solver::step())
+              {
+                TimerOutput::Scope remap_scope(computing_timer,
+                                               "plastic remap");
+                mr.remap += convection.convect_nodes(
+                  h, level_nodes, pair_graph, boundary, hencky_part(), fields);
+              }
+              plastic_stage_dt        = 0.;
+              material_record_current = true;
+              step_rate.swap(mr.level_step_rate);
+              dispatch_derived(&level_nodes);
+              step_rate.swap(mr.level_step_rate);
+              material_record_current = false;
+              commit(mr.remap_plastic);
+            }
+        }
     }
   }
 } // namespace alesph

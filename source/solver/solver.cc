@@ -73,8 +73,26 @@ namespace alesph
     if (multirate_on)
       {
         std::string why;
-        if (form.ale || form.classical)
+        if (form.classical ||
+            (form.ale && form.variant != Formulation::Variant::complete))
           why = "C - Discretisation/Formulation = " + prm.formulation;
+        else if (form.ale && !form.solved_motion)
+          why = "C - Discretisation/Formulation = ale and I - ALE "
+                "motion/Motion = " +
+                prm.ale_motion->motion +
+                " (multirate ALE needs Motion = solved)";
+        else if (form.ale && form.plastic &&
+                 (prm.ale_motion->plastic_remap_split != "corrector" ||
+                  prm.ale_motion->plastic_remap_energy != "free" ||
+                  prm.ale_motion->plastic_remap_gradient != "centred"))
+          why =
+            "I - ALE motion/Plastic remap split = " +
+            prm.ale_motion->plastic_remap_split +
+            ", Plastic remap energy = " + prm.ale_motion->plastic_remap_energy +
+            ", Plastic remap gradient = " +
+            prm.ale_motion->plastic_remap_gradient +
+            " (multirate ALE remaps with the paper's corrector, free "
+            "energy and centred gradient only)";
         else if (prm.method == "fv" && prm.cfl > 0.45)
           // measured (doc/multirate.md): FV's stable CFL is below 1.2 (the
           // global Taylor bar FV stops at step 8 at 1.2; SPH runs at 1.5),
@@ -104,8 +122,9 @@ namespace alesph
           throw InputError("D - Time/Time stepping",
                            "multirate",
                            "global with " + why +
-                             " (multirate covers total Lagrangian isothermal "
-                             "SPH runs, and FV runs with CFL <= 0.45, "
+                             " (multirate covers total Lagrangian and ALE "
+                             "(Motion = solved) isothermal SPH runs, and FV "
+                             "runs with CFL <= 0.45, "
                              "without body forces, tractions, the "
                              "angular momentum projection or prescribed "
                              "strains, for now)");

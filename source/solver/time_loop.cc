@@ -244,6 +244,17 @@ namespace alesph
          << smallest_ratio
          << " (H - Stability/Clumping fraction = " << prm.clumping_fraction
          << ")" << std::endl;
+    if (multirate_on)
+      {
+        // (issue 22: the work the levels did, against steps * 3 * N of
+        // the global step; since this run's start or resume)
+        const double counts[2] = {
+          Utilities::MPI::sum(double(mr.particle_stages), comm),
+          Utilities::MPI::sum(double(mr.extrapolated), comm)};
+        pout << "alesph: multirate: " << counts[0]
+             << " particle-stage updates, " << counts[1]
+             << " extrapolations of coarser neighbours" << std::endl;
+      }
     if (const auto limited = Utilities::MPI::sum(convection.n_limited(), comm))
       pout << "alesph: " << limited
            << " plastic remaps (74) shortened so far to "

@@ -84,6 +84,7 @@ namespace alesph
   MultirateLevels::rebuild(const PairGraph &graph)
   {
     const unsigned int n = graph.n_owned;
+    ++generation;
     nodes.assign(n_levels, {});
     finer.assign(n_levels, {});
     lower.assign(n_levels, {});

@@ -231,12 +231,25 @@ namespace alesph
       using simd::vdouble;
       constexpr unsigned int W = simd::width;
       const unsigned int     n = graph.n_owned;
-      for (unsigned int i = 0; i < 3 * n; ++i)
-        force[i] = 0.;
-      if constexpr (FLUX)
-        for (unsigned int a = 0; a < n; ++a)
-          rate_J_psi[a] = 0.;
+      // (a restricted graph, time/multirate.h: its rows and the nodes they
+      // write only)
+      const unsigned int n_rows = graph.row_subset ? graph.rows.size() : n;
+      if (graph.row_subset)
+        for (const unsigned int a : graph.touched)
+          {
+            force[3 * a] = force[3 * a + 1] = force[3 * a + 2] = 0.;
+            if constexpr (FLUX)
+              rate_J_psi[a] = 0.;
+          }
       else
+        {
+          for (unsigned int i = 0; i < 3 * n; ++i)
+            force[i] = 0.;
+          if constexpr (FLUX)
+            for (unsigned int a = 0; a < n; ++a)
+              rate_J_psi[a] = 0.;
+        }
+      if constexpr (!FLUX)
         (void)rate_J_psi;
       // g_b[3] may be read (as W_b[3]) when it lies in b's record
       const bool                g_overread = g_offset + 3 < node_stride;
@@ -263,9 +276,10 @@ namespace alesph
       constexpr unsigned int chunk = 64;
       alignas(64) double     t0[chunk], t1[chunk], t2[chunk], td[chunk];
       alignas(64) double     tj[FLUX ? chunk : 1];
-      for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int r = 0; r < n_rows; ++r)
         {
-          const double *ma = material + M::size * a;
+          const unsigned int a  = graph.row_subset ? graph.rows[r] : r;
+          const double      *ma = material + M::size * a;
           const double *Wa = nodes + node_stride * std::size_t(a) + w_offset;
           const double *ga = nodes + node_stride * std::size_t(a) + g_offset;
           vdouble       ma_v[M::size], Wa_v[3], ga_v[3];

@@ -197,6 +197,35 @@ namespace alesph
       limited = n;
     }
 
+    /**
+     * Multirate time stepping (ours, not in the paper; doc/multirate.md):
+     * (72) at the start of a level's step for its owned @p nodes only, over
+     * the level's restricted pair graph @p restricted (time/multirate.h:
+     * every pair of those nodes). The values of the graph's touched nodes
+     * (the level's rows and their owned neighbours) go into
+     * fields.plastic_ghosted (ghosts exchanged: collective), the gradients
+     * into @p scratch (30 per owned node, resized), then into
+     * fields.plastic_gradient for @p nodes; the other nodes' gradients
+     * keep the values of their own level's step. Centred increments only
+     * (the upwind one reads the neighbours' values of the step's start).
+     */
+    void
+    level_gradients(const PairGraph                 &restricted,
+                    const std::vector<unsigned int> &nodes,
+                    State                           &fields,
+                    std::vector<double>             &scratch) const;
+
+    /** Multirate: the corrector (74) of convect() over @p dt for the owned
+     * @p nodes (a level's, at the end of its step), Plastic remap energy =
+     * free; returns this rank's change of their stored energy. */
+    double
+    convect_nodes(const double                     dt,
+                  const std::vector<unsigned int> &nodes,
+                  const PairGraph                 &graph,
+                  const BoundaryConditions        &boundary,
+                  const HenckyPlasticity          &model,
+                  State                           &fields);
+
   private:
     /** The increment dt [grad C]^n g of owned particle @p a at the W,
      * F_Psi, J_Psi of @p fields into @p d (10); false where g = 0. */

@@ -506,10 +506,31 @@ namespace alesph
       std::vector<double> p0, x0, F0, f0, v0, G0, fine, coarse, force_up,
         gradient_scratch, h, dt, c_eff;
       std::vector<std::vector<double>> snapshot_nodes, snapshot_gradients;
+      /** ALE with the solved motion: the base of Psi, F_Psi, J_Psi and p_W,
+       * the rates at the step's start (W, grad W, Omega dJ_Psi/dt, T_W;
+       * v0 and G0 hold v_hat and grad v_hat), the refluxed impulses of
+       * T_W and of the J_Psi flux, their stage values over the pairs with
+       * finer nodes, the gradient and plastic-gradient scratch, the
+       * material rows of the snapshot, the material pair geometry of
+       * MultirateLevels::all and up (of its lists' generation). */
+      std::vector<double> psi0, F_psi0, J0, pW0, W0, GW0, rJ0, fW0, fine_W,
+        coarse_W, fine_J, coarse_J, force_W_up, rate_J_up, ale_gradient_scratch,
+        plastic_gradient_scratch, level_step_rate;
+      std::vector<std::vector<double>>              snapshot_material;
+      std::vector<pair_loops::MaterialPairGeometry> material_all, material_up;
+      unsigned long                                 generation = 0;
       /** The start time of each level's current step. */
       std::vector<double> level_start;
-      /** This macro step's local dissipation, external and plastic work. */
-      double dissipation = 0, work = 0, plastic = 0;
+      /** This macro step's local dissipation, external and plastic work;
+       * ALE: the material-motion dissipation, the remap energy and the
+       * dissipation of the returns after the remaps. */
+      double dissipation = 0, work = 0, plastic = 0, material = 0, remap = 0,
+             remap_plastic = 0;
+      /** Since the run's start (or resume), on this rank: the particle
+       * stages evaluated and updated (3 per particle and level step, or
+       * per particle and global step), and the coarser neighbours'
+       * extrapolations (the log's last lines). */
+      unsigned long particle_stages = 0, extrapolated = 0;
       /** Ghosted scalar (wave speeds, levels). */
       dealii::LinearAlgebra::distributed::Vector<double> scalar;
     } mr;

@@ -62,6 +62,14 @@ namespace alesph
       return h_min_referential;
     }
 
+    /** The material motion's c_hat_p of set_material_motion_speed() (0:
+     * none). */
+    double
+    material_motion_speed() const
+    {
+      return c_material;
+    }
+
   private:
     MPI_Comm comm              = MPI_COMM_SELF;
     double   h_min_referential = 0;

@@ -38,6 +38,9 @@ namespace alesph
      * whose other node is finer (up[l]), as lean pair graphs (the force
      * loop's lists, the same pair order as the full graph). */
     std::vector<PairGraph> all, up;
+    /** How many times the lists were rebuilt (what depends on them, such
+     * as the material pair geometry of all and up, is rebuilt with them). */
+    unsigned long generation = 0;
 
     /**
      * Assign levels from each owned node's stable step @p dt (in
@@ -65,7 +68,10 @@ namespace alesph
    * the force loop and the half-list gradient read (chi, volumes): a lean
    * graph (PairGraph::has_full_list() false) whose loops visit only the
    * rows with pairs and those with @p keep_row(a) (whose nodes need their
-   * sums: an empty row still scales a gradient).
+   * sums: an empty row still scales a gradient). Where @p graph holds the
+   * pair vectors of the half list (PairGraph::has_pair_vectors(): ALE),
+   * the kept pairs of that list too (col, c_ab, c_ba, area: what the
+   * material force loop (50) reads), in its order.
    */
   template <typename Keep, typename KeepRow>
   void
@@ -95,6 +101,11 @@ namespace alesph
                     &r.rows,
                     &r.touched})
       v->clear();
+    for (auto *v : {&r.row_start, &r.col})
+      v->clear();
+    for (auto *v : {&r.c_ab, &r.c_ba, &r.area})
+      v->clear();
+    const bool half_list = graph.has_pair_vectors();
     for (auto *v : {&r.sym_normal,
                     &r.sym_area,
                     &r.asym_c_ab,
@@ -105,8 +116,27 @@ namespace alesph
     const unsigned int n = graph.n_owned;
     r.sym_row_start.push_back(0);
     r.asym_row_start.push_back(0);
+    if (half_list)
+      r.row_start.push_back(0);
     for (unsigned int a = 0; a < n; ++a)
       {
+        if (half_list)
+          {
+            for (unsigned int k = graph.row_start[a];
+                 k < graph.row_start[a + 1];
+                 ++k)
+              if (keep(a, graph.col[k]))
+                {
+                  r.col.push_back(graph.col[k]);
+                  for (unsigned int i = 0; i < 3; ++i)
+                    {
+                      r.c_ab.push_back(graph.c_ab[3 * std::size_t(k) + i]);
+                      r.c_ba.push_back(graph.c_ba[3 * std::size_t(k) + i]);
+                    }
+                  r.area.push_back(graph.area[k]);
+                }
+            r.row_start.push_back(r.col.size());
+          }
         for (unsigned int q = graph.sym_row_start[a];
              q < graph.sym_row_start[a + 1];
              ++q)
