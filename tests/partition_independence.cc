@@ -3,7 +3,10 @@
 // rotating column M1 with the angular momentum projection, and the twisting
 // column with the prescribed ALE motion and Mie-Gruneisen thermo-elasticity
 // (entropy transport and heat conduction across the partition), and the
-// Taylor bar M1 with Hencky plasticity (plastic dissipation monitored).
+// Taylor bar M1 with Hencky plasticity (plastic dissipation monitored),
+// total Lagrangian and ALE, and the ALE one with multirate steps (ours,
+// doc/multirate.md: every rank runs the same level recursion) to 10 us,
+// where its steps span 2 levels.
 
 #include <alesph/solver/solver.h>
 
@@ -24,7 +27,7 @@ namespace
     std::vector<Monitors> history{solver.compute_monitors()};
     while (solver.time() < prm.end_time * (1 - 1e-12))
       {
-        solver.step();
+        solver.take_step();
         history.push_back(solver.compute_monitors());
       }
     return history;
@@ -102,12 +105,25 @@ main(int argc, char **argv)
                                 "I - ALE motion/Motion=solved",
                                 "I - ALE motion/F bar=axial_z"});
 
-  for (const auto &prm : {twisting, rotating, ale_thermal, taylor, taylor_ale})
+  const RunParameters taylor_ale_multirate =
+    testing::taylor_bar_table5(10e-6,
+                               {"C - Discretisation/Formulation=ale",
+                                "I - ALE motion/Motion=solved",
+                                "I - ALE motion/F bar=axial_z",
+                                "D - Time/Time stepping=multirate"});
+
+  for (const auto &prm : {twisting,
+                          rotating,
+                          ale_thermal,
+                          taylor,
+                          taylor_ale,
+                          taylor_ale_multirate})
     {
       const auto   parallel = run(prm, MPI_COMM_WORLD);
       const auto   serial   = run(prm, MPI_COMM_SELF);
       const double d        = difference(parallel, serial);
       deallog << prm.scene << " (" << prm.formulation << ", " << prm.material
+              << (prm.time_stepping == "multirate" ? ", multirate" : "")
               << "): the same steps, and monitors on "
               << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << " ranks equal to those on 1 rank to 1e-10 relative at every "

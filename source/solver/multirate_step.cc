@@ -160,15 +160,15 @@ namespace alesph
       // grad v of every node at t: the levels' first stages read their
       // neighbours' (a run resumed from a checkpoint continues bit for bit)
       TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
-      if (form.ale) // with grad v_hat and grad W (47b)-(47c)
-        pair_loops::gradient_gather<3, 3, NA::size>(
-          pair_graph,
-          fields.nodes.begin(),
-          NA::size,
-          {{NA::velocity, NA::v_hat, NA::material_velocity}},
-          {{{fields.gradients.begin(), G::size},
-            {fields.ale_gradients.data(), 18},
-            {fields.ale_gradients.data() + 9, 18}}});
+      // (ALE: grad v_hat and grad W are read at the node itself only, and
+      // each level's first stage makes its nodes' own)
+      if (form.ale)
+        pair_loops::gradient_gather<1, 3, NA::size>(pair_graph,
+                                                    fields.nodes.begin(),
+                                                    NA::size,
+                                                    {{NA::velocity}},
+                                                    {{{fields.gradients.begin(),
+                                                       G::size}}});
       else
         pair_loops::gradient_gather<1, 3, N::size>(pair_graph,
                                                    fields.nodes.begin(),
