@@ -312,6 +312,80 @@ main(int argc, char **argv)
             << std::endl;
   }
 
+  // Coining with ALE (prm/coining.prm's solved motion, M1, to its 600 us):
+  // the tool drives a velocity face, whose work is counted per level. Its
+  // material motion (zeta = gamma = 1, volumetric weight 1) has waves
+  // faster than the physical ones; the global step stays below their limit
+  // because the stiffest particle sets it, a multirate particle would not:
+  // before their speed entered every particle's stable step the multirate
+  // run stopped at 568 us (J <= 0 at the tool's edge). The coin's probe,
+  // the tool's work and the plastic dissipation within 0.5%, 1% and 1% of
+  // the global step's (measured 0.11%, 0.36%, 0.35%).
+  {
+    const auto run = [&](const std::string &stepping) {
+      const RunParameters prm =
+        testing::parameters({"A - Scene/Scene=coining",
+                             "A - Scene/Resolution=M1",
+                             "A - Scene/Tool velocity=10",
+                             "A - Scene/Tool width=0.01",
+                             "B - Material/Model=hencky_plasticity",
+                             "B - Material/Density=8930",
+                             "B - Material/Young's modulus=1e6",
+                             "B - Material/Poisson's ratio=0.3",
+                             "B - Material/Yield stress=250",
+                             "B - Material/Hardening modulus=1000",
+                             "C - Discretisation/Formulation=ale",
+                             "D - Time/End time=600e-6",
+                             "D - Time/Time stepping=" + stepping,
+                             "H - Stability/Clumping fraction=0",
+                             "I - ALE motion/Motion=solved",
+                             "I - ALE motion/Alpha=1",
+                             "I - ALE motion/Gamma=1",
+                             "I - ALE motion/Zeta=1",
+                             "I - ALE motion/F bar=stretch_y",
+                             "I - ALE motion/Volumetric weight=1",
+                             "I - ALE motion/Spring stretch=pair",
+                             "I - ALE motion/F bar stretch limit=1",
+                             "I - ALE motion/Plastic remap=elastic_strain",
+                             "G - Output/Write VTU=false"});
+      Solver solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      bool   completed = true;
+      double levels    = 1.;
+      try
+        {
+          while (solver.time() < prm.end_time * (1 - 1e-12))
+            {
+              solver.take_step();
+              if (stepping == "multirate")
+                levels =
+                  std::max(levels, solver.compute_monitors().extra.back());
+            }
+        }
+      catch (const std::exception &)
+        {
+          completed = false;
+        }
+      const Monitors m = solver.compute_monitors();
+      return std::array<double, 5>{{completed ? 1. : 0.,
+                                    m.probes[1],
+                                    m.external_work,
+                                    m.plastic_dissipation,
+                                    levels}};
+    };
+    const auto global = run("global"), multirate = run("multirate");
+    const auto within = [&](const unsigned int i, const double tol) {
+      return std::abs(multirate[i] - global[i]) < tol * std::abs(global[i]);
+    };
+    deallog << "multirate ALE, coining M1 to 600 us: runs to the end on 3 or "
+               "more levels: "
+            << testing::yes_no(multirate[0] == 1. && multirate[4] >= 3.)
+            << ", the coin's u_y within 0.5% of the global step's: "
+            << testing::yes_no(within(1, 5e-3))
+            << ", the tool's work and the plastic dissipation within 1%: "
+            << testing::yes_no(within(2, 1e-2) && within(3, 1e-2)) << std::endl;
+  }
+
   // The Taylor bar (Table 5, M1) to 30 us: the foot radius and the length
   // within 0.3% of the global step's (issue 22), on 3 or more levels (the
   // wall's corner particles at 1/4 of the macro step or less)

@@ -345,7 +345,8 @@ namespace alesph
             "bounds the waves of the material motion (47f), c_hat_p / "
             "(sqrt(J_Psi) sigma_min(F_Psi)) per node with c_hat_p^2 = (4/3 "
             "zeta mu + gamma E / 6 + delta E) / rho (doc/ale_plasticity.md, "
-            "\"The material motion's speed in the CFL\").",
+            "\"The material motion's speed in the CFL\"). With Time "
+            "stepping = multirate it is bounded always (doc/multirate.md).",
             Patterns::Bool());
       s.add("Step level statistics",
             step_levels,
@@ -371,7 +372,10 @@ namespace alesph
             "the particles of coarser levels linearly extrapolated for the "
             "finer ones, and the pair impulses across levels refluxed so "
             "that linear momentum stays exact (doc/multirate.md). Total "
-            "Lagrangian SPH (and FV with CFL <= 0.45), isothermal, without "
+            "Lagrangian SPH (and FV with CFL <= 0.45) and ALE with I - ALE "
+            "motion/Motion = solved (its material pair forces and J_Psi "
+            "flux refluxed too, the plastic remap once per level step), "
+            "isothermal, without "
             "body forces, "
             "tractions, the angular momentum projection or prescribed-strain "
             "layers, for now.",

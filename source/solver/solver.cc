@@ -236,7 +236,10 @@ namespace alesph
                          motion_bulk) /
                         speeds.rho);
           }
-        if (prm.material_motion_cfl)
+        // (multirate: always; each particle steps at its own limit, which
+        // the material motion's waves may pass where they are the faster,
+        // as coining's are: doc/multirate.md)
+        if (prm.material_motion_cfl || multirate_on)
           cfl.set_material_motion_speed(
             std::sqrt((4. / 3. * motion_mu_hat + am.gamma * prm.young / 6. +
                        motion_bulk) /
