@@ -320,7 +320,7 @@ main(int argc, char **argv)
   // before their speed entered every particle's stable step the multirate
   // run stopped at 568 us (J <= 0 at the tool's edge). The coin's probe,
   // the tool's work and the plastic dissipation within 0.5%, 1% and 1% of
-  // the global step's (measured 0.11%, 0.36%, 0.35%).
+  // the global step's (measured 0.07%, 0.37%, 0.50%).
   {
     const auto run = [&](const std::string &stepping) {
       const RunParameters prm =

@@ -67,7 +67,8 @@ namespace alesph
     for (unsigned int a = 0; a < n; ++a)
       {
         double c = referential_wave_speed(fields, a, wave_speed);
-        // (D - Time/Material motion CFL, as CflCondition::time_step())
+        // the material motion's waves (47f), as CflCondition::time_step()
+        // bounds them (set always with multirate: Solver::setup())
         if (c_material > 0. && form.solved_motion)
           c =
             std::max(c,
