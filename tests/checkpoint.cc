@@ -261,6 +261,8 @@ main(int argc, char **argv)
         bar.insert(bar.end(),
                    {"D - Time/Time stepping=multirate",
                     "J - Checkpoint/Interval=5e-6"});
+      if (kind == 2) // (the remap energy multirate covers)
+        bar.push_back("I - ALE motion/Plastic remap energy=free");
       else
         bar.push_back("J - Checkpoint/Interval=2e-6");
       if (ale)

@@ -259,6 +259,9 @@ main(int argc, char **argv)
                              "B - Material/Hardening modulus=0.1e6",
                              "C - Discretisation/Formulation=ale",
                              "I - ALE motion/Motion=solved",
+                             // (the paper's remap energy, which multirate
+                             // covers; main's default is consistent)
+                             "I - ALE motion/Plastic remap energy=free",
                              "I - ALE motion/Gamma=0.5",
                              "I - ALE motion/F bar=full",
                              "D - Time/End time=0.004",
@@ -347,6 +350,7 @@ main(int argc, char **argv)
                              "I - ALE motion/Spring stretch=pair",
                              "I - ALE motion/F bar stretch limit=1",
                              "I - ALE motion/Plastic remap=elastic_strain",
+                             "I - ALE motion/Plastic remap energy=free",
                              "G - Output/Write VTU=false"});
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
@@ -401,7 +405,8 @@ main(int argc, char **argv)
                        "I - ALE motion/Alpha=1",
                        "I - ALE motion/Gamma=0",
                        "I - ALE motion/Zeta=0.02",
-                       "I - ALE motion/F bar=axial_z"});
+                       "I - ALE motion/F bar=axial_z",
+                       "I - ALE motion/Plastic remap energy=free"});
         const RunParameters prm = testing::taylor_bar_table5(30e-6, more);
         Solver              solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();

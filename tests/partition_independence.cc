@@ -110,6 +110,7 @@ main(int argc, char **argv)
                                {"C - Discretisation/Formulation=ale",
                                 "I - ALE motion/Motion=solved",
                                 "I - ALE motion/F bar=axial_z",
+                                "I - ALE motion/Plastic remap energy=free",
                                 "D - Time/Time stepping=multirate"});
 
   for (const auto &prm : {twisting,
