@@ -600,7 +600,7 @@ namespace
              "--set",
              "D - Time/End time=1"},
             "full-csv-run.log",
-            40000); // (parameters.prm: 31 kB)
+            60000); // (parameters.prm: 40 kB)
     int        csv_status = 0;
     const bool csv_exited =
       wait_for(csv_pid, csv_status, 120, []() { return false; });
