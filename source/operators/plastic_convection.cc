@@ -7,6 +7,13 @@
 
 namespace alesph
 {
+  namespace
+  {
+    /** Volumetric convection energy = consistent: the largest change of
+     * ln J the scaling makes in one step. */
+    constexpr double max_volumetric_step = 1e-3;
+  } // namespace
+
   void
   PlasticConvection::gradients(const PairGraph &graph, State &fields) const
   {
@@ -410,9 +417,15 @@ namespace alesph
             const double now    = 0.5 * model.kappa * lnJ * lnJ;
             const double raw    = now + (dt * flux_vol[a] - work_vol[a]) / w_a;
             const double target = std::max(raw, 0.);
-            const double lnJ_new =
+            const double lnJ_goal =
               (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
-            const double s = std::exp((lnJ_new - lnJ) / 3.);
+            // (a step changes ln J by at most max_volumetric_step: the
+            // convection's own change per step is far below it; without a
+            // bound coining's tool edge ran away)
+            const double lnJ_new = lnJ + std::clamp(lnJ_goal - lnJ,
+                                                    -max_volumetric_step,
+                                                    max_volumetric_step);
+            const double s       = std::exp((lnJ_new - lnJ) / 3.);
             for (unsigned int i = 0; i < 9; ++i)
               {
                 Fm[i] *= s;
@@ -421,11 +434,12 @@ namespace alesph
             const double lnJ_end = std::log(tensor::det(Fm));
             const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
             volumetric_correction += w_a * done;
-            if (raw >= 0.)
+            if (raw >= 0. && lnJ_new == lnJ_goal)
               volumetric_residual +=
                 work_vol[a] + w_a * done - dt * flux_vol[a];
-            else // (J = 1: the energy below zero is not removed)
-              volumetric_unreached -= w_a * raw;
+            else // (J = 1 or the bound: the energy not moved)
+              volumetric_unreached +=
+                std::abs(work_vol[a] + w_a * done - dt * flux_vol[a]);
           }
       }
     return remap_energy;

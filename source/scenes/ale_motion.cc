@@ -221,9 +221,8 @@ namespace alesph
           "which changes J and leaves the deviatoric elastic stretches, so "
           "that the volumetric energy its convection changed equals the "
           "conservative pair flux of that energy at t^n, as the deviatoric "
-          "correction does). Experimental: it breaks coining (a time-step "
-          "collapse at the tool's edge at 440 us, M1). doc/ale_plasticity.md "
-          "(The volumetric correction) measures it.",
+          "correction does; at most 1e-3 of ln J per step). "
+          "doc/ale_plasticity.md (The volumetric correction) measures it.",
           Patterns::Selection("free|consistent"));
     s.add("Stabilisation speeds",
           stabilisation_speeds,
