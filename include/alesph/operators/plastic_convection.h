@@ -100,9 +100,11 @@ namespace alesph
      * stages' volumetric work plus the scaling's change, is the flux dt
      * T^vol_a of that energy at t^n (start_step()); ln J keeps its sign
      * (the root of the energy on the particle's side of J = 1), a negative
-     * target gives J = 1. The deviatoric elastic stretches do not change
-     * (b_e goes to s^2 b_e). The energy it adds: last_volumetric_correction().
-     * Needs F_Phi of @p fields and rederiving the state after it. */
+     * target gives J = 1, and one step changes ln J by at most 1e-3
+     * (what is not reached: last_volumetric_unreached()). The deviatoric
+     * elastic stretches do not change (b_e goes to s^2 b_e). The energy it
+     * adds: last_volumetric_correction(). Needs F_Phi of @p fields and
+     * rederiving the state after it. */
     double
     convect(const double              dt,
             const PairGraph          &graph,
