@@ -693,10 +693,21 @@ main(int argc, char **argv)
           << refusal({"A - Scene/Scene=cylinder",
                       "F - Cylinder/Radial particles=1",
                       "C - Discretisation/Method=fv"})
-          << "; fv with boundary-consistent pairs: "
-          << refusal({"C - Discretisation/Method=fv",
-                      "C - Discretisation/Boundary-consistent pairs=true"})
           << std::endl;
+  {
+    // the SPH option asks for what the median-dual pairs are already: an
+    // FV run accepts it and says that it is not read
+    const RunParameters p = testing::parameters(
+      {"C - Discretisation/Method=fv",
+       "C - Discretisation/Boundary-consistent pairs=true"});
+    bool said = false;
+    for (const std::string &w : p.warnings)
+      said |= w.find("'C - Discretisation/Boundary-consistent pairs'") !=
+                std::string::npos &&
+              w.find("is not read") != std::string::npos;
+    deallog << "fv with boundary-consistent pairs: accepted, not read: "
+            << testing::yes_no(said) << std::endl;
+  }
 
   // the FV box scene (clamped, bending): energy decays; with 2 ranks, the
   // monitors of 1 rank to 1e-10 relative at every step

@@ -299,7 +299,8 @@ namespace alesph
             "the whole discrete boundary area on the boundary "
             "particles (a least-squares correction at set-up, see "
             "doc/ale.md). Needed for second order next to faces "
-            "that carry tractions (Dirichlet faces).",
+            "that carry tractions (Dirichlet faces). With Method = fv "
+            "not read (a warning): the median-dual pairs are so already.",
             Patterns::Bool());
       s.add("Reconstruction",
             reconstruction,
@@ -654,12 +655,6 @@ namespace alesph
                          " (the classical displacement-based form is an "
                          "SPH comparison method, the paper's CTLF; the FV "
                          "comparison method is the Godunov one)");
-    if (method == "fv" && boundary_consistent)
-      throw InputError("C - Discretisation/Boundary-consistent pairs",
-                       "true",
-                       "false with C - Discretisation/Method = fv (the "
-                       "median-dual pair vectors are antisymmetric and "
-                       "linearly exact already)");
     if (output_directory.empty())
       throw InputError("G - Output/Directory", "", "a non-empty path");
     parse_probe_points(probe_points); // InputError if malformed
@@ -804,6 +799,12 @@ namespace alesph
           (name == "Kernel" || name == "h over dx" || name == "Correction"))
         return "the SPH kernel's entries do not apply to "
                "C - Discretisation/Method = fv (median-dual pair vectors)";
+      if (path == "C - Discretisation/Boundary-consistent pairs" &&
+          p.method == "fv")
+        // (accepted, so that an SPH prm file that asks for them runs
+        // with Method = fv too: what they ask for holds already)
+        return "the FV median-dual pair vectors of C - Discretisation/"
+               "Method = fv are antisymmetric and linearly exact already";
       if (section == "I - ALE motion" && p.ale_motion)
         {
           if (!p.uses_ale_motion())

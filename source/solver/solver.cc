@@ -171,7 +171,7 @@ namespace alesph
       }
     else
       pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
-    if (gp.boundary_consistent)
+    if (gp.boundary_consistent && prm.method != "fv")
       pout << "alesph: boundary-consistent pair vectors: "
            << diagnostics.consistency.iterations
            << " CG iterations, relative residual "
