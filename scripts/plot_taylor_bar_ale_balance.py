@@ -1,0 +1,59 @@
+"""Chart and summary of benchmarks/taylor_bar_ale_balance.sh: the energy
+balance E + D_num + D_plastic - W_ext - E(0) over E(0) of the Taylor bar
+ALE (prm/taylor_bar_ale.prm) against time, M1-M3, for the paper's
+settings, the consistent remap alone and the prm file's settings.
+
+    plot_taylor_bar_ale_balance.py WORK_DIR OUT_DIR
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+work, out = sys.argv[1:3]
+variants = [("paper", "paper's settings (free, free, false)"),
+            ("remap", "consistent remap alone (code defaults)"),
+            ("prm", "prm file (consistent, consistent, true; ours)")]
+levels = ["M1", "M2", "M3"]
+styles = {"M1": ":", "M2": "--", "M3": "-"}
+colours = {"paper": "tab:red", "remap": "tab:blue", "prm": "tab:green"}
+rows = []
+fig, ax = plt.subplots(figsize=(7.5, 4.5))
+for v, label in variants:
+    for M in levels:
+        path = os.path.join(work, f"{v}_{M}", "monitors.csv")
+        if not os.path.exists(path):
+            continue
+        R = [{k: float(x) for k, x in r.items()}
+             for r in csv.DictReader(open(path), skipinitialspace=True)]
+        E0 = R[0]["total_energy"] - R[0]["external_work"]
+        t = [r["time"] * 1e6 for r in R]
+        b = [100 * r["energy_balance"] / E0 for r in R]
+        ax.plot(t, b, styles[M], color=colours[v],
+                label=f"{M}, {label}" if M == "M3" else f"{M}")
+        x = R[-1]
+        rows.append([v, M, int(x["step"]), f"{x['time']:.6g}",
+                     f"{x['energy_balance'] / E0:.4e}",
+                     f"{max(abs(y) for y in b) / 100:.4e}",
+                     f"{x['plastic_dissipation']:.4f}",
+                     f"{(3.2e-3 + x['probe_foot_ux']) * 1e3:.3f}",
+                     f"{(32.4e-3 + x['probe_top_uz']) * 1e3:.3f}"])
+ax.axhspan(-0.3, 0.3, color="0.9", label="issue 21's target, |balance| <= 0.3%")
+ax.axhline(0, color="k", lw=0.5)
+ax.set_xlabel("t [us]")
+ax.set_ylabel("energy balance / E(0) [%]")
+ax.set_title("Taylor bar ALE (solved motion), M1 dotted, M2 dashed, M3 solid")
+ax.legend(fontsize=7, ncol=2)
+fig.tight_layout()
+fig.savefig(os.path.join(out, "taylor_bar_ale_balance.png"), dpi=110)
+with open(os.path.join(out, "taylor_bar_ale_balance.csv"), "w") as f:
+    w = csv.writer(f)
+    w.writerow(["settings", "resolution", "steps", "time_s", "balance_over_E0",
+                "max_abs_balance_over_E0", "plastic_dissipation_J",
+                "foot_radius_mm", "length_mm"])
+    w.writerows(rows)
+print(f"wrote {out}/taylor_bar_ale_balance.png and .csv ({len(rows)} runs)")
