@@ -33,8 +33,7 @@ for v, label in variants:
         E0 = R[0]["total_energy"] - R[0]["external_work"]
         t = [r["time"] * 1e6 for r in R]
         b = [100 * r["energy_balance"] / E0 for r in R]
-        ax.plot(t, b, styles[M], color=colours[v],
-                label=f"{M}, {label}" if M == "M3" else f"{M}")
+        ax.plot(t, b, styles[M], color=colours[v])
         x = R[-1]
         rows.append([v, M, int(x["step"]), f"{x['time']:.6g}",
                      f"{x['energy_balance'] / E0:.4e}",
@@ -42,12 +41,17 @@ for v, label in variants:
                      f"{x['plastic_dissipation']:.4f}",
                      f"{(3.2e-3 + x['probe_foot_ux']) * 1e3:.3f}",
                      f"{(32.4e-3 + x['probe_top_uz']) * 1e3:.3f}"])
-ax.axhspan(-0.3, 0.3, color="0.9", label="issue 21's target, |balance| <= 0.3%")
+ax.axhspan(-0.3, 0.3, color="0.9")
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+handles = [Line2D([], [], color=colours[v], label=label) for v, label in variants]
+handles += [Line2D([], [], color="k", ls=styles[M], label=M) for M in levels]
+handles.append(Patch(color="0.9", label="issue 21's target, |balance| <= 0.3%"))
 ax.axhline(0, color="k", lw=0.5)
 ax.set_xlabel("t [us]")
 ax.set_ylabel("energy balance / E(0) [%]")
-ax.set_title("Taylor bar ALE (solved motion), M1 dotted, M2 dashed, M3 solid")
-ax.legend(fontsize=7, ncol=2)
+ax.set_title("Taylor bar ALE (solved motion): energy balance")
+ax.legend(handles=handles, fontsize=7, loc="upper left")
 fig.tight_layout()
 fig.savefig(os.path.join(out, "taylor_bar_ale_balance.png"), dpi=110)
 with open(os.path.join(out, "taylor_bar_ale_balance.csv"), "w") as f:
