@@ -395,11 +395,6 @@ namespace
   }
 
   /**
-   * A write that fails, as on a full disk: with a file size limit of 50 kB
-   * at M2, parameters.prm (30 kB, growing with the declared parameters) and
-   * the first VTU file (23 kB) fit, a later one (73 kB) does not.
-   */
-  /**
    * SIGTERM mid-run (issue 11): the run writes a checkpoint and stops with
    * exit code 4 and a message saying where; resumed from it, monitors.csv
    * equals that of an uninterrupted run byte for byte.
@@ -544,9 +539,35 @@ namespace
             << std::endl;
   }
 
+  /**
+   * The size of the parameters.prm a run writes (its --print-parameters
+   * text, 40 kB in session 16, growing with the declared parameters): the
+   * file size limits below are set above it, so that the limit is reached
+   * by the file each check is about and not by parameters.prm.
+   */
+  rlim_t
+  parameters_size()
+  {
+    int        status = 0;
+    const bool exited =
+      wait_for(start({"--print-parameters"}, "print-parameters.log"),
+               status,
+               60,
+               []() { return false; });
+    AssertThrow(exited && exit_code(status) == 0,
+                ExcMessage("alesph --print-parameters failed"));
+    return fs::file_size("print-parameters.log");
+  }
+
+  /**
+   * A write that fails, as on a full disk: with a file size limit at M2
+   * above parameters.prm (and at least 50 kB), parameters.prm and the first
+   * VTU file (23 kB) fit, a later one (73 kB) does not.
+   */
   void
   check_failing_write()
   {
+    const rlim_t   limit = std::max<rlim_t>(50000, parameters_size() + 4096);
     const fs::path directory = "full-output";
     fs::remove_all(directory);
     const pid_t pid    = start({"--set",
@@ -554,7 +575,7 @@ namespace
                                 "--set",
                                 "A - Scene/Resolution=M2"},
                             "full-run.log",
-                            50000);
+                            limit);
     int         status = 0;
     const bool  exited = wait_for(pid, status, 120, []() { return false; });
     if (!exited)
@@ -600,7 +621,7 @@ namespace
              "--set",
              "D - Time/End time=1"},
             "full-csv-run.log",
-            60000); // (parameters.prm: 40 kB)
+            std::max<rlim_t>(60000, parameters_size() + 20000));
     int        csv_status = 0;
     const bool csv_exited =
       wait_for(csv_pid, csv_status, 120, []() { return false; });
