@@ -54,12 +54,10 @@ for remap in plastic_metric logarithmic; do
     run "taylor_bar_${remap}_${split}" "${tb[@]}" \
       --set "I - ALE motion/Plastic remap=$remap" \
       --set "I - ALE motion/Plastic remap split=$split" \
-      --set "I - ALE motion/Plastic remap energy=free" \
-    --set "I - ALE motion/Volumetric convection energy=free"
+      --set "I - ALE motion/Plastic remap energy=free"
   done
   run "taylor_bar_${remap}_cfl0.3" "${tb[@]}" \
     --set "I - ALE motion/Plastic remap=$remap" --set "D - Time/CFL=0.3" \
-    --set "I - ALE motion/Plastic remap energy=free" \
-    --set "I - ALE motion/Volumetric convection energy=free"
+    --set "I - ALE motion/Plastic remap energy=free"
 done
 rm -rf "$work"

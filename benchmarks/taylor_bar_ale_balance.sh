@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The Taylor bar ALE's energy balance over time (issue 21 item 2), M1-M3 to
 # 80 us, with three settings of prm/taylor_bar_ale.prm:
-#   paper  the paper's: Plastic remap energy = free, Volumetric convection
-#          energy = free, Boundary-consistent pairs = false
-#   remap  the consistent remap alone (the code's defaults)
-#   prm    the prm file as it is (the three options of ours on)
+#   paper    the paper's: Plastic remap energy = free (and the code's
+#            defaults Volumetric convection energy = free, Boundary-
+#            consistent pairs = false)
+#   prm      the prm file as it is (the consistent remap, ours)
+#   options  the prm file and two more options of ours: Volumetric
+#            convection energy = consistent, Boundary-consistent pairs
+#            = true
 # Runs on NP ranks (default 1) into W (default /tmp/alesph-balance); a run
 # whose monitors.csv already reaches 80 us is not repeated. Writes
 # doc/results/taylor_bar_ale_balance.csv (the last row of each run) and
@@ -19,16 +22,16 @@ mkdir -p "$W"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 levels=${*:-"M1 M2 M3"}
 for M in $levels; do
-  for v in paper remap prm; do
+  for v in paper prm options; do
     d=$W/${v}_$M
     if [ -f $d/monitors.csv ] && tail -n1 $d/monitors.csv | grep -q "^8.0000000000e-05"; then
       continue
     fi
     extra=()
     case $v in
-      paper) extra=(--set "I - ALE motion/Plastic remap energy=free") ;&
-      remap) extra+=(--set "I - ALE motion/Volumetric convection energy=free"
-                     --set "C - Discretisation/Boundary-consistent pairs=false") ;;
+      paper) extra=(--set "I - ALE motion/Plastic remap energy=free") ;;
+      options) extra=(--set "I - ALE motion/Volumetric convection energy=consistent"
+                      --set "C - Discretisation/Boundary-consistent pairs=true") ;;
     esac
     mpirun -np $NP $B/alesph prm/taylor_bar_ale.prm \
       --set "A - Scene/Resolution=$M" --set "G - Output/Write VTU=false" \

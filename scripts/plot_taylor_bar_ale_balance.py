@@ -1,7 +1,8 @@
 """Chart and summary of benchmarks/taylor_bar_ale_balance.sh: the energy
 balance E + D_num + D_plastic - W_ext - E(0) over E(0) of the Taylor bar
 ALE (prm/taylor_bar_ale.prm) against time, M1-M3, for the paper's
-settings, the consistent remap alone and the prm file's settings.
+remap, the prm file's (the consistent remap) and the prm file with two
+more options of ours.
 
     plot_taylor_bar_ale_balance.py WORK_DIR OUT_DIR
 """
@@ -15,12 +16,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 work, out = sys.argv[1:3]
-variants = [("paper", "paper's settings (free, free, false)"),
-            ("remap", "consistent remap alone (code defaults)"),
-            ("prm", "prm file (consistent, consistent, true; ours)")]
+variants = [("paper", "paper's remap (Plastic remap energy = free)"),
+            ("prm", "prm file (consistent remap, ours)"),
+            ("options", "prm file + volumetric correction + boundary-"
+                        "consistent pairs (ours)")]
 levels = ["M1", "M2", "M3"]
 styles = {"M1": ":", "M2": "--", "M3": "-"}
-colours = {"paper": "tab:red", "remap": "tab:blue", "prm": "tab:green"}
+colours = {"paper": "tab:red", "prm": "tab:blue", "options": "tab:green"}
 rows = []
 fig, ax = plt.subplots(figsize=(7.5, 4.5))
 for v, label in variants:
@@ -40,7 +42,9 @@ for v, label in variants:
                      f"{max(abs(y) for y in b) / 100:.4e}",
                      f"{x['plastic_dissipation']:.4f}",
                      f"{(3.2e-3 + x['probe_foot_ux']) * 1e3:.3f}",
-                     f"{(32.4e-3 + x['probe_top_uz']) * 1e3:.3f}"])
+                     f"{(32.4e-3 + x['probe_top_uz']) * 1e3:.3f}",
+                     f"{x['min_neighbour_distance_ratio']:.4f}",
+                     f"{min(r['min_neighbour_distance_ratio'] for r in R):.4f}"])
 ax.axhspan(-0.3, 0.3, color="0.9")
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -58,6 +62,7 @@ with open(os.path.join(out, "taylor_bar_ale_balance.csv"), "w") as f:
     w = csv.writer(f)
     w.writerow(["settings", "resolution", "steps", "time_s", "balance_over_E0",
                 "max_abs_balance_over_E0", "plastic_dissipation_J",
-                "foot_radius_mm", "length_mm"])
+                "foot_radius_mm", "length_mm", "regularity_end",
+                "regularity_min"])
     w.writerows(rows)
 print(f"wrote {out}/taylor_bar_ale_balance.png and .csv ({len(rows)} runs)")
