@@ -19,9 +19,9 @@
 // motions the ALE formulations use), both to round-off.
 
 #include <alesph/discretisation/sph_graph_builder.h>
-#include <alesph/operators/transport.h>
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>
+#include <alesph/operators/transport.h>
 #include <alesph/physics/neo_hookean.h>
 #include <alesph/time/ssp_rk3.h>
 

@@ -36,8 +36,9 @@ namespace alesph
                         (r->last() + 1) * n_components);
     owned_c.compress();
     ghost_c.compress();
-    return std::make_shared<const dealii::Utilities::MPI::Partitioner>(
-      owned_c, ghost_c, comm);
+    return std::make_shared<const dealii::Utilities::MPI::Partitioner>(owned_c,
+                                                                       ghost_c,
+                                                                       comm);
   }
 
   void

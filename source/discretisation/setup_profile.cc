@@ -27,12 +27,12 @@ namespace alesph
   {
     const auto now = std::chrono::steady_clock::now();
     Phase      p;
-    p.name          = name;
-    p.seconds       = std::chrono::duration<double>(now - last).count();
+    p.name           = name;
+    p.seconds        = std::chrono::duration<double>(now - last).count();
     const double cpu = process_cpu_seconds();
     p.cpu_seconds    = cpu - last_cpu;
-    p.resident      = memory::resident_bytes();
-    p.peak_resident = memory::peak_resident_bytes();
+    p.resident       = memory::resident_bytes();
+    p.peak_resident  = memory::peak_resident_bytes();
     phases.push_back(p);
     last     = std::chrono::steady_clock::now();
     last_cpu = process_cpu_seconds();

@@ -268,14 +268,13 @@ namespace alesph
       return sizeof(double) * (std::size_t(p->locally_owned_size()) +
                                p->n_ghost_indices() + p->n_import_indices());
     };
-    std::size_t owned = bytes(momentum) + bytes(F_phi) + bytes(F_psi) +
-                        bytes(J_psi) + bytes(material_position) +
-                        bytes(entropy) + bytes(material_momentum) + bytes(F) +
-                        bytes(J) + bytes(plastic) + bytes(plastic_trial) +
-                        bytes(plastic_step_dissipation) + bytes(force) +
-                        bytes(rate_J_psi) + bytes(rate_entropy) +
-                        bytes(ale_gradients) + bytes(temperature_gradient) +
-                        bytes(material_force) + bytes(plastic_gradient);
+    std::size_t owned =
+      bytes(momentum) + bytes(F_phi) + bytes(F_psi) + bytes(J_psi) +
+      bytes(material_position) + bytes(entropy) + bytes(material_momentum) +
+      bytes(F) + bytes(J) + bytes(plastic) + bytes(plastic_trial) +
+      bytes(plastic_step_dissipation) + bytes(force) + bytes(rate_J_psi) +
+      bytes(rate_entropy) + bytes(ale_gradients) + bytes(temperature_gradient) +
+      bytes(material_force) + bytes(plastic_gradient);
     std::size_t base = bytes(position_base) + bytes(plastic_base);
     for (const auto &f : owned_evolved)
       base += bytes(f.base);

@@ -117,11 +117,10 @@ namespace alesph
           case Type::wendland_c2:
             {
               const double a = 1. - 0.5 * q;
-              w = 21. / (16. * M_PI * h * h * h) * a * a * a * a *
-                  (2. * q + 1.);
+              w =
+                21. / (16. * M_PI * h * h * h) * a * a * a * a * (2. * q + 1.);
               dw_over_r =
-                (-5. * 21. / (16. * M_PI * h * h * h * h) * q * a * a * a) /
-                r;
+                (-5. * 21. / (16. * M_PI * h * h * h * h) * q * a * a * a) / r;
               return;
             }
           case Type::cubic_spline:

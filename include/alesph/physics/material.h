@@ -171,8 +171,8 @@ namespace alesph
   {
     MaterialResponse         r;
     HenckyPlasticity::Update info;
-    r.J = m.stress(F, *old, dt, theta, *updated, P, &info, rate_floor);
-    r.theta       = theta;
+    r.J     = m.stress(F, *old, dt, theta, *updated, P, &info, rate_floor);
+    r.theta = theta;
     r.dissipation = info.dissipation;
     return r;
   }
