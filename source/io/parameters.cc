@@ -229,8 +229,12 @@ namespace alesph
             "(22) of §4.3, the particles fixed (chi = x, F_Phi = I, "
             "neither evolved), F_Psi = F^-1 by (47c), the mass J_Psi rho_X "
             "by (47d), W = -F^-1 v; ours: every face of the scene must be "
-            "clamped or roller (no free surface, no inflow), elastic "
-            "models only (doc/forms.md).",
+            "clamped or roller, or an inflow/outflow face whose "
+            "dummy-particle layer carries the exact state of the "
+            "material at x and t (v, F_Psi = F^-1, J_Psi = 1/J, theta; "
+            "the scenes with a known motion, translation_patch and "
+            "manufactured); no free surface; elastic models only "
+            "(doc/forms.md).",
             Patterns::Selection("total_lagrangian|ale|ale_without_J|"
                                 "ale_without_F_J|classical_total_lagrangian|"
                                 "velocity_shifting|updated_reference|"

@@ -64,6 +64,21 @@ namespace alesph
                                  a * C * g.c[0] * g.c[1] * g.s[2]});
   }
 
+  Point<3>
+  ManufacturedSolution::material_point(const Point<3> &x, const double t) const
+  {
+    Point<3> X = x;
+    for (unsigned int k = 0; k < 50; ++k)
+      {
+        const Point<3> next = x - displacement(X, t);
+        const double   d    = (next - X).norm();
+        X                   = next;
+        if (d <= 1e-17 * (1. + x.norm()))
+          break;
+      }
+    return X;
+  }
+
   void
   ManufacturedSolution::velocity(const Point<3> &X,
                                  const double    t,
@@ -362,6 +377,11 @@ namespace alesph
           ms->velocity(X, t, v);
           ms->stress(X, t, P);
           theta = ms->temperature(X, t);
+        };
+        // the Eulerian form's inflow/outflow state (ours): the material
+        // point at x
+        s.exact_material_point = [ms](const Point<3> &x, const double t) {
+          return ms->material_point(x, t);
         };
         s.error_region = [](const Point<3> &X) {
           for (unsigned int i = 0; i < 3; ++i)

@@ -335,6 +335,9 @@ namespace alesph
     // (or the scene's theta(X, 0)); the classical form has no F_Phi (its F
     // is the gradient of the initial positions, dispatch_derived() below)
     const double rho = model.density();
+    const bool   eulerian_exact =
+      form.variant == Formulation::Variant::eulerian &&
+      the_scene.exact_material_point;
     for (unsigned int a = 0; a < n; ++a)
       {
         double        *node = fields.node(a);
@@ -373,16 +376,43 @@ namespace alesph
         if (form.thermal && the_scene.initial_temperature)
           fields.entropy[a] = model.entropy(tensor::det(&fields.F_phi[9 * a]),
                                             the_scene.initial_temperature(X));
+        if (eulerian_exact)
+          {
+            // (22) with the scene's known motion (ours, doc/forms.md): the
+            // particle stays at x = chi with F_Phi = I, and starts with the
+            // state of the material at x: Psi = X(x, 0), v0(Psi),
+            // F_Psi = F(Psi, 0)^{-1}, J_Psi = 1 / det F, the entropy per
+            // referential volume J_Psi eta_X(det F, theta(Psi, 0))
+            const double   J  = eulerian_exact_state(a, 0., true);
+            const double  *Xp = material_point(a);
+            const Point<3> Xm(Xp[0], Xp[1], Xp[2]);
+            const auto     ve = the_scene.initial_velocity(Xm);
+            for (unsigned int i = 0; i < 3; ++i)
+              {
+                node[layout.velocity + i] = ve[i];
+                node[layout.position + i] = chi[i];
+              }
+            for (unsigned int i = 0; i < 9; ++i)
+              fields.F_phi[9 * a + i] = i % 4 == 0 ? 1. : 0.;
+            if (form.thermal)
+              fields.entropy[a] =
+                fields.J_psi[a] *
+                (the_scene.initial_temperature ?
+                   model.entropy(J, the_scene.initial_temperature(Xm)) :
+                   fields.entropy[a]);
+          }
       }
     double kinetic_free = 0.; // before the essential conditions act
     for (unsigned int a = 0; a < n; ++a)
       {
+        // (the Eulerian momentum is per spatial volume: J_Psi rho_X v)
+        const double rho_a = eulerian_exact ? fields.J_psi[a] * rho : rho;
         for (unsigned int i = 0; i < 3; ++i)
           fields.momentum[3 * a + i] =
-            rho * fields.node(a)[layout.velocity + i];
+            rho_a * fields.node(a)[layout.velocity + i];
         if (!boundary.is_dummy(a))
           for (unsigned int i = 0; i < 3; ++i)
-            kinetic_free += 0.5 * pair_graph.volume[a] * rho *
+            kinetic_free += 0.5 * pair_graph.volume[a] * rho_a *
                             fields.node(a)[layout.velocity + i] *
                             fields.node(a)[layout.velocity + i];
       }

@@ -420,9 +420,11 @@ namespace alesph
               s[N::size * a + N::velocity + i] = p[3 * a + i] / rho;
             continue;
           }
-        if (the_scene.dirichlet_deformation && boundary.in_dirichlet(a))
+        if (the_scene.dirichlet_deformation && boundary.in_dirichlet(a) &&
+            form.moves_particles())
           {
             // exact strain on the Dirichlet nodes: F_Phi = F(Psi_a, t) F_Psi
+            // (the Eulerian form's F_Phi = I: it takes F_Psi, below)
             const double *X = material_point(a);
             double        Fex[9];
             the_scene.dirichlet_deformation(Point<3>(X[0], X[1], X[2]), t, Fex);
@@ -470,7 +472,13 @@ namespace alesph
               {
                 // (22): F_Phi = I, so F = F_Psi^{-1}; v = p_chi / (J_Psi
                 // rho_X), the spatial momentum over the spatial density
-                // (21); W = -F_Psi v after the strong conditions (below)
+                // (21); W = -F_Psi v after the strong conditions (below).
+                // On the Dirichlet layer of a scene with a known motion
+                // (ours): the inflow/outflow state of the material at the
+                // node, Psi_a, F_Psi, J_Psi (v and theta from the strong
+                // conditions at that Psi_a)
+                if (the_scene.exact_material_point && boundary.in_dirichlet(a))
+                  eulerian_exact_state(a, t, false);
                 tensor::invert(&fields.F_psi[9 * a], Fa);
                 Jp = fields.J_psi[a];
                 for (unsigned int i = 0; i < 3; ++i)

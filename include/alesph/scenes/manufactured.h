@@ -51,6 +51,12 @@ namespace alesph
     /** phi(X, t) - X */
     dealii::Tensor<1, 3>
     displacement(const dealii::Point<3> &X, const double t) const;
+    /** The inverse of the motion, X with phi(X, t) = x (ours, for the
+     * Eulerian form's inflow/outflow state): the fixed point of
+     * X = x - (phi(X, t) - X), a contraction (|grad u| U0 <= 3 pi U0 / 2,
+     * 2.4e-3 at U0 = 5e-4), iterated to round-off. */
+    dealii::Point<3>
+    material_point(const dealii::Point<3> &x, const double t) const;
     void
     velocity(const dealii::Point<3> &X, const double t, double *v) const;
     void

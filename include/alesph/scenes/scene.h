@@ -151,6 +151,22 @@ namespace alesph
      * strain: F_Phi = F F_Psi there). */
     std::function<void(const dealii::Point<3> &, double, double *)>
       dirichlet_deformation;
+    /**
+     * Optional inverse of the exact motion (ours), X = phi^{-1}(x, t): the
+     * material point at spatial point x at time t, for the verification
+     * scenes whose motion is known in closed form. Only the Eulerian form
+     * (22) reads it (doc/forms.md, "Inflow and outflow"): its particles
+     * are fixed (chi = x) and the material flows through them, so it starts
+     * from the exact state of the material at x (Psi = X(x, 0), v0(X),
+     * F_Psi = F(X, 0)^{-1}, J_Psi = 1 / det F, theta(X, 0)) and, on the
+     * Dirichlet layer, prescribes at every stage the full state of the
+     * material that is at the node at t: Psi = X(x, t), F_Psi and J_Psi from
+     * dirichlet_deformation, v and theta from dirichlet_velocity and
+     * dirichlet_temperature. That layer is the inflow/outflow boundary:
+     * the fluxes through the body's faces carry its state in.
+     */
+    std::function<dealii::Point<3>(const dealii::Point<3> &, double)>
+      exact_material_point;
 
     /**
      * Exact solution, for verification scenes: v, P and theta at material
@@ -240,9 +256,9 @@ namespace alesph
    * count): the estimate, measured on the box (doc/large_runs.md, within
    * about 30% from 1e5 to 5e6 particles): about 60 MB, plus 0.5 kB (SPH)
    * or 3.7 kB (FV) per particle, plus 60 B (the total Lagrangian elastic
-   * form) or 220 B (ALE, heat or plasticity) per stored pair, the pairs counted from the kernel's support (SPH) or the
-   * mesh edges (FV); each node's share against its MemAvailable.
-   * Collective.
+   * form) or 220 B (ALE, heat or plasticity) per stored pair, the pairs counted
+   * from the kernel's support (SPH) or the mesh edges (FV); each node's share
+   * against its MemAvailable. Collective.
    */
   void
   check_memory(const RunParameters &prm, MPI_Comm comm);

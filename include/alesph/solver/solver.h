@@ -670,9 +670,21 @@ namespace alesph
      * is allowed, a scene that the material could leave or enter: a free,
      * traction, contact or velocity face, dummy particles, a
      * prescribed-strain layer, or an initial position or deformation
-     * (the particles must start at chi = x with F_Phi = I). */
+     * (the particles must start at chi = x with F_Phi = I), unless the
+     * scene gives the inflow/outflow state (ours: Scene::
+     * exact_material_point with the Dirichlet layer's v, F and theta) and
+     * every such face lies in that layer. */
     void
     check_eulerian_scene() const;
+    /** The Eulerian form with Scene::exact_material_point (forms.cc): the
+     * state of the material at the fixed node @p a at time @p time into
+     * Psi_a, F_Psi = F(Psi_a, t)^{-1} and J_Psi = 1 / det F, from the
+     * scene's initial deformation (@p initial) or the Dirichlet layer's
+     * (the inflow/outflow state, each stage); returns det F. */
+    double
+    eulerian_exact_state(const unsigned int a,
+                         const double       time,
+                         const bool         initial);
     /** W = -F^{-1} c of owned node @p a from its F (the velocity-shifting
      * form), tangential on the faces; 0 on dummy particles. */
     void
