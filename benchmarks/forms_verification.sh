@@ -8,8 +8,11 @@
 # - the rotating column (§11.3, M1, to 0.05 s): the drift of the linear and
 #   angular momenta, total Lagrangian and updated reference with the
 #   projection (75)-(78), velocity shifting without it (refused there).
-# The Eulerian form refuses all three scenes (free surfaces, dummy
-# particles): doc/forms.md.
+# The Eulerian form (22) runs the manufactured solution with the
+# inflow/outflow state on the dummy band (ours: the exact state of the
+# material at x and t), and the translation patch (§11.1) as a fixed window
+# of the translating body (M1, to 0.5 s: the largest errors over the
+# steps); it refuses the rotating column (free surfaces): doc/forms.md.
 #
 #   benchmarks/forms_verification.sh [BUILD]      (default build/)
 #
@@ -24,10 +27,29 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # the prm file's ALE motion is refused by the forms that take W from
 # themselves: drop it
 sed '/^subsection I - ALE motion/,/^end/d' prm/manufactured.prm > $W/manufactured.prm
+sed '/^subsection I - ALE motion/,/^end/d' prm/translation_patch.prm > $W/translation_patch.prm
 {
+  echo "# translation patch (M1, Mie-Gruneisen, v0 = (3, 4, 0) m/s, to 0.5 s): largest relative L2 errors over the steps"
+  for f in ale eulerian; do
+    d=$W/patch_$f
+    # (the ALE run keeps the prm file's motion, the Eulerian one reads none)
+    p=$W/translation_patch.prm
+    [ $f = ale ] && p=prm/translation_patch.prm
+    $B/alesph $p --set "C - Discretisation/Formulation=$f" \
+      --set "D - Time/End time=0.5" \
+      --set "G - Output/Directory=$d" --set "G - Output/Write VTU=false" \
+      > $d.log 2>&1
+    /usr/bin/python3 - "$d/monitors.csv" "$f" <<'PY'
+import csv, sys
+path, f = sys.argv[1:]
+rows = list(csv.DictReader(open(path), skipinitialspace=True))
+e = [max(float(r[k]) for r in rows) for k in ("l2_error_velocity", "l2_error_stress", "l2_error_temperature")]
+print(f"{f} steps {rows[-1]['step']} t {float(rows[-1]['time']):.4g} max errors v {e[0]:.3e} P {e[1]:.3e} theta {e[2]:.3e}")
+PY
+  done
   echo "# benchmarks/forms_verification.sh, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git rev-parse --short HEAD)"
   echo "# manufactured solution (dummy particles, to 1e-3 s): relative L2 errors at the end and orders"
-  for f in total_lagrangian updated_reference velocity_shifting; do
+  for f in total_lagrangian updated_reference velocity_shifting eulerian; do
     prev=""
     for n in 9 17 33; do
       d=$W/mms_${f}_$n
