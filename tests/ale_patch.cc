@@ -61,6 +61,10 @@ namespace
     double max_dt_ratio = 0, min_dt_ratio = 1e300, max_referential = 0;
     // energy removed by the upwinding over the run, relative to E(0)
     double dissipated = 0;
+    // the Eulerian form: the largest |Psi_a - (chi_a - v0 t)| and
+    // |Phi_a - chi_a| over the steps [m], the nodes of the column (not
+    // its dummy band)
+    double psi_error = 0, moved = 0;
   };
 
   /**
@@ -213,7 +217,8 @@ namespace
     if (formulation == "velocity_shifting")
       // (a strong shift: 100 times the default coefficient)
       sets.push_back("C - Discretisation/Shifting coefficient=1");
-    else if (formulation != "updated_reference")
+    // (the Eulerian form has W = -F^-1 v and v_hat = 0)
+    else if (formulation != "updated_reference" && formulation != "eulerian")
       sets.push_back("I - ALE motion/Period=0.5");
     const RunParameters prm = testing::parameters(sets);
     Solver              solver(prm, MPI_COMM_WORLD, quiet);
@@ -246,6 +251,24 @@ namespace
             r.error_P        = std::max(r.error_P, m.errors[1]);
             r.error_theta    = std::max(r.error_theta, m.errors[2]);
             r.dissipated     = solver.accumulated_dissipation() / E0;
+            if (formulation == "eulerian")
+              for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
+                if (!solver.is_dummy(a))
+                  {
+                    const double *chi   = &solver.graph().chi[3 * a];
+                    const double *psi   = solver.material_position(a);
+                    const double  v0[3] = {3., 4., 0.};
+                    for (unsigned int i = 0; i < 3; ++i)
+                      {
+                        r.psi_error =
+                          std::max(r.psi_error,
+                                   std::abs(psi[i] -
+                                            (chi[i] - v0[i] * solver.time())));
+                        r.moved =
+                          std::max(r.moved,
+                                   std::abs(solver.position(a)[i] - chi[i]));
+                      }
+                  }
           }
       }
     catch (const InstabilityError &)
@@ -1072,6 +1095,29 @@ main(int argc, char **argv)
             << testing::yes_no(!ur_patch.broke && ur_patch.error_v < 1e-10 &&
                                ur_patch.error_P < 1e-10 &&
                                ur_patch.error_theta < 1e-10)
+            << std::endl;
+  }
+  {
+    // The Eulerian form (22) with the inflow/outflow state (doc/forms.md,
+    // ours): the column is a fixed window of the translating body, a band
+    // of dummy particles outside it carries the exact state of the
+    // material there (v0, F_Psi = I, J_Psi = 1, theta_R at Psi = x - v0 t),
+    // the fluxes sigma - p (x) v = -rho v0 (x) v0, -rho v0 and -eta v0
+    // through the column's faces are uniform, and the errors stay at
+    // round-off while the material points move 2.5 m through the fixed
+    // particles. Fails without the boundary state: with the band's
+    // F_Psi, J_Psi and Psi left to their own laws (47c)-(47d), the
+    // outer band's one-sided neighbourhoods drive J_Psi to zero and the
+    // run stops at step 24 (J_Psi <= 0): "no" (doc/forms.md).
+    const Result eu = run("eulerian");
+    deallog << "Eulerian form (22), translation patch with inflow/outflow "
+               "faces: velocity, stress and temperature errors below 1e-10 "
+               "at every step: "
+            << testing::yes_no(!eu.broke && eu.error_v < 1e-10 &&
+                               eu.error_P < 1e-10 && eu.error_theta < 1e-10)
+            << ", material points at chi - v0 t to 1e-10 m: "
+            << testing::yes_no(eu.psi_error < 1e-10)
+            << ", particles at chi exactly: " << testing::yes_no(eu.moved == 0.)
             << std::endl;
   }
   const Result no_FJ = run("ale_without_F_J");
