@@ -251,6 +251,19 @@ namespace alesph
               "use with C - Discretisation/Boundary-consistent pairs = "
               "true).",
               Patterns::Selection("dummy_particles|face_particles"));
+        s.add("Manufactured amplitude",
+              amplitude,
+              "5e-4",
+              "U0 of the mapping (86) [m] (ours: the paper's Table 2 has "
+              "5e-4, the default). Larger values let the material move "
+              "through the particles by up to 2 U0, which the Eulerian "
+              "form (C - Discretisation/Formulation = eulerian) needs to "
+              "exercise its convective fluxes (doc/forms.md). Up to 0.02: "
+              "at 0.03 the initial internal energy of prm/manufactured.prm "
+              "is not finite (not investigated).",
+              Patterns::Double(),
+              Range{[](const double x) { return x > 0. && x <= 0.02; },
+                    "a value in (0, 0.02]"});
       }
 
       Scene
@@ -307,7 +320,7 @@ namespace alesph
                                         prm.theta_R,
                                         prm.conductivity,
                                         prm.mg_q);
-        auto ms = std::make_shared<ManufacturedSolution>(material);
+        auto ms = std::make_shared<ManufacturedSolution>(material, amplitude);
         s.faces.assign(6, FaceCondition());
         for (auto &f : s.faces)
           if (!dummies)
@@ -406,6 +419,7 @@ namespace alesph
     private:
       std::array<unsigned int, 3> particles;
       std::string                 boundary;
+      double                      amplitude = 5e-4;
     };
 
     ALESPH_REGISTER_SCENE(Manufactured,
