@@ -13,7 +13,10 @@
 # sinusoidal motion (79) on the twisting column, the solved motion on the
 # Taylor bar), ctlf (classical displacement-based TL SPH, formulation
 # $CTLF_FORMULATION), ale_fv (ALE vertex-centred FV, C - Discretisation/
-# Method = fv). Sweeps, each about the scene's prm file:
+# Method = fv), and the forms of §4 (doc/forms.md): vs_sph (velocity
+# shifting (19), the Fickian law at its default), ur_sph (updated reference
+# (20), F_bar_Psi = I), eu_sph (Eulerian (22), which refuses both scenes:
+# free surfaces). Sweeps, each about the scene's prm file:
 #   twisting column (prm/twisting_column.prm, RES, to 0.1 s): CFL 0.3-1.5,
 #     Omega_0 105-400 rad/s, resolution M1-M3, beta of (79) 0-0.1 m (ALE);
 #   Taylor bar (prm/taylor_bar.prm / taylor_bar_ale.prm, RES, to 80 us):
@@ -52,6 +55,10 @@ method_sets() { # scene method
         echo "" # prm/taylor_bar_ale.prm: the solved motion
       fi ;;
     ctlf) echo "C - Discretisation/Formulation=$CTLF_FORMULATION;I - ALE motion/Motion=none" ;;
+    # the forms of §4 (doc/forms.md): none reads an ALE motion
+    vs_sph) echo "C - Discretisation/Formulation=velocity_shifting;I - ALE motion/Motion=none" ;;
+    ur_sph) echo "C - Discretisation/Formulation=updated_reference;I - ALE motion/Motion=none" ;;
+    eu_sph) echo "C - Discretisation/Formulation=eulerian;I - ALE motion/Motion=none" ;;
     ale_fv)
       if [ "$1" = twisting ]; then
         echo "C - Discretisation/Method=fv;C - Discretisation/Formulation=ale;I - ALE motion/Motion=sinusoidal;I - ALE motion/Amplitude=0.02;I - ALE motion/Period=0.1"
