@@ -18,7 +18,8 @@
 #
 #   benchmarks/forms_verification.sh [BUILD]      (default build/)
 #
-# Writes doc/results/forms_verification.txt.
+# Writes doc/results/forms_verification.txt and the chart
+# doc/results/forms_precision.png (scripts/plot_forms_precision.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${1:-build}
@@ -119,5 +120,7 @@ PY
   done
   # the Eulerian form refuses it (free surfaces): its message
   echo "eulerian: $($B/alesph prm/rotating_column.prm --set "C - Discretisation/Formulation=eulerian" \
+    --set "D - Time/Angular momentum projection=false" \
     --set "G - Output/Directory=$W/rot_eulerian" 2>&1 | grep -o 'Error.*' | cut -c1-160) ..."
 } | tee $OUT
+/usr/bin/python3 scripts/plot_forms_precision.py $OUT doc/results/forms_precision.png
