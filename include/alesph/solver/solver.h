@@ -111,7 +111,9 @@ namespace alesph
        * W is a function of the state, set after the strong conditions on
        * v (so that v . n = 0 on a wall gives H_Psi^T W . N = 0: no mass
        * crosses it); v_hat = 0 exactly. Only scenes whose every face is
-       * clamped or roller are accepted (Solver::setup()).
+       * clamped or roller, or lies in an inflow/outflow layer carrying the
+       * exact state of the material (ours: Scene::exact_material_point,
+       * eulerian_exact_state()), are accepted (check_eulerian_scene()).
        */
       eulerian
     } variant = Variant::complete;
