@@ -23,7 +23,8 @@ namespace
   errors(const unsigned int n,
          const std::string &formulation,
          const bool         dummies,
-         const std::string &end_time = "1e-3")
+         const std::string &end_time  = "1e-3",
+         const std::string &amplitude = "5e-4")
   {
     std::ostream             quiet(nullptr);
     const std::string        nn   = std::to_string(n);
@@ -38,6 +39,7 @@ namespace
       std::string("C - Discretisation/Boundary-consistent pairs=") +
         (dummies ? "false" : "true"),
       "D - Time/End time=" + end_time,
+      "A - Scene/Manufactured amplitude=" + amplitude,
       "G - Output/Write VTU=false"};
     // Table 2's motion (a total Lagrangian run refuses ALE motion
     // parameters, and so does the Eulerian form, W = -F^-1 v)
@@ -99,9 +101,10 @@ main(int argc, char **argv)
     // total Lagrangian form to 2% (measured 2026-12-23: v, P, theta 0.07%,
     // 0.12%, 0.13% apart). Checked to fail with the band's F_Psi, J_Psi
     // and Psi left to their own laws (47c), (47d) instead of the exact
-    // state: v 14%, P 3.4%, theta 3.1% apart ("no"); with F_Psi = F
-    // instead of F^-1 on the band the stress error at 1e-3 s is 270 times
-    // larger.
+    // state: v 14%, P 3.4%, theta 3.1% apart ("no"); and with the band's
+    // state taken at X = x instead of phi^-1(x, t): P 2.6%, theta 2.7%
+    // apart ("no"). With F_Psi = F instead of F^-1 on the band the stress
+    // error at 1e-3 s is 270 times larger.
     const auto tl    = errors(9, "total_lagrangian", true, "5e-3");
     const auto eu    = errors(9, "eulerian", true, "5e-3");
     bool       close = true;
@@ -111,6 +114,18 @@ main(int argc, char **argv)
                "9^3 to 5e-3 s: velocity, stress and temperature errors "
                "within 2% of the total Lagrangian ones: "
             << testing::yes_no(close) << std::endl;
+    // With U0 = 0.02 m (A - Scene/Manufactured amplitude, ours) the
+    // material moves through the particles by up to 0.028 m and the
+    // band's material point matters more: the Eulerian stress error is
+    // below the total Lagrangian one (measured 2026-12-24, the test's and
+    // the application's set-up alike: 1.533e-2 against 1.597e-2), and
+    // with the band's state taken at X = x instead of phi^-1(x, t) above
+    // it (1.642e-2: "no", checked once with the test).
+    const auto tl_big = errors(9, "total_lagrangian", true, "5e-3", "0.02");
+    const auto eu_big = errors(9, "eulerian", true, "5e-3", "0.02");
+    deallog << "Eulerian form, U0 = 0.02 m, 9^3 to 5e-3 s: stress error "
+               "below the total Lagrangian one: "
+            << testing::yes_no(eu_big[1] < tl_big[1]) << std::endl;
   }
   {
     const auto e9  = errors(9, "total_lagrangian", false);
