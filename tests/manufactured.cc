@@ -8,7 +8,9 @@
 // neighbours see one-sided neighbourhoods: the corrected gradient there is
 // first-order accurate only (a diagonal-norm summation-by-parts operator
 // cannot be more), and the stress and temperature orders stay lower at these
-// sizes (doc/ale.md).
+// sizes (doc/ale.md). The Eulerian form (22) with the inflow/outflow
+// state on the dummy band (doc/forms.md): its errors against the total
+// Lagrangian ones, at the paper's amplitude and at U0 = 0.02 m.
 
 #include <alesph/solver/solver.h>
 
