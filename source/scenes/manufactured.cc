@@ -64,6 +64,21 @@ namespace alesph
                                  a * C * g.c[0] * g.c[1] * g.s[2]});
   }
 
+  Point<3>
+  ManufacturedSolution::material_point(const Point<3> &x, const double t) const
+  {
+    Point<3> X = x;
+    for (unsigned int k = 0; k < 50; ++k)
+      {
+        const Point<3> next = x - displacement(X, t);
+        const double   d    = (next - X).norm();
+        X                   = next;
+        if (d <= 1e-17 * (1. + x.norm()))
+          break;
+      }
+    return X;
+  }
+
   void
   ManufacturedSolution::velocity(const Point<3> &X,
                                  const double    t,
@@ -236,6 +251,19 @@ namespace alesph
               "use with C - Discretisation/Boundary-consistent pairs = "
               "true).",
               Patterns::Selection("dummy_particles|face_particles"));
+        s.add("Manufactured amplitude",
+              amplitude,
+              "5e-4",
+              "U0 of the mapping (86) [m] (ours: the paper's Table 2 has "
+              "5e-4, the default). Larger values let the material move "
+              "through the particles by up to 2 U0, which the Eulerian "
+              "form (C - Discretisation/Formulation = eulerian) needs to "
+              "exercise its convective fluxes (doc/forms.md). Up to 0.02: "
+              "at 0.03 the initial internal energy of prm/manufactured.prm "
+              "is not finite (not investigated).",
+              Patterns::Double(),
+              Range{[](const double x) { return x > 0. && x <= 0.02; },
+                    "a value in (0, 0.02]"});
       }
 
       Scene
@@ -292,7 +320,7 @@ namespace alesph
                                         prm.theta_R,
                                         prm.conductivity,
                                         prm.mg_q);
-        auto ms = std::make_shared<ManufacturedSolution>(material);
+        auto ms = std::make_shared<ManufacturedSolution>(material, amplitude);
         s.faces.assign(6, FaceCondition());
         for (auto &f : s.faces)
           if (!dummies)
@@ -363,6 +391,11 @@ namespace alesph
           ms->stress(X, t, P);
           theta = ms->temperature(X, t);
         };
+        // the Eulerian form's inflow/outflow state (ours): the material
+        // point at x
+        s.exact_material_point = [ms](const Point<3> &x, const double t) {
+          return ms->material_point(x, t);
+        };
         s.error_region = [](const Point<3> &X) {
           for (unsigned int i = 0; i < 3; ++i)
             if (X[i] < 0.25 - 1e-9 || X[i] > 0.75 + 1e-9)
@@ -386,6 +419,7 @@ namespace alesph
     private:
       std::array<unsigned int, 3> particles;
       std::string                 boundary;
+      double                      amplitude = 5e-4;
     };
 
     ALESPH_REGISTER_SCENE(Manufactured,
