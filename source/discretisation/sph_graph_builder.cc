@@ -48,6 +48,172 @@ namespace alesph
       }
     };
 
+
+    /** Step 1 of build_sph_graph(): the background grid, cells at least
+     * one support radius wide, over the lattice. */
+    BackgroundGrid
+    background_grid(const Lattice            &lattice,
+                    const SphGraphParameters &parameters)
+    {
+      const double   h = parameters.h_over_dx * lattice.dx;
+      const Kernel   kernel(parameters.kernel, h);
+      const double   support = kernel.support_radius();
+      BackgroundGrid grid;
+      Point<3>       lo, hi;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          lo[c] = hi[c] =
+            lattice.position.empty() ? 0. : lattice.position[0][c];
+        }
+      for (const auto &p : lattice.position)
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            lo[c] = std::min(lo[c], p[c]);
+            hi[c] = std::max(hi[c], p[c]);
+          }
+      const double margin = 0.25 * lattice.dx;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          lo[c] -= margin;
+          hi[c] += margin;
+          grid.n[c]     = std::max(1u,
+                               static_cast<unsigned int>(std::floor(
+                                 (hi[c] - lo[c]) / (support * 1.000001))));
+          grid.width[c] = (hi[c] - lo[c]) / grid.n[c];
+        }
+      grid.lo = lo;
+      return grid;
+    }
+
+    /** The cells along a curve, cut into one contiguous piece per rank of
+     * equal @p weight: a cell goes to the rank whose share [r W / R, (r +
+     * 1) W / R) holds its middle. @p order 3: the Morton curve (bits of
+     * the cell indices i, j, k interleaved), the equal-count partition's;
+     * 0, 1, 2: slabs across axis x, y or z (the cells sorted by their
+     * index along it first). */
+    std::vector<unsigned int>
+    cut_curve(const BackgroundGrid             &grid,
+              const std::vector<std::uint64_t> &weight,
+              const unsigned int                n_ranks,
+              const unsigned int                order)
+    {
+      const std::size_t n_cells =
+        static_cast<std::size_t>(grid.n[0]) * grid.n[1] * grid.n[2];
+      std::vector<unsigned int> owner(n_cells, 0u);
+      if (n_ranks <= 1)
+        return owner;
+      const auto spread = [](std::uint64_t x) { // bit b to bit 3 b
+        x &= 0x1fffff;
+        x = (x | x << 32) & 0x1f00000000ffffULL;
+        x = (x | x << 16) & 0x1f0000ff0000ffULL;
+        x = (x | x << 8) & 0x100f00f00f00f00fULL;
+        x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+        x = (x | x << 2) & 0x1249249249249249ULL;
+        return x;
+      };
+      AssertThrow(std::max({grid.n[0], grid.n[1], grid.n[2]}) < (1u << 21),
+                  ExcMessage("More than 2^21 background cells per direction"));
+      std::vector<std::pair<std::uint64_t, std::size_t>> curve(n_cells);
+      for (std::size_t l = 0; l < n_cells; ++l)
+        {
+          const std::uint64_t ijk[3] = {l % grid.n[0],
+                                        (l / grid.n[0]) % grid.n[1],
+                                        l /
+                                          (std::size_t(grid.n[0]) * grid.n[1])};
+          if (order == 3)
+            curve[l] = {spread(ijk[0]) | spread(ijk[1]) << 1 |
+                          spread(ijk[2]) << 2,
+                        l};
+          else
+            curve[l] = {ijk[order] << 42 | ijk[(order + 1) % 3] << 21 |
+                          ijk[(order + 2) % 3],
+                        l};
+        }
+      std::sort(curve.begin(), curve.end());
+      std::uint64_t n_total = 0;
+      for (const auto w : weight)
+        n_total += w;
+      std::uint64_t before = 0;
+      for (const auto &c : curve)
+        {
+          const std::uint64_t n = weight[c.second];
+          owner[c.second]       = static_cast<unsigned int>(
+            std::min<std::uint64_t>(n_ranks - 1,
+                                    (2 * before + n) * n_ranks /
+                                      std::max<std::uint64_t>(2 * n_total, 1)));
+          before += n;
+        }
+      return owner;
+    }
+
+    /** The partition of build_sph_graph() (owner of each cell), and its
+     * critical path counted with @p count_levels (if not empty). */
+    std::vector<unsigned int>
+    partition_cells(const Lattice                    &lattice,
+                    const BackgroundGrid             &grid,
+                    const unsigned int                n_ranks,
+                    const std::vector<unsigned char> &levels,
+                    const std::vector<unsigned char> &count_levels,
+                    double                           *cost)
+    {
+      const std::size_t n_cells =
+        static_cast<std::size_t>(grid.n[0]) * grid.n[1] * grid.n[2];
+      std::vector<std::uint64_t> count(n_cells, 0u);
+      std::vector<std::size_t>   cell(lattice.size());
+      for (std::size_t i = 0; i < lattice.size(); ++i)
+        {
+          cell[i] = grid.linear(grid.cell_of(lattice.position[i]));
+          ++count[cell[i]];
+        }
+      // the critical path sum_l 2^l max_r n_{l,r} of @p owner, counted
+      // with @p lv
+      const auto critical_path = [&](const std::vector<unsigned int>  &owner,
+                                     const std::vector<unsigned char> &lv) {
+        unsigned int n_levels = 1;
+        for (const unsigned char l : lv)
+          n_levels = std::max(n_levels, l + 1u);
+        std::vector<std::uint64_t> n(std::size_t(n_levels) * n_ranks, 0u);
+        for (std::size_t i = 0; i < lattice.size(); ++i)
+          ++n[std::size_t(lv[i]) * n_ranks + owner[cell[i]]];
+        double c = 0.;
+        for (unsigned int l = 0; l < n_levels; ++l)
+          c += std::ldexp(
+            double(*std::max_element(n.begin() + std::size_t(l) * n_ranks,
+                                     n.begin() + std::size_t(l + 1) * n_ranks)),
+            int(l));
+        return c;
+      };
+      std::vector<unsigned int> best = cut_curve(grid, count, n_ranks, 3);
+      if (!levels.empty() && n_ranks > 1)
+        {
+          AssertDimension(levels.size(), lattice.size());
+          // the candidates: the Morton curve and the slabs across x, y
+          // and z, each cut by particle count or by work (2^l per
+          // particle). (The slabs: a Morton curve over a long body cuts it
+          // across its length whatever the axes' order, and the levels
+          // follow the length, the Taylor bar's; a slab along its axis
+          // shares each level.)
+          std::vector<std::uint64_t> work(n_cells, 0u);
+          for (std::size_t i = 0; i < lattice.size(); ++i)
+            work[cell[i]] += std::uint64_t(1) << levels[i];
+          double best_cost = critical_path(best, levels);
+          for (unsigned int k = 1; k < 8; ++k)
+            {
+              // (k = 0: the equal-count Morton cut, above)
+              const auto owner =
+                cut_curve(grid, k % 2 == 0 ? count : work, n_ranks, 3 - k / 2);
+              const double c = critical_path(owner, levels);
+              if (c < best_cost * (1. - 1e-12))
+                {
+                  best_cost = c;
+                  best      = owner;
+                }
+            }
+        }
+      if (cost)
+        *cost = count_levels.empty() ? 0. : critical_path(best, count_levels);
+      return best;
+    }
   } // namespace
 
   PairGraph
@@ -63,31 +229,8 @@ namespace alesph
     const double support = kernel.support_radius();
 
     // Step 1: background grid, cells at least one support radius wide.
-    BackgroundGrid grid;
-    Point<3>       lo, hi;
-    for (unsigned int c = 0; c < 3; ++c)
-      {
-        lo[c] = hi[c] = lattice.position.empty() ? 0. : lattice.position[0][c];
-      }
-    for (const auto &p : lattice.position)
-      for (unsigned int c = 0; c < 3; ++c)
-        {
-          lo[c] = std::min(lo[c], p[c]);
-          hi[c] = std::max(hi[c], p[c]);
-        }
-    const double              margin = 0.25 * lattice.dx;
-    std::vector<unsigned int> reps(3);
-    for (unsigned int c = 0; c < 3; ++c)
-      {
-        lo[c] -= margin;
-        hi[c] += margin;
-        reps[c]       = std::max(1u,
-                           static_cast<unsigned int>(std::floor(
-                             (hi[c] - lo[c]) / (support * 1.000001))));
-        grid.n[c]     = reps[c];
-        grid.width[c] = (hi[c] - lo[c]) / reps[c];
-      }
-    grid.lo = lo;
+    const BackgroundGrid grid    = background_grid(lattice, parameters);
+    const unsigned int   reps[3] = {grid.n[0], grid.n[1], grid.n[2]};
 
     // Partition (no triangulation: the grid is structured and every rank
     // holds the whole lattice, so each rank computes the same partition
@@ -95,7 +238,9 @@ namespace alesph
     // cell indices i, j, k interleaved) are cut into one contiguous piece
     // per rank of equal particle count: a cell goes to the rank whose
     // share [r N / R, (r + 1) N / R) holds its middle particle. Compact
-    // pieces, so few ghosts (doc/large_runs.md).
+    // pieces, so few ghosts (doc/large_runs.md). With multirate levels
+    // (SphGraphParameters::partition_levels, ours) the candidate of
+    // partition_cells() with the shortest critical path.
     const std::size_t n_cells =
       static_cast<std::size_t>(reps[0]) * reps[1] * reps[2];
     std::vector<unsigned int> count(n_cells, 0u);
@@ -103,41 +248,8 @@ namespace alesph
       ++count[grid.linear(grid.cell_of(p))];
     const unsigned int        n_ranks = Utilities::MPI::n_mpi_processes(comm);
     const unsigned int        rank    = Utilities::MPI::this_mpi_process(comm);
-    std::vector<unsigned int> owner(n_cells, 0u);
-    if (n_ranks > 1)
-      {
-        const auto spread = [](std::uint64_t x) { // bit b to bit 3 b
-          x &= 0x1fffff;
-          x = (x | x << 32) & 0x1f00000000ffffULL;
-          x = (x | x << 16) & 0x1f0000ff0000ffULL;
-          x = (x | x << 8) & 0x100f00f00f00f00fULL;
-          x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-          x = (x | x << 2) & 0x1249249249249249ULL;
-          return x;
-        };
-        AssertThrow(std::max({reps[0], reps[1], reps[2]}) < (1u << 21),
-                    ExcMessage(
-                      "More than 2^21 background cells per direction"));
-        std::vector<std::pair<std::uint64_t, std::size_t>> curve(n_cells);
-        for (std::size_t l = 0; l < n_cells; ++l)
-          {
-            const std::uint64_t i = l % reps[0], j = (l / reps[0]) % reps[1],
-                                k = l / (std::size_t(reps[0]) * reps[1]);
-            curve[l] = {spread(i) | spread(j) << 1 | spread(k) << 2, l};
-          }
-        std::sort(curve.begin(), curve.end());
-        const std::uint64_t n_total = lattice.size();
-        std::uint64_t       before  = 0;
-        for (const auto &c : curve)
-          {
-            const std::uint64_t n = count[c.second];
-            owner[c.second] = static_cast<unsigned int>(std::min<std::uint64_t>(
-              n_ranks - 1,
-              (2 * before + n) * n_ranks /
-                std::max<std::uint64_t>(2 * n_total, 1)));
-            before += n;
-          }
-      }
+    std::vector<unsigned int> owner   = partition_cells(
+      lattice, grid, n_ranks, parameters.partition_levels, {}, nullptr);
     profile.phase("partitioning");
 
     // Step 2: bin the lattice points of the owned cells (in lexicographic
@@ -652,5 +764,23 @@ namespace alesph
     profile.phase("pair lists");
     graph.setup_profile = std::move(profile);
     return graph;
+  }
+
+  double
+  sph_partition_cost(const Lattice                    &lattice,
+                     const SphGraphParameters         &parameters,
+                     const unsigned int                n_ranks,
+                     const std::vector<unsigned char> &levels,
+                     const bool                        equal_count)
+  {
+    AssertDimension(levels.size(), lattice.size());
+    double cost = 0.;
+    partition_cells(lattice,
+                    background_grid(lattice, parameters),
+                    n_ranks,
+                    equal_count ? std::vector<unsigned char>() : levels,
+                    levels,
+                    &cost);
+    return cost;
   }
 } // namespace alesph

@@ -400,6 +400,23 @@ namespace alesph
             "and the number of levels used are chosen at every step to "
             "minimise the particle-stage count.",
             Patterns::Integer(1, 12));
+      s.add("Multirate partition",
+            multirate_partition,
+            "levels",
+            "Ours, not in the paper (with Time stepping = multirate on more "
+            "than one rank): levels, the particles are shared among the "
+            "ranks so that each level's particles are, as far as the cuts "
+            "of the background cells along a Morton curve allow: every "
+            "rank runs every level's stages, so the critical path of a "
+            "macro step is sum_l 2^l max_r n_{l,r}; the run is "
+            "repartitioned (the particles and their state moved to their "
+            "new ranks) when the levels have changed so that another cut "
+            "shortens that path by 10% or more, checked every 16 macro "
+            "steps (doc/multirate.md, \"The partition\"). count, the "
+            "equal-count partition of the global step, kept throughout. "
+            "The results agree with those of one rank to round-off either "
+            "way.",
+            Patterns::Selection("levels|count"));
       s.add("Maximum steps",
             max_steps,
             "0",

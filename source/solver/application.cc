@@ -203,11 +203,28 @@ namespace alesph
     std::unique_ptr<DirectoryLock> output_lock;
     try
       {
-        solver_object  = std::make_unique<Solver>(parameters, comm, out);
-        Solver &solver = *solver_object;
-        solver.setup(); // validates what depends on the scene
+        solver_object = std::make_unique<Solver>(parameters, comm, out);
+        // (multirate on several ranks: run() returns to be continued on a
+        // partition of the current levels, doc/multirate.md)
+        solver_object->allow_repartition(true);
+        solver_object->setup(); // validates what depends on the scene
         if (resume)
-          solver.resume(checkpoint);
+          {
+            solver_object->resume(checkpoint);
+            if (solver_object->resume_needs_partition())
+              {
+                // written on a multirate partition: made again, then read
+                const auto        levels = solver_object->partition_to_resume();
+                const std::string dir    = solver_object->directory_to_resume();
+                solver_object.reset();
+                solver_object = std::make_unique<Solver>(parameters, comm, out);
+                solver_object->allow_repartition(true);
+                solver_object->set_partition_levels(levels);
+                solver_object->setup();
+                solver_object->resume(dir);
+              }
+          }
+        Solver &solver = *solver_object;
         solver.check_time_parameters();
         // from here on a signal stops the run after a step, with a
         // checkpoint (exit code 4); before, it ends the set-up (exit 2)
@@ -224,6 +241,12 @@ namespace alesph
                                   out << parameters.used_parameters;
                                 });
         solver.run();
+        while (solver_object->repartition_requested())
+          {
+            solver_object =
+              continue_repartitioned(*solver_object, parameters, comm, out);
+            solver_object->run();
+          }
       }
     catch (const InputError &e)
       {

@@ -370,9 +370,10 @@ namespace alesph
     {
       enum Kind
       {
-        good     = 0,
-        damaged  = 1, ///< size, checksum, unreadable: try an older one
-        mismatch = 2  ///< another format, rank count, physics: refuse
+        good        = 0,
+        damaged     = 1, ///< size, checksum, unreadable: try an older one
+        mismatch    = 2, ///< another format, rank count, physics: refuse
+        repartition = 3  ///< another (multirate) partition: rebuild first
       };
       int         kind = good;
       std::string value;  ///< the InputError's value (a path)
@@ -530,6 +531,7 @@ namespace alesph
     {
       std::vector<double>                         counters, budget, probes;
       std::vector<std::pair<double, std::string>> pvd;
+      std::vector<unsigned char>                  partition;
     };
   } // namespace
 
@@ -537,9 +539,8 @@ namespace alesph
   Solver::write_checkpoint()
   {
     TimerOutput::Scope scope(computing_timer, "checkpoint");
-    const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
-    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
-    const std::string  name  = prm.output_directory + "/checkpoint_" +
+    const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+    const std::string  name = prm.output_directory + "/checkpoint_" +
                              Utilities::int_to_string(step_number, 8);
     const std::string tmp = name + ".tmp";
     if (rank == 0)
@@ -548,8 +549,52 @@ namespace alesph
         std::filesystem::create_directories(tmp);
       }
     MPI_Barrier(comm);
+    const std::vector<char> bytes = checkpoint_bytes();
 
-    Writer w;
+    // each rank's file complete and on the disk (a full disk is an
+    // OutputError on every rank, exit code 5) ...
+    std::string error;
+    try
+      {
+        write_file_atomically(rank_file(tmp, rank),
+                              std::to_string(rank),
+                              [&](std::ostream &out) {
+                                out.write(bytes.data(), bytes.size());
+                              });
+      }
+    catch (const OutputError &e)
+      {
+        error = e.what();
+      }
+    throw_output_error_on_all_ranks(error, comm);
+    // ... before the directory gets its final name
+    if (rank == 0)
+      {
+        try
+          {
+            std::filesystem::remove_all(name);
+            std::filesystem::rename(tmp, name);
+            sync_directory(prm.output_directory);
+            const auto all = list_checkpoints(prm.output_directory);
+            for (std::size_t i = 0; i + prm.checkpoint_keep < all.size(); ++i)
+              std::filesystem::remove_all(all[i]);
+          }
+        catch (const std::exception &e)
+          {
+            error = std::string("cannot complete the checkpoint '") + name +
+                    "': " + e.what();
+          }
+      }
+    throw_output_error_on_all_ranks(error, comm);
+    return name;
+  }
+
+  std::vector<char>
+  Solver::checkpoint_bytes()
+  {
+    const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+    Writer             w;
     w.begin_record("header");
     w.pod(std::uint64_t(ranks));
     w.pod(std::uint64_t(rank));
@@ -589,47 +634,22 @@ namespace alesph
         w.text(file);
       }
     w.end_record();
+    if (!partition_levels.empty())
+      {
+        // (multirate, Multirate partition = levels: the levels the
+        // partition was made with; a resumed run makes the same one)
+        w.begin_record("partition");
+        w.pod(std::uint64_t(partition_levels.size()));
+        w.data.insert(w.data.end(),
+                      partition_levels.begin(),
+                      partition_levels.end());
+        w.end_record();
+      }
     w.begin_record("state");
     fields.serialize(w.data, true);
     w.end_record();
     w.finish();
-
-    // each rank's file complete and on the disk (a full disk is an
-    // OutputError on every rank, exit code 5) ...
-    std::string error;
-    try
-      {
-        write_file_atomically(rank_file(tmp, rank),
-                              std::to_string(rank),
-                              [&](std::ostream &out) {
-                                out.write(w.data.data(), w.data.size());
-                              });
-      }
-    catch (const OutputError &e)
-      {
-        error = e.what();
-      }
-    throw_output_error_on_all_ranks(error, comm);
-    // ... before the directory gets its final name
-    if (rank == 0)
-      {
-        try
-          {
-            std::filesystem::remove_all(name);
-            std::filesystem::rename(tmp, name);
-            sync_directory(prm.output_directory);
-            const auto all = list_checkpoints(prm.output_directory);
-            for (std::size_t i = 0; i + prm.checkpoint_keep < all.size(); ++i)
-              std::filesystem::remove_all(all[i]);
-          }
-        catch (const std::exception &e)
-          {
-            error = std::string("cannot complete the checkpoint '") + name +
-                    "': " + e.what();
-          }
-      }
-    throw_output_error_on_all_ranks(error, comm);
-    return name;
+    return std::move(w.data);
   }
 
   void
@@ -687,6 +707,14 @@ namespace alesph
         }
       try
         {
+          // (a multirate run's "partition" record, ours, before the state)
+          std::vector<Record> partition_record;
+          if (records.size() == record_names().size() + 1 &&
+              records[records.size() - 2].name == "partition")
+            {
+              partition_record.push_back(records[records.size() - 2]);
+              records.erase(records.end() - 2);
+            }
           bool in_order = records.size() == record_names().size();
           for (std::size_t i = 0; in_order && i < records.size(); ++i)
             in_order = records[i].name == record_names()[i];
@@ -718,6 +746,28 @@ namespace alesph
           const auto n_global = h.pod<std::uint64_t>();
           const auto n_owned  = h.pod<std::uint64_t>();
           h.done();
+          std::vector<unsigned char> levels;
+          if (!partition_record.empty())
+            {
+              Reader     pr(data,
+                        partition_record[0].begin,
+                        partition_record[0].end,
+                        partition_record[0].name);
+              const auto n = pr.pod<std::uint64_t>();
+              if (n != partition_record[0].end - partition_record[0].begin - 8)
+                throw Malformed{"record 'partition' ends early"};
+              levels.assign(data.begin() + partition_record[0].begin + 8,
+                            data.begin() + partition_record[0].end);
+            }
+          if (n_global == pair_graph.n_global && levels != partition_levels &&
+              multirate_on && prm.multirate_partition == "levels" &&
+              (levels.empty() || levels.size() == n_global))
+            {
+              // written on another partition: to be resumed on that one
+              l.partition = levels;
+              v.kind      = Verdict::repartition;
+              return v;
+            }
           if (n_global != pair_graph.n_global || n_owned != pair_graph.n_owned)
             return mismatch(dir,
                             "a checkpoint of this discretisation (" +
@@ -816,6 +866,15 @@ namespace alesph
           {
             dir = candidates[i];
             break;
+          }
+        if (v.kind == Verdict::repartition)
+          {
+            // (every rank reads the same levels: they are global)
+            pending_partition = loaded.partition;
+            pending_directory = candidates[i];
+            for (const auto &line : skipped)
+              pout << line << std::endl;
+            return;
           }
         if (v.kind == Verdict::mismatch)
           throw InputError("--resume", v.value, v.allowed());
@@ -929,5 +988,287 @@ namespace alesph
     resumed     = true;
     pout << "alesph: resumed from " << dir << " at t = " << t << " s, step "
          << step_number << std::endl;
+  }
+
+  // Multirate on several ranks (ours, doc/multirate.md, "The partition"):
+  // the state moved to a partition made with the current levels.
+
+  namespace
+  {
+    /**
+     * The State's fields as State::serialize() wrote them for @p old_ids
+     * (this rank's owned lattice ids, in order), rearranged for @p new_ids
+     * (this rank's owned lattice ids in the new partition): each node's
+     * rows sent to its new rank. Collective.
+     */
+    std::vector<char>
+    redistribute_state(const char                          *data,
+                       const std::size_t                    size,
+                       const std::vector<global_dof_index> &old_ids,
+                       const std::vector<global_dof_index> &new_ids,
+                       const std::size_t                    n_lattice,
+                       const MPI_Comm                       comm)
+    {
+      const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+      const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+      // the fields: name, bytes, where
+      struct Field
+      {
+        std::string   name;
+        std::uint64_t bytes, at, per_node;
+      };
+      std::vector<Field> f;
+      for (std::size_t pos = 0; pos < size;)
+        {
+          std::uint64_t n = 0, b = 0;
+          std::memcpy(&n, data + pos, 8);
+          Field x;
+          x.name.assign(data + pos + 8, n);
+          std::memcpy(&b, data + pos + 8 + n, 8);
+          x.bytes = b;
+          x.at    = pos + 16 + n;
+          AssertThrow(old_ids.empty() || b % old_ids.size() == 0,
+                      ExcInternalError());
+          x.per_node = old_ids.empty() ? 0 : b / old_ids.size();
+          f.push_back(x);
+          pos = x.at + b;
+        }
+      // (a rank without particles learns the row sizes from the others)
+      for (auto &x : f)
+        x.per_node = Utilities::MPI::max(x.per_node, comm);
+      std::uint64_t row = 8;
+      for (const auto &x : f)
+        row += x.per_node;
+      // the new owner of every lattice point
+      std::vector<int> owner(n_lattice, -1);
+      for (const auto i : new_ids)
+        owner[i] = int(rank);
+      MPI_Allreduce(
+        MPI_IN_PLACE, owner.data(), int(n_lattice), MPI_INT, MPI_MAX, comm);
+      std::vector<std::vector<char>> out(ranks);
+      for (std::size_t a = 0; a < old_ids.size(); ++a)
+        {
+          AssertThrow(owner[old_ids[a]] >= 0, ExcInternalError());
+          auto               &o  = out[owner[old_ids[a]]];
+          const std::uint64_t id = old_ids[a];
+          const char         *c  = reinterpret_cast<const char *>(&id);
+          o.insert(o.end(), c, c + 8);
+          for (const auto &x : f)
+            o.insert(o.end(),
+                     data + x.at + a * x.per_node,
+                     data + x.at + (a + 1) * x.per_node);
+        }
+      std::vector<int> send(ranks), recv(ranks), sdispl(ranks + 1, 0),
+        rdispl(ranks + 1, 0);
+      std::vector<char> sendbuf;
+      for (unsigned int r = 0; r < ranks; ++r)
+        {
+          AssertThrow(out[r].size() < (std::size_t(1) << 31),
+                      ExcMessage("a repartition moves more than 2 GB"));
+          send[r] = int(out[r].size());
+          sendbuf.insert(sendbuf.end(), out[r].begin(), out[r].end());
+          sdispl[r + 1] = sdispl[r] + send[r];
+        }
+      MPI_Alltoall(send.data(), 1, MPI_INT, recv.data(), 1, MPI_INT, comm);
+      for (unsigned int r = 0; r < ranks; ++r)
+        rdispl[r + 1] = rdispl[r] + recv[r];
+      std::vector<char> recvbuf(rdispl[ranks]);
+      MPI_Alltoallv(sendbuf.data(),
+                    send.data(),
+                    sdispl.data(),
+                    MPI_CHAR,
+                    recvbuf.data(),
+                    recv.data(),
+                    rdispl.data(),
+                    MPI_CHAR,
+                    comm);
+      // this rank's new rows, in its new local order
+      std::vector<std::pair<global_dof_index, unsigned int>> order;
+      for (unsigned int a = 0; a < new_ids.size(); ++a)
+        order.emplace_back(new_ids[a], a);
+      std::sort(order.begin(), order.end());
+      const std::size_t n_new = new_ids.size();
+      AssertThrow(recvbuf.size() == n_new * row, ExcInternalError());
+      std::vector<std::vector<char>> rows(f.size());
+      for (std::size_t k = 0; k < f.size(); ++k)
+        rows[k].resize(n_new * f[k].per_node);
+      for (std::size_t pos = 0; pos < recvbuf.size(); pos += row)
+        {
+          std::uint64_t id = 0;
+          std::memcpy(&id, recvbuf.data() + pos, 8);
+          const auto it =
+            std::lower_bound(order.begin(),
+                             order.end(),
+                             std::make_pair(global_dof_index(id), 0u));
+          AssertThrow(it != order.end() && it->first == id, ExcInternalError());
+          std::size_t at = pos + 8;
+          for (std::size_t k = 0; k < f.size(); ++k)
+            {
+              std::memcpy(rows[k].data() + it->second * f[k].per_node,
+                          recvbuf.data() + at,
+                          f[k].per_node);
+              at += f[k].per_node;
+            }
+        }
+      std::vector<char> result;
+      const auto        append = [&](const void *p, const std::size_t n) {
+        const char *c = static_cast<const char *>(p);
+        result.insert(result.end(), c, c + n);
+      };
+      for (std::size_t k = 0; k < f.size(); ++k)
+        {
+          const std::uint64_t n = f[k].name.size(), b = rows[k].size();
+          append(&n, 8);
+          append(f[k].name.data(), n);
+          append(&b, 8);
+          append(rows[k].data(), b);
+        }
+      return result;
+    }
+  } // namespace
+
+  bool
+  Solver::repartition_due()
+  {
+    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+    if (!multirate_on || prm.multirate_partition != "levels" || ranks == 1 ||
+        prm.method == "fv" || step_number % 16 != 0 ||
+        the_scene.lattice.size() != pair_graph.n_global)
+      return false;
+    // the levels of the last macro step, per lattice point
+    const unsigned int         n = pair_graph.n_owned;
+    std::vector<unsigned char> levels(the_scene.lattice.size(), 0);
+    const bool                 levelled = multirate.level.size() >= n;
+    for (unsigned int a = 0; a < n; ++a)
+      levels[pair_graph.lattice_id[a]] = levelled ? multirate.level[a] : 0;
+    MPI_Allreduce(MPI_IN_PLACE,
+                  levels.data(),
+                  int(levels.size()),
+                  MPI_UNSIGNED_CHAR,
+                  MPI_MAX,
+                  comm);
+    // the critical path of this partition: sum_l 2^l max_r n_{l,r}
+    std::vector<double> count(16, 0.);
+    for (unsigned int a = 0; a < n; ++a)
+      count[levels[pair_graph.lattice_id[a]]] += 1.;
+    Utilities::MPI::max(count, comm, count);
+    double now = 0.;
+    for (unsigned int l = 0; l < count.size(); ++l)
+      now += std::ldexp(count[l], int(l));
+    const double next =
+      sph_partition_cost(the_scene.lattice, graph_parameters, ranks, levels);
+    if (!(next < 0.9 * now))
+      return false;
+    pout << "alesph: multirate: repartition at step " << step_number
+         << " (t = " << t << " s): critical path sum_l 2^l max_r n_l,r " << now
+         << " -> " << next << " particle steps per macro step" << std::endl;
+    pending_partition = std::move(levels);
+    return true;
+  }
+
+  Solver::Snapshot
+  Solver::snapshot()
+  {
+    Snapshot s;
+    s.data = checkpoint_bytes();
+    s.lattice_ids.assign(pair_graph.lattice_id.begin(),
+                         pair_graph.lattice_id.begin() + pair_graph.n_owned);
+    s.particle_stages = mr.particle_stages;
+    s.extrapolated    = mr.extrapolated;
+    s.critical_path   = mr.critical_path;
+    s.all_ranks_path  = mr.all_ranks_path;
+    s.wall            = wall_before;
+    s.smallest_ratio  = smallest_ratio;
+    s.n_repartitions  = repartitions;
+    return s;
+  }
+
+  void
+  Solver::restore(const Snapshot &s)
+  {
+    std::vector<Record> records;
+    bool                other_format = false;
+    AssertThrow(verify(s.data, records, other_format).empty(),
+                ExcInternalError());
+    if (records.size() == record_names().size() + 1)
+      records.erase(records.end() - 2); // (the partition)
+    AssertThrow(records.size() == record_names().size(), ExcInternalError());
+    const auto numbers = [&](const std::size_t i) {
+      Reader r(s.data, records[i].begin, records[i].end, records[i].name);
+      return r.numbers();
+    };
+    const std::vector<double> c = numbers(2);
+    budget.restore_checkpoint_values(numbers(3));
+    {
+      // a probe's twist is kept by its particle's rank: to its new one
+      std::vector<double> p = numbers(4);
+      Utilities::MPI::sum(p, comm, p);
+      const unsigned int nq = the_scene.probes.size();
+      for (unsigned int q = 0; q < nq; ++q)
+        if (!probes.owns(q))
+          {
+            p[q] = 0.;
+            for (unsigned int i = 0; i < 3; ++i)
+              p[nq + 3 * q + i] = 0.;
+          }
+      probes.restore_checkpoint_values(p);
+    }
+    {
+      Reader pv(s.data, records[5].begin, records[5].end, records[5].name);
+      pvd_records.resize(pv.pod<std::uint64_t>());
+      for (auto &[time, name] : pvd_records)
+        {
+          time = pv.pod<double>();
+          name = pv.text();
+        }
+    }
+    std::vector<global_dof_index> ids(pair_graph.lattice_id.begin(),
+                                      pair_graph.lattice_id.begin() +
+                                        pair_graph.n_owned);
+    const std::vector<char>       state =
+      redistribute_state(s.data.data() + records[6].begin,
+                         records[6].end - records[6].begin,
+                         s.lattice_ids,
+                         ids,
+                         pair_graph.n_global,
+                         comm);
+    AssertThrow(fields.deserialize(state, 0, true) == state.size(),
+                ExcInternalError());
+    t                = c[0];
+    step_number      = static_cast<unsigned int>(c[1]);
+    dt_last          = c[2];
+    dt_first         = c[3];
+    plastic_stage_dt = c[4];
+    output_number    = static_cast<unsigned int>(c[5]);
+    last_output_time = c[6];
+    for (unsigned int i = 0; i < 3; ++i)
+      {
+        initial_linear_momentum[i]  = c[7 + i];
+        initial_angular_momentum[i] = c[10 + i];
+      }
+    convection.set_n_limited(static_cast<unsigned long>(c[13]));
+    mr.particle_stages = s.particle_stages;
+    mr.extrapolated    = s.extrapolated;
+    mr.critical_path   = s.critical_path;
+    mr.all_ranks_path  = s.all_ranks_path;
+    smallest_ratio     = s.smallest_ratio;
+    repartitions       = s.n_repartitions + 1;
+    wall_before        = s.wall;
+    resumed            = true;
+  }
+
+  std::unique_ptr<Solver>
+  continue_repartitioned(Solver              &solver,
+                         const RunParameters &parameters,
+                         MPI_Comm             comm,
+                         std::ostream        &log)
+  {
+    const Solver::Snapshot s = solver.snapshot();
+    auto next                = std::make_unique<Solver>(parameters, comm, log);
+    next->set_partition_levels(solver.next_partition());
+    next->allow_repartition(true);
+    next->setup();
+    next->restore(s);
+    return next;
   }
 } // namespace alesph

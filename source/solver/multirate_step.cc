@@ -103,6 +103,22 @@ namespace alesph
       multirate_stable_steps();
       multirate.assign(
         pair_graph, mr.dt, prm.multirate_levels, prm.end_time - t, mr.scalar);
+      if (Utilities::MPI::n_mpi_processes(comm) > 1)
+        {
+          // the balance of the ranks (counts): per level, the most
+          // particles on one rank and the sum over the ranks
+          std::vector<double> most(multirate.n_levels, 0.);
+          for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+            most[multirate.n_levels == 1 ? 0 : multirate.level[a]] += 1.;
+          std::vector<double> all(most);
+          Utilities::MPI::max(most, comm, most);
+          Utilities::MPI::sum(all, comm, all);
+          for (unsigned int l = 0; l < multirate.n_levels; ++l)
+            {
+              mr.critical_path += 3. * std::ldexp(most[l], int(l));
+              mr.all_ranks_path += 3. * std::ldexp(all[l], int(l));
+            }
+        }
     }
     if (multirate.n_levels == 1)
       {

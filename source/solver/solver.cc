@@ -142,7 +142,7 @@ namespace alesph
       if (f.type == FaceCondition::Type::contact)
         has_contact = true;
 
-    SphGraphParameters gp;
+    SphGraphParameters &gp = graph_parameters;
     gp.kernel              = Kernel::parse(prm.kernel);
     gp.h_over_dx           = prm.h_over_dx;
     gp.boundary_consistent = prm.boundary_consistent;
@@ -152,6 +152,15 @@ namespace alesph
                                (prm.correction == "gradient" ?
                                   SphGraphParameters::Correction::gradient :
                                   SphGraphParameters::Correction::none);
+    // multirate on several ranks: the partition of the levels it was
+    // given (ours, doc/multirate.md, "The partition"); empty: the
+    // equal-count partition of the global step
+    if (multirate_on && prm.multirate_partition == "levels" &&
+        prm.method != "fv" &&
+        partition_levels.size() == the_scene.lattice.size())
+      gp.partition_levels = partition_levels;
+    else
+      partition_levels.clear();
     SphGraphDiagnostics diagnostics;
     diagnostics.collect_neighbours = false;
     if (prm.method == "fv")

@@ -227,6 +227,20 @@ namespace alesph
                  << eta << " s" << std::endl;
             pout << std::defaultfloat << std::setprecision(6);
           }
+        // multirate on several ranks: continue on a partition of the
+        // current levels (the application makes it: continue_repartitioned())
+        if (repartition_allowed && repartition_due())
+          {
+            repartition_pending = true;
+            break;
+          }
+      }
+    if (repartition_pending)
+      {
+        wall_before += std::chrono::duration<double>(
+                         std::chrono::steady_clock::now() - wall_start)
+                         .count();
+        return;
       }
     if (!wrote_last)
       monitors.write(compute_monitors(
@@ -234,9 +248,10 @@ namespace alesph
                                                              nullptr));
     if (prm.write_vtu && last_output_time < t)
       write_output();
-    const double wall = std::chrono::duration<double>(
-                          std::chrono::steady_clock::now() - wall_start)
-                          .count();
+    const double wall =
+      wall_before + std::chrono::duration<double>(
+                      std::chrono::steady_clock::now() - wall_start)
+                      .count();
     pout << "alesph: reached t = " << t << " s in " << step_number << " steps, "
          << wall << " s wall; output in " << prm.output_directory << std::endl;
     pout << "alesph: smallest neighbour distance |x_b - x_a| / |chi_b - "
@@ -254,6 +269,26 @@ namespace alesph
         pout << "alesph: multirate: " << counts[0]
              << " particle-stage updates, " << counts[1]
              << " extrapolations of coarser neighbours" << std::endl;
+        if (const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+            ranks > 1)
+          {
+            // the per-rank balance (counts, not times): each level's
+            // stages wait for the rank with the most of its particles
+            const double most =
+              Utilities::MPI::max(double(mr.particle_stages), comm);
+            const double least =
+              Utilities::MPI::min(double(mr.particle_stages), comm);
+            pout << "alesph: multirate: particle-stage updates per rank "
+                 << least << " to " << most << "; critical path "
+                 << mr.critical_path << " of " << mr.all_ranks_path / ranks
+                 << " if each level were shared equally ("
+                 << (mr.critical_path > 0. ?
+                       mr.all_ranks_path / ranks / mr.critical_path :
+                       1.)
+                 << "); " << repartitions
+                 << (repartitions == 1 ? " repartition" : " repartitions")
+                 << std::endl;
+          }
       }
     if (const auto limited = Utilities::MPI::sum(convection.n_limited(), comm))
       pout << "alesph: " << limited

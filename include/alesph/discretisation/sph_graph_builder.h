@@ -43,7 +43,34 @@ namespace alesph
      * boundary_consistent the full list is kept.
      */
     bool all_pair_vectors = true;
+    /**
+     * Multirate time stepping (ours, not in the paper; doc/multirate.md,
+     * "The partition"): each lattice point's level l (its particle takes
+     * 2^l steps per macro step), or empty: the cells along the Morton
+     * curve are cut into pieces of equal particle count, as always. With
+     * levels (and more than one rank), the partition is the one of
+     * sph_partition_candidates() whose critical path, sum_l 2^l max_r
+     * n_{l,r} (n_{l,r}: rank r's particles of level l; every rank runs
+     * every level's stages, so each level waits for its busiest rank), is
+     * the smallest; the first candidate, the equal-count cut, wins ties.
+     */
+    std::vector<unsigned char> partition_levels;
   };
+
+  /**
+   * The critical path sum_l 2^l max_r n_{l,r} of the partition that
+   * build_sph_graph() makes on @p n_ranks ranks with @p levels as
+   * SphGraphParameters::partition_levels, counted with @p levels (one per
+   * lattice point); with @p equal_count, that of the equal-count partition
+   * (no levels) instead. Every rank computes the same number, without
+   * communication.
+   */
+  double
+  sph_partition_cost(const Lattice                    &lattice,
+                     const SphGraphParameters         &parameters,
+                     const unsigned int                n_ranks,
+                     const std::vector<unsigned char> &levels,
+                     const bool                        equal_count = false);
 
   /** Optional output of the builder, used by tests. */
   struct SphGraphDiagnostics

@@ -97,6 +97,9 @@ namespace alesph
     /** Ours: the deepest multirate level, steps down to 2^-L of the
      * macro step (D - Time/Multirate levels). */
     unsigned int multirate_levels = 4;
+    /** Ours: how multirate runs on several ranks share the particles,
+     * levels | count (D - Time/Multirate partition). */
+    std::string multirate_partition = "levels";
 
     // G - Output
     std::string  output_directory;

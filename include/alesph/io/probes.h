@@ -58,6 +58,12 @@ namespace alesph
     {
       return local.size();
     }
+    /** Probe @p q's particle is owned by this rank. */
+    bool
+    owns(const unsigned int q) const
+    {
+      return local[q] >= 0;
+    }
 
     /** Referential distance from probe @p q's point to its particle. */
     double

@@ -4,6 +4,7 @@
 #include <deal.II/base/timer.h>
 
 #include <alesph/discretisation/pair_graph.h>
+#include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/io/parameters.h>
 #include <alesph/io/probes.h>
 #include <alesph/operators/boundary_conditions.h>
@@ -22,6 +23,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -208,6 +210,93 @@ namespace alesph
      */
     void
     resume(const std::string &path);
+
+    /**
+     * Multirate on several ranks (ours, doc/multirate.md, "The
+     * partition"): the level of each lattice point that the graph's
+     * partition is made with (SphGraphParameters::partition_levels); set
+     * before setup(). Empty: the equal-count partition.
+     */
+    void
+    set_partition_levels(std::vector<unsigned char> levels)
+    {
+      partition_levels = std::move(levels);
+    }
+    const std::vector<unsigned char> &
+    partition() const
+    {
+      return partition_levels;
+    }
+    /** After resume(): the checkpoint was written on another partition
+     * (its levels, partition_to_resume()); nothing was loaded: resume it
+     * with a Solver made on that partition (resume_partitioned()). */
+    bool
+    resume_needs_partition() const
+    {
+      return !pending_directory.empty();
+    }
+    const std::vector<unsigned char> &
+    partition_to_resume() const
+    {
+      return pending_partition;
+    }
+    const std::string &
+    directory_to_resume() const
+    {
+      return pending_directory;
+    }
+    /**
+     * Collective, after a macro step (Multirate partition = levels, more
+     * than one rank, every 16 macro steps): whether the partition made
+     * with the current levels would shorten the critical path sum_l 2^l
+     * max_r n_{l,r} of the last macro step by 10% or more; then
+     * next_partition() holds those levels. Logs the check's numbers.
+     */
+    bool
+    repartition_due();
+    const std::vector<unsigned char> &
+    next_partition() const
+    {
+      return pending_partition;
+    }
+    /** This run's state as a checkpoint holds it (in memory), with the
+     * owned particles' lattice ids and the work counters: what a Solver
+     * on another partition continues from (restore()). */
+    struct Snapshot
+    {
+      std::vector<char>             data;
+      std::vector<global_dof_index> lattice_ids;
+      unsigned long                 particle_stages = 0, extrapolated = 0;
+      double                        critical_path = 0., all_ranks_path = 0.;
+      double                        smallest_ratio = 0., wall = 0.;
+      unsigned int                  n_repartitions = 0;
+    };
+    Snapshot
+    snapshot();
+    /** Collective: continue from @p s, the particles' state moved to the
+     * ranks that own them in this Solver's partition. */
+    void
+    restore(const Snapshot &s);
+    /** run() returns after a macro step at which repartition_due() (set by
+     * the application, which then continues on a new Solver:
+     * continue_repartitioned()). */
+    void
+    allow_repartition(const bool allow)
+    {
+      repartition_allowed = allow;
+    }
+    bool
+    repartition_requested() const
+    {
+      return repartition_pending;
+    }
+    /** Counts of the partitions' work (the log's last lines): per level,
+     * the particles of each rank at the last check. */
+    unsigned int
+    n_repartitions() const
+    {
+      return repartitions;
+    }
 
     /**
      * Before the first step (after setup() and resume()): the first time
@@ -587,6 +676,10 @@ namespace alesph
        * per particle and global step), and the coarser neighbours'
        * extrapolations (the log's last lines). */
       unsigned long particle_stages = 0, extrapolated = 0;
+      /** Several ranks: sum over the macro steps of 3 sum_l 2^l max_r
+       * n_{l,r} (each level's stages wait for its busiest rank) and of 3
+       * sum_l 2^l sum_r n_{l,r}, since the run's start (or resume). */
+      double critical_path = 0., all_ranks_path = 0.;
       /** Ghosted scalar (wave speeds, levels). */
       dealii::LinearAlgebra::distributed::Vector<double> scalar;
     } mr;
@@ -764,5 +857,31 @@ namespace alesph
     /** Each owned particle's smallest referential pair distance h_a (only
      * with D - Time/Step level statistics). */
     std::vector<double> local_h;
+
+    /** The graph builder's parameters (setup()). */
+    SphGraphParameters graph_parameters;
+    /** The partition's levels (set_partition_levels()), the levels of a
+     * pending repartition or of the checkpoint to resume, its directory. */
+    std::vector<unsigned char> partition_levels, pending_partition;
+    std::string                pending_directory;
+    bool                       repartition_allowed = false;
+    bool                       repartition_pending = false;
+    unsigned int               repartitions        = 0;
+    /** The wall time of the run's earlier partitions (restore()). */
+    double wall_before = 0.;
+    /** This rank's checkpoint file, in memory. */
+    std::vector<char>
+    checkpoint_bytes();
   };
+
+  /**
+   * Multirate on several ranks: @p solver continued on the partition of
+   * its repartition_due() levels, in a new Solver (set up, its state
+   * restored); collective.
+   */
+  std::unique_ptr<Solver>
+  continue_repartitioned(Solver              &solver,
+                         const RunParameters &parameters,
+                         MPI_Comm             comm,
+                         std::ostream        &log);
 } // namespace alesph
