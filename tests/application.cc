@@ -324,14 +324,15 @@ main(int argc, char **argv)
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
   // (multirate ALE covers the solved motion, isothermal, with the paper's
-  // remap (74); the prescribed motions and the other remaps are refused)
+  // remap (74), its energy free or consistent; the prescribed motions, the
+  // other remaps and the consistent volumetric convection are refused)
   bad_input("multirate with a prescribed ALE motion",
             {"--set",
              "C - Discretisation/Formulation=ale",
              "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping", "multirate", "Motion = solved"});
-  bad_input("multirate with the consistent remap energy",
+  bad_input("multirate with the consistent volumetric convection energy",
             {"--set",
              "C - Discretisation/Formulation=ale",
              "--set",
@@ -341,10 +342,12 @@ main(int argc, char **argv)
              "--set",
              "I - ALE motion/Plastic remap energy=consistent",
              "--set",
+             "I - ALE motion/Volumetric convection energy=consistent",
+             "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping",
              "multirate",
-             "Plastic remap energy = consistent"});
+             "Volumetric convection energy = consistent"});
   bad_input("multirate with heat",
             {"--set",
              "B - Material/Model=mie_gruneisen",
@@ -357,6 +360,9 @@ main(int argc, char **argv)
              "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping", "multirate", "Method = fv"});
+  bad_input("unknown multirate partition",
+            {"--set", "D - Time/Multirate partition=metis"},
+            {"Multirate partition", "metis", "levels | count"});
   bad_input("unknown time stepping",
             {"--set", "D - Time/Time stepping=adaptive"},
             {"Time stepping", "adaptive", "global | multirate"});

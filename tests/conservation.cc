@@ -439,6 +439,95 @@ main(int argc, char **argv)
             << std::endl;
   }
 
+  // The same ALE box with Plastic remap energy = consistent (ours; main's
+  // default for plastic ALE): each level step's remap corrects the
+  // deviatoric energy its convection made to the pair flux impulse h T_a,
+  // the flux of the pairs across levels refluxed as the pair forces are,
+  // so that the impulses sum to zero over the body at every macro step
+  // (the convection moves energy and makes none); the energy balance
+  // follows the global step's, and moves when the flux is dropped.
+  {
+    const auto run = [&](const std::string &stepping, const bool flux) {
+      const RunParameters prm =
+        testing::parameters({"A - Scene/Scene=box",
+                             "B - Material/Model=hencky_plasticity",
+                             "B - Material/Density=1100",
+                             "B - Material/Young's modulus=17e6",
+                             "B - Material/Poisson's ratio=0.45",
+                             "B - Material/Yield stress=0.5e6",
+                             "B - Material/Hardening modulus=0.1e6",
+                             "C - Discretisation/Formulation=ale",
+                             "I - ALE motion/Motion=solved",
+                             "I - ALE motion/Plastic remap energy=consistent",
+                             "I - ALE motion/Gamma=0.5",
+                             "I - ALE motion/F bar=full",
+                             "D - Time/End time=0.004",
+                             "D - Time/Time stepping=" + stepping,
+                             "E - Box/Lower corner=-0.1, 0, -0.1",
+                             "E - Box/Upper corner=0.1, 1, 0.1",
+                             "E - Box/Particles per direction=5, 21, 5",
+                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
+                             "tanh(20 * (y - 0.4)); 5 * x",
+                             "G - Output/Write VTU=false"});
+      Solver solver(prm, MPI_COMM_WORLD, quiet);
+      solver.setup();
+      solver.set_multirate_remap_flux(flux);
+      const Monitors m0         = solver.compute_monitors();
+      double         max_sum    = 0.;
+      double         total      = 0.;
+      double         max_levels = 1.;
+      while (solver.time() < prm.end_time * (1 - 1e-12))
+        {
+          solver.take_step();
+          const Monitors m = solver.compute_monitors();
+          if (stepping == "multirate")
+            {
+              max_levels  = std::max(max_levels, m.extra.back());
+              double f[2] = {
+                solver.plastic_convection().multirate_flux_sum(),
+                solver.plastic_convection().multirate_flux_magnitude()};
+              Utilities::MPI::sum(ArrayView<const double>(f, 2),
+                                  MPI_COMM_WORLD,
+                                  ArrayView<double>(f, 2));
+              if (f[1] > 0.)
+                max_sum = std::max(max_sum, std::abs(f[0]) / f[1]);
+              total += f[1];
+            }
+        }
+      const Monitors m = solver.compute_monitors();
+      return std::array<double, 5>{{max_levels,
+                                    m.energy_balance / m0.total_energy,
+                                    max_sum,
+                                    total,
+                                    m0.total_energy}};
+    };
+    const auto global    = run("global", true);
+    const auto multirate = run("multirate", true);
+    const auto no_flux   = run("multirate", false);
+    // (measured 2026-12-24: 4 levels; the sum at most 3e-17 of the step's
+    // sum of |h T_a|, 3e-16 J; those 9.3 J over the run, 7e-5 E(0); the
+    // balance 1.7e-5 E(0) from the global step's, -8.648e-3 E(0) against
+    // -8.665e-3; without the flux -8.648e-3 too: on this box the flux is
+    // 2e-7 E(0) of the balance, so the magnitude check is what catches a
+    // dropped flux, and the sum the dropped reflux: with the finer steps'
+    // impulse not replacing the coarser estimate the sum reached 0.09 of
+    // the step's magnitude, shown 2026-12-24)
+    const double E0 = global[4];
+    deallog << "multirate ALE, consistent remap energy, crushed box: 2 or "
+               "more levels: "
+            << testing::yes_no(multirate[0] >= 2.)
+            << ", the remaps' flux impulses sum to round-off over the body "
+               "(< 1e-12 of their magnitude) at every macro step: "
+            << testing::yes_no(multirate[2] < 1e-12)
+            << ", they move more than 1e-5 E(0): "
+            << testing::yes_no(multirate[3] > 1e-5 * E0)
+            << " (with the flux dropped: "
+            << testing::yes_no(no_flux[3] > 1e-5 * E0)
+            << "), energy balance within 1e-4 E(0) of the global step's: "
+            << testing::yes_no(std::abs(multirate[1] - global[1]) < 1e-4)
+            << std::endl;
+  }
+
   // Coining with ALE (prm/coining.prm's solved motion, M1, to its 600 us):
   // the tool drives a velocity face, whose work is counted per level. Its
   // material motion (zeta = gamma = 1, volumetric weight 1) has waves

@@ -6,9 +6,14 @@
 // Taylor bar M1 with Hencky plasticity (plastic dissipation monitored),
 // total Lagrangian and ALE, and the ALE one with multirate steps (ours,
 // doc/multirate.md: every rank runs the same level recursion) to 10 us,
-// where its steps span 2 levels.
+// where its steps span 2 levels, with the free and the consistent remap
+// energy; the 2 ranks move to the partition of the levels on the way
+// (Multirate partition = levels).
 
+#include <alesph/scenes/ale_motion.h>
 #include <alesph/solver/solver.h>
+
+#include <memory>
 
 #include "taylor_bar_parameters.h"
 #include "tests.h"
@@ -18,18 +23,25 @@ using namespace dealii;
 
 namespace
 {
+  /** The monitors at every step; on several ranks with multirate steps
+   * the run moves to the partition of its levels when repartition_due()
+   * says so (as the application does), counted in @p repartitions. */
   std::vector<Monitors>
-  run(const RunParameters &prm, MPI_Comm comm)
+  run(const RunParameters &prm, MPI_Comm comm, unsigned int *repartitions)
   {
-    std::ostream quiet(nullptr);
-    Solver       solver(prm, comm, quiet);
-    solver.setup();
-    std::vector<Monitors> history{solver.compute_monitors()};
-    while (solver.time() < prm.end_time * (1 - 1e-12))
+    std::ostream            quiet(nullptr);
+    std::unique_ptr<Solver> solver = std::make_unique<Solver>(prm, comm, quiet);
+    solver->setup();
+    std::vector<Monitors> history{solver->compute_monitors()};
+    while (solver->time() < prm.end_time * (1 - 1e-12))
       {
-        solver.take_step();
-        history.push_back(solver.compute_monitors());
+        solver->take_step();
+        history.push_back(solver->compute_monitors());
+        if (solver->repartition_due())
+          solver = continue_repartitioned(*solver, prm, comm, quiet);
       }
+    if (repartitions)
+      *repartitions = solver->n_repartitions();
     return history;
   }
 
@@ -113,22 +125,45 @@ main(int argc, char **argv)
                                 "I - ALE motion/Plastic remap energy=free",
                                 "D - Time/Time stepping=multirate"});
 
+  // (and with the consistent remap energy, main's default, ours: its
+  // pair flux at every level step)
+  const RunParameters taylor_ale_multirate_consistent =
+    testing::taylor_bar_table5(
+      10e-6,
+      {"C - Discretisation/Formulation=ale",
+       "I - ALE motion/Motion=solved",
+       "I - ALE motion/F bar=axial_z",
+       "I - ALE motion/Plastic remap energy=consistent",
+       "D - Time/Time stepping=multirate"});
+
   for (const auto &prm : {twisting,
                           rotating,
                           ale_thermal,
                           taylor,
                           taylor_ale,
-                          taylor_ale_multirate})
+                          taylor_ale_multirate,
+                          taylor_ale_multirate_consistent})
     {
-      const auto   parallel = run(prm, MPI_COMM_WORLD);
-      const auto   serial   = run(prm, MPI_COMM_SELF);
-      const double d        = difference(parallel, serial);
+      unsigned int repartitions = 0;
+      const auto   parallel     = run(prm, MPI_COMM_WORLD, &repartitions);
+      const auto   serial       = run(prm, MPI_COMM_SELF, nullptr);
+      const double d            = difference(parallel, serial);
       deallog << prm.scene << " (" << prm.formulation << ", " << prm.material
               << (prm.time_stepping == "multirate" ? ", multirate" : "")
+              << (prm.time_stepping == "multirate" &&
+                      prm.ale_motion->plastic_remap_energy == "consistent" ?
+                    ", consistent remap energy" :
+                    "")
               << "): the same steps, and monitors on "
               << Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)
               << " ranks equal to those on 1 rank to 1e-10 relative at every "
                  "step: "
-              << testing::yes_no(d < 1e-10) << std::endl;
+              << testing::yes_no(d < 1e-10);
+      // (multirate, Multirate partition = levels: the 2 ranks moved to a
+      // partition of the levels on the way, 1 time measured, 2026-12-24)
+      if (prm.time_stepping == "multirate")
+        deallog << ", repartitioned by the levels on the way: "
+                << testing::yes_no(repartitions >= 1);
+      deallog << std::endl;
     }
 }

@@ -211,14 +211,17 @@ namespace alesph
   }
 
   void
-  PlasticConvection::add_stage_work(const double              weight_dt,
-                                    const PairGraph          &graph,
-                                    const BoundaryConditions &boundary,
-                                    const HenckyPlasticity   &model,
-                                    const double              density,
-                                    const State              &fields,
-                                    const ThermoPlasticity   *thermo)
+  PlasticConvection::add_stage_work(const double                     weight_dt,
+                                    const PairGraph                 &graph,
+                                    const BoundaryConditions        &boundary,
+                                    const HenckyPlasticity          &model,
+                                    const double                     density,
+                                    const State                     &fields,
+                                    const ThermoPlasticity          *thermo,
+                                    const std::vector<unsigned int> *nodes)
   {
+    // (multirate: the level's @p nodes only; no heat)
+    Assert(!nodes || !thermo, dealii::ExcNotImplemented());
     const FieldLayout &l  = fields.layout();
     const unsigned int n  = graph.n_owned;
     const double      *gr = fields.gradients.begin();
@@ -257,8 +260,10 @@ namespace alesph
               }
           }
       }
-    for (unsigned int a = 0; a < n; ++a)
+    const unsigned int n_visit = nodes ? nodes->size() : n;
+    for (unsigned int k = 0; k < n_visit; ++k)
       {
+        const unsigned int a = nodes ? (*nodes)[k] : k;
         if (boundary.is_dummy(a))
           continue;
         const double *node = fields.node(a);

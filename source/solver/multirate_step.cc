@@ -173,6 +173,10 @@ namespace alesph
           }
       }
 
+    const bool consistent =
+      form.ale && form.plastic && convection.energy_consistent();
+    if (consistent)
+      convection.multirate_start(pair_graph);
     {
       // grad v of every node at t: the levels' first stages read their
       // neighbours' (a run resumed from a checkpoint continues bit for bit)
@@ -213,6 +217,18 @@ namespace alesph
           // the remaps (74) of the levels' steps and the returns after them
           budget.add_remap_energy(sums[2]);
           budget.add_remap_dissipation(sums[3]);
+        }
+      if (consistent)
+        {
+          // (the consistent remap energy: the corrections of the levels'
+          // remaps, the volumetric work of their stages' convection)
+          double c[2] = {convection.multirate_correction(),
+                         convection.last_volumetric_work()};
+          Utilities::MPI::sum(ArrayView<const double>(c, 2),
+                              comm,
+                              ArrayView<double>(c, 2));
+          budget.add_remap_correction(c[0]);
+          budget.add_volumetric_convection(c[1]);
         }
     }
     budget.finish_macro_step(H, mr.dissipation, mr.work, comm);
@@ -517,8 +533,35 @@ namespace alesph
                                    level_nodes,
                                    fields,
                                    mr.plastic_gradient_scratch);
+        // (the consistent remap energy: psi' and its pair flux at t0)
+        if (convection.energy_consistent())
+          convection.level_start_step(h,
+                                      multirate.all[l],
+                                      multirate.up[l],
+                                      level_nodes,
+                                      multirate.lower[l],
+                                      boundary,
+                                      hencky_part(),
+                                      fields);
       }
+    // the consistent remap energy: each stage's work of the convection at
+    // the fixed plastic state, for the level's nodes (Solver::step())
+    const auto stage_work = [&](const unsigned int stage) {
+      if (ale && form.plastic && convection.energy_consistent())
+        {
+          TimerOutput::Scope scope(computing_timer, "plastic remap");
+          convection.add_stage_work(h * SspRk3::weight[stage],
+                                    pair_graph,
+                                    boundary,
+                                    hencky_part(),
+                                    model.density(),
+                                    fields,
+                                    nullptr,
+                                    &level_nodes);
+        }
+    };
     multirate_evaluate(l, 0, h);
+    stage_work(0);
     for (const unsigned int a : level_nodes)
       {
         // the rates R(U0): Phi and F_Phi move with v_hat and grad v_hat
@@ -603,6 +646,7 @@ namespace alesph
         }
     };
     multirate_evaluate(l, 1, h);
+    stage_work(1);
     {
       TimerOutput::Scope scope(computing_timer, "update");
       update(1);
@@ -616,6 +660,7 @@ namespace alesph
       t = t0 + 0.5 * h;
     }
     multirate_evaluate(l, 2, h);
+    stage_work(2);
     {
       TimerOutput::Scope scope(computing_timer, "update");
       update(2);

@@ -147,13 +147,14 @@ namespace alesph
      * column at the particle's entropy (last_volumetric_work()).
      */
     void
-    add_stage_work(const double              weight_dt,
-                   const PairGraph          &graph,
-                   const BoundaryConditions &boundary,
-                   const HenckyPlasticity   &model,
-                   const double              density,
-                   const State              &fields,
-                   const ThermoPlasticity   *thermo = nullptr);
+    add_stage_work(const double                     weight_dt,
+                   const PairGraph                 &graph,
+                   const BoundaryConditions        &boundary,
+                   const HenckyPlasticity          &model,
+                   const double                     density,
+                   const State                     &fields,
+                   const ThermoPlasticity          *thermo = nullptr,
+                   const std::vector<unsigned int> *nodes  = nullptr);
 
     /** The stored energy the last convect() added by its correction
      * (Plastic remap energy = consistent; this rank) [J]. */
@@ -281,6 +282,60 @@ namespace alesph
                   const BoundaryConditions        &boundary,
                   const HenckyPlasticity          &model,
                   State                           &fields);
+    /**
+     * Multirate with Plastic remap energy = consistent (ours,
+     * doc/multirate.md, "The consistent remap energy"), at the start of
+     * level l's step of length @p h (after level_gradients()): psi' of
+     * the touched nodes of @p all (the level's pairs; a coarser
+     * neighbour's at its extrapolated F and the plastic state of its own
+     * step's start), ghosted (collective), then the flux T_a of
+     * start_step() over @p all for the level's @p nodes, and over @p up
+     * (their pairs with finer nodes) the estimate h T_a^up of those pairs
+     * that the finer steps' impulse replaces at the step's end; the
+     * coarser neighbours @p coarser (owned, of every coarser level) get h
+     * times their flux over @p all, the impulse of their pairs with this
+     * level's nodes (refluxed as the pair forces are). Zeroes the stage
+     * work of @p nodes.
+     */
+    void
+    level_start_step(const double                                  h,
+                     const PairGraph                              &all,
+                     const PairGraph                              &up,
+                     const std::vector<unsigned int>              &nodes,
+                     const std::vector<std::vector<unsigned int>> &coarser,
+                     const BoundaryConditions                     &boundary,
+                     const HenckyPlasticity                       &model,
+                     State                                        &fields);
+    /** Multirate, consistent: start a macro step on @p graph (zeroes the
+     * flux impulses, the correction and the volumetric work). */
+    void
+    multirate_start(const PairGraph &graph);
+    /** Multirate, consistent: the corrections of the macro step so far,
+     * the stored energy the flux impulses moved (their sum over this
+     * rank's particles; the sum over the body is zero up to round-off,
+     * tests/conservation) and the sum of their magnitudes. */
+    double
+    multirate_correction() const
+    {
+      return step_correction;
+    }
+    double
+    multirate_flux_sum() const
+    {
+      return flux_sum;
+    }
+    double
+    multirate_flux_magnitude() const
+    {
+      return flux_magnitude;
+    }
+    /** Drop the pair flux T_a in the multirate corrections (a test's
+     * switch: the energy balance then moves, tests/conservation). */
+    void
+    set_multirate_flux(const bool on)
+    {
+      use_flux = on;
+    }
 
   private:
     /** The increment dt [grad C]^n g of owned particle @p a at the W,
@@ -320,5 +375,17 @@ namespace alesph
     std::vector<char>                    stage_active;
     std::vector<HenckyPlasticity::State> base;
     unsigned long                        limited = 0;
+    /** Multirate, consistent: per owned node, the estimate h T^up of its
+     * pairs with finer nodes and the impulse the finer steps gave them
+     * (level_start_step()), a scratch of the pair loops; the macro step's
+     * correction, flux impulses' sum and magnitude; the test's switch. */
+    std::vector<double> flux_up, flux_fine, flux_scratch;
+    double step_correction = 0., flux_sum = 0., flux_magnitude = 0.;
+    bool   use_flux = true;
+    /** The flux T_a of the half-list pairs of @p graph's rows into
+     * @p out (the rows' and their owned neighbours' entries; zeroed
+     * first), with psi' of psi. */
+    void
+    pair_flux(const PairGraph &graph, const State &fields, double *out) const;
   };
 } // namespace alesph

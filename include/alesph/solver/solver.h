@@ -536,6 +536,14 @@ namespace alesph
       return convection;
     }
     /** The plastic state of owned node @p a, writable (for the tests). */
+    /** Multirate with Plastic remap energy = consistent: drop the pair
+     * flux T_a from the remaps' corrections (a test's switch,
+     * tests/conservation: the energy balance then moves). */
+    void
+    set_multirate_remap_flux(const bool on)
+    {
+      convection.set_multirate_flux(on);
+    }
     HenckyPlasticity::State &
     plastic_state(const unsigned int a)
     {
