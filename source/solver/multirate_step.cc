@@ -533,16 +533,6 @@ namespace alesph
                                    level_nodes,
                                    fields,
                                    mr.plastic_gradient_scratch);
-        // (the consistent remap energy: psi' and its pair flux at t0)
-        if (convection.energy_consistent())
-          convection.level_start_step(h,
-                                      multirate.all[l],
-                                      multirate.up[l],
-                                      level_nodes,
-                                      multirate.lower[l],
-                                      boundary,
-                                      hencky_part(),
-                                      fields);
       }
     // the consistent remap energy: each stage's work of the convection at
     // the fixed plastic state, for the level's nodes (Solver::step())
@@ -561,6 +551,21 @@ namespace alesph
         }
     };
     multirate_evaluate(l, 0, h);
+    if (ale && form.plastic && convection.energy_consistent())
+      {
+        // the consistent remap energy: psi' and its pair flux at t0 (after
+        // the first stage's exchange of the node rows: the flux reads the
+        // neighbours' g = H_Psi^T W, ghosts included)
+        TimerOutput::Scope scope(computing_timer, "plastic remap");
+        convection.level_start_step(h,
+                                    multirate.all[l],
+                                    multirate.up[l],
+                                    level_nodes,
+                                    multirate.lower[l],
+                                    boundary,
+                                    hencky_part(),
+                                    fields);
+      }
     stage_work(0);
     for (const unsigned int a : level_nodes)
       {
