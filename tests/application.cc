@@ -324,15 +324,15 @@ main(int argc, char **argv)
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
   // (multirate ALE covers the solved motion, isothermal, with the paper's
-  // remap (74), its energy free or consistent; the prescribed motions, the
-  // other remaps and the consistent volumetric convection are refused)
+  // remap (74), its energy and the volumetric convection's free or
+  // consistent; the prescribed motions and the other remaps are refused)
   bad_input("multirate with a prescribed ALE motion",
             {"--set",
              "C - Discretisation/Formulation=ale",
              "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping", "multirate", "Motion = solved"});
-  bad_input("multirate with the consistent volumetric convection energy",
+  bad_input("multirate with the remap in the stages",
             {"--set",
              "C - Discretisation/Formulation=ale",
              "--set",
@@ -340,14 +340,14 @@ main(int argc, char **argv)
              "--set",
              "B - Material/Model=hencky_plasticity",
              "--set",
-             "I - ALE motion/Plastic remap energy=consistent",
+             "I - ALE motion/Plastic remap energy=free",
              "--set",
-             "I - ALE motion/Volumetric convection energy=consistent",
+             "I - ALE motion/Plastic remap split=stages",
              "--set",
              "D - Time/Time stepping=multirate"},
             {"D - Time/Time stepping",
              "multirate",
-             "Volumetric convection energy = consistent"});
+             "Plastic remap split = stages"});
   bad_input("multirate with heat",
             {"--set",
              "B - Material/Model=mie_gruneisen",

@@ -125,8 +125,8 @@ main(int argc, char **argv)
                                 "I - ALE motion/Plastic remap energy=free",
                                 "D - Time/Time stepping=multirate"});
 
-  // (and with the consistent remap energy, main's default, ours: its
-  // pair flux at every level step)
+  // (and with the consistent remap energy and volumetric convection
+  // energy, ours: their pair fluxes at every level step)
   const RunParameters taylor_ale_multirate_consistent =
     testing::taylor_bar_table5(
       10e-6,
@@ -134,6 +134,7 @@ main(int argc, char **argv)
        "I - ALE motion/Motion=solved",
        "I - ALE motion/F bar=axial_z",
        "I - ALE motion/Plastic remap energy=consistent",
+       "I - ALE motion/Volumetric convection energy=consistent",
        "D - Time/Time stepping=multirate"});
 
   for (const auto &prm : {twisting,

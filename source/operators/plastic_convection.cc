@@ -7,12 +7,6 @@
 
 namespace alesph
 {
-  namespace
-  {
-    /** Volumetric convection energy = consistent: the largest change of
-     * ln J the scaling makes in one step. */
-    constexpr double max_volumetric_step = 1e-3;
-  } // namespace
 
   void
   PlasticConvection::gradients(const PairGraph &graph, State &fields) const

@@ -1,3 +1,4 @@
+#include <alesph/base/tensor_ops.h>
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/plastic_convection.h>
 
@@ -43,7 +44,6 @@ namespace alesph
   {
     // convect()'s corrector (74), node by node; with the consistent
     // remap energy, its correction to the level step's flux impulse
-    Assert(!volumetric, dealii::ExcNotImplemented());
     double remap_energy = 0.;
     for (const unsigned int a : nodes)
       {
@@ -94,6 +94,40 @@ namespace alesph
           }
         step_correction += w_a * (e_end - e_new);
         remap_energy += w_a * (e_end - e_int);
+        if (volumetric)
+          {
+            // as convect(): F_Phi (and F) scaled isotropically so that the
+            // volumetric energy the convection left at a is the level
+            // step's impulse of its flux (refluxed as the deviatoric one)
+            const double impulse_vol =
+              use_flux ? dt * flux_vol[a] - flux_vol_up[a] + flux_vol_fine[a] :
+                         0.;
+            flux_vol_up[a] = flux_vol_fine[a] = 0.;
+            double      *Fm                   = &fields.F[9 * a];
+            const double lnJ                  = std::log(tensor::det(Fm));
+            const double now                  = 0.5 * model.kappa * lnJ * lnJ;
+            const double raw    = now + (impulse_vol - work_vol[a]) / w_a;
+            const double target = std::max(raw, 0.);
+            const double lnJ_goal =
+              (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
+            const double lnJ_new = lnJ + std::clamp(lnJ_goal - lnJ,
+                                                    -max_volumetric_step,
+                                                    max_volumetric_step);
+            const double s       = std::exp((lnJ_new - lnJ) / 3.);
+            for (unsigned int i = 0; i < 9; ++i)
+              {
+                Fm[i] *= s;
+                fields.F_phi[9 * a + i] *= s;
+              }
+            const double lnJ_end = std::log(tensor::det(Fm));
+            const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
+            volumetric_correction += w_a * done;
+            if (raw >= 0. && lnJ_new == lnJ_goal)
+              volumetric_residual += work_vol[a] + w_a * done - impulse_vol;
+            else
+              volumetric_unreached +=
+                std::abs(work_vol[a] + w_a * done - impulse_vol);
+          }
       }
     return remap_energy;
   }
@@ -107,14 +141,24 @@ namespace alesph
     if (psi.locally_owned_size() != n ||
         psi.get_partitioner() != graph.partitioner)
       graph.reinit_vector(psi, 1);
+    if (volumetric)
+      {
+        for (auto *v : {&work_vol, &flux_vol, &flux_vol_up, &flux_vol_fine})
+          v->assign(n, 0.);
+        if (psi_vol.locally_owned_size() != n ||
+            psi_vol.get_partitioner() != graph.partitioner)
+          graph.reinit_vector(psi_vol, 1);
+      }
     correction = step_correction = flux_sum = flux_magnitude = 0.;
-    volumetric_work                                          = 0.;
+    volumetric_work = volumetric_correction = volumetric_residual = 0.;
+    volumetric_unreached                                          = 0.;
   }
 
   void
-  PlasticConvection::pair_flux(const PairGraph &graph,
-                               const State     &fields,
-                               double          *out) const
+  PlasticConvection::pair_flux(const PairGraph     &graph,
+                               const State         &fields,
+                               const State::Vector &energy,
+                               double              *out) const
   {
     // start_step()'s T_a = sum_b 1/2 (psi_a g_a . C_ab - psi_b g_b . C_ba)
     // over the half list, of the restricted graph's rows
@@ -122,7 +166,7 @@ namespace alesph
     const double       *nodes  = fields.nodes.begin();
     const unsigned int  stride = fields.layout().node_size;
     const unsigned int  go     = fields.layout().transport;
-    const double       *e      = psi.begin();
+    const double       *e      = energy.begin();
     const unsigned int *col    = graph.col.data();
     const double       *cab    = graph.c_ab.data();
     const double       *cba    = graph.c_ba.data();
@@ -166,24 +210,31 @@ namespace alesph
     State                                        &fields)
   {
     // psi' of the nodes the level's pairs read (a coarser neighbour's at
-    // its extrapolated F, its plastic state of its step's start)
-    const unsigned int n = all.n_owned;
-    double            *e = psi.begin();
+    // its extrapolated F, its plastic state of its step's start); with
+    // the volumetric correction psi_vol = kappa / 2 (ln J)^2 too
+    const unsigned int n    = all.n_owned;
+    double            *e    = psi.begin();
+    double            *ev   = volumetric ? psi_vol.begin() : nullptr;
+    const auto         both = [&](const unsigned int a) {
+      e[a] = boundary.is_dummy(a) ?
+                       0. :
+                       model.deviatoric_energy(&fields.F[9 * a], fields.plastic[a]);
+      if (ev)
+        {
+          const double lnJ = std::log(tensor::det(&fields.F[9 * a]));
+          ev[a] = boundary.is_dummy(a) ? 0. : 0.5 * model.kappa * lnJ * lnJ;
+        }
+    };
     for (const unsigned int a : all.rows)
       {
-        e[a] = boundary.is_dummy(a) ?
-                 0. :
-                 model.deviatoric_energy(&fields.F[9 * a], fields.plastic[a]);
+        both(a);
         for (unsigned int k = all.row_start[a]; k < all.row_start[a + 1]; ++k)
           if (const unsigned int b = all.col[k]; b < n)
-            e[b] =
-              boundary.is_dummy(b) ?
-                0. :
-                model.deviatoric_energy(&fields.F[9 * b], fields.plastic[b]);
+            both(b);
       }
     psi.update_ghost_values();
     double *f = flux_scratch.data();
-    pair_flux(all, fields, f);
+    pair_flux(all, fields, psi, f);
     for (const unsigned int a : nodes)
       {
         flux[a] = f[a];
@@ -193,8 +244,23 @@ namespace alesph
     for (const auto &list : coarser)
       for (const unsigned int c : list)
         flux_fine[c] += h * f[c];
-    pair_flux(up, fields, f);
+    pair_flux(up, fields, psi, f);
     for (const unsigned int a : nodes)
       flux_up[a] = h * f[a];
+    if (!volumetric)
+      return;
+    psi_vol.update_ghost_values();
+    pair_flux(all, fields, psi_vol, f);
+    for (const unsigned int a : nodes)
+      {
+        flux_vol[a] = f[a];
+        work_vol[a] = 0.;
+      }
+    for (const auto &list : coarser)
+      for (const unsigned int c : list)
+        flux_vol_fine[c] += h * f[c];
+    pair_flux(up, fields, psi_vol, f);
+    for (const unsigned int a : nodes)
+      flux_vol_up[a] = h * f[a];
   }
 } // namespace alesph

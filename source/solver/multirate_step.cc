@@ -229,6 +229,10 @@ namespace alesph
                               ArrayView<double>(c, 2));
           budget.add_remap_correction(c[0]);
           budget.add_volumetric_convection(c[1]);
+          if (convection.volumetric_consistent())
+            budget.add_volumetric_correction(
+              Utilities::MPI::sum(convection.last_volumetric_correction(),
+                                  comm));
         }
     }
     budget.finish_macro_step(H, mr.dissipation, mr.work, comm);
@@ -748,8 +752,10 @@ namespace alesph
                 mr.remap += convection.convect_nodes(
                   h, level_nodes, pair_graph, boundary, hencky_part(), fields);
               }
-              plastic_stage_dt        = 0.;
-              material_record_current = true;
+              plastic_stage_dt = 0.;
+              // (the material stress (45) reads F, which only the
+              // volumetric correction changes)
+              material_record_current = !convection.volumetric_consistent();
               step_rate.swap(mr.level_step_rate);
               dispatch_derived(&level_nodes);
               step_rate.swap(mr.level_step_rate);

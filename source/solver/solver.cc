@@ -90,17 +90,14 @@ namespace alesph
                 " (multirate ALE needs Motion = solved)";
         else if (form.ale && form.plastic &&
                  (prm.ale_motion->plastic_remap_split != "corrector" ||
-                  prm.ale_motion->volumetric_convection_energy != "free" ||
                   prm.ale_motion->plastic_remap_gradient != "centred"))
           why = "I - ALE motion/Plastic remap split = " +
                 prm.ale_motion->plastic_remap_split +
-                ", Volumetric convection energy = " +
-                prm.ale_motion->volumetric_convection_energy +
                 ", Plastic remap gradient = " +
                 prm.ale_motion->plastic_remap_gradient +
-                " (multirate ALE remaps with the paper's corrector, the "
-                "centred gradient and the free volumetric convection energy "
-                "only; Plastic remap energy free or consistent)";
+                " (multirate ALE remaps with the paper's corrector and "
+                "centred gradient only; Plastic remap energy and Volumetric "
+                "convection energy free or consistent)";
         else if (prm.method == "fv" && prm.cfl > 0.45)
           // measured (doc/multirate.md): FV's stable CFL is below 1.2 (the
           // global Taylor bar FV stops at step 8 at 1.2; SPH runs at 1.5),

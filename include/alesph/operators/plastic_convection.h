@@ -347,6 +347,9 @@ namespace alesph
               const State       &fields,
               double            *d) const;
 
+    /** Volumetric convection energy = consistent: the largest change of
+     * ln J the scaling makes in one step. */
+    static constexpr double max_volumetric_step = 1e-3;
     PlasticRemap            remap;
     PlasticRemap::Increment increment_kind = PlasticRemap::Increment::centred;
     bool                    in_stages      = false;
@@ -386,6 +389,12 @@ namespace alesph
      * @p out (the rows' and their owned neighbours' entries; zeroed
      * first), with psi' of psi. */
     void
-    pair_flux(const PairGraph &graph, const State &fields, double *out) const;
+    pair_flux(const PairGraph     &graph,
+              const State         &fields,
+              const State::Vector &energy,
+              double              *out) const;
+    /** The same for the volumetric energy (Volumetric convection energy =
+     * consistent). */
+    std::vector<double> flux_vol_up, flux_vol_fine;
   };
 } // namespace alesph
