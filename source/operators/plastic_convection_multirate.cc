@@ -225,12 +225,27 @@ namespace alesph
           ev[a] = boundary.is_dummy(a) ? 0. : 0.5 * model.kappa * lnJ * lnJ;
         }
     };
+    // (each node once: the rows and their owned neighbours)
+    flux_mark.resize(n, 0);
+    flux_list.clear();
+    const auto mark = [&](const unsigned int a) {
+      if (!flux_mark[a])
+        {
+          flux_mark[a] = 1;
+          flux_list.push_back(a);
+        }
+    };
     for (const unsigned int a : all.rows)
       {
-        both(a);
+        mark(a);
         for (unsigned int k = all.row_start[a]; k < all.row_start[a + 1]; ++k)
           if (const unsigned int b = all.col[k]; b < n)
-            both(b);
+            mark(b);
+      }
+    for (const unsigned int a : flux_list)
+      {
+        both(a);
+        flux_mark[a] = 0;
       }
     psi.update_ghost_values();
     double *f = flux_scratch.data();

@@ -382,7 +382,9 @@ namespace alesph
      * pairs with finer nodes and the impulse the finer steps gave them
      * (level_start_step()), a scratch of the pair loops; the macro step's
      * correction, flux impulses' sum and magnitude; the test's switch. */
-    std::vector<double> flux_up, flux_fine, flux_scratch;
+    std::vector<double>       flux_up, flux_fine, flux_scratch;
+    std::vector<char>         flux_mark;
+    std::vector<unsigned int> flux_list;
     double step_correction = 0., flux_sum = 0., flux_magnitude = 0.;
     bool   use_flux = true;
     /** The flux T_a of the half-list pairs of @p graph's rows into
