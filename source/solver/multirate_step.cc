@@ -103,6 +103,22 @@ namespace alesph
       multirate_stable_steps();
       multirate.assign(
         pair_graph, mr.dt, prm.multirate_levels, prm.end_time - t, mr.scalar);
+      if (Utilities::MPI::n_mpi_processes(comm) > 1)
+        {
+          // the balance of the ranks (counts): per level, the most
+          // particles on one rank and the sum over the ranks
+          std::vector<double> most(multirate.n_levels, 0.);
+          for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+            most[multirate.n_levels == 1 ? 0 : multirate.level[a]] += 1.;
+          std::vector<double> all(most);
+          Utilities::MPI::max(most, comm, most);
+          Utilities::MPI::sum(all, comm, all);
+          for (unsigned int l = 0; l < multirate.n_levels; ++l)
+            {
+              mr.critical_path += 3. * std::ldexp(most[l], int(l));
+              mr.all_ranks_path += 3. * std::ldexp(all[l], int(l));
+            }
+        }
     }
     if (multirate.n_levels == 1)
       {
@@ -157,6 +173,10 @@ namespace alesph
           }
       }
 
+    const bool consistent =
+      form.ale && form.plastic && convection.energy_consistent();
+    if (consistent)
+      convection.multirate_start(pair_graph);
     {
       // grad v of every node at t: the levels' first stages read their
       // neighbours' (a run resumed from a checkpoint continues bit for bit)
@@ -197,6 +217,22 @@ namespace alesph
           // the remaps (74) of the levels' steps and the returns after them
           budget.add_remap_energy(sums[2]);
           budget.add_remap_dissipation(sums[3]);
+        }
+      if (consistent)
+        {
+          // (the consistent remap energy: the corrections of the levels'
+          // remaps, the volumetric work of their stages' convection)
+          double c[2] = {convection.multirate_correction(),
+                         convection.last_volumetric_work()};
+          Utilities::MPI::sum(ArrayView<const double>(c, 2),
+                              comm,
+                              ArrayView<double>(c, 2));
+          budget.add_remap_correction(c[0]);
+          budget.add_volumetric_convection(c[1]);
+          if (convection.volumetric_consistent())
+            budget.add_volumetric_correction(
+              Utilities::MPI::sum(convection.last_volumetric_correction(),
+                                  comm));
         }
     }
     budget.finish_macro_step(H, mr.dissipation, mr.work, comm);
@@ -502,7 +538,39 @@ namespace alesph
                                    fields,
                                    mr.plastic_gradient_scratch);
       }
+    // the consistent remap energy: each stage's work of the convection at
+    // the fixed plastic state, for the level's nodes (Solver::step())
+    const auto stage_work = [&](const unsigned int stage) {
+      if (ale && form.plastic && convection.energy_consistent())
+        {
+          TimerOutput::Scope scope(computing_timer, "plastic remap");
+          convection.add_stage_work(h * SspRk3::weight[stage],
+                                    pair_graph,
+                                    boundary,
+                                    hencky_part(),
+                                    model.density(),
+                                    fields,
+                                    nullptr,
+                                    &level_nodes);
+        }
+    };
     multirate_evaluate(l, 0, h);
+    if (ale && form.plastic && convection.energy_consistent())
+      {
+        // the consistent remap energy: psi' and its pair flux at t0 (after
+        // the first stage's exchange of the node rows: the flux reads the
+        // neighbours' g = H_Psi^T W, ghosts included)
+        TimerOutput::Scope scope(computing_timer, "plastic remap");
+        convection.level_start_step(h,
+                                    multirate.all[l],
+                                    multirate.up[l],
+                                    level_nodes,
+                                    multirate.lower[l],
+                                    boundary,
+                                    hencky_part(),
+                                    fields);
+      }
+    stage_work(0);
     for (const unsigned int a : level_nodes)
       {
         // the rates R(U0): Phi and F_Phi move with v_hat and grad v_hat
@@ -587,6 +655,7 @@ namespace alesph
         }
     };
     multirate_evaluate(l, 1, h);
+    stage_work(1);
     {
       TimerOutput::Scope scope(computing_timer, "update");
       update(1);
@@ -600,6 +669,7 @@ namespace alesph
       t = t0 + 0.5 * h;
     }
     multirate_evaluate(l, 2, h);
+    stage_work(2);
     {
       TimerOutput::Scope scope(computing_timer, "update");
       update(2);
@@ -682,8 +752,10 @@ namespace alesph
                 mr.remap += convection.convect_nodes(
                   h, level_nodes, pair_graph, boundary, hencky_part(), fields);
               }
-              plastic_stage_dt        = 0.;
-              material_record_current = true;
+              plastic_stage_dt = 0.;
+              // (the material stress (45) reads F, which only the
+              // volumetric correction changes)
+              material_record_current = !convection.volumetric_consistent();
               step_rate.swap(mr.level_step_rate);
               dispatch_derived(&level_nodes);
               step_rate.swap(mr.level_step_rate);

@@ -90,16 +90,14 @@ namespace alesph
                 " (multirate ALE needs Motion = solved)";
         else if (form.ale && form.plastic &&
                  (prm.ale_motion->plastic_remap_split != "corrector" ||
-                  prm.ale_motion->plastic_remap_energy != "free" ||
                   prm.ale_motion->plastic_remap_gradient != "centred"))
-          why =
-            "I - ALE motion/Plastic remap split = " +
-            prm.ale_motion->plastic_remap_split +
-            ", Plastic remap energy = " + prm.ale_motion->plastic_remap_energy +
-            ", Plastic remap gradient = " +
-            prm.ale_motion->plastic_remap_gradient +
-            " (multirate ALE remaps with the paper's corrector, free "
-            "energy and centred gradient only)";
+          why = "I - ALE motion/Plastic remap split = " +
+                prm.ale_motion->plastic_remap_split +
+                ", Plastic remap gradient = " +
+                prm.ale_motion->plastic_remap_gradient +
+                " (multirate ALE remaps with the paper's corrector and "
+                "centred gradient only; Plastic remap energy and Volumetric "
+                "convection energy free or consistent)";
         else if (prm.method == "fv" && prm.cfl > 0.45)
           // measured (doc/multirate.md): FV's stable CFL is below 1.2 (the
           // global Taylor bar FV stops at step 8 at 1.2; SPH runs at 1.5),
@@ -142,7 +140,7 @@ namespace alesph
       if (f.type == FaceCondition::Type::contact)
         has_contact = true;
 
-    SphGraphParameters gp;
+    SphGraphParameters &gp = graph_parameters;
     gp.kernel              = Kernel::parse(prm.kernel);
     gp.h_over_dx           = prm.h_over_dx;
     gp.boundary_consistent = prm.boundary_consistent;
@@ -152,6 +150,15 @@ namespace alesph
                                (prm.correction == "gradient" ?
                                   SphGraphParameters::Correction::gradient :
                                   SphGraphParameters::Correction::none);
+    // multirate on several ranks: the partition of the levels it was
+    // given (ours, doc/multirate.md, "The partition"); empty: the
+    // equal-count partition of the global step
+    if (multirate_on && prm.multirate_partition == "levels" &&
+        prm.method != "fv" &&
+        partition_levels.size() == the_scene.lattice.size())
+      gp.partition_levels = partition_levels;
+    else
+      partition_levels.clear();
     SphGraphDiagnostics diagnostics;
     diagnostics.collect_neighbours = false;
     if (prm.method == "fv")
