@@ -406,41 +406,44 @@ namespace alesph
         work_scale += std::abs(work[a]);
         remap_energy += w_a * (e_end - e_int);
         if (volumetric)
-          {
-            // the volumetric energy the convection of F left at a made the
-            // flux dt T^vol_a by an isotropic scaling of F_Phi (F = F_Phi
-            // F_Psi^{-1} by s, J by s^3; b_e by s^2, its deviator kept),
-            // ln J on its side of J = 1
-            double      *Fm     = &fields.F[9 * a];
-            const double lnJ    = std::log(tensor::det(Fm));
-            const double now    = 0.5 * model.kappa * lnJ * lnJ;
-            const double raw    = now + (dt * flux_vol[a] - work_vol[a]) / w_a;
-            const double target = std::max(raw, 0.);
-            const double lnJ_goal =
-              (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
-            // (a step changes ln J by at most max_volumetric_step: the
-            // convection's own change per step is far below it; without a
-            // bound coining's tool edge ran away)
-            const double lnJ_new = lnJ + std::clamp(lnJ_goal - lnJ,
-                                                    -max_volumetric_step,
-                                                    max_volumetric_step);
-            const double s       = std::exp((lnJ_new - lnJ) / 3.);
-            for (unsigned int i = 0; i < 9; ++i)
-              {
-                Fm[i] *= s;
-                fields.F_phi[9 * a + i] *= s;
-              }
-            const double lnJ_end = std::log(tensor::det(Fm));
-            const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
-            volumetric_correction += w_a * done;
-            if (raw >= 0. && lnJ_new == lnJ_goal)
-              volumetric_residual +=
-                work_vol[a] + w_a * done - dt * flux_vol[a];
-            else // (J = 1 or the bound: the energy not moved)
-              volumetric_unreached +=
-                std::abs(work_vol[a] + w_a * done - dt * flux_vol[a]);
-          }
+          correct_volumetric(a, dt * flux_vol[a], w_a, model, fields);
       }
     return remap_energy;
+  }
+
+  void
+  PlasticConvection::correct_volumetric(const unsigned int      a,
+                                        const double            impulse,
+                                        const double            w_a,
+                                        const HenckyPlasticity &model,
+                                        State                  &fields)
+  {
+    // F_Phi (and F = F_Phi F_Psi^{-1}) by s, J by s^3; b_e by s^2, its
+    // deviator kept; ln J on its side of J = 1 (the convection's own change
+    // per step is far below the bound; without it coining's tool edge ran
+    // away)
+    double      *Fm     = &fields.F[9 * a];
+    const double lnJ    = std::log(tensor::det(Fm));
+    const double now    = 0.5 * model.kappa * lnJ * lnJ;
+    const double raw    = now + (impulse - work_vol[a]) / w_a;
+    const double target = std::max(raw, 0.);
+    const double lnJ_goal =
+      (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
+    const double lnJ_new =
+      lnJ +
+      std::clamp(lnJ_goal - lnJ, -max_volumetric_step, max_volumetric_step);
+    const double s = std::exp((lnJ_new - lnJ) / 3.);
+    for (unsigned int i = 0; i < 9; ++i)
+      {
+        Fm[i] *= s;
+        fields.F_phi[9 * a + i] *= s;
+      }
+    const double lnJ_end = std::log(tensor::det(Fm));
+    const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
+    volumetric_correction += w_a * done;
+    if (raw >= 0. && lnJ_new == lnJ_goal)
+      volumetric_residual += work_vol[a] + w_a * done - impulse;
+    else // (J = 1 or the bound: the energy not moved)
+      volumetric_unreached += std::abs(work_vol[a] + w_a * done - impulse);
   }
 } // namespace alesph

@@ -103,30 +103,7 @@ namespace alesph
               use_flux ? dt * flux_vol[a] - flux_vol_up[a] + flux_vol_fine[a] :
                          0.;
             flux_vol_up[a] = flux_vol_fine[a] = 0.;
-            double      *Fm                   = &fields.F[9 * a];
-            const double lnJ                  = std::log(tensor::det(Fm));
-            const double now                  = 0.5 * model.kappa * lnJ * lnJ;
-            const double raw    = now + (impulse_vol - work_vol[a]) / w_a;
-            const double target = std::max(raw, 0.);
-            const double lnJ_goal =
-              (lnJ < 0. ? -1. : 1.) * std::sqrt(2. * target / model.kappa);
-            const double lnJ_new = lnJ + std::clamp(lnJ_goal - lnJ,
-                                                    -max_volumetric_step,
-                                                    max_volumetric_step);
-            const double s       = std::exp((lnJ_new - lnJ) / 3.);
-            for (unsigned int i = 0; i < 9; ++i)
-              {
-                Fm[i] *= s;
-                fields.F_phi[9 * a + i] *= s;
-              }
-            const double lnJ_end = std::log(tensor::det(Fm));
-            const double done    = 0.5 * model.kappa * lnJ_end * lnJ_end - now;
-            volumetric_correction += w_a * done;
-            if (raw >= 0. && lnJ_new == lnJ_goal)
-              volumetric_residual += work_vol[a] + w_a * done - impulse_vol;
-            else
-              volumetric_unreached +=
-                std::abs(work_vol[a] + w_a * done - impulse_vol);
+            correct_volumetric(a, impulse_vol, w_a, model, fields);
           }
       }
     return remap_energy;

@@ -347,6 +347,21 @@ namespace alesph
               const State       &fields,
               double            *d) const;
 
+    /** Volumetric convection energy = consistent, for owned particle @p a
+     * of referential mass measure @p w_a (Omega J_Psi): scale F_Phi (and
+     * F) isotropically so that the volumetric energy kappa / 2 (ln J)^2 the
+     * convection of F left at a (its stages' work_vol plus the scaling's
+     * change) is @p impulse, the flux's over the step; ln J keeps its
+     * sign and changes by at most max_volumetric_step. Books the
+     * correction, the residual and what is not reached. Shared by
+     * convect() and the multirate levels' remaps. */
+    void
+    correct_volumetric(const unsigned int      a,
+                       const double            impulse,
+                       const double            w_a,
+                       const HenckyPlasticity &model,
+                       State                  &fields);
+
     /** Volumetric convection energy = consistent: the largest change of
      * ln J the scaling makes in one step. */
     static constexpr double max_volumetric_step = 1e-3;
