@@ -619,7 +619,7 @@ main(int argc, char **argv)
                        "I - ALE motion/Gamma=0",
                        "I - ALE motion/Zeta=0.02",
                        "I - ALE motion/F bar=axial_z",
-                       "I - ALE motion/Plastic remap energy=free"});
+                       "I - ALE motion/Plastic remap energy=consistent"});
         const RunParameters prm = testing::taylor_bar_table5(30e-6, more);
         Solver              solver(prm, MPI_COMM_WORLD, quiet);
         solver.setup();
@@ -646,10 +646,13 @@ main(int argc, char **argv)
               << testing::yes_no(
                    std::abs(multirate[0] - global[0]) < 3e-3 * global[0] &&
                    std::abs(multirate[1] - global[1]) < 3e-3 * global[1])
-              << ", balance within " << (ale ? "0.3" : "0.2") << "% of E(0): "
-              << testing::yes_no(std::abs(multirate[2]) < (ale ? 3e-3 : 2e-3));
-      // (ALE: the global step's own balance is -0.25% of E(0) at 30 us, the
-      // paper's remap (74) makes energy; multirate's is within 1e-5 of it)
+              << ", balance within " << (ale ? "0.5" : "0.2") << "% of E(0): "
+              << testing::yes_no(std::abs(multirate[2]) < (ale ? 5e-3 : 2e-3));
+      // (ALE, prm/taylor_bar_ale.prm's consistent remap energy: the global
+      // step's own balance is -0.3% of E(0) at 30 us, multirate's within
+      // 1e-5 of it; before the return after the remap had its loss booked
+      // apart (remap_return_loss, 2026-12-24) they were 1.5e-3 E(0) apart:
+      // the loss grows with the remap's step, doc/multirate.md)
       if (ale)
         deallog << ", within 1e-4 E(0) of the global step's: "
                 << testing::yes_no(std::abs(multirate[2] - global[2]) < 1e-4);

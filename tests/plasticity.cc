@@ -187,6 +187,7 @@ main(int argc, char **argv)
     std::mt19937                           gen(11);
     std::uniform_real_distribution<double> u(-0.2, 0.2);
     double dev_err = 0, vol_err = 0, det_err = 0, id_err = 0, return_err = 0;
+    double drop_err = 0, loss_share = 0;
     unsigned int tried = 0;
     for (unsigned int trial = 0; trial < 20; ++trial)
       {
@@ -240,7 +241,31 @@ main(int argc, char **argv)
           }
         else
           return_err = 1.;
+        // the return at dt = 0 from the stored state s1 at G (the return
+        // after the remap (74)): its deviatoric energy drop is the booked
+        // dissipation tau_bar dg plus 3/2 mu dg^2, which Solver books apart
+        // (remap_return_loss)
+        HenckyPlasticity::State  s5;
+        HenckyPlasticity::Update info0;
+        m.stress(G, s1, 0., theta, s5, P, &info0);
+        if (info0.delta_gamma > 0.)
+          {
+            const double drop = dev - m.deviatoric_energy(G, s5);
+            const double loss =
+              1.5 * m.mu * info0.delta_gamma * info0.delta_gamma;
+            drop_err =
+              std::max(drop_err,
+                       std::abs(drop - info0.dissipation - loss) / drop);
+            loss_share = std::max(loss_share, loss / drop);
+          }
+        else
+          drop_err = 1.;
       }
+    deallog << "the return at dt = 0: energy drop = tau_bar dg + 3/2 mu dg^2 "
+               "to 1e-10: "
+            << testing::yes_no(drop_err < 1e-10)
+            << ", the second part more than 1% of the drop somewhere: "
+            << testing::yes_no(loss_share > 1e-2) << std::endl;
     deallog << "scale_elastic_deviator ("
             << (tried >= 10 ? "at least 10" : "too few")
             << " states): deviatoric energy times scale^2 to 1e-10: "

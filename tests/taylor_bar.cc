@@ -209,17 +209,22 @@ main(int argc, char **argv)
       (m.total_energy + m.accumulated_numerical_dissipation +
        m.plastic_dissipation - m.external_work - E0) /
       E0;
-    // extra: remap energy, after the remap, correction, volumetric
-    // convection work, ...
-    const bool columns = m.extra.size() == 6;
+    // (the extra columns by name)
+    const auto extra = [&](const std::string &name) {
+      const auto names = solver.extra_monitor_names();
+      for (unsigned int i = 0; i < names.size() && i < m.extra.size(); ++i)
+        if (names[i] == name)
+          return m.extra[i];
+      return std::numeric_limits<double>::quiet_NaN();
+    };
     deallog << "ALE, Plastic remap energy = consistent, to 10 us: the "
                "convection of the plastic state makes no deviatoric energy "
                "(to 1e-9 of the stages' |work|, itself > 1e-3 E(0)): "
             << testing::yes_no(work > 1e-3 * E0 &&
                                std::abs(residual) < 1e-9 * work)
             << ", the correction acts (|correction| > 1e-3 |remap energy|): "
-            << testing::yes_no(columns && std::abs(m.extra[2]) >
-                                            1e-3 * std::abs(m.extra[0]))
+            << testing::yes_no(std::abs(extra("plastic_remap_correction")) >
+                               1e-3 * std::abs(extra("plastic_remap_energy")))
             << ", E + D_num + D_plastic - W_ext = E(0) to 0.5%: "
             << testing::yes_no(std::abs(balance) < 5e-3) << std::endl;
   }

@@ -74,6 +74,7 @@ namespace alesph
       {
         names.emplace_back("plastic_remap_energy");
         names.emplace_back("plastic_dissipation_after_remap");
+        names.emplace_back("remap_return_loss");
         if (convection.energy_consistent())
           {
             names.emplace_back("plastic_remap_correction");
@@ -177,6 +178,7 @@ namespace alesph
       {
         m.extra.push_back(budget.remap_energy());
         m.extra.push_back(budget.plastic_remap_dissipation());
+        m.extra.push_back(budget.remap_return_loss());
         if (convection.energy_consistent())
           {
             m.extra.push_back(budget.plastic_remap_correction());

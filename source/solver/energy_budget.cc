@@ -124,7 +124,8 @@ namespace alesph
           projection += dt * weights[k] * stage_projection[k];
       }
     step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
-                    (plastic - plastic0) + std::abs(projection - projection0);
+                    (plastic - plastic0) + (return_loss - return_loss0) +
+                    std::abs(projection - projection0);
   }
 
   void
@@ -145,7 +146,8 @@ namespace alesph
         max_work = std::max(max_work, std::abs(work));
       }
     step_exchange = std::abs(work - work0) + (accumulated - accumulated0) +
-                    (plastic - plastic0) + std::abs(projection - projection0);
+                    (plastic - plastic0) + (return_loss - return_loss0) +
+                    std::abs(projection - projection0);
   }
 
   void
@@ -158,6 +160,7 @@ namespace alesph
     remap_correction0      = remap_correction;
     volumetric_convection0 = volumetric_convection;
     volumetric_correction0 = volumetric_correction;
+    return_loss0           = return_loss;
     projection0            = projection;
     material0              = material;
     work0                  = work;
@@ -174,6 +177,7 @@ namespace alesph
     remap_correction      = remap_correction0;
     volumetric_convection = volumetric_convection0;
     volumetric_correction = volumetric_correction0;
+    return_loss           = return_loss0;
     projection            = projection0;
     material              = material0;
     work                  = work0;

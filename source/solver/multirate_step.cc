@@ -144,7 +144,7 @@ namespace alesph
     mr.snapshot_gradients.resize(multirate.n_levels);
     mr.level_start.assign(multirate.n_levels, t);
     mr.dissipation = mr.work = mr.plastic = 0.;
-    mr.material = mr.remap = mr.remap_plastic = 0.;
+    mr.material = mr.remap = mr.remap_plastic = mr.return_loss = 0.;
     if (form.ale)
       {
         for (auto *v : {&mr.psi0, &mr.pW0, &mr.W0, &mr.fW0, &mr.force_W_up})
@@ -205,10 +205,11 @@ namespace alesph
     ++step_number;
     dt_last = H;
     {
-      double sums[4] = {mr.plastic, mr.material, mr.remap, mr.remap_plastic};
-      Utilities::MPI::sum(ArrayView<const double>(sums, 4),
+      double sums[5] = {
+        mr.plastic, mr.material, mr.remap, mr.remap_plastic, mr.return_loss};
+      Utilities::MPI::sum(ArrayView<const double>(sums, 5),
                           comm,
-                          ArrayView<double>(sums, 4));
+                          ArrayView<double>(sums, 5));
       budget.add_plastic_dissipation(sums[0]);
       if (form.solved_motion)
         budget.add_material_dissipation(sums[1]);
@@ -217,6 +218,7 @@ namespace alesph
           // the remaps (74) of the levels' steps and the returns after them
           budget.add_remap_energy(sums[2]);
           budget.add_remap_dissipation(sums[3]);
+          budget.add_return_loss(sums[4]);
         }
       if (consistent)
         {
@@ -760,6 +762,9 @@ namespace alesph
               dispatch_derived(&level_nodes);
               step_rate.swap(mr.level_step_rate);
               material_record_current = false;
+              // (the return at dt = 0 starts from the remapped state:
+              // what it removes beyond its dissipation, booked apart)
+              mr.return_loss += return_loss(&level_nodes);
               commit(mr.remap_plastic);
             }
         }

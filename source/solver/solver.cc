@@ -714,16 +714,50 @@ namespace alesph
   void
   Solver::commit_plastic_state(const bool after_remap)
   {
+    // a return at dt = 0 starts from the stored (remapped) state: what it
+    // removes beyond its dissipation is booked apart
+    // (EnergyBudget::add_return_loss())
+    double loss[2] = {0., 0.};
+    if (plastic_stage_dt == 0.)
+      loss[1] = return_loss(nullptr);
     fields.plastic = fields.plastic_trial;
-    double d       = 0.;
     for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
       if (!boundary.is_dummy(a))
-        d += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
-             fields.plastic_step_dissipation[a];
-    d = Utilities::MPI::sum(d, comm);
-    budget.add_plastic_dissipation(d);
+        loss[0] += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
+                   fields.plastic_step_dissipation[a];
+    Utilities::MPI::sum(ArrayView<const double>(loss, 2),
+                        comm,
+                        ArrayView<double>(loss, 2));
+    budget.add_plastic_dissipation(loss[0]);
     if (after_remap)
-      budget.add_remap_dissipation(d);
+      budget.add_remap_dissipation(loss[0]);
+    if (plastic_stage_dt == 0.)
+      budget.add_return_loss(loss[1]);
+  }
+
+  double
+  Solver::return_loss(const std::vector<unsigned int> *nodes) const
+  {
+    // the deviatoric energy from the plastic state to the returned one
+    // (plastic_trial) at the current F, less the booked tau_bar Delta
+    // gamma: 3/2 mu Delta gamma^2 per unit material volume for the radial
+    // return (tests/plasticity)
+    const HenckyPlasticity &plastic = hencky_part();
+    double                  loss    = 0.;
+    const unsigned int      n = nodes ? nodes->size() : pair_graph.n_owned;
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const unsigned int a = nodes ? (*nodes)[k] : k;
+        if (boundary.is_dummy(a) ||
+            fields.plastic_trial[a].eps_p == fields.plastic[a].eps_p)
+          continue;
+        const double *F = &fields.F[9 * a];
+        loss += pair_graph.volume[a] * (form.ale ? fields.J_psi[a] : 1.) *
+                (plastic.deviatoric_energy(F, fields.plastic[a]) -
+                 plastic.deviatoric_energy(F, fields.plastic_trial[a]) -
+                 fields.plastic_step_dissipation[a]);
+      }
+    return loss;
   }
 
   void

@@ -227,10 +227,32 @@ namespace alesph
     {
       return remap_dissipation;
     }
+    /** Add the stored energy a return at dt = 0 (after the remap (74),
+     * or after the heating) removed beyond the plastic dissipation it
+     * booked (global) [J] (ours, not in the paper). Such a return starts
+     * from a stored state, the remapped one, not from a trial state of the
+     * stages: its energy drop is tau_bar_trial Delta gamma - 3/2 mu
+     * Delta gamma^2 + 3 mu Delta gamma^2 = tau_bar Delta gamma + 3/2 mu
+     * Delta gamma^2 per unit material volume (radial return), of which
+     * tau_bar Delta gamma is the material's dissipation (73) and the rest
+     * the energy of the remapped state's excess over the yield surface: a
+     * splitting error of the predictor-corrector (73)-(74), O(dt) over a
+     * run (doc/ale_plasticity.md, "The return after the remap"). It is in
+     * the balance, apart from the plastic dissipation. */
+    void
+    add_return_loss(const double e)
+    {
+      return_loss += e;
+    }
+    double
+    remap_return_loss() const
+    {
+      return return_loss;
+    }
 
     /**
-     * The energy balance E + D_num + D_plastic - W_ext - W_projection -
-     * E(0) at
+     * The energy balance E + D_num + D_plastic + D_return - W_ext -
+     * W_projection - E(0) (D_return: remap_return_loss()) at
      * total energy @p total [J], zero up to the discretisation error of
      * the energy the scheme does not conserve by construction (the time
      * integration, the plastic remap). With heat (@p thermal) the plastic
@@ -241,7 +263,7 @@ namespace alesph
     balance(const double total) const
     {
       return total + accumulated - work - projection - initial_energy +
-             (thermal_model ? 0. : plastic);
+             return_loss + (thermal_model ? 0. : plastic);
     }
 
     void
@@ -303,7 +325,8 @@ namespace alesph
               projection,
               remap_correction,
               volumetric_convection,
-              volumetric_correction};
+              volumetric_correction,
+              return_loss};
     }
     void
     restore_checkpoint_values(const std::vector<double> &v)
@@ -322,6 +345,7 @@ namespace alesph
       remap_correction      = v.size() > 10 ? v.at(10) : 0.;
       volumetric_convection = v.size() > 11 ? v.at(11) : 0.;
       volumetric_correction = v.size() > 12 ? v.at(12) : 0.;
+      return_loss           = v.size() > 13 ? v.at(13) : 0.;
     }
 
     /** Total energy at t = 0 [J]. */
@@ -340,6 +364,7 @@ namespace alesph
     double      remap_correction      = 0;
     double      volumetric_convection = 0;
     double      volumetric_correction = 0;
+    double      return_loss           = 0;
     double      projection            = 0;
     bool        projection_on         = false;
     double      stage_projection[3]   = {0, 0, 0};
@@ -352,7 +377,7 @@ namespace alesph
     double accumulated0 = 0, plastic0 = 0, work0 = 0, max_work0 = 0;
     double remap0 = 0, material0 = 0, remap_dissipation0 = 0;
     double remap_correction0 = 0, volumetric_convection0 = 0;
-    double volumetric_correction0 = 0;
-    double projection0            = 0;
+    double volumetric_correction0 = 0, return_loss0 = 0;
+    double projection0 = 0;
   };
 } // namespace alesph

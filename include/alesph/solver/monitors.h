@@ -36,8 +36,8 @@ namespace alesph
      * ALE that of the return after the remap too (its share:
      * plastic_dissipation_after_remap). */
     double plastic_dissipation = 0;
-    /** E + D_num + D_plastic - W_ext - W_projection - E(0) [J], D_plastic
-     * only without heat (EnergyBudget::balance()). */
+    /** E + D_num + D_plastic + D_return - W_ext - W_projection - E(0) [J],
+     * D_plastic only without heat (EnergyBudget::balance()). */
     double energy_balance      = 0;
     double linear_momentum[3]  = {0, 0, 0};
     double angular_momentum[3] = {0, 0, 0};
@@ -50,6 +50,8 @@ namespace alesph
      * (the change of stored energy the remap (74) made, accumulated [J])
      * and plastic_dissipation_after_remap (the share of
      * plastic_dissipation of the return after the remap, accumulated [J]),
+     * remap_return_loss (what that return removed beyond its dissipation:
+     * EnergyBudget::add_return_loss(), in the balance [J]),
      * with Plastic remap energy = consistent also plastic_remap_correction
      * (the part of plastic_remap_energy its correction made [J]) and
      * volumetric_convection_work (the volumetric stored energy the

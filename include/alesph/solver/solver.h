@@ -623,6 +623,11 @@ namespace alesph
      * whose share is also recorded apart. */
     void
     commit_plastic_state(const bool after_remap = false);
+    /** The stored energy the returns at dt = 0 of this rank's owned
+     * particles (all, or @p nodes) remove beyond their plastic dissipation,
+     * before the commit: EnergyBudget::add_return_loss() [J]. */
+    double
+    return_loss(const std::vector<unsigned int> *nodes) const;
 
     // multirate time stepping (multirate_step.cc)
     /** Each owned node's stable step alpha_CFL h_a / max(c_a, c_b) over
@@ -680,7 +685,7 @@ namespace alesph
        * ALE: the material-motion dissipation, the remap energy and the
        * dissipation of the returns after the remaps. */
       double dissipation = 0, work = 0, plastic = 0, material = 0, remap = 0,
-             remap_plastic = 0;
+             remap_plastic = 0, return_loss = 0;
       /** Since the run's start (or resume), on this rank: the particle
        * stages evaluated and updated (3 per particle and level step, or
        * per particle and global step), and the coarser neighbours'
