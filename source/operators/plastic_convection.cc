@@ -214,8 +214,9 @@ namespace alesph
                                     const ThermoPlasticity          *thermo,
                                     const std::vector<unsigned int> *nodes)
   {
-    // (multirate: the level's @p nodes only; no heat)
-    Assert(!nodes || !thermo, dealii::ExcNotImplemented());
+    // (multirate: the level's @p nodes only; with heat @p graph is the
+    // level's restricted graph, which holds all the pairs of its nodes)
+    Assert(!nodes || !thermo || graph.row_subset, dealii::ExcNotImplemented());
     const FieldLayout &l  = fields.layout();
     const unsigned int n  = graph.n_owned;
     const double      *gr = fields.gradients.begin();
@@ -224,16 +225,25 @@ namespace alesph
         // the convective entropy flux of (47e) alone, T^eta_a = sum_b 1/2
         // (eta_a g_a . C_ab - eta_b g_b . C_ba) with eta = eta_X of the
         // stage's (ghosted) nodes, as pair_loops::transport_fluxes sums it
-        entropy_flux.assign(n, 0.);
+        if (graph.row_subset)
+          {
+            entropy_flux.resize(n);
+            for (const unsigned int a : graph.touched)
+              entropy_flux[a] = 0.;
+          }
+        else
+          entropy_flux.assign(n, 0.);
+        const unsigned int  n_rows = graph.row_subset ? graph.rows.size() : n;
         const double       *nodes  = fields.nodes.begin();
         const unsigned int  stride = l.node_size;
         const unsigned int *col    = graph.col.data();
         const double       *cab    = graph.c_ab.data();
         const double       *cba    = graph.c_ba.data();
-        for (unsigned int a = 0; a < n; ++a)
+        for (unsigned int r = 0; r < n_rows; ++r)
           {
-            const double *na = nodes + stride * a;
-            const double *ga = na + l.transport;
+            const unsigned int a  = graph.row_subset ? graph.rows[r] : r;
+            const double      *na = nodes + stride * a;
+            const double      *ga = na + l.transport;
             for (unsigned int k = graph.row_start[a];
                  k < graph.row_start[a + 1];
                  ++k)

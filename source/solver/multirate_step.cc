@@ -1,8 +1,10 @@
 #include <deal.II/base/mpi.h>
 
 #include <alesph/operators/gradient.h>
+#include <alesph/operators/heat_flux.h>
 #include <alesph/operators/internal_forces.h>
 #include <alesph/operators/material_forces.h>
+#include <alesph/operators/transport.h>
 #include <alesph/solver/solver.h>
 #include <alesph/time/ssp_rk3.h>
 
@@ -12,7 +14,7 @@
 
 // Multirate time stepping (ours, not in the paper: D - Time/Time stepping
 // = multirate; doc/multirate.md). Total Lagrangian or ALE with the solved
-// material motion (41), isothermal.
+// material motion (41), isothermal or with heat.
 //
 // A macro step H advances level l's nodes by 2^l SSP-RK3 steps (69) of
 // H / 2^l, finest first inside each coarser step:
@@ -37,6 +39,13 @@
 //    are, so p_W's pair exchange and J_Psi stay conservative; the remap
 //    (71)-(74) runs once per level step, with the gradients (72) at its
 //    start and the level's step.
+//  - heat adds the entropy eta_chi of (47e), extrapolated and updated as
+//    J_Psi is; its rate (conduction (16), -1/theta_a of the pair's heat
+//    flux at a and +1/theta_b at b, and, ALE, the convective flux) is a
+//    pair sum, integrated at the pair's level and refluxed: the coarser
+//    node's entropy gets what the finer steps gave it. The plastic heat
+//    of Algorithm 1 step 11 is added at the end of each level step, for
+//    the level's nodes, with Johnson-Cook's temperature of its start.
 
 namespace alesph
 {
@@ -46,10 +55,17 @@ namespace alesph
   {
     using N  = NodeLayout<false, false>;
     using NA = NodeLayout<true, false>;
-    using G  = GradientLayout<false>;
     using M  = MaterialLayout;
     static_assert(N::position == NA::position && N::velocity == NA::velocity,
                   "the multirate updates read Phi and v at one offset");
+    static_assert(NodeLayout<false, true>::position == N::position &&
+                    NodeLayout<true, true>::transport == NA::transport &&
+                    NodeLayout<true, true>::v_hat == NA::v_hat &&
+                    NodeLayout<true, true>::material_velocity ==
+                      NA::material_velocity &&
+                    GradientLayout<true>::velocity_gradient ==
+                      GradientLayout<false>::velocity_gradient,
+                  "heat appends its node and gradient values");
   } // namespace
 
   void
@@ -139,10 +155,24 @@ namespace alesph
     mr.F0.resize(9 * n);
     mr.G0.resize(9 * n);
     mr.force_up.resize(3 * n);
-    mr.gradient_scratch.resize(G::size * n);
+    const unsigned int GS = fields.layout().gradient_size;
+    mr.gradient_scratch.resize(GS * n);
     mr.snapshot_nodes.resize(multirate.n_levels);
     mr.snapshot_gradients.resize(multirate.n_levels);
     mr.level_start.assign(multirate.n_levels, t);
+    if (form.thermal)
+      {
+        for (auto *v : {&mr.eta0,
+                        &mr.reta0,
+                        &mr.rate_eta_up,
+                        &mr.heat,
+                        &mr.level_step_rate,
+                        &mr.rate_J_up})
+          v->resize(n);
+        for (auto *v : {&mr.fine_eta, &mr.coarse_eta})
+          v->assign(n, 0.);
+        mr.theta_gradient_scratch.resize(3 * n);
+      }
     mr.dissipation = mr.work = mr.plastic = 0.;
     mr.material = mr.remap = mr.remap_plastic = 0.;
     if (form.ale)
@@ -183,20 +213,43 @@ namespace alesph
       TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
       // (ALE: grad v_hat and grad W are read at the node itself only, and
       // each level's first stage makes its nodes' own)
+      const auto gather = [&](auto ale_tag, auto thermal_tag) {
+        constexpr bool ALE     = decltype(ale_tag)::value;
+        constexpr bool THERMAL = decltype(thermal_tag)::value;
+        using NL               = NodeLayout<ALE, THERMAL>;
+        using GL               = GradientLayout<THERMAL>;
+        constexpr unsigned int                     nt = THERMAL ? 1 : 0;
+        std::array<unsigned int, nt>               t_off;
+        std::array<pair_loops::GradientTarget, nt> t_out;
+        if constexpr (THERMAL)
+          {
+            // (and grad theta, the heat flux (16) of every node: the
+            // levels' first stages read their neighbours' too)
+            t_off = {{NL::temperature}};
+            t_out = {{{fields.temperature_gradient.data(), 3}}};
+          }
+        pair_loops::gradient_gather<1, 3, NL::size, nt>(
+          pair_graph,
+          fields.nodes.begin(),
+          NL::size,
+          {{NL::velocity}},
+          {{{fields.gradients.begin(), GL::size}}},
+          t_off,
+          t_out);
+        if constexpr (THERMAL)
+          pair_loops::heat_flux(pair_graph.n_owned,
+                                model.conductivity(),
+                                fields.F_phi.data(),
+                                fields.temperature_gradient.data(),
+                                fields.gradients.begin() + GL::heat_flux,
+                                GL::size);
+      };
+      using yes = std::true_type;
+      using no  = std::false_type;
       if (form.ale)
-        pair_loops::gradient_gather<1, 3, NA::size>(pair_graph,
-                                                    fields.nodes.begin(),
-                                                    NA::size,
-                                                    {{NA::velocity}},
-                                                    {{{fields.gradients.begin(),
-                                                       G::size}}});
+        form.thermal ? gather(yes(), yes()) : gather(yes(), no());
       else
-        pair_loops::gradient_gather<1, 3, N::size>(pair_graph,
-                                                   fields.nodes.begin(),
-                                                   N::size,
-                                                   {{N::velocity}},
-                                                   {{{fields.gradients.begin(),
-                                                      G::size}}});
+        form.thermal ? gather(no(), yes()) : gather(no(), no());
       fields.gradients.update_ghost_values();
     }
     const double t_start = t;
@@ -249,12 +302,13 @@ namespace alesph
                                 const unsigned int               l,
                                 const double                     time)
   {
-    const double       delta  = time - mr.level_start[l];
-    double            *s      = fields.nodes.begin();
-    const unsigned int stride = fields.layout().node_size;
-    const bool         ale    = form.ale;
-    const bool         F_psi  = form.evolves_F_psi();
-    const bool         J_psi  = form.evolves_J_psi();
+    const double       delta   = time - mr.level_start[l];
+    double            *s       = fields.nodes.begin();
+    const unsigned int stride  = fields.layout().node_size;
+    const bool         ale     = form.ale;
+    const bool         thermal = form.thermal;
+    const bool         F_psi   = form.evolves_F_psi();
+    const bool         J_psi   = form.evolves_J_psi();
     for (const unsigned int a : list)
       {
         const double w = delta / pair_graph.volume[a];
@@ -268,6 +322,8 @@ namespace alesph
           }
         for (unsigned int i = 0; i < 9; ++i)
           fields.F_phi[9 * a + i] = mr.F0[9 * a + i] + delta * mr.G0[9 * a + i];
+        if (thermal) // (47e)
+          fields.entropy[a] = mr.eta0[a] + w * mr.reta0[a];
         if (!ale)
           continue;
         for (unsigned int i = 0; i < 3; ++i)
@@ -299,6 +355,7 @@ namespace alesph
     const unsigned int   NS = fields.layout().node_size;
     const unsigned int   MS = form.solved_motion ? M::size : 0;
     double              *m  = MS ? fields.material.begin() : nullptr;
+    const unsigned int   GS = fields.layout().gradient_size;
     const auto          &f  = multirate.finer[l];
     std::vector<double> &sn = mr.snapshot_nodes[l],
                         &sg = mr.snapshot_gradients[l];
@@ -306,13 +363,13 @@ namespace alesph
     if (sn.size() != NS * f.size())
       {
         sn.resize(NS * f.size());
-        sg.resize(G::size * f.size());
+        sg.resize(GS * f.size());
         if (MS)
           sm.resize(MS * f.size());
         for (unsigned int k = 0; k < f.size(); ++k)
           {
             std::copy_n(s + NS * f[k], NS, &sn[NS * k]);
-            std::copy_n(g + G::size * f[k], G::size, &sg[G::size * k]);
+            std::copy_n(g + GS * f[k], GS, &sg[GS * k]);
             if (MS)
               std::copy_n(m + MS * f[k], MS, &sm[MS * k]);
           }
@@ -321,9 +378,7 @@ namespace alesph
     for (unsigned int k = 0; k < f.size(); ++k)
       {
         std::swap_ranges(s + NS * f[k], s + NS * (f[k] + 1), &sn[NS * k]);
-        std::swap_ranges(g + G::size * f[k],
-                         g + G::size * (f[k] + 1),
-                         &sg[G::size * k]);
+        std::swap_ranges(g + GS * f[k], g + GS * (f[k] + 1), &sg[GS * k]);
         if (MS)
           std::swap_ranges(m + MS * f[k], m + MS * (f[k] + 1), &sm[MS * k]);
       }
@@ -334,6 +389,22 @@ namespace alesph
                              const unsigned int stage,
                              const double       h)
   {
+    form.thermal ? multirate_evaluate_with<true>(l, stage, h) :
+                   multirate_evaluate_with<false>(l, stage, h);
+  }
+
+  template <bool THERMAL>
+  void
+  Solver::multirate_evaluate_with(const unsigned int l,
+                                  const unsigned int stage,
+                                  const double       h)
+  {
+    using NT  = NodeLayout<false, THERMAL>;
+    using NAT = NodeLayout<true, THERMAL>;
+    using G   = GradientLayout<THERMAL>;
+    Assert((form.ale ? NAT::size : NT::size) == fields.layout().node_size &&
+             G::size == fields.layout().gradient_size,
+           ExcInternalError());
     const std::vector<unsigned int> &level_nodes = multirate.nodes[l];
     const double                    *s           = fields.nodes.begin();
     double                          *g           = fields.gradients.begin();
@@ -341,19 +412,46 @@ namespace alesph
     // a finer level's stage is short, and a section costs two getrusage()
     TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
     fields.nodes.update_ghost_values();
+    // grad theta of (47e) rides along in the gradient pass (heat), into a
+    // scratch: the restricted graph writes the coarser neighbours too
+    constexpr unsigned int                     nt = THERMAL ? 1 : 0;
+    std::array<unsigned int, nt>               t_off;
+    std::array<pair_loops::GradientTarget, nt> t_out;
+    if constexpr (THERMAL)
+      {
+        t_off = {{NT::temperature}};
+        t_out = {{{mr.theta_gradient_scratch.data(), 3}}};
+        if (form.ale)
+          t_off = {{NAT::temperature}};
+      }
+    // the heat flux (16) of the level's nodes from their grad theta, as
+    // evaluate_rhs() makes it (the others': that of their last stage)
+    const auto heat_flux = [&]() {
+      if constexpr (THERMAL)
+        for (const unsigned int a : level_nodes)
+          pair_loops::heat_flux(1,
+                                model.conductivity(),
+                                &fields.F_phi[9 * std::size_t(a)],
+                                &mr.theta_gradient_scratch[3 * std::size_t(a)],
+                                g + G::size * std::size_t(a) + G::heat_flux,
+                                G::size);
+    };
     // grad v (ALE: with grad v_hat and grad W, (47b)-(47c)) of the level's
     // nodes over their pairs (the other nodes' gradients: frozen at the
     // start of their step, coarser; the current, finer)
     double d_all = 0., d_up = 0.;
     if (form.ale)
       {
+        using NA   = NAT;
         double *ag = mr.ale_gradient_scratch.data();
-        pair_loops::gradient_gather<3, 3, NA::size>(
+        pair_loops::gradient_gather<3, 3, NA::size, nt>(
           multirate.all[l],
           s,
           NA::size,
           {{NA::velocity, NA::v_hat, NA::material_velocity}},
-          {{{mr.gradient_scratch.data(), G::size}, {ag, 18}, {ag + 9, 18}}});
+          {{{mr.gradient_scratch.data(), G::size}, {ag, 18}, {ag + 9, 18}}},
+          t_off,
+          t_out);
         for (const unsigned int a : level_nodes)
           {
             std::copy_n(&mr.gradient_scratch[G::size * a],
@@ -363,6 +461,7 @@ namespace alesph
                         18,
                         &fields.ale_gradients[18 * std::size_t(a)]);
           }
+        heat_flux();
         fields.gradients.update_ghost_values();
         // (66) with the pair averages of rho_chi and of the speeds (18)
         d_all =
@@ -386,16 +485,20 @@ namespace alesph
       }
     else
       {
-        pair_loops::gradient_gather<1, 3, N::size>(
+        using N = NT;
+        pair_loops::gradient_gather<1, 3, N::size, nt>(
           multirate.all[l],
           s,
           N::size,
           {{N::velocity}},
-          {{{mr.gradient_scratch.data(), G::size}}});
+          {{{mr.gradient_scratch.data(), G::size}}},
+          t_off,
+          t_out);
         for (const unsigned int a : level_nodes)
           std::copy_n(&mr.gradient_scratch[G::size * a],
                       G::size,
                       g + G::size * a);
+        heat_flux();
         fields.gradients.update_ghost_values();
         d_all =
           pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
@@ -427,9 +530,11 @@ namespace alesph
           mr.fine[3 * c + i] += weight * fields.force[3 * c + i];
     if (form.solved_motion)
       {
-        // (47f): the material forces (50), (54b) and the J_Psi flux of
-        // (47d) in one pass over the level's half list, then over the
-        // pairs with finer nodes; both are pair sums, refluxed as T is
+        using NA = NAT;
+        // (47f): the material forces (50), (54b) and (isothermal) the J_Psi
+        // flux of (47d) in one pass over the level's half list, then over
+        // the pairs with finer nodes; both are pair sums, refluxed as T is
+        // (with heat the J_Psi flux is the transport loop's, below)
         fields.material.update_ghost_values();
         const double dm_all =
           pair_loops::material_forces(multirate.all[l],
@@ -441,7 +546,8 @@ namespace alesph
                                       material_motion,
                                       fields.material_force.data(),
                                       NA::transport,
-                                      fields.rate_J_psi.data());
+                                      THERMAL ? nullptr :
+                                                fields.rate_J_psi.data());
         const double dm_up =
           pair_loops::material_forces(multirate.up[l],
                                       mr.material_up[l],
@@ -452,8 +558,53 @@ namespace alesph
                                       material_motion,
                                       mr.force_W_up.data(),
                                       NA::transport,
-                                      mr.rate_J_up.data());
+                                      THERMAL ? nullptr : mr.rate_J_up.data());
         mr.material += weight * (dm_all - dm_up);
+      }
+    if constexpr (THERMAL)
+      {
+        // (47d)-(47e): the J_Psi flux (ALE), the convective entropy flux
+        // (ALE) and conduction over the level's pairs, then over those with
+        // finer nodes, as evaluate_rhs()'s transport loop
+        const auto transport =
+          [&](const PairGraph &graph, double *dJ, double *deta) {
+            if (form.ale)
+              pair_loops::transport_fluxes<true, true>(graph,
+                                                       s,
+                                                       NAT::size,
+                                                       NAT::transport,
+                                                       NAT::entropy,
+                                                       NAT::temperature,
+                                                       g,
+                                                       G::size,
+                                                       dJ,
+                                                       deta);
+            else
+              pair_loops::transport_fluxes<false, true>(graph,
+                                                        s,
+                                                        NT::size,
+                                                        0,
+                                                        NT::entropy,
+                                                        NT::temperature,
+                                                        g,
+                                                        G::size,
+                                                        dJ,
+                                                        deta);
+          };
+        transport(multirate.all[l],
+                  fields.rate_J_psi.data(),
+                  fields.rate_entropy.data());
+        transport(multirate.up[l], mr.rate_J_up.data(), mr.rate_eta_up.data());
+        // refluxed as the forces: the level's estimate of its pairs with
+        // finer nodes, and what its pairs give the coarser nodes
+        for (const unsigned int a : level_nodes)
+          mr.coarse_eta[a] += weight * mr.rate_eta_up[a];
+        for (unsigned int lc = 0; lc < l; ++lc)
+          for (const unsigned int c : multirate.lower[l][lc])
+            mr.fine_eta[c] += weight * fields.rate_entropy[c];
+      }
+    if (form.solved_motion)
+      {
         for (const unsigned int a : level_nodes)
           {
             for (unsigned int i = 0; i < 3; ++i)
@@ -495,11 +646,14 @@ namespace alesph
     const bool                       evolve_F_psi = form.evolves_F_psi();
     const bool                       evolve_J_psi = form.evolves_J_psi();
     const bool                       solved       = form.solved_motion;
-    const unsigned int               NS           = fields.layout().node_size;
-    double                          *s            = fields.nodes.begin();
-    const double                    *g            = fields.gradients.begin();
-    const double                    *ag           = fields.ale_gradients.data();
-    const auto                       coarser_to   = [&](const double time) {
+    const bool                       thermal      = form.thermal;
+    const bool         thermo_plastic = form.thermal && form.plastic;
+    const unsigned int NS             = fields.layout().node_size;
+    const unsigned int GS             = fields.layout().gradient_size;
+    double            *s              = fields.nodes.begin();
+    const double      *g              = fields.gradients.begin();
+    const double      *ag             = fields.ale_gradients.data();
+    const auto         coarser_to     = [&](const double time) {
       for (unsigned int lc = 0; lc < l; ++lc)
         if (!multirate.lower[l][lc].empty())
           {
@@ -518,6 +672,10 @@ namespace alesph
             mr.x0[3 * a + i] = s[NS * a + N::position + i];
           }
         std::copy_n(&fields.F_phi[9 * a], 9, &mr.F0[9 * a]);
+        if (thermal)
+          mr.eta0[a] = fields.entropy[a];
+        if (thermo_plastic) // Johnson-Cook's temperature, t0 (Solver::step())
+          yield_temperature[a] = temperature(a);
         if (!ale)
           continue;
         std::copy_n(&fields.material_position[3 * a], 3, &mr.psi0[3 * a]);
@@ -544,13 +702,19 @@ namespace alesph
       if (ale && form.plastic && convection.energy_consistent())
         {
           TimerOutput::Scope scope(computing_timer, "plastic remap");
+          // (with heat over the level's pairs, whose convective entropy
+          // flux of (47e) it sums for the level's nodes)
+          const ThermoPlasticity *thermo =
+            std::holds_alternative<ThermoPlasticity>(model.model_variant()) ?
+              &model.get<ThermoPlasticity>() :
+              nullptr;
           convection.add_stage_work(h * SspRk3::weight[stage],
-                                    pair_graph,
+                                    thermo ? multirate.all[l] : pair_graph,
                                     boundary,
                                     hencky_part(),
                                     model.density(),
                                     fields,
-                                    nullptr,
+                                    thermo,
                                     &level_nodes);
         }
     };
@@ -581,9 +745,11 @@ namespace alesph
             mr.f0[3 * a + i] = fields.force[3 * a + i];
             mr.v0[3 * a + i] = s[NS * a + rate + i];
           }
-        std::copy_n(ale ? ag + 18 * std::size_t(a) : g + G::size * a,
+        std::copy_n(ale ? ag + 18 * std::size_t(a) : g + GS * a,
                     9,
                     &mr.G0[9 * a]);
+        if (thermal)
+          mr.reta0[a] = fields.rate_entropy[a];
         if (!ale)
           continue;
         std::copy_n(s + NS * a + NA::material_velocity, 3, &mr.W0[3 * a]);
@@ -621,12 +787,16 @@ namespace alesph
               double &x = s[NS * a + N::position + i];
               x = ac * mr.x0[3 * a + i] + bc * (x + h * s[NS * a + rate + i]);
             }
-          const double *gphi = ale ? ag + 18 * std::size_t(a) : g + G::size * a;
+          const double *gphi = ale ? ag + 18 * std::size_t(a) : g + GS * a;
           for (unsigned int i = 0; i < 9; ++i)
             {
               double &F = fields.F_phi[9 * a + i];
               F         = ac * mr.F0[9 * a + i] + bc * (F + h * gphi[i]);
             }
+          if (thermal) // (47e)
+            fields.entropy[a] =
+              ac * mr.eta0[a] +
+              bc * (fields.entropy[a] + w * fields.rate_entropy[a]);
           if (!ale)
             continue;
           for (unsigned int i = 0; i < 3; ++i)
@@ -686,6 +856,12 @@ namespace alesph
               mr.force_up[3 * a + i] = d; // (scratch: for the work below)
               mr.fine[3 * a + i] = mr.coarse[3 * a + i] = 0.;
             }
+          if (thermal) // (47e): the entropy rate of the pairs with finer nodes
+            {
+              fields.entropy[a] +=
+                inv_vol * (mr.fine_eta[a] - mr.coarse_eta[a]);
+              mr.fine_eta[a] = mr.coarse_eta[a] = 0.;
+            }
           if (!ale)
             continue;
           if (solved)
@@ -737,11 +913,14 @@ namespace alesph
               }
           };
           double none = 0.;
-          if (ale)
+          if (ale || thermo_plastic)
             for (const unsigned int a : level_nodes)
               mr.level_step_rate[a] =
                 (fields.plastic_trial[a].eps_p - fields.plastic[a].eps_p) / h;
           commit(none);
+          if (thermo_plastic)
+            for (const unsigned int a : level_nodes)
+              mr.heat[a] = fields.plastic_step_dissipation[a];
           if (ale)
             {
               // the remap (74) over the level's step, then the return at
@@ -761,6 +940,32 @@ namespace alesph
               step_rate.swap(mr.level_step_rate);
               material_record_current = false;
               commit(mr.remap_plastic);
+              if (thermo_plastic)
+                for (const unsigned int a : level_nodes)
+                  mr.heat[a] += fields.plastic_step_dissipation[a];
+            }
+          if (thermo_plastic)
+            {
+              // Algorithm 1 step 11 for the level's nodes, as Solver::step()
+              // (plastic_heating::add_step_heat): the level step's plastic
+              // dissipation is the entropy source J_Psi D_phys / theta of
+              // (47e), the increment that puts exactly that energy into the
+              // thermal part; then theta and P again, a return at dt = 0
+              // that is elastic up to round-off (the yield temperature of
+              // the level step's start)
+              const ThermoPlasticity &m = model.get<ThermoPlasticity>();
+              for (const unsigned int a : level_nodes)
+                if (!boundary.is_dummy(a) && mr.heat[a] > 0.)
+                  fields.entropy[a] +=
+                    (ale ? fields.J_psi[a] : 1.) *
+                    m.entropy_increment(mr.heat[a], temperature(a));
+              plastic_stage_dt        = 0.;
+              material_record_current = true;
+              step_rate.swap(mr.level_step_rate);
+              dispatch_derived(&level_nodes);
+              step_rate.swap(mr.level_step_rate);
+              material_record_current = false;
+              commit(none);
             }
         }
     }

@@ -112,8 +112,8 @@ namespace alesph
                 }(prm.cfl) +
                 " (multirate FV needs D - Time/CFL <= 0.45: it is unstable "
                 "at 0.9 on the Taylor bar from M2 on)";
-        else if (form.thermal)
-          why = "a thermal model (B - Material/Model = " + prm.material + ")";
+        else if (form.thermal && the_scene.entropy_source)
+          why = "a thermal scene with an entropy source";
         else if (prm.projection)
           why = "D - Time/Angular momentum projection = true";
         else if (the_scene.body_force)
@@ -123,14 +123,17 @@ namespace alesph
         for (const auto &f : the_scene.faces)
           if (why.empty() && f.traction)
             why = "a scene with a traction face";
+          else if (why.empty() && form.thermal && f.heat_flux)
+            why = "a thermal scene with a heat flux face";
         if (!why.empty())
           throw InputError("D - Time/Time stepping",
                            "multirate",
                            "global with " + why +
                              " (multirate covers total Lagrangian and ALE "
-                             "(Motion = solved) isothermal SPH runs, and FV "
-                             "runs with CFL <= 0.45, "
-                             "without body forces, tractions, the "
+                             "(Motion = solved) SPH runs, isothermal or with "
+                             "heat, and FV runs with CFL <= 0.45, "
+                             "without body forces, tractions, heat fluxes "
+                             "or entropy sources, the "
                              "angular momentum projection or prescribed "
                              "strains, for now)");
       }

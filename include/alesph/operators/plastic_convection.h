@@ -145,6 +145,9 @@ namespace alesph
      * thermo-plastic model whose deviatoric part @p model is (nullptr for
      * Hencky plasticity), gives the volumetric energy of the volumetric
      * column at the particle's entropy (last_volumetric_work()).
+     * Multirate: @p nodes, the level's nodes (the others are not
+     * visited); with @p thermo, @p graph is then the level's restricted
+     * graph (MultirateLevels::all), over which the entropy flux is summed.
      */
     void
     add_stage_work(const double                     weight_dt,

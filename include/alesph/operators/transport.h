@@ -25,6 +25,8 @@ namespace alesph
      *   @p theta_off of the node vector.
      *
      * @p nodes: the ghosted node vector, @p node_stride doubles per node.
+     * A restricted @p graph (PairGraph::row_subset, multirate) visits its
+     * rows and zeroes only the nodes they write.
      */
     template <bool ALE, bool THERMAL>
     inline void
@@ -40,8 +42,13 @@ namespace alesph
                      double          *deta)
     {
       const unsigned int n = graph.n_owned;
-      for (unsigned int a = 0; a < n; ++a)
+      // (a restricted graph, time/multirate.h: its rows and the nodes they
+      // write only)
+      const unsigned int n_rows = graph.row_subset ? graph.rows.size() : n;
+      const unsigned int n_zero = graph.row_subset ? graph.touched.size() : n;
+      for (unsigned int k = 0; k < n_zero; ++k)
         {
+          const unsigned int a = graph.row_subset ? graph.touched[k] : k;
           if (ALE)
             dJ[a] = 0.;
           if (THERMAL)
@@ -50,9 +57,10 @@ namespace alesph
       const unsigned int *col = graph.col.data();
       const double       *cab = graph.c_ab.data();
       const double       *cba = graph.c_ba.data();
-      for (unsigned int a = 0; a < n; ++a)
+      for (unsigned int r = 0; r < n_rows; ++r)
         {
-          const double *na = nodes + node_stride * a;
+          const unsigned int a  = graph.row_subset ? graph.rows[r] : r;
+          const double      *na = nodes + node_stride * a;
           // node a's sums in registers over its row (b != a: the same
           // additions in the same order as into dJ[a], deta[a])
           double dJa = ALE ? dJ[a] : 0., deta_a = THERMAL ? deta[a] : 0.;

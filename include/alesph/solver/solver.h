@@ -640,6 +640,16 @@ namespace alesph
     multirate_evaluate(const unsigned int l,
                        const unsigned int stage,
                        const double       h);
+    /** multirate_evaluate() with or without heat (the node and gradient
+     * layouts of NodeLayout and GradientLayout<THERMAL>): with heat also
+     * grad theta, the heat flux (16) of the level's nodes and the entropy
+     * rate of (47e) (conduction and, ALE, the convective flux) over the
+     * level's pairs, refluxed as the forces are. */
+    template <bool THERMAL>
+    void
+    multirate_evaluate_with(const unsigned int l,
+                            const unsigned int stage,
+                            const double       h);
     /** The owned @p nodes of level @p l at @p time, linearly from the
      * start of their step (u0 + (time - t0) R(u0)), derived fields
      * included. */
@@ -671,6 +681,14 @@ namespace alesph
       std::vector<double> psi0, F_psi0, J0, pW0, W0, GW0, rJ0, fW0, fine_W,
         coarse_W, fine_J, coarse_J, force_W_up, rate_J_up, ale_gradient_scratch,
         plastic_gradient_scratch, level_step_rate;
+      /** With heat: the base of the entropy eta_chi, its rate at the
+       * step's start (Omega d eta_chi/dt), the refluxed impulses of the
+       * entropy rate of (47e) (conduction (16) and the convective flux),
+       * its stage value over the pairs with finer nodes, grad theta's
+       * scratch and the level step's plastic heat per unit material
+       * volume (Algorithm 1 step 11). */
+      std::vector<double> eta0, reta0, fine_eta, coarse_eta, rate_eta_up,
+        theta_gradient_scratch, heat;
       std::vector<std::vector<double>>              snapshot_material;
       std::vector<pair_loops::MaterialPairGeometry> material_all, material_up;
       unsigned long                                 generation = 0;
