@@ -528,6 +528,82 @@ main(int argc, char **argv)
             << std::endl;
   }
 
+  // Multirate with heat (ours, doc/multirate.md, "Heat"): the crushed box
+  // with thermo-plasticity (Johnson-Cook with the temperature, the plastic
+  // heat of Algorithm 1 step 11), a small specific heat (10 J/(kg K): the
+  // crushed zone heats by 75 K) and a conductivity (3e4 W/(m K)) large
+  // enough that conduction (16) moves heat across the levels within the
+  // run; total Lagrangian and ALE (the solved motion, the consistent remap
+  // energy). The entropy rate of (47e) of a pair across levels (conduction
+  // and, ALE, the convective flux) is integrated at its finer level and
+  // refluxed. Linear momentum stays at round-off, and the energy balance
+  // follows the global step's: measured 2026-12-24 (4 levels) 1.2e-5 E(0)
+  // (TL) and 2.5e-5 E(0) (ALE) from it, where the global step's own
+  // balance is -6.75e-3 and -6.41e-3 E(0); with the entropy reflux removed
+  // (a temporary edit) 4.0e-4 and 3.7e-4 E(0) from it, so the check at
+  // 1e-4 E(0) fails (shown 2026-12-24).
+  for (const bool ale : {false, true})
+    {
+      const auto run = [&](const std::string &stepping) {
+        std::vector<std::string> sets = {
+          "A - Scene/Scene=box",
+          "B - Material/Model=thermo_plasticity",
+          "B - Material/Density=1100",
+          "B - Material/Young's modulus=17e6",
+          "B - Material/Poisson's ratio=0.45",
+          "B - Material/Yield stress=0.5e6",
+          "B - Material/Hardening modulus=0.1e6",
+          "B - Material/Specific heat=10",
+          "B - Material/Thermal conductivity=3e4",
+          "D - Time/End time=0.004",
+          "D - Time/Time stepping=" + stepping,
+          "E - Box/Lower corner=-0.1, 0, -0.1",
+          "E - Box/Upper corner=0.1, 1, 0.1",
+          "E - Box/Particles per direction=5, 21, 5",
+          "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
+          "tanh(20 * (y - 0.4)); 5 * x",
+          "G - Output/Write VTU=false"};
+        if (ale)
+          sets.insert(sets.end(),
+                      {"C - Discretisation/Formulation=ale",
+                       "I - ALE motion/Motion=solved",
+                       "I - ALE motion/Gamma=0.5",
+                       "I - ALE motion/F bar=full",
+                       "I - ALE motion/Plastic remap energy=consistent"});
+        const RunParameters prm = testing::parameters(sets);
+        Solver              solver(prm, MPI_COMM_WORLD, quiet);
+        solver.setup();
+        const Monitors m0      = solver.compute_monitors();
+        const double   p_scale = testing::momentum_scale(solver, prm.density);
+        double         max_p = 0., max_levels = 1.;
+        while (solver.time() < prm.end_time * (1 - 1e-12))
+          {
+            solver.take_step();
+            const Monitors m = solver.compute_monitors();
+            for (unsigned int i = 0; i < 3; ++i)
+              max_p = std::max(max_p,
+                               std::abs(m.linear_momentum[i] -
+                                        m0.linear_momentum[i]) /
+                                 p_scale);
+            if (stepping == "multirate")
+              max_levels = std::max(max_levels, m.extra.back());
+          }
+        const Monitors m = solver.compute_monitors();
+        return std::array<double, 3>{
+          {max_p, max_levels, m.energy_balance / m0.total_energy}};
+      };
+      const auto global = run("global"), multirate = run("multirate");
+      deallog << (ale ? "multirate ALE" : "multirate")
+              << ", thermo-plasticity with conduction, crushed box: 2 or more "
+                 "levels: "
+              << testing::yes_no(multirate[1] >= 2.)
+              << ", linear momentum at round-off (< 1e-14 sum |p|): "
+              << testing::yes_no(multirate[0] < 1e-14)
+              << ", energy balance within 1e-4 E(0) of the global step's: "
+              << testing::yes_no(std::abs(multirate[2] - global[2]) < 1e-4)
+              << std::endl;
+    }
+
   // Coining with ALE (prm/coining.prm's solved motion, M1, to its 600 us):
   // the tool drives a velocity face, whose work is counted per level. Its
   // material motion (zeta = gamma = 1, volumetric weight 1) has waves

@@ -8,7 +8,11 @@
 // doc/multirate.md: every rank runs the same level recursion) to 10 us,
 // where its steps span 2 levels, with the free and the consistent remap
 // energy; the 2 ranks move to the partition of the levels on the way
-// (Multirate partition = levels).
+// (Multirate partition = levels). And with heat: the necking bar of
+// prm/stretching_bar.prm (ALE, the solved motion, thermo-plasticity with
+// conduction, the consistent remap energy) with multirate steps to 13 us,
+// where they span 2 levels (from 12 us on): the entropy (47e) of the level
+// steps, its pair rates across levels refluxed, across the partition.
 
 #include <alesph/scenes/ale_motion.h>
 #include <alesph/solver/solver.h>
@@ -137,13 +141,48 @@ main(int argc, char **argv)
        "I - ALE motion/Volumetric convection energy=consistent",
        "D - Time/Time stepping=multirate"});
 
+  // (the settings of prm/stretching_bar.prm)
+  const RunParameters necking_multirate =
+    testing::parameters({"A - Scene/Scene=stretching_bar",
+                         "A - Scene/Resolution=M1",
+                         "A - Scene/Stretching velocity=227",
+                         "B - Material/Model=thermo_plasticity",
+                         "B - Material/Density=8960",
+                         "B - Material/Young's modulus=124e9",
+                         "B - Material/Poisson's ratio=0.34",
+                         "B - Material/Yield stress=90e6",
+                         "B - Material/Hardening modulus=292e6",
+                         "B - Material/Hardening exponent=0.31",
+                         "B - Material/Strain rate coefficient=0.025",
+                         "B - Material/Reference strain rate=1",
+                         "B - Material/Softening exponent=1.09",
+                         "B - Material/Transition temperature=298.15",
+                         "B - Material/Melting temperature=1356",
+                         "B - Material/Thermal conductivity=386",
+                         "B - Material/Specific heat=383",
+                         "B - Material/Thermal expansion=5e-5",
+                         "B - Material/Reference temperature=573.15",
+                         "C - Discretisation/Formulation=ale",
+                         "D - Time/End time=13e-6",
+                         "D - Time/Time stepping=multirate",
+                         "G - Output/Write VTU=false",
+                         "I - ALE motion/Motion=solved",
+                         "I - ALE motion/Alpha=1",
+                         "I - ALE motion/Gamma=0.005",
+                         "I - ALE motion/Zeta=0.02",
+                         "I - ALE motion/F bar=axial_z",
+                         "I - ALE motion/Volumetric weight=0.02",
+                         "I - ALE motion/Spring stretch=pair",
+                         "I - ALE motion/Plastic remap energy=consistent"});
+
   for (const auto &prm : {twisting,
                           rotating,
                           ale_thermal,
                           taylor,
                           taylor_ale,
                           taylor_ale_multirate,
-                          taylor_ale_multirate_consistent})
+                          taylor_ale_multirate_consistent,
+                          necking_multirate})
     {
       unsigned int repartitions = 0;
       const auto   parallel     = run(prm, MPI_COMM_WORLD, &repartitions);
@@ -162,9 +201,14 @@ main(int argc, char **argv)
               << testing::yes_no(d < 1e-10);
       // (multirate, Multirate partition = levels: the 2 ranks moved to a
       // partition of the levels on the way, 1 time measured, 2026-12-24)
-      if (prm.time_stepping == "multirate")
+      if (prm.time_stepping == "multirate" && prm.scene == "taylor_bar")
         deallog << ", repartitioned by the levels on the way: "
                 << testing::yes_no(repartitions >= 1);
+      // (with heat: 2 levels at the end, on 1 rank and on 2)
+      if (prm.time_stepping == "multirate" && prm.scene == "stretching_bar")
+        deallog << ", 2 levels at the end: "
+                << testing::yes_no(parallel.back().extra.back() == 2. &&
+                                   serial.back().extra.back() == 2.);
       deallog << std::endl;
     }
 }
