@@ -323,7 +323,7 @@ main(int argc, char **argv)
   bad_input("projection with a clamped face",
             {"--set", "D - Time/Angular momentum projection=true"},
             {"Angular momentum projection", "clamped"});
-  // (multirate ALE covers the solved motion, isothermal, with the paper's
+  // (multirate ALE covers the solved motion, with the paper's
   // remap (74), its energy and the volumetric convection's free or
   // consistent; the prescribed motions and the other remaps are refused)
   bad_input("multirate with a prescribed ALE motion",
@@ -348,12 +348,18 @@ main(int argc, char **argv)
             {"D - Time/Time stepping",
              "multirate",
              "Plastic remap split = stages"});
-  bad_input("multirate with heat",
+  // (heat is covered since 2026-12-24; its weak heat flux faces and
+  // entropy sources are not)
+  bad_input("multirate with a heat flux face",
             {"--set",
+             "A - Scene/Scene=box",
+             "--set",
              "B - Material/Model=mie_gruneisen",
              "--set",
+             "E - Box/Face x+/Thermal condition=heat_flux",
+             "--set",
              "D - Time/Time stepping=multirate"},
-            {"D - Time/Time stepping", "multirate", "thermal"});
+            {"D - Time/Time stepping", "multirate", "heat flux face"});
   bad_input("multirate with FV",
             {"--set",
              "C - Discretisation/Method=fv",
