@@ -392,10 +392,10 @@ namespace alesph
             "Lagrangian SPH (and FV with CFL <= 0.45) and ALE with I - ALE "
             "motion/Motion = solved (its material pair forces and J_Psi "
             "flux refluxed too, the plastic remap once per level step), "
-            "isothermal, without "
-            "body forces, "
-            "tractions, the angular momentum projection or prescribed-strain "
-            "layers, for now.",
+            "isothermal or with heat (the entropy (47e) per level step, its "
+            "pair rates refluxed), without body forces, tractions, heat "
+            "flux faces, entropy sources, the angular momentum projection "
+            "or prescribed-strain layers, for now.",
             Patterns::Selection("global|multirate"));
       s.add("Multirate levels",
             multirate_levels,
