@@ -8,6 +8,10 @@
 #   options  the prm file and two more options of ours: Volumetric
 #            convection energy = consistent, Boundary-consistent pairs
 #            = true
+#   multirate  the prm file with D - Time/Time stepping = multirate (ours)
+# The balance has the returns' loss after the remaps (remap_return_loss)
+# in it since 2026-12-24 (doc/ale_plasticity.md, "The return after the
+# remap").
 # Runs on NP ranks (default 1) into W (default /tmp/alesph-balance); a run
 # whose monitors.csv already reaches 80 us is not repeated. Writes
 # doc/results/taylor_bar_ale_balance.csv (the last row of each run) and
@@ -22,7 +26,7 @@ mkdir -p "$W"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 levels=${*:-"M1 M2 M3"}
 for M in $levels; do
-  for v in paper prm options; do
+  for v in paper prm options multirate; do
     d=$W/${v}_$M
     if [ -f $d/monitors.csv ] && tail -n1 $d/monitors.csv | grep -q "^8.0000000000e-05"; then
       continue
@@ -32,6 +36,7 @@ for M in $levels; do
       paper) extra=(--set "I - ALE motion/Plastic remap energy=free") ;;
       options) extra=(--set "I - ALE motion/Volumetric convection energy=consistent"
                       --set "C - Discretisation/Boundary-consistent pairs=true") ;;
+      multirate) extra=(--set "D - Time/Time stepping=multirate") ;;
     esac
     mpirun -np $NP $B/alesph prm/taylor_bar_ale.prm \
       --set "A - Scene/Resolution=$M" --set "G - Output/Write VTU=false" \

@@ -1,8 +1,8 @@
 """Chart and summary of benchmarks/taylor_bar_ale_balance.sh: the energy
-balance E + D_num + D_plastic - W_ext - E(0) over E(0) of the Taylor bar
-ALE (prm/taylor_bar_ale.prm) against time, M1-M3, for the paper's
-remap, the prm file's (the consistent remap) and the prm file with two
-more options of ours.
+balance E + D_num + D_plastic + D_return - W_ext - E(0) over E(0) of the
+Taylor bar ALE (prm/taylor_bar_ale.prm) against time, M1-M3, for the
+paper's remap, the prm file's (the consistent remap), the prm file with
+two more options of ours and the prm file with multirate steps (ours).
 
     plot_taylor_bar_ale_balance.py WORK_DIR OUT_DIR
 """
@@ -19,10 +19,12 @@ work, out = sys.argv[1:3]
 variants = [("paper", "paper's remap (Plastic remap energy = free)"),
             ("prm", "prm file (consistent remap, ours)"),
             ("options", "prm file + volumetric correction + boundary-"
-                        "consistent pairs (ours)")]
+                        "consistent pairs (ours)"),
+            ("multirate", "prm file, multirate steps (ours)")]
 levels = ["M1", "M2", "M3"]
 styles = {"M1": ":", "M2": "--", "M3": "-"}
-colours = {"paper": "tab:red", "prm": "tab:blue", "options": "tab:green"}
+colours = {"paper": "tab:red", "prm": "tab:blue", "options": "tab:green",
+           "multirate": "tab:purple"}
 rows = []
 fig, ax = plt.subplots(figsize=(7.5, 4.5))
 for v, label in variants:
@@ -41,6 +43,7 @@ for v, label in variants:
                      f"{x['energy_balance'] / E0:.4e}",
                      f"{max(abs(y) for y in b) / 100:.4e}",
                      f"{x['plastic_dissipation']:.4f}",
+                     f"{x.get('remap_return_loss', float('nan')) / E0:.4e}",
                      f"{(3.2e-3 + x['probe_foot_ux']) * 1e3:.3f}",
                      f"{(32.4e-3 + x['probe_top_uz']) * 1e3:.3f}",
                      f"{x['min_neighbour_distance_ratio']:.4f}",
@@ -62,6 +65,7 @@ with open(os.path.join(out, "taylor_bar_ale_balance.csv"), "w") as f:
     w = csv.writer(f)
     w.writerow(["settings", "resolution", "steps", "time_s", "balance_over_E0",
                 "max_abs_balance_over_E0", "plastic_dissipation_J",
+                "return_loss_over_E0",
                 "foot_radius_mm", "length_mm", "regularity_end",
                 "regularity_min"])
     w.writerows(rows)
