@@ -14,6 +14,7 @@
 
 #include <alesph/solver/solver.h>
 
+#include <array>
 #include <memory>
 
 #include "taylor_bar_parameters.h"
@@ -93,6 +94,129 @@ main(int argc, char **argv)
           deallog << ", angular momentum drifts by more than 1e-8 relative: "
                   << testing::yes_no(max_dA > 1e-8) << std::endl;
       }
+
+  // The reference update of the updated reference form (20) (ours, the
+  // re-referencing of the paper's refs. [33, 37]; doc/forms.md): the
+  // rotating column with chi := x, F_Phi := I, F_bar_Psi := F^-1 and the
+  // pair graph built again every 5 steps. At each update the mass
+  // sum Omega J_Psi rho_X, the linear and angular momenta and the kinetic
+  // and stored energies are unchanged to round-off (F and v unchanged per
+  // particle, Omega_new = J_Phi Omega, the densities per referential
+  // volume divided by J_Phi); over the run the linear momentum stays at
+  // round-off, the projection (75)-(78) keeps the angular momentum, and
+  // the energy balance closes as the total Lagrangian run's does.
+  // Measured 2026-12-24 (to 0.02 s, 3 updates): see doc/forms.md. Checked
+  // to fail (doc/forms.md): the mass and energy checks when the momentum is
+  // not divided by J_Phi at the update, the momentum checks when the
+  // volumes are not scaled by J_Phi.
+  {
+    const auto run = [&](const std::string &formulation,
+                         const std::string &interval) {
+      const RunParameters prm = testing::parameters(
+        {"A - Scene/Scene=rotating_column",
+         "A - Scene/Resolution=M1",
+         "D - Time/End time=0.02",
+         "D - Time/Angular momentum projection=true",
+         "C - Discretisation/Formulation=" + formulation,
+         "C - Discretisation/Reference update interval=" + interval,
+         "G - Output/Write VTU=false"});
+      auto solver = std::make_unique<Solver>(prm, MPI_COMM_WORLD, quiet);
+      solver->setup();
+      const auto mass = [&]() {
+        double m = 0.;
+        for (unsigned int a = 0; a < solver->graph().n_owned; ++a)
+          m += solver->graph().volume[a] * solver->state().J_psi[a];
+        return Utilities::MPI::sum(m, MPI_COMM_WORLD) * prm.density;
+      };
+      const Monitors m0      = solver->compute_monitors();
+      const double   p_scale = testing::momentum_scale(*solver, prm.density);
+      const double   A0      = std::abs(m0.angular_momentum[2]);
+      const double   E0      = m0.total_energy;
+      double         jump_M = 0., jump_p = 0., jump_L = 0., jump_E = 0.,
+             max_p = 0., max_dA = 0., max_balance = 0.;
+      unsigned int updates = 0;
+      while (solver->time() < prm.end_time * (1 - 1e-12))
+        {
+          solver->step();
+          if (solver->reference_update_due())
+            {
+              const Monitors b  = solver->compute_monitors();
+              const double   Mb = mass();
+              solver            = continue_on_updated_reference(*solver,
+                                                     prm,
+                                                     MPI_COMM_WORLD,
+                                                     quiet);
+              const Monitors a  = solver->compute_monitors();
+              ++updates;
+              jump_M = std::max(jump_M, std::abs(mass() - Mb) / Mb);
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  jump_p = std::max(jump_p,
+                                    std::abs(a.linear_momentum[i] -
+                                             b.linear_momentum[i]) /
+                                      p_scale);
+                  jump_L = std::max(jump_L,
+                                    std::abs(a.angular_momentum[i] -
+                                             b.angular_momentum[i]) /
+                                      A0);
+                }
+              jump_E = std::max({jump_E,
+                                 std::abs(a.kinetic_energy - b.kinetic_energy) /
+                                   E0,
+                                 std::abs(a.internal_energy -
+                                          b.internal_energy) /
+                                   E0,
+                                 std::abs(a.energy_balance - b.energy_balance) /
+                                   E0});
+            }
+          const Monitors m = solver->compute_monitors();
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              max_p =
+                std::max(max_p, std::abs(m.linear_momentum[i]) / p_scale);
+              max_dA = std::max(max_dA,
+                                std::abs(m.angular_momentum[i] -
+                                         m0.angular_momentum[i]) /
+                                  A0);
+            }
+          max_balance = std::max(max_balance, std::abs(m.energy_balance) / E0);
+        }
+      std::cerr << formulation << " " << interval << ": updates " << updates
+                << " jump_M " << jump_M << " jump_p " << jump_p << " jump_L "
+                << jump_L << " jump_E " << jump_E << " max_p " << max_p
+                << " max_dA " << max_dA << " balance " << max_balance
+                << " E " << solver->compute_monitors().total_energy / E0
+                << std::endl;
+      return std::array<double, 8>{{double(updates),
+                                    jump_M,
+                                    jump_p,
+                                    jump_L,
+                                    jump_E,
+                                    max_p,
+                                    max_dA,
+                                    max_balance}};
+    };
+    const auto tl = run("total_lagrangian", "0");
+    const auto ur = run("updated_reference", "5");
+    deallog << "updated_reference (20) with a reference update every 5 "
+               "steps, rotating column: 3 or more updates: "
+            << testing::yes_no(ur[0] >= 3)
+            << "; at each, the mass constant to 1e-14 relative: "
+            << testing::yes_no(ur[1] < 1e-14)
+            << ", linear momentum to 1e-14 sum |p|: "
+            << testing::yes_no(ur[2] < 1e-14)
+            << ", angular momentum to 1e-13 relative: "
+            << testing::yes_no(ur[3] < 1e-13)
+            << ", kinetic and stored energy and the balance to 1e-13 E(0): "
+            << testing::yes_no(ur[4] < 1e-13)
+            << "; over the run the linear momentum at round-off (< 1e-14 sum "
+               "|p|): "
+            << testing::yes_no(ur[5] < 1e-14)
+            << ", the angular momentum constant to 1e-12: "
+            << testing::yes_no(ur[6] < 1e-12)
+            << ", the balance within 1.5 times the total Lagrangian run's: "
+            << testing::yes_no(ur[7] < 1.5 * tl[7]) << std::endl;
+  }
 
   // The velocity-shifting form (19) (doc/forms.md), Fickian law with
   // A = 0.1 (ten times the default), on a free box whose middle the

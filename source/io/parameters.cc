@@ -276,6 +276,33 @@ namespace alesph
             "al. scales with the largest velocity; it keeps shifting where "
             "the material has stopped).",
             Patterns::Selection("local|maximum"));
+      s.add("Reference update interval",
+            reference_update_interval,
+            "0",
+            "Ours, not in the paper (whose §4.2 leaves the law of F_bar_Psi "
+            "open; the re-referencing of its refs. [33, 37]): with "
+            "Formulation = updated_reference, every this many steps the "
+            "current positions become the referential configuration "
+            "(chi := x, F_Phi := I, F_bar_Psi := F^-1, F and v unchanged "
+            "per particle) and the pair graph (neighbours, corrections "
+            "(49), volumes J_Phi Omega, pseudo-area vectors) is built "
+            "again on it; 0 = never (F_bar_Psi = I: the total Lagrangian "
+            "system to round-off). Method = sph, global time stepping, no "
+            "checkpoints or --resume, and scenes without traction, heat "
+            "flux or Dirichlet layers (doc/forms.md).",
+            Patterns::Integer(0));
+      s.add("Reference update stretch",
+            reference_update_stretch,
+            "0",
+            "Ours, not in the paper: the reference update of Reference "
+            "update interval also when some particle's F_Phi stretches its "
+            "neighbourhood by more than this, max(sigma_max(F_Phi), "
+            "1 / sigma_min(F_Phi)) - 1 > s (sigma the singular values; the "
+            "ratio of a pair's current to referential distance lies in "
+            "[sigma_min, sigma_max] to first order) [-], >= 0; 0 = off. "
+            "Checked after every step.",
+            Patterns::Double(),
+            non_negative());
       s.add("Kernel",
             kernel,
             "wendland_c2",
@@ -638,14 +665,46 @@ namespace alesph
                        "velocity_shifting (the projection's stage positions "
                        "(75) assume the particles move with v; here they "
                        "move with v - c, and mass flows between them)");
-    if (is_plastic() && (is_updated_reference() || is_eulerian()))
+    if (is_plastic() && is_eulerian())
       throw InputError("C - Discretisation/Formulation",
                        formulation,
-                       "total_lagrangian, ale or velocity_shifting with "
-                       "B - Material/Model = " +
+                       "total_lagrangian, ale, velocity_shifting or "
+                       "updated_reference with B - Material/Model = " +
                          material +
-                         " (the plastic state of the updated reference and "
-                         "Eulerian forms is not built; doc/forms.md)");
+                         " (the plastic state of the Eulerian form is not "
+                         "built; doc/forms.md)");
+    if (updates_reference())
+      {
+        const std::string which  = reference_update_interval > 0 ?
+                                     "C - Discretisation/Reference update "
+                                     "interval" :
+                                     "C - Discretisation/Reference update "
+                                     "stretch";
+        const std::string value  = reference_update_interval > 0 ?
+                                     std::to_string(reference_update_interval) :
+                                     [](const double x) {
+                                      std::ostringstream o;
+                                      o << x;
+                                      return o.str();
+                                    }(reference_update_stretch);
+        const auto        refuse = [&](const std::string &why) {
+          throw InputError(which, value, "0 (no reference update) " + why);
+        };
+        if (!is_updated_reference())
+          refuse("with C - Discretisation/Formulation = " + formulation +
+                 " (the reference update belongs to the updated reference "
+                 "form (20), Formulation = updated_reference)");
+        if (method != "sph")
+          refuse("with C - Discretisation/Method = " + method +
+                 " (the update builds an SPH pair graph on the current "
+                 "positions; the FV dual mesh is not rebuilt)");
+        if (time_stepping != "global")
+          refuse("with D - Time/Time stepping = " + time_stepping);
+        if (checkpoint_interval > 0. || checkpoint_wall_interval > 0.)
+          refuse("with J - Checkpoint/Interval or Wall-clock interval "
+                 "> 0 (a checkpoint does not hold the updated referential "
+                 "configuration: not built)");
+      }
     if (is_eulerian() && projection)
       throw InputError("D - Time/Angular momentum projection",
                        "true",

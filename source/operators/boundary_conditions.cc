@@ -6,11 +6,54 @@ namespace alesph
 {
   using namespace dealii;
 
+  Point<3>
+  BoundaryConditions::scene_point(const unsigned int a) const
+  {
+    if (scene_points)
+      return scene->lattice.position[graph->lattice_id[a]];
+    return Point<3>(graph->chi[3 * a],
+                    graph->chi[3 * a + 1],
+                    graph->chi[3 * a + 2]);
+  }
+
+  void
+  BoundaryConditions::reinit_updated(const Scene     &scene_,
+                                     const PairGraph &graph_)
+  {
+    AssertThrow(graph_.n_global == scene_.lattice.size(), ExcInternalError());
+    reinit(scene_, graph_);
+    scene_points = true;
+    // again, at the scene's points
+    const unsigned int n = graph->n_owned;
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        const Point<3> chi = scene_point(a);
+        if (scene->dummy_region)
+          dummy[a] = scene->dummy_region(chi);
+        if (scene->dirichlet_region)
+          in_dirichlet_layer[a] = scene->dirichlet_region(chi);
+      }
+    driven.clear();
+    for (unsigned int a = 0; a < n; ++a)
+      {
+        bool is_driven = scene->dirichlet_velocity && in_dirichlet_layer[a];
+        for (unsigned int f = 0; f < scene->faces.size(); ++f)
+          if ((graph->faces[a] & (1u << f)) &&
+              scene->faces[f].type == FaceCondition::Type::velocity &&
+              (!scene->faces[f].region ||
+               scene->faces[f].region(scene_point(a))))
+            is_driven = true;
+        if (is_driven)
+          driven.push_back(a);
+      }
+  }
+
   void
   BoundaryConditions::reinit(const Scene &scene_, const PairGraph &graph_)
   {
     scene                = &scene_;
     graph                = &graph_;
+    scene_points         = false;
     const unsigned int n = graph->n_owned;
     AssertThrow(scene->plane_strain_axis >= -1 && scene->plane_strain_axis < 3,
                 ExcMessage("scene '" + scene->name +
@@ -109,8 +152,10 @@ namespace alesph
     const std::uint32_t mask    = graph->faces[a];
     if (mask == 0)
       return false;
-    const double  *chi = &graph->chi[3 * a];
-    const Point<3> X(chi[0], chi[1], chi[2]);
+    // (the scene's lattice point: after a reference update of (20) the
+    // referential position is not on the plane, doc/forms.md)
+    const Point<3> X      = scene_point(a);
+    const double   chi[3] = {X[0], X[1], X[2]};
     for (unsigned int f = 0; f < scene->faces.size(); ++f)
       if ((mask & (1u << f)) &&
           scene->faces[f].type == FaceCondition::Type::contact)

@@ -241,10 +241,16 @@ namespace alesph
                                   out << parameters.used_parameters;
                                 });
         solver.run();
-        while (solver_object->repartition_requested())
+        while (solver_object->repartition_requested() ||
+               solver_object->reference_update_requested())
           {
             solver_object =
-              continue_repartitioned(*solver_object, parameters, comm, out);
+              solver_object->repartition_requested() ?
+                continue_repartitioned(*solver_object, parameters, comm, out) :
+                continue_on_updated_reference(*solver_object,
+                                              parameters,
+                                              comm,
+                                              out);
             solver_object->run();
           }
       }

@@ -70,7 +70,7 @@ namespace alesph
   Solver::extra_monitor_names() const
   {
     std::vector<std::string> names;
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         names.emplace_back("plastic_remap_energy");
         names.emplace_back("plastic_dissipation_after_remap");
@@ -89,6 +89,8 @@ namespace alesph
         names.emplace_back(name);
     if (form.plastic)
       names.emplace_back("min_neighbour_distance_ratio");
+    if (prm.updates_reference())
+      names.emplace_back("reference_updates");
     if (form.plastic && form.thermal)
       names.emplace_back("max_temperature");
     if (prm.projection)
@@ -173,7 +175,7 @@ namespace alesph
       budget.accounting() != EnergyBudget::Accounting::unchecked;
     m.external_work  = budget.external_work();
     m.energy_balance = budget.balance(m.total_energy);
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         m.extra.push_back(budget.remap_energy());
         m.extra.push_back(budget.plastic_remap_dissipation());
@@ -208,6 +210,8 @@ namespace alesph
       }
     if (form.plastic)
       m.extra.push_back(current_ratio);
+    if (prm.updates_reference())
+      m.extra.push_back(double(reference_updates));
     if (form.plastic && form.thermal)
       {
         double theta_max = 0.;

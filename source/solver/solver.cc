@@ -134,6 +134,30 @@ namespace alesph
                              "angular momentum projection or prescribed "
                              "strains, for now)");
       }
+    if (prm.updates_reference())
+      {
+        // (ours, doc/forms.md): the update re-bases the state on the
+        // current positions; what a scene defines on its own lattice
+        // beyond faces, regions and contact planes is not carried
+        std::string why;
+        if (the_scene.dummy_region || the_scene.dirichlet_region ||
+            the_scene.dirichlet_deformation || the_scene.dirichlet_velocity)
+          why = "a Dirichlet layer or dummy particles";
+        for (const auto &f : the_scene.faces)
+          if (why.empty() && (f.traction || (f.heat_flux && form.thermal)))
+            why = "a traction or heat flux face (its loads are shares of "
+                  "the referential face area)";
+        if (!why.empty())
+          throw InputError(prm.reference_update_interval > 0 ?
+                             "C - Discretisation/Reference update interval" :
+                             "C - Discretisation/Reference update stretch",
+                           prm.reference_update_interval > 0 ?
+                             std::to_string(prm.reference_update_interval) :
+                             std::to_string(prm.reference_update_stretch),
+                           "0 (no reference update) for scene " +
+                             the_scene.name + ", which has " + why +
+                             " (not carried across the update: not built)");
+      }
     budget.classify(the_scene, form.thermal);
     has_contact = false;
     for (const auto &f : the_scene.faces)
@@ -177,7 +201,13 @@ namespace alesph
                << std::endl;
       }
     else
-      pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
+      // (after a reference update of (20): on the current positions,
+      // doc/forms.md)
+      pair_graph =
+        build_sph_graph(reference ? reference->lattice : the_scene.lattice,
+                        gp,
+                        comm,
+                        &diagnostics);
     if (gp.boundary_consistent && prm.method != "fv")
       pout << "alesph: boundary-consistent pair vectors: "
            << diagnostics.consistency.iterations
@@ -263,7 +293,10 @@ namespace alesph
       }
     const FieldLayout &layout = fields.layout();
     const unsigned int n      = pair_graph.n_owned;
-    boundary.reinit(the_scene, pair_graph);
+    if (reference)
+      boundary.reinit_updated(the_scene, pair_graph);
+    else
+      boundary.reinit(the_scene, pair_graph);
     // the weak face loads: each node's share of its discrete boundary area
     // B_a (PairGraph::boundary_area) along the face's normal, so that the
     // forces of a uniform t_B = P N balance the pair forces of P
@@ -442,6 +475,11 @@ namespace alesph
     if (form.plastic) // an initial deformation beyond yield returns at once
       fields.plastic = fields.plastic_trial;
 
+    if (reference)
+      // after a reference update: on the particles they were on
+      for (unsigned int q = 0; q < the_scene.probes.size(); ++q)
+        the_scene.probes[q].point =
+          reference->lattice.position[reference->probe_ids[q]];
     probes.reinit(the_scene.probes, pair_graph, boundary.dummy_flags());
     for (unsigned int q = 0; q < the_scene.probes.size(); ++q)
       if (!the_scene.probes[q].given_as.empty() &&
@@ -515,7 +553,7 @@ namespace alesph
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     fields.save_base();
     budget.save();
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         plastic_gradients_at_start_of_step();
         if (convection.energy_consistent())
@@ -561,7 +599,7 @@ namespace alesph
                            0.);
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
-        if (form.ale && form.plastic && convection.energy_consistent())
+        if (form.remaps_plastic_state() && convection.energy_consistent())
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convection.add_stage_work(dt * SspRk3::weight[stage],
@@ -584,7 +622,7 @@ namespace alesph
           dispatch_update(stage, dt);
           t                = t_start + SspRk3::c[stage] * dt;
           plastic_stage_dt = SspRk3::c[stage] * dt;
-          if (convection.split_in_stages() && form.ale && form.plastic)
+          if (convection.split_in_stages() && form.remaps_plastic_state())
             {
               convection.set_stage_base(SspRk3::c[stage], fields);
               use_remap_base = true;
@@ -618,7 +656,7 @@ namespace alesph
         commit_plastic_state();
         if (heat)
           step_heat = fields.plastic_step_dissipation;
-        if (form.ale && !convection.split_in_stages())
+        if (form.remaps_plastic_state() && !convection.split_in_stages())
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convect_plastic_state(dt);

@@ -234,8 +234,18 @@ namespace alesph
             repartition_pending = true;
             break;
           }
+        // the updated reference form (20): continue on the current
+        // positions as the referential configuration (the application
+        // makes it: continue_on_updated_reference(); doc/forms.md)
+        if (prm.updates_reference() && t < prm.end_time - eps &&
+            (prm.max_steps == 0 || step_number < prm.max_steps) &&
+            reference_update_due())
+          {
+            reference_pending = true;
+            break;
+          }
       }
-    if (repartition_pending)
+    if (repartition_pending || reference_pending)
       {
         wall_before += std::chrono::duration<double>(
                          std::chrono::steady_clock::now() - wall_start)
@@ -254,6 +264,11 @@ namespace alesph
                       .count();
     pout << "alesph: reached t = " << t << " s in " << step_number << " steps, "
          << wall << " s wall; output in " << prm.output_directory << std::endl;
+    if (prm.updates_reference())
+      pout << "alesph: " << reference_updates
+           << " reference updates (the referential configuration chi of "
+              "the ratio below is that of the last update before each step)"
+           << std::endl;
     pout << "alesph: smallest neighbour distance |x_b - x_a| / |chi_b - "
             "chi_a| = "
          << smallest_ratio

@@ -80,6 +80,20 @@ namespace alesph
      * the body's largest |v| (C - Discretisation/Shifting velocity
      * scale). */
     std::string shifting_scale = "local";
+    /** Ours (doc/forms.md): the updated reference form's reference update
+     * every this many steps; 0: none (C - Discretisation/Reference update
+     * interval). */
+    unsigned int reference_update_interval = 0;
+    /** Ours: the update when the largest stretch of F_Phi,
+     * max(sigma_max, 1 / sigma_min) - 1, exceeds this; 0: none
+     * (C - Discretisation/Reference update stretch). */
+    double reference_update_stretch = 0.;
+    /** Either reference update law is on. */
+    bool
+    updates_reference() const
+    {
+      return reference_update_interval > 0 || reference_update_stretch > 0.;
+    }
 
     // D - Time
     double       end_time;

@@ -65,6 +65,13 @@ namespace alesph
       return local[q] >= 0;
     }
 
+    /** Probe @p q's owned node (when owns(q)). */
+    unsigned int
+    node(const unsigned int q) const
+    {
+      return static_cast<unsigned int>(local[q]);
+    }
+
     /** Referential distance from probe @p q's point to its particle. */
     double
     distance(const unsigned int q) const

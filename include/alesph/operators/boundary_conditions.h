@@ -24,6 +24,12 @@ namespace alesph
      * outlive this one. */
     void
     reinit(const Scene &scene, const PairGraph &graph);
+    /** As reinit(), on a graph whose referential positions are not the
+     * scene's lattice points (the updated reference form's reference
+     * update, doc/forms.md): the scene's regions and the contact planes
+     * are evaluated at the node's lattice point, by lattice id. */
+    void
+    reinit_updated(const Scene &scene, const PairGraph &graph);
 
     /**
      * The strong velocity of node @p a at material point @p X and @p time,
@@ -97,5 +103,10 @@ namespace alesph
     std::vector<char>         dummy;
     std::vector<unsigned int> driven;
     bool                      plane_strain = false;
+    /** reinit_updated(): the scene's points by lattice id. */
+    bool scene_points = false;
+    /** The scene's lattice point of owned node @p a. */
+    Point<3>
+    scene_point(const unsigned int a) const;
   };
 } // namespace alesph

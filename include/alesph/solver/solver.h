@@ -91,8 +91,13 @@ namespace alesph
        * (20a) and (20d) write "p_chi", "eta_chi" where, from (9), the
        * material densities p_X, eta_X are meant (the PDF extraction
        * drops the subscripts; J_bar_Psi p_X is the momentum per
-       * referential volume). The only F bar law built is F_bar_Psi = I
-       * (the total Lagrangian system, to round-off: test ale_patch).
+       * referential volume). F_bar_Psi = I until the first reference
+       * update (the total Lagrangian system, to round-off: test
+       * ale_patch); the update (ours, the re-referencing of the paper's
+       * refs. [33, 37]; C - Discretisation/Reference update interval and
+       * Reference update stretch, Solver::make_reference_update()) sets
+       * chi := x, F_Phi := I, F_bar_Psi := F^{-1} and builds the pair
+       * graph again on chi.
        */
       updated_reference,
       /**
@@ -149,6 +154,15 @@ namespace alesph
     bool thermal = false;
     /** Hencky von Mises plasticity: C_p^{-1} and eps_p per particle. */
     bool plastic = false;
+    /** The plastic state is remapped by (71)-(74) (ALE plasticity): not in
+     * the updated reference form (20), whose W = 0 makes the particles
+     * material points (the plastic state stays on its particle, as in the
+     * total Lagrangian form). */
+    bool
+    remaps_plastic_state() const
+    {
+      return ale && plastic && variant != Variant::updated_reference;
+    }
     /** ALE with the material motion solved by (41), (47f): p_W evolved,
      * W = p_W / (J_Psi rho_X). */
     bool solved_motion = false;
@@ -298,6 +312,63 @@ namespace alesph
     n_repartitions() const
     {
       return repartitions;
+    }
+
+    /**
+     * The reference update of the updated reference form (20) (ours where
+     * the paper is silent; the re-referencing of its refs. [33, 37],
+     * doc/forms.md, "The reference update"): the new referential
+     * configuration, per lattice id, the current positions x with the
+     * volumes J_Phi Omega (faces, dx and geometry the scene's), the probes'
+     * particles, and the count and step of the update.
+     */
+    struct ReferenceUpdate
+    {
+      Lattice                       lattice;
+      std::vector<global_dof_index> probe_ids;
+      unsigned int                  count = 0, step = 0;
+    };
+    /** Collective, after a step: C - Discretisation/Reference update
+     * interval steps since the last update, or the largest stretch of
+     * F_Phi (largest_reference_stretch()) beyond C - Discretisation/
+     * Reference update stretch. Always false in other forms. */
+    bool
+    reference_update_due();
+    /** Collective: max_a max(sigma_max(F_Phi), 1 / sigma_min(F_Phi)) - 1,
+     * sigma the singular values (0 at F_Phi = I). */
+    double
+    largest_reference_stretch() const;
+    /** Collective: the referential configuration of an update now. */
+    ReferenceUpdate
+    make_reference_update() const;
+    /** Before setup(): build the pair graph on @p u's lattice (the scene's
+     * faces, regions and contact planes stay those of its own lattice,
+     * looked up by lattice id). */
+    void
+    set_reference(ReferenceUpdate u)
+    {
+      reference         = std::make_unique<ReferenceUpdate>(std::move(u));
+      reference_updates = reference->count;
+      reference_step    = reference->step;
+    }
+    /** After restore() of the state before the update: re-base it on the
+     * new referential configuration, chi = x: F_Phi := I, F_bar_Psi :=
+     * F_bar_Psi F_Phi^{-1} = F^{-1}, the momentum and entropy per
+     * referential volume divided by J_Phi; then the derived fields. */
+    void
+    rebase_reference();
+    /** run() returned for a reference update (the application continues
+     * on a new Solver: continue_on_updated_reference()). */
+    bool
+    reference_update_requested() const
+    {
+      return reference_pending;
+    }
+    /** Reference updates so far. */
+    unsigned int
+    n_reference_updates() const
+    {
+      return reference_updates;
     }
 
     /**
@@ -884,11 +955,15 @@ namespace alesph
     SphGraphParameters graph_parameters;
     /** The partition's levels (set_partition_levels()), the levels of a
      * pending repartition or of the checkpoint to resume, its directory. */
-    std::vector<unsigned char> partition_levels, pending_partition;
-    std::string                pending_directory;
-    bool                       repartition_allowed = false;
-    bool                       repartition_pending = false;
-    unsigned int               repartitions        = 0;
+    std::vector<unsigned char>       partition_levels, pending_partition;
+    std::string                      pending_directory;
+    bool                             repartition_allowed = false;
+    bool                             repartition_pending = false;
+    unsigned int                     repartitions        = 0;
+    std::unique_ptr<ReferenceUpdate> reference;
+    unsigned int                     reference_updates = 0;
+    unsigned int                     reference_step    = 0;
+    bool                             reference_pending = false;
     /** The wall time of the run's earlier partitions (restore()). */
     double wall_before = 0.;
     /** This rank's checkpoint file, in memory. */
@@ -906,4 +981,17 @@ namespace alesph
                          const RunParameters &parameters,
                          MPI_Comm             comm,
                          std::ostream        &log);
+
+  /**
+   * The reference update of the updated reference form (20) (ours;
+   * doc/forms.md): the state of @p solver in memory (a snapshot, as for a
+   * repartition), a new Solver whose pair graph is built on the current
+   * positions, the state restored on it by lattice id and re-based
+   * (Solver::rebase_reference()). Collective.
+   */
+  std::unique_ptr<Solver>
+  continue_on_updated_reference(Solver              &solver,
+                                const RunParameters &parameters,
+                                MPI_Comm             comm,
+                                std::ostream        &log);
 } // namespace alesph
