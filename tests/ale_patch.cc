@@ -41,6 +41,7 @@
 #include <alesph/solver/solver.h>
 
 #include <array>
+#include <memory>
 #include <random>
 
 #include "tests.h"
@@ -52,8 +53,9 @@ namespace
 {
   struct Result
   {
-    double error_v = 0, error_theta = 0, error_P = 0;
-    bool   broke = false;
+    unsigned int updates = 0;
+    double       error_v = 0, error_theta = 0, error_P = 0;
+    bool         broke = false;
     // largest and smallest ratio of the solver's dt to alpha h_min / c_max
     // (c_max from the acoustic tensor, at the checked steps), and the
     // largest ratio of the referential speed c_max to the largest material
@@ -201,7 +203,7 @@ namespace
   }
 
   Result
-  run(const std::string &formulation)
+  run(const std::string &formulation, const std::string &update = "0")
   {
     std::ostream             quiet(nullptr);
     std::vector<std::string> sets = {"A - Scene/Scene=translation_patch",
@@ -210,6 +212,9 @@ namespace
                                      "C - Discretisation/Formulation=" +
                                        formulation,
                                      "D - Time/End time=0.5",
+                                     "C - Discretisation/Reference update "
+                                     "interval=" +
+                                       update,
                                      "G - Output/Write VTU=false"};
     // (the velocity-shifting form takes W from its shifting law, Fickian
     // by default, and reads no I - ALE motion)
@@ -221,52 +226,61 @@ namespace
     else if (formulation != "updated_reference" && formulation != "eulerian")
       sets.push_back("I - ALE motion/Period=0.5");
     const RunParameters prm = testing::parameters(sets);
-    Solver              solver(prm, MPI_COMM_WORLD, quiet);
-    solver.setup();
+    auto solver = std::make_unique<Solver>(prm, MPI_COMM_WORLD, quiet);
+    solver->setup();
     Result r;
     try
       {
-        const double E0 = solver.compute_monitors().total_energy;
+        const double E0 = solver->compute_monitors().total_energy;
         // the acoustic-tensor check at every 20th step (it costs a few
         // hundred eigenvalue solves per node)
         const bool check_dt = formulation == "ale";
-        while (solver.time() < prm.end_time * (1 - 1e-12))
+        while (solver->time() < prm.end_time * (1 - 1e-12))
           {
-            const bool check      = check_dt && solver.n_steps() % 20 == 0;
+            const bool check      = check_dt && solver->n_steps() % 20 == 0;
             double     c_material = 0, h_min = 0, c_max = 0;
             if (check)
-              c_max = acoustic_speed(solver, c_material, h_min);
-            const double dt = solver.step();
-            if (check && solver.time() < prm.end_time * (1 - 1e-12))
+              c_max = acoustic_speed(*solver, c_material, h_min);
+            const double dt = solver->step();
+            // (the updated reference form's reference update, ours)
+            if (solver->reference_update_due())
+              {
+                solver = continue_on_updated_reference(*solver,
+                                                       prm,
+                                                       MPI_COMM_WORLD,
+                                                       quiet);
+                ++r.updates;
+              }
+            if (check && solver->time() < prm.end_time * (1 - 1e-12))
               {
                 const double ratio =
-                  dt / (solver.parameters().cfl * h_min / c_max);
+                  dt / (solver->parameters().cfl * h_min / c_max);
                 r.max_dt_ratio = std::max(r.max_dt_ratio, ratio);
                 r.min_dt_ratio = std::min(r.min_dt_ratio, ratio);
                 r.max_referential =
                   std::max(r.max_referential, c_max / c_material);
               }
-            const Monitors m = solver.compute_monitors();
+            const Monitors m = solver->compute_monitors();
             r.error_v        = std::max(r.error_v, m.errors[0]);
             r.error_P        = std::max(r.error_P, m.errors[1]);
             r.error_theta    = std::max(r.error_theta, m.errors[2]);
-            r.dissipated     = solver.accumulated_dissipation() / E0;
+            r.dissipated     = solver->accumulated_dissipation() / E0;
             if (formulation == "eulerian")
-              for (unsigned int a = 0; a < solver.graph().n_owned; ++a)
-                if (!solver.is_dummy(a))
+              for (unsigned int a = 0; a < solver->graph().n_owned; ++a)
+                if (!solver->is_dummy(a))
                   {
-                    const double *chi   = &solver.graph().chi[3 * a];
-                    const double *psi   = solver.material_position(a);
+                    const double *chi   = &solver->graph().chi[3 * a];
+                    const double *psi   = solver->material_position(a);
                     const double  v0[3] = {3., 4., 0.};
                     for (unsigned int i = 0; i < 3; ++i)
                       {
                         r.psi_error =
                           std::max(r.psi_error,
                                    std::abs(psi[i] -
-                                            (chi[i] - v0[i] * solver.time())));
+                                            (chi[i] - v0[i] * solver->time())));
                         r.moved =
                           std::max(r.moved,
-                                   std::abs(solver.position(a)[i] - chi[i]));
+                                   std::abs(solver->position(a)[i] - chi[i]));
                       }
                   }
           }
@@ -912,16 +926,24 @@ namespace
         for (const auto &x : k == 0 ? a : b)
           sets.push_back(x);
         const RunParameters prm = testing::parameters(sets);
-        Solver              solver(prm, MPI_COMM_WORLD, quiet);
-        solver.setup();
+        auto solver = std::make_unique<Solver>(prm, MPI_COMM_WORLD, quiet);
+        solver->setup();
         for (unsigned int i = 0; i < steps; ++i)
-          solver.step();
-        const State        &st = solver.state();
-        const unsigned int  n  = solver.graph().n_owned;
+          {
+            solver->step();
+            // (the updated reference form's reference update, ours)
+            if (solver->reference_update_due())
+              solver = continue_on_updated_reference(*solver,
+                                                     prm,
+                                                     MPI_COMM_WORLD,
+                                                     quiet);
+          }
+        const State        &st = solver->state();
+        const unsigned int  n  = solver->graph().n_owned;
         std::vector<double> x(3 * n);
         for (unsigned int i = 0; i < n; ++i)
           for (unsigned int d = 0; d < 3; ++d)
-            x[3 * i + d] = solver.position(i)[d];
+            x[3 * i + d] = solver->position(i)[d];
         fields[k] = {x, st.momentum, st.F, st.entropy};
       }
     double diff = 0.;
@@ -1095,6 +1117,36 @@ main(int argc, char **argv)
             << testing::yes_no(!ur_patch.broke && ur_patch.error_v < 1e-10 &&
                                ur_patch.error_P < 1e-10 &&
                                ur_patch.error_theta < 1e-10)
+            << std::endl;
+    // The reference update (ours, doc/forms.md): never triggered (an
+    // interval beyond the run, a stretch it does not reach), the form is
+    // what it was, bit for bit; every 10 steps, the translation patch
+    // stays at round-off through the updates (F = I, v uniform: the
+    // re-based state and the rebuilt pair graph reproduce it exactly).
+    // Checked to fail (doc/forms.md): the first with the update at every
+    // step, the second when F_bar_Psi is left unchanged at the update.
+    const std::vector<std::string> never_interval = {
+      "C - Discretisation/Formulation=updated_reference",
+      "C - Discretisation/Reference update interval=1000"};
+    const std::vector<std::string> never_stretch = {
+      "C - Discretisation/Formulation=updated_reference",
+      "C - Discretisation/Reference update stretch=1000"};
+    const double d_never_i =
+      difference_after("mie_gruneisen", ur, never_interval, 40);
+    const double d_never_s =
+      difference_after("neo_hookean", ur, never_stretch, 40);
+    const Result ur_update = run("updated_reference", "10");
+    deallog << "updated reference form (20), reference update never "
+               "triggered: bit for bit the form without it (interval 1000: "
+            << testing::yes_no(d_never_i == 0.)
+            << ", stretch 1000: " << testing::yes_no(d_never_s == 0.)
+            << "); every 10 steps, translation patch: 5 or more updates: "
+            << testing::yes_no(ur_update.updates >= 5)
+            << ", velocity, stress and temperature errors below 1e-10 at "
+               "every step: "
+            << testing::yes_no(!ur_update.broke && ur_update.error_v < 1e-10 &&
+                               ur_update.error_P < 1e-10 &&
+                               ur_update.error_theta < 1e-10)
             << std::endl;
   }
   {

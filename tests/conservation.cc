@@ -12,6 +12,7 @@
 // stage position or convective term leaves a drift of the order of the
 // unprojected one, 1e-8 or more here).
 
+#include <alesph/base/exceptions.h>
 #include <alesph/solver/solver.h>
 
 #include <array>
@@ -111,9 +112,11 @@ main(int argc, char **argv)
   // volumes are not scaled by J_Phi.
   {
     const auto run = [&](const std::string &formulation,
-                         const std::string &interval) {
+                         const std::string &interval,
+                         const std::string &model) {
       const RunParameters prm = testing::parameters(
         {"A - Scene/Scene=rotating_column",
+         "B - Material/Model=" + model,
          "A - Scene/Resolution=M1",
          "D - Time/End time=0.02",
          "D - Time/Angular momentum projection=true",
@@ -132,61 +135,62 @@ main(int argc, char **argv)
       const double   p_scale = testing::momentum_scale(*solver, prm.density);
       const double   A0      = std::abs(m0.angular_momentum[2]);
       const double   E0      = m0.total_energy;
-      double         jump_M = 0., jump_p = 0., jump_L = 0., jump_E = 0.,
-             max_p = 0., max_dA = 0., max_balance = 0.;
+      double jump_M = 0., jump_p = 0., jump_L = 0., jump_E = 0., max_p = 0.,
+             max_dA = 0., max_balance = 0.;
       unsigned int updates = 0;
-      while (solver->time() < prm.end_time * (1 - 1e-12))
+      try
         {
-          solver->step();
-          if (solver->reference_update_due())
+          while (solver->time() < prm.end_time * (1 - 1e-12))
             {
-              const Monitors b  = solver->compute_monitors();
-              const double   Mb = mass();
-              solver            = continue_on_updated_reference(*solver,
-                                                     prm,
-                                                     MPI_COMM_WORLD,
-                                                     quiet);
-              const Monitors a  = solver->compute_monitors();
-              ++updates;
-              jump_M = std::max(jump_M, std::abs(mass() - Mb) / Mb);
+              solver->step();
+              if (solver->reference_update_due())
+                {
+                  const Monitors b  = solver->compute_monitors();
+                  const double   Mb = mass();
+                  solver            = continue_on_updated_reference(*solver,
+                                                         prm,
+                                                         MPI_COMM_WORLD,
+                                                         quiet);
+                  const Monitors a  = solver->compute_monitors();
+                  ++updates;
+                  jump_M = std::max(jump_M, std::abs(mass() - Mb) / Mb);
+                  for (unsigned int i = 0; i < 3; ++i)
+                    {
+                      jump_p = std::max(jump_p,
+                                        std::abs(a.linear_momentum[i] -
+                                                 b.linear_momentum[i]) /
+                                          p_scale);
+                      jump_L = std::max(jump_L,
+                                        std::abs(a.angular_momentum[i] -
+                                                 b.angular_momentum[i]) /
+                                          A0);
+                    }
+                  jump_E = std::max(
+                    {jump_E,
+                     std::abs(a.kinetic_energy - b.kinetic_energy) / E0,
+                     std::abs(a.internal_energy - b.internal_energy) / E0,
+                     std::abs(a.energy_balance - b.energy_balance) / E0});
+                }
+              const Monitors m = solver->compute_monitors();
               for (unsigned int i = 0; i < 3; ++i)
                 {
-                  jump_p = std::max(jump_p,
-                                    std::abs(a.linear_momentum[i] -
-                                             b.linear_momentum[i]) /
-                                      p_scale);
-                  jump_L = std::max(jump_L,
-                                    std::abs(a.angular_momentum[i] -
-                                             b.angular_momentum[i]) /
+                  max_p =
+                    std::max(max_p, std::abs(m.linear_momentum[i]) / p_scale);
+                  max_dA = std::max(max_dA,
+                                    std::abs(m.angular_momentum[i] -
+                                             m0.angular_momentum[i]) /
                                       A0);
                 }
-              jump_E = std::max({jump_E,
-                                 std::abs(a.kinetic_energy - b.kinetic_energy) /
-                                   E0,
-                                 std::abs(a.internal_energy -
-                                          b.internal_energy) /
-                                   E0,
-                                 std::abs(a.energy_balance - b.energy_balance) /
-                                   E0});
+              max_balance =
+                std::max(max_balance, std::abs(m.energy_balance) / E0);
             }
-          const Monitors m = solver->compute_monitors();
-          for (unsigned int i = 0; i < 3; ++i)
-            {
-              max_p =
-                std::max(max_p, std::abs(m.linear_momentum[i]) / p_scale);
-              max_dA = std::max(max_dA,
-                                std::abs(m.angular_momentum[i] -
-                                         m0.angular_momentum[i]) /
-                                  A0);
-            }
-          max_balance = std::max(max_balance, std::abs(m.energy_balance) / E0);
         }
-      std::cerr << formulation << " " << interval << ": updates " << updates
-                << " jump_M " << jump_M << " jump_p " << jump_p << " jump_L "
-                << jump_L << " jump_E " << jump_E << " max_p " << max_p
-                << " max_dA " << max_dA << " balance " << max_balance
-                << " E " << solver->compute_monitors().total_energy / E0
-                << std::endl;
+      catch (const InstabilityError &)
+        {
+          // (the run stopped: every check "no")
+          jump_M = jump_p = jump_L = jump_E = max_p = max_dA = max_balance =
+            1e300;
+        }
       return std::array<double, 8>{{double(updates),
                                     jump_M,
                                     jump_p,
@@ -196,26 +200,30 @@ main(int argc, char **argv)
                                     max_dA,
                                     max_balance}};
     };
-    const auto tl = run("total_lagrangian", "0");
-    const auto ur = run("updated_reference", "5");
-    deallog << "updated_reference (20) with a reference update every 5 "
-               "steps, rotating column: 3 or more updates: "
-            << testing::yes_no(ur[0] >= 3)
-            << "; at each, the mass constant to 1e-14 relative: "
-            << testing::yes_no(ur[1] < 1e-14)
-            << ", linear momentum to 1e-14 sum |p|: "
-            << testing::yes_no(ur[2] < 1e-14)
-            << ", angular momentum to 1e-13 relative: "
-            << testing::yes_no(ur[3] < 1e-13)
-            << ", kinetic and stored energy and the balance to 1e-13 E(0): "
-            << testing::yes_no(ur[4] < 1e-13)
-            << "; over the run the linear momentum at round-off (< 1e-14 sum "
-               "|p|): "
-            << testing::yes_no(ur[5] < 1e-14)
-            << ", the angular momentum constant to 1e-12: "
-            << testing::yes_no(ur[6] < 1e-12)
-            << ", the balance within 1.5 times the total Lagrangian run's: "
-            << testing::yes_no(ur[7] < 1.5 * tl[7]) << std::endl;
+    for (const std::string model : {"neo_hookean", "mie_gruneisen"})
+      {
+        const auto tl = run("total_lagrangian", "0", model);
+        const auto ur = run("updated_reference", "5", model);
+        deallog
+          << "updated_reference (20) with a reference update every 5 "
+             "steps, rotating column, "
+          << model << ": 3 or more updates: " << testing::yes_no(ur[0] >= 3)
+          << "; at each, the mass constant to 1e-14 relative: "
+          << testing::yes_no(ur[1] < 1e-14)
+          << ", linear momentum to 1e-14 sum |p|: "
+          << testing::yes_no(ur[2] < 1e-14)
+          << ", angular momentum to 1e-13 relative: "
+          << testing::yes_no(ur[3] < 1e-13)
+          << ", kinetic and stored energy and the balance to 1e-13 E(0): "
+          << testing::yes_no(ur[4] < 1e-13)
+          << "; over the run the linear momentum at round-off (< 1e-14 sum "
+             "|p|): "
+          << testing::yes_no(ur[5] < 1e-14)
+          << ", the angular momentum constant to 1e-12: "
+          << testing::yes_no(ur[6] < 1e-12)
+          << ", the balance within 1.5 times the total Lagrangian run's: "
+          << testing::yes_no(ur[7] < 1.5 * tl[7]) << std::endl;
+      }
   }
 
   // The velocity-shifting form (19) (doc/forms.md), Fickian law with

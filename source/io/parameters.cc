@@ -288,8 +288,8 @@ namespace alesph
             "(49), volumes J_Phi Omega, pseudo-area vectors) is built "
             "again on it; 0 = never (F_bar_Psi = I: the total Lagrangian "
             "system to round-off). Method = sph, global time stepping, no "
-            "checkpoints or --resume, and scenes without traction, heat "
-            "flux or Dirichlet layers (doc/forms.md).",
+            "checkpoints or --resume, and scenes without traction or heat "
+            "flux faces (doc/forms.md).",
             Patterns::Integer(0));
       s.add("Reference update stretch",
             reference_update_stretch,

@@ -137,12 +137,12 @@ namespace alesph
     if (prm.updates_reference())
       {
         // (ours, doc/forms.md): the update re-bases the state on the
-        // current positions; what a scene defines on its own lattice
-        // beyond faces, regions and contact planes is not carried
+        // current positions; the traction and heat flux loads, shares of
+        // the referential face area, are not carried
+        // (the Dirichlet layer and the dummy particles are carried: their
+        // regions are evaluated at the scene's lattice points, their data
+        // at the material points Psi, which the update leaves)
         std::string why;
-        if (the_scene.dummy_region || the_scene.dirichlet_region ||
-            the_scene.dirichlet_deformation || the_scene.dirichlet_velocity)
-          why = "a Dirichlet layer or dummy particles";
         for (const auto &f : the_scene.faces)
           if (why.empty() && (f.traction || (f.heat_flux && form.thermal)))
             why = "a traction or heat flux face (its loads are shares of "
