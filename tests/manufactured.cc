@@ -14,6 +14,8 @@
 
 #include <alesph/solver/solver.h>
 
+#include <memory>
+
 #include "tests.h"
 
 using namespace alesph;
@@ -26,7 +28,8 @@ namespace
          const std::string &formulation,
          const bool         dummies,
          const std::string &end_time  = "1e-3",
-         const std::string &amplitude = "5e-4")
+         const std::string &amplitude = "5e-4",
+         const std::string &update    = "0")
   {
     std::ostream             quiet(nullptr);
     const std::string        nn   = std::to_string(n);
@@ -42,19 +45,27 @@ namespace
         (dummies ? "false" : "true"),
       "D - Time/End time=" + end_time,
       "A - Scene/Manufactured amplitude=" + amplitude,
+      "C - Discretisation/Reference update interval=" + update,
       "G - Output/Write VTU=false"};
     // Table 2's motion (a total Lagrangian run refuses ALE motion
     // parameters, and so does the Eulerian form, W = -F^-1 v)
-    if (formulation != "total_lagrangian" && formulation != "eulerian")
+    if (formulation != "total_lagrangian" && formulation != "eulerian" &&
+        formulation != "updated_reference")
       sets.insert(sets.end(),
                   {"I - ALE motion/Amplitude=1e-4",
                    "I - ALE motion/Period=1e-3"});
     const RunParameters prm = testing::parameters(sets);
-    Solver              solver(prm, MPI_COMM_WORLD, quiet);
-    solver.setup();
-    while (solver.time() < prm.end_time * (1 - 1e-12))
-      solver.step();
-    return solver.compute_monitors().errors;
+    auto solver = std::make_unique<Solver>(prm, MPI_COMM_WORLD, quiet);
+    solver->setup();
+    while (solver->time() < prm.end_time * (1 - 1e-12))
+      {
+        solver->step();
+        // (the updated reference form's reference update, ours)
+        if (solver->reference_update_due())
+          solver =
+            continue_on_updated_reference(*solver, prm, MPI_COMM_WORLD, quiet);
+      }
+    return solver->compute_monitors().errors;
   }
 
   double
@@ -128,6 +139,32 @@ main(int argc, char **argv)
     deallog << "Eulerian form, U0 = 0.02 m, 9^3 to 5e-3 s: stress error "
                "below the total Lagrangian one: "
             << testing::yes_no(eu_big[1] < tl_big[1]) << std::endl;
+  }
+  {
+    // The updated reference form (20) with the reference update every 2
+    // steps (ours, doc/forms.md: chi := x, F_bar_Psi := F^-1, the pair
+    // graph and the dummy band's neighbourhoods built again on x), U0 =
+    // 0.02 m to 5e-3 s (4 and 9 updates): second order in every field, the
+    // errors within 5% of the form without updates (measured 2026-12-24:
+    // 9^3 v, P, theta 3.2%, 2.4%, 2.2% below, 17^3 1.3%, 1.7%, 1.1%
+    // below; 33^3 in doc/forms.md). Checked to fail (doc/forms.md) with
+    // F_bar_Psi left unchanged at the update.
+    const auto e9  = errors(9, "updated_reference", true, "5e-3", "0.02", "2");
+    const auto e17 = errors(17, "updated_reference", true, "5e-3", "0.02", "2");
+    const auto n9  = errors(9, "updated_reference", true, "5e-3", "0.02");
+    const auto n17 = errors(17, "updated_reference", true, "5e-3", "0.02");
+    bool       close = true;
+    for (unsigned int f = 0; f < 3; ++f)
+      close = close && std::abs(e9[f] - n9[f]) < 0.05 * n9[f] &&
+              std::abs(e17[f] - n17[f]) < 0.05 * n17[f];
+    bool second = true;
+    for (unsigned int f = 0; f < 3; ++f)
+      second = second && order(e9, e17, f) >= 1.8;
+    deallog << "updated reference form, reference update every 2 steps, "
+               "U0 = 0.02 m, 9^3 and 17^3 to 5e-3 s: every order >= 1.8: "
+            << testing::yes_no(second)
+            << ", errors within 5% of the form without the update: "
+            << testing::yes_no(close) << std::endl;
   }
   {
     const auto e9  = errors(9, "total_lagrangian", false);

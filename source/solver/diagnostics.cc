@@ -90,7 +90,10 @@ namespace alesph
     if (form.plastic)
       names.emplace_back("min_neighbour_distance_ratio");
     if (prm.updates_reference())
-      names.emplace_back("reference_updates");
+      {
+        names.emplace_back("reference_updates");
+        names.emplace_back("min_lattice_distance_ratio");
+      }
     if (form.plastic && form.thermal)
       names.emplace_back("max_temperature");
     if (prm.projection)
@@ -211,7 +214,10 @@ namespace alesph
     if (form.plastic)
       m.extra.push_back(current_ratio);
     if (prm.updates_reference())
-      m.extra.push_back(double(reference_updates));
+      {
+        m.extra.push_back(double(reference_updates));
+        m.extra.push_back(current_lattice_ratio);
+      }
     if (form.plastic && form.thermal)
       {
         double theta_max = 0.;

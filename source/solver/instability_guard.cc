@@ -205,6 +205,33 @@ namespace alesph
               }
           }
       }
+    if (prm.updates_reference())
+      {
+        // (the updated reference form's reference update, doc/forms.md:
+        // the ratio above is to the last update's chi; this one to the
+        // scene's lattice, comparable with the total Lagrangian one)
+        const auto &X0 = the_scene.lattice.position;
+        double      q2 = std::numeric_limits<double>::infinity();
+        for (unsigned int a = 0; a < n; ++a)
+          {
+            const double   *xa = fields.node(a) + offset;
+            const Point<3> &Xa = X0[pair_graph.lattice_id[a]];
+            for (unsigned int k = pair_graph.row_start[a];
+                 k < pair_graph.row_start[a + 1];
+                 ++k)
+              {
+                const unsigned int b  = pair_graph.col[k];
+                const double      *xb = fields.node(b) + offset;
+                const double       dX2 =
+                  Xa.distance_square(X0[pair_graph.lattice_id[b]]);
+                double dx2 = 0.;
+                for (unsigned int i = 0; i < 3; ++i)
+                  dx2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
+                q2 = std::min(q2, dx2 / dX2);
+              }
+          }
+        current_lattice_ratio = Utilities::MPI::min(std::sqrt(q2), comm);
+      }
     const double ratio  = std::sqrt(r2min);
     const double gratio = Utilities::MPI::min(ratio, comm);
     smallest_ratio      = std::min(smallest_ratio, gratio);

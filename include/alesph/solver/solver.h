@@ -791,6 +791,10 @@ namespace alesph
     /** The same ratio at the start of the last step (1 before the first:
      * the particles start at chi). */
     double current_ratio = 1.;
+    /** With reference updates: the smallest |x_b - x_a| / |X_b - X_a|
+     * over the pairs, X the scene's lattice points (the total Lagrangian
+     * ratio's reference), at the start of the last step. */
+    double current_lattice_ratio = 1.;
     /** The return mapping's step: the stage's time since t^n. */
     double plastic_stage_dt = 0;
     /** Thermo-plasticity: the temperature at t^n of each owned node, at
