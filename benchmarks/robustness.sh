@@ -15,8 +15,9 @@
 # $CTLF_FORMULATION), ale_fv (ALE vertex-centred FV, C - Discretisation/
 # Method = fv), and the forms of §4 (doc/forms.md): vs_sph (velocity
 # shifting (19), the Fickian law at its default), ur_sph (updated reference
-# (20), F_bar_Psi = I), eu_sph (Eulerian (22), which refuses both scenes:
-# free surfaces). Sweeps, each about the scene's prm file:
+# (20), F_bar_Psi = I), ru_sph (the same with the reference update, ours:
+# Reference update stretch = 0.2), eu_sph (Eulerian (22), which refuses both
+# scenes: free surfaces). Sweeps, each about the scene's prm file:
 #   twisting column (prm/twisting_column.prm, RES, to 0.1 s): CFL 0.3-1.5,
 #     Omega_0 105-400 rad/s, resolution M1-M3, beta of (79) 0-0.1 m (ALE);
 #   Taylor bar (prm/taylor_bar.prm / taylor_bar_ale.prm, RES, to 80 us):
@@ -58,6 +59,9 @@ method_sets() { # scene method
     # the forms of §4 (doc/forms.md): none reads an ALE motion
     vs_sph) echo "C - Discretisation/Formulation=velocity_shifting;I - ALE motion/Motion=none" ;;
     ur_sph) echo "C - Discretisation/Formulation=updated_reference;I - ALE motion/Motion=none" ;;
+    # (ours, doc/forms.md: with the reference update when the stretch of
+    # F_Phi passes 0.2)
+    ru_sph) echo "C - Discretisation/Formulation=updated_reference;C - Discretisation/Reference update stretch=0.2;I - ALE motion/Motion=none" ;;
     eu_sph) echo "C - Discretisation/Formulation=eulerian;I - ALE motion/Motion=none" ;;
     ale_fv)
       if [ "$1" = twisting ]; then

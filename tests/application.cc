@@ -707,6 +707,44 @@ main(int argc, char **argv)
              "--set",
              "I - ALE motion/Period=0.5"},
             {"I - ALE motion/Period", "0.5", "updated_reference has W = 0"});
+  // the reference update of (20) (ours, doc/forms.md)
+  bad_input("a reference update with total_lagrangian",
+            {"--set", "C - Discretisation/Reference update interval=10"},
+            {"C - Discretisation/Reference update interval",
+             "10",
+             "Formulation = updated_reference"});
+  bad_input("a reference update with checkpoints",
+            {"--set",
+             "C - Discretisation/Formulation=updated_reference",
+             "--set",
+             "C - Discretisation/Reference update stretch=0.1",
+             "--set",
+             "J - Checkpoint/Interval=0.01"},
+            {"C - Discretisation/Reference update stretch",
+             "0.1",
+             "checkpoint does not hold"});
+  bad_input("a reference update with FV",
+            {"--set",
+             "C - Discretisation/Formulation=updated_reference",
+             "--set",
+             "C - Discretisation/Reference update interval=10",
+             "--set",
+             "C - Discretisation/Method=fv"},
+            {"C - Discretisation/Reference update interval",
+             "10",
+             "FV dual mesh is not rebuilt"});
+  bad_input("a reference update with a traction face",
+            {"--set",
+             "A - Scene/Scene=box",
+             "--set",
+             "E - Box/Face x+/Condition=traction",
+             "--set",
+             "C - Discretisation/Formulation=updated_reference",
+             "--set",
+             "C - Discretisation/Reference update interval=10"},
+            {"C - Discretisation/Reference update interval",
+             "10",
+             "traction or heat flux face"});
   // a parameter given twice in one file, and a bad --set with
   // --print-parameters
   {
