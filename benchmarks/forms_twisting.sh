@@ -15,12 +15,15 @@ run tl prm/twisting_column.prm
 run vs001 prm/twisting_column.prm --set "C - Discretisation/Formulation=velocity_shifting"
 run vs01 prm/twisting_column.prm --set "C - Discretisation/Formulation=velocity_shifting" --set "C - Discretisation/Shifting coefficient=0.1"
 run ur prm/twisting_column.prm --set "C - Discretisation/Formulation=updated_reference"
+# the reference update (ours, doc/forms.md)
+run ur_i10 prm/twisting_column.prm --set "C - Discretisation/Formulation=updated_reference" --set "C - Discretisation/Reference update interval=10"
+run ur_s02 prm/twisting_column.prm --set "C - Discretisation/Formulation=updated_reference" --set "C - Discretisation/Reference update stretch=0.2"
 run ale prm/twisting_column_ale.prm
 run fv prm/twisting_column.prm --set "C - Discretisation/Method=fv"
 /usr/bin/python3 - <<'PY'
 import csv
 O = "/tmp/alesph-forms-twist"
-for n in ["tl", "vs001", "vs01", "ur", "ale", "fv"]:
+for n in ["tl", "vs001", "vs01", "ur", "ur_i10", "ur_s02", "ale", "fv"]:
     r = list(csv.DictReader(open(f"{O}/{n}/monitors.csv"), skipinitialspace=True))
     e, E0 = r[-1], float(r[0]["total_energy"])
     print(f"{n}: steps {e['step']}, t {float(e['time']):.4g}, probe A u = "
