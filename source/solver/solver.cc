@@ -148,15 +148,20 @@ namespace alesph
             why = "a traction or heat flux face (its loads are shares of "
                   "the referential face area)";
         if (!why.empty())
-          throw InputError(prm.reference_update_interval > 0 ?
-                             "C - Discretisation/Reference update interval" :
-                             "C - Discretisation/Reference update stretch",
-                           prm.reference_update_interval > 0 ?
-                             std::to_string(prm.reference_update_interval) :
-                             std::to_string(prm.reference_update_stretch),
-                           "0 (no reference update) for scene " +
-                             the_scene.name + ", which has " + why +
-                             " (not carried across the update: not built)");
+          throw InputError(
+            prm.reference_update_interval > 0 ?
+              "C - Discretisation/Reference update interval" :
+              "C - Discretisation/Reference update stretch",
+            prm.reference_update_interval > 0 ?
+              std::to_string(prm.reference_update_interval) :
+              [](const double x) {
+                std::ostringstream o;
+                o << x;
+                return o.str();
+              }(prm.reference_update_stretch),
+            "0 (no reference update) for scene " + the_scene.name +
+              ", which has " + why +
+              " (not carried across the update: not built)");
       }
     budget.classify(the_scene, form.thermal);
     has_contact = false;
