@@ -910,19 +910,21 @@ namespace
    * entropies, relative to the largest magnitude of each.
    */
   double
-  difference_after(const std::string              &model,
-                   const std::vector<std::string> &a,
-                   const std::vector<std::string> &b,
-                   const unsigned int              steps)
+  difference_after(
+    const std::string              &model,
+    const std::vector<std::string> &a,
+    const std::vector<std::string> &b,
+    const unsigned int              steps,
+    const std::vector<std::string> &scene = {"A - Scene/Scene=twisting_column",
+                                             "A - Scene/Resolution=M1"})
   {
     std::ostream                     quiet(nullptr);
     std::vector<std::vector<double>> fields[2];
     for (unsigned int k = 0; k < 2; ++k)
       {
-        std::vector<std::string> sets = {"A - Scene/Scene=twisting_column",
-                                         "A - Scene/Resolution=M1",
-                                         "B - Material/Model=" + model,
-                                         "G - Output/Write VTU=false"};
+        std::vector<std::string> sets = scene;
+        sets.push_back("B - Material/Model=" + model);
+        sets.push_back("G - Output/Write VTU=false");
         for (const auto &x : k == 0 ? a : b)
           sets.push_back(x);
         const RunParameters prm = testing::parameters(sets);
@@ -944,7 +946,11 @@ namespace
         for (unsigned int i = 0; i < n; ++i)
           for (unsigned int d = 0; d < 3; ++d)
             x[3 * i + d] = solver->position(i)[d];
-        fields[k] = {x, st.momentum, st.F, st.entropy};
+        std::vector<double> eps_p;
+        if (solver->formulation().plastic)
+          for (unsigned int i = 0; i < n; ++i)
+            eps_p.push_back(solver->plastic_strain(i));
+        fields[k] = {x, st.momentum, st.F, st.entropy, eps_p};
       }
     double diff = 0.;
     for (unsigned int f = 0; f < fields[0].size(); ++f)
@@ -1111,6 +1117,24 @@ main(int argc, char **argv)
             << testing::yes_no(d_thermal < 1e-12)
             << ", neo-Hookean: " << testing::yes_no(d_iso < 1e-12) << ")"
             << std::endl;
+    // (fourth increment: plastic models, W = 0, the plastic state not
+    // remapped; the Taylor bar M1, 150 steps, TL's within 1e-12 relative,
+    // eps_p included; measured 2026-12-24: 2.5e-14. Checked to fail
+    // ("no": 2.8e-3) against TL with a yield stress 1% higher)
+    const std::vector<std::string> bar = {
+      "A - Scene/Scene=taylor_bar",
+      "A - Scene/Resolution=M1",
+      "B - Material/Density=8930",
+      "B - Material/Young's modulus=117e9",
+      "B - Material/Poisson's ratio=0.35",
+      "B - Material/Yield stress=0.4e9",
+      "B - Material/Hardening modulus=0.1e9"};
+    const double d_plastic =
+      difference_after("hencky_plasticity", tl, ur, 150, bar);
+    deallog << "updated reference form (20) with F_bar_Psi = I, Hencky "
+               "plasticity, Taylor bar M1, 150 steps: within 1e-12 "
+               "relative of total Lagrangian: "
+            << testing::yes_no(d_plastic < 1e-12) << std::endl;
     const Result ur_patch = run("updated_reference");
     deallog << "updated reference form (20), translation patch: velocity, "
                "stress and temperature errors below 1e-10 at every step: "
