@@ -70,7 +70,7 @@ namespace alesph
   Solver::extra_monitor_names() const
   {
     std::vector<std::string> names;
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         names.emplace_back("plastic_remap_energy");
         names.emplace_back("plastic_dissipation_after_remap");
@@ -90,6 +90,11 @@ namespace alesph
         names.emplace_back(name);
     if (form.plastic)
       names.emplace_back("min_neighbour_distance_ratio");
+    if (prm.updates_reference())
+      {
+        names.emplace_back("reference_updates");
+        names.emplace_back("min_lattice_distance_ratio");
+      }
     if (form.plastic && form.thermal)
       names.emplace_back("max_temperature");
     if (prm.projection)
@@ -174,7 +179,7 @@ namespace alesph
       budget.accounting() != EnergyBudget::Accounting::unchecked;
     m.external_work  = budget.external_work();
     m.energy_balance = budget.balance(m.total_energy);
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         m.extra.push_back(budget.remap_energy());
         m.extra.push_back(budget.plastic_remap_dissipation());
@@ -210,6 +215,11 @@ namespace alesph
       }
     if (form.plastic)
       m.extra.push_back(current_ratio);
+    if (prm.updates_reference())
+      {
+        m.extra.push_back(double(reference_updates));
+        m.extra.push_back(current_lattice_ratio);
+      }
     if (form.plastic && form.thermal)
       {
         double theta_max = 0.;

@@ -137,6 +137,35 @@ namespace alesph
                              "angular momentum projection or prescribed "
                              "strains, for now)");
       }
+    if (prm.updates_reference())
+      {
+        // (ours, doc/forms.md): the update re-bases the state on the
+        // current positions; the traction and heat flux loads, shares of
+        // the referential face area, are not carried
+        // (the Dirichlet layer and the dummy particles are carried: their
+        // regions are evaluated at the scene's lattice points, their data
+        // at the material points Psi, which the update leaves)
+        std::string why;
+        for (const auto &f : the_scene.faces)
+          if (why.empty() && (f.traction || (f.heat_flux && form.thermal)))
+            why = "a traction or heat flux face (its loads are shares of "
+                  "the referential face area)";
+        if (!why.empty())
+          throw InputError(
+            prm.reference_update_interval > 0 ?
+              "C - Discretisation/Reference update interval" :
+              "C - Discretisation/Reference update stretch",
+            prm.reference_update_interval > 0 ?
+              std::to_string(prm.reference_update_interval) :
+              [](const double x) {
+                std::ostringstream o;
+                o << x;
+                return o.str();
+              }(prm.reference_update_stretch),
+            "0 (no reference update) for scene " + the_scene.name +
+              ", which has " + why +
+              " (not carried across the update: not built)");
+      }
     budget.classify(the_scene, form.thermal);
     has_contact = false;
     for (const auto &f : the_scene.faces)
@@ -180,7 +209,13 @@ namespace alesph
                << std::endl;
       }
     else
-      pair_graph = build_sph_graph(the_scene.lattice, gp, comm, &diagnostics);
+      // (after a reference update of (20): on the current positions,
+      // doc/forms.md)
+      pair_graph =
+        build_sph_graph(reference ? reference->lattice : the_scene.lattice,
+                        gp,
+                        comm,
+                        &diagnostics);
     if (gp.boundary_consistent && prm.method != "fv")
       pout << "alesph: boundary-consistent pair vectors: "
            << diagnostics.consistency.iterations
@@ -266,7 +301,10 @@ namespace alesph
       }
     const FieldLayout &layout = fields.layout();
     const unsigned int n      = pair_graph.n_owned;
-    boundary.reinit(the_scene, pair_graph);
+    if (reference)
+      boundary.reinit_updated(the_scene, pair_graph);
+    else
+      boundary.reinit(the_scene, pair_graph);
     // the weak face loads: each node's share of its discrete boundary area
     // B_a (PairGraph::boundary_area) along the face's normal, so that the
     // forces of a uniform t_B = P N balance the pair forces of P
@@ -445,6 +483,11 @@ namespace alesph
     if (form.plastic) // an initial deformation beyond yield returns at once
       fields.plastic = fields.plastic_trial;
 
+    if (reference)
+      // after a reference update: on the particles they were on
+      for (unsigned int q = 0; q < the_scene.probes.size(); ++q)
+        the_scene.probes[q].point =
+          reference->lattice.position[reference->probe_ids[q]];
     probes.reinit(the_scene.probes, pair_graph, boundary.dummy_flags());
     for (unsigned int q = 0; q < the_scene.probes.size(); ++q)
       if (!the_scene.probes[q].given_as.empty() &&
@@ -518,7 +561,7 @@ namespace alesph
       dt = std::max(prm.end_time - t, 1e-6 * dt);
     fields.save_base();
     budget.save();
-    if (form.ale && form.plastic)
+    if (form.remaps_plastic_state())
       {
         plastic_gradients_at_start_of_step();
         if (convection.energy_consistent())
@@ -564,7 +607,7 @@ namespace alesph
                            0.);
         if (form.solved_motion)
           stage_material_dissipation[stage] = rhs_material_dissipation;
-        if (form.ale && form.plastic && convection.energy_consistent())
+        if (form.remaps_plastic_state() && convection.energy_consistent())
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convection.add_stage_work(dt * SspRk3::weight[stage],
@@ -587,7 +630,7 @@ namespace alesph
           dispatch_update(stage, dt);
           t                = t_start + SspRk3::c[stage] * dt;
           plastic_stage_dt = SspRk3::c[stage] * dt;
-          if (convection.split_in_stages() && form.ale && form.plastic)
+          if (convection.split_in_stages() && form.remaps_plastic_state())
             {
               convection.set_stage_base(SspRk3::c[stage], fields);
               use_remap_base = true;
@@ -621,7 +664,7 @@ namespace alesph
         commit_plastic_state();
         if (heat)
           step_heat = fields.plastic_step_dissipation;
-        if (form.ale && !convection.split_in_stages())
+        if (form.remaps_plastic_state() && !convection.split_in_stages())
           {
             TimerOutput::Scope scope(computing_timer, "plastic remap");
             convect_plastic_state(dt);
