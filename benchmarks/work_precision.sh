@@ -14,7 +14,13 @@
 #   run (total Lagrangian FV at M5 = 17 x 97 x 17 nodes, 1 rank), at
 #   M1-M4.
 # Methods: tl_sph, ale_sph (the sinusoidal motion (79) of the prm files),
-# ctlf (classical TL SPH, formulation $CTLF_FORMULATION), tl_fv, ale_fv. A
+# ctlf (classical TL SPH, formulation $CTLF_FORMULATION), tl_fv, ale_fv,
+# and the forms of §4 (doc/forms.md; manufactured study only, on the total
+# Lagrangian prm file): vs_sph (velocity shifting (19), the Fickian law),
+# ur_sph (updated reference (20), F_bar_Psi = I), ur_update_sph (the same
+# with a reference update every 2 steps, ours), eul_sph (Eulerian (22),
+# the inflow/outflow state on the dummy band, ours). NAME (default
+# work_precision) names the CSV and the chart. A
 # method that refuses a scene (exit code 2) or that the guard stops (exit
 # code 3) is recorded as such, with no error. Wall time is the whole
 # process (set-up included), measured on this machine: run it idle.
@@ -33,7 +39,8 @@ ranks=${RANKS:-"1 2"}
 methods=${METHODS:-"tl_sph ale_sph ctlf tl_fv ale_fv"}
 CTLF_FORMULATION=${CTLF_FORMULATION:-classical_total_lagrangian}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-csv=$OUT/work_precision.csv
+NAME=${NAME:-work_precision}
+csv=$OUT/$NAME.csv
 {
   echo "# $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), commit $(git rev-parse --short HEAD), command: SIZES=\"$sizes\" RESOLUTIONS=\"$resolutions\" RANKS=\"$ranks\" METHODS=\"$methods\" benchmarks/work_precision.sh $studies"
   echo "study,method,ranks,resolution,nodes,steps,wall_s,outcome,error_velocity,error_stress,error_temperature,error_twist_A"
@@ -46,7 +53,7 @@ sets_of() { # study method -> prm and --set assignments, ';'-separated
   local study=$1 m=$2 prm
   if [ $study = manufactured ]; then
     case $m in
-      tl_* | ctlf) prm=$W/manufactured_tl.prm ;;
+      tl_* | ctlf | vs_* | ur_* | eul_*) prm=$W/manufactured_tl.prm ;;
       *) prm=prm/manufactured.prm ;;
     esac
   else
@@ -62,6 +69,10 @@ sets_of() { # study method -> prm and --set assignments, ';'-separated
     ctlf) s+=";C - Discretisation/Formulation=$CTLF_FORMULATION;C - Discretisation/Method=sph" ;;
     tl_fv) s+=";C - Discretisation/Formulation=total_lagrangian;C - Discretisation/Method=fv" ;;
     ale_fv) s+=";C - Discretisation/Formulation=ale;C - Discretisation/Method=fv" ;;
+    vs_sph) s+=";C - Discretisation/Formulation=velocity_shifting" ;;
+    ur_sph) s+=";C - Discretisation/Formulation=updated_reference" ;;
+    ur_update_sph) s+=";C - Discretisation/Formulation=updated_reference;C - Discretisation/Reference update interval=2" ;;
+    eul_sph) s+=";C - Discretisation/Formulation=eulerian" ;;
   esac
   echo "$s"
 }
@@ -143,4 +154,4 @@ for study in $studies; do
     done
   done
 done
-/usr/bin/python3 scripts/plot_work_precision.py $csv $OUT/work_precision.png
+/usr/bin/python3 scripts/plot_work_precision.py $csv $OUT/$NAME.png

@@ -21,7 +21,8 @@ error_of = {"manufactured": ("error_velocity", "relative L2 error of v at t = 1 
             "twisting": ("error_twist_A",
                          "L2 error of the twist history at A\n(against FV M5)")}
 colours = {"tl_sph": "C0", "ale_sph": "C1", "ctlf": "C2", "tl_fv": "C3",
-           "ale_fv": "C4"}
+           "ale_fv": "C4", "vs_sph": "C5", "ur_sph": "C6",
+           "ur_update_sph": "C7", "eul_sph": "C8"}
 fig, axes = plt.subplots(len(studies), 2, figsize=(10, 4 * len(studies)),
                          squeeze=False)
 for i, study in enumerate(studies):
