@@ -16,6 +16,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <boost/serialization/utility.hpp>
+
 // Checkpoint and restart (README, "Checkpoints"): per rank one binary file
 // with the solver's counters, the energy budget, the probes and the State
 // (evolved, history and derived fields of the owned nodes), so that a
@@ -57,6 +59,45 @@ namespace alesph
       static const std::vector<std::string> names = {
         "header", "parameters", "counters", "budget", "probes", "pvd", "state"};
       return names;
+    }
+
+    /** The optional records between "pvd" and "state" (ours), taken out
+     * of @p records: "partition" (multirate, Multirate partition = levels:
+     * the levels the partition was made with) and "ids" (the owned
+     * particles' lattice ids, since format 2's resume on another rank
+     * count; a checkpoint of before has none). */
+    struct Optional
+    {
+      bool        has_partition = false, has_ids = false;
+      std::size_t partition_begin = 0, partition_end = 0, ids_begin = 0,
+                  ids_end = 0;
+    };
+
+    template <typename RecordList>
+    Optional
+    take_optional_records(RecordList &records)
+    {
+      Optional o;
+      for (const char *name : {"ids", "partition"})
+        if (records.size() > 2 &&
+            records[records.size() - 2].name == std::string(name))
+          {
+            const auto &r = records[records.size() - 2];
+            if (std::string(name) == "ids")
+              {
+                o.has_ids   = true;
+                o.ids_begin = r.begin;
+                o.ids_end   = r.end;
+              }
+            else
+              {
+                o.has_partition   = true;
+                o.partition_begin = r.begin;
+                o.partition_end   = r.end;
+              }
+            records.erase(records.end() - 2);
+          }
+      return o;
     }
 
     /** The 64-bit FNV-1a hash of @p n bytes at @p p, continuing @p h. */
@@ -532,7 +573,69 @@ namespace alesph
       std::vector<double>                         counters, budget, probes;
       std::vector<std::pair<double, std::string>> pvd;
       std::vector<unsigned char>                  partition;
+      /** Written on another rank count (n_written ranks): the particles of
+       * the files this rank read, their lattice ids and State rows (as
+       * State::serialize() lays them out), and the sum of their counts of
+       * shortened remaps. */
+      bool                          other_ranks = false;
+      unsigned int                  n_written   = 0;
+      std::vector<global_dof_index> ids;
+      std::vector<char>             state;
+      double                        limited = 0;
     };
+
+    std::vector<char>
+    redistribute_state(const char                          *data,
+                       const std::size_t                    size,
+                       const std::vector<global_dof_index> &old_ids,
+                       const std::vector<global_dof_index> &new_ids,
+                       const std::size_t                    n_lattice,
+                       const MPI_Comm                       comm);
+
+    /** The rank files rank_0000.bin, rank_0001.bin, ... in @p dir: how
+     * many, counted from 0 up to the first one missing. */
+    unsigned int
+    count_rank_files(const std::string &dir)
+    {
+      unsigned int n = 0;
+      while (std::filesystem::exists(rank_file(dir, n)))
+        ++n;
+      return n;
+    }
+
+    /** The fields of State::serialize()'s @p data: name, where its bytes
+     * begin, how many; false if they do not fit @p data. */
+    struct StateField
+    {
+      std::string name;
+      std::size_t at, bytes;
+    };
+    bool
+    state_fields(const char              *data,
+                 const std::size_t        size,
+                 std::vector<StateField> &f)
+    {
+      f.clear();
+      for (std::size_t pos = 0; pos < size;)
+        {
+          std::uint64_t n = 0, b = 0;
+          if (size - pos < 8)
+            return false;
+          std::memcpy(&n, data + pos, 8);
+          if (n > size - pos - 8 || size - pos - 8 - n < 8)
+            return false;
+          StateField x;
+          x.name.assign(data + pos + 8, n);
+          std::memcpy(&b, data + pos + 8 + n, 8);
+          if (b > size - pos - 16 - n)
+            return false;
+          x.at    = pos + 16 + n;
+          x.bytes = b;
+          f.push_back(x);
+          pos = x.at + b;
+        }
+      return true;
+    }
   } // namespace
 
   std::string
@@ -645,6 +748,13 @@ namespace alesph
                       partition_levels.end());
         w.end_record();
       }
+    // (the owned particles' lattice ids, in the State's order: a resume
+    // on another rank count finds each particle's rows by them)
+    w.begin_record("ids");
+    w.pod(std::uint64_t(pair_graph.n_owned));
+    for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+      w.pod(std::uint64_t(pair_graph.lattice_id[a]));
+    w.end_record();
     w.begin_record("state");
     fields.serialize(w.data, true);
     w.end_record();
@@ -660,7 +770,275 @@ namespace alesph
 
     // this rank's file of the checkpoint @p dir: checked, the State read
     // into fields, the rest into @p l
+    // a checkpoint of another rank count, @p n_files rank files: this rank
+    // reads the files rank, rank + ranks, ... (none if rank >= n_files),
+    // checks each as load() does and keeps its particles (lattice ids and
+    // State rows) in @p l; what is global it keeps from file 0 (rank 0),
+    // resume() then sends it to every rank and each particle to its rank
+    const auto load_other = [&](const std::string &dir,
+                                const unsigned int n_files,
+                                Loaded            &l) -> Verdict {
+      l.other_ranks = true;
+      l.n_written   = n_files;
+      Verdict v;
+      v.value             = dir;
+      const auto mismatch = [&](const std::string &value,
+                                const std::string &allowed) {
+        v.kind  = Verdict::mismatch;
+        v.value = value;
+        v.what  = allowed;
+        return v;
+      };
+      const auto damaged = [&](const std::string &reason,
+                               const std::string &what = intact) {
+        v.kind   = Verdict::damaged;
+        v.what   = what;
+        v.reason = reason;
+        return v;
+      };
+      // this run's State fields and their bytes per particle (a rank
+      // without particles learns them from the others; collective, so
+      // before any return)
+      std::vector<char> own;
+      fields.serialize(own, true);
+      std::vector<StateField> mine;
+      AssertThrow(state_fields(own.data(), own.size(), mine),
+                  ExcInternalError());
+      std::vector<double> per_particle(mine.size(), 0.);
+      for (std::size_t k = 0; k < mine.size(); ++k)
+        if (pair_graph.n_owned > 0)
+          per_particle[k] = double(mine[k].bytes / pair_graph.n_owned);
+      Utilities::MPI::max(per_particle, comm, per_particle);
+      std::vector<std::vector<char>> rows(mine.size());
+      l.probes.assign(probes.checkpoint_values().size(), 0.);
+
+      if (prm.method == "fv")
+        return mismatch(dir,
+                        "a run on the rank count that wrote it (" +
+                          std::to_string(n_files) + " rank files; this run " +
+                          "has " + std::to_string(ranks) +
+                          " ranks): with C - Discretisation/Method = fv a "
+                          "checkpoint resumes on its own rank count only");
+      for (unsigned int f = rank; f < n_files; f += ranks)
+        {
+          const std::string file = rank_file(dir, f);
+          v.value                = file;
+          v.file = std::filesystem::path(file).filename().string();
+          std::ifstream in(file, std::ios::binary);
+          if (!in)
+            {
+              const std::string why = std::strerror(errno);
+              return damaged("the file cannot be read: " + why);
+            }
+          std::vector<char> data((std::istreambuf_iterator<char>(in)),
+                                 std::istreambuf_iterator<char>());
+          if (in.bad())
+            return damaged("it cannot be read to its end");
+          std::vector<Record> records;
+          bool                other_format = false;
+          if (const std::string reason = verify(data, records, other_format);
+              !reason.empty())
+            {
+              if (!other_format)
+                return damaged(reason);
+              return mismatch(dir,
+                              "a checkpoint of format " +
+                                std::to_string(format_version) + " (" + reason +
+                                ")");
+            }
+          try
+            {
+              const Optional optional = take_optional_records(records);
+              bool           in_order = records.size() == record_names().size();
+              for (std::size_t i = 0; in_order && i < records.size(); ++i)
+                in_order = records[i].name == record_names()[i];
+              if (!in_order)
+                {
+                  std::string names;
+                  for (const auto &r : records)
+                    names +=
+                      (names.empty() ? "'" : ", '") + printable(r.name) + "'";
+                  throw Malformed{"its records are " + names};
+                }
+              const auto reader = [&](const std::size_t i) {
+                return Reader(data,
+                              records[i].begin,
+                              records[i].end,
+                              records[i].name);
+              };
+              Reader     h = reader(0);
+              const auto n = h.pod<std::uint64_t>();
+              if (n > n_files)
+                return damaged(
+                  "it was written by " + std::to_string(n) + " ranks, and " +
+                    std::filesystem::path(rank_file(dir, n_files))
+                      .filename()
+                      .string() +
+                    " is missing",
+                  "a checkpoint directory with the files of all the ranks "
+                  "that wrote it");
+              if (n < n_files)
+                throw Malformed{"it was written by " + std::to_string(n) +
+                                " ranks, the directory holds " +
+                                std::to_string(n_files) + " rank files"};
+              if (const auto r = h.pod<std::uint64_t>(); r != f)
+                throw Malformed{"it holds the part of rank " +
+                                std::to_string(r)};
+              const auto n_global = h.pod<std::uint64_t>();
+              const auto n_owned  = h.pod<std::uint64_t>();
+              h.done();
+              if (n_global != pair_graph.n_global)
+                return mismatch(dir,
+                                "a checkpoint of this discretisation (" +
+                                  std::to_string(pair_graph.n_global) +
+                                  " particles; it has " +
+                                  std::to_string(n_global) + ")");
+              if (!optional.has_ids)
+                return mismatch(
+                  dir,
+                  "a run on the rank count that wrote it (" +
+                    std::to_string(n) + " ranks; this run has " +
+                    std::to_string(ranks) +
+                    "), or a checkpoint that records its particles' "
+                    "lattice ids (record 'ids'; this one, of an older "
+                    "alesph, has none)");
+              {
+                Reader id(data, optional.ids_begin, optional.ids_end, "ids");
+                if (id.pod<std::uint64_t>() != n_owned)
+                  throw Malformed{"record 'ids' does not hold " +
+                                  std::to_string(n_owned) + " ids"};
+                for (std::uint64_t a = 0; a < n_owned; ++a)
+                  {
+                    const auto i = id.pod<std::uint64_t>();
+                    if (i >= the_scene.lattice.size())
+                      throw Malformed{"record 'ids' holds the id " +
+                                      std::to_string(i) + ", beyond the " +
+                                      std::to_string(the_scene.lattice.size()) +
+                                      " lattice points"};
+                    l.ids.push_back(i);
+                  }
+                id.done();
+              }
+              Reader            p      = reader(1);
+              const std::string stored = p.text();
+              p.done();
+              if (const std::string what =
+                    parameter_difference(stored, physics_parameters(prm));
+                  !what.empty())
+                return mismatch(dir,
+                                "a checkpoint written with the same physics "
+                                "parameters (" +
+                                  what + ")");
+              const auto numbers = [&](const std::size_t i,
+                                       const std::size_t size) {
+                Reader r = reader(i);
+                auto   x = r.numbers();
+                r.done();
+                if (x.size() != size)
+                  throw Malformed{"record '" + records[i].name + "' holds " +
+                                  std::to_string(x.size()) + " numbers, not " +
+                                  std::to_string(size)};
+                return x;
+              };
+              const auto counters = numbers(2, 14);
+              const auto budget_v =
+                numbers(3, budget.checkpoint_values().size());
+              const auto probes_v = numbers(4, l.probes.size());
+              l.limited += counters[13];
+              for (std::size_t i = 0; i < probes_v.size(); ++i)
+                l.probes[i] += probes_v[i];
+              Reader            pv = reader(5);
+              const std::size_t np = pv.pod<std::uint64_t>();
+              if (np > (records[5].end - records[5].begin) / 16)
+                throw Malformed{"record 'pvd' ends early"};
+              std::vector<std::pair<double, std::string>> pvd(np);
+              for (auto &[time, name] : pvd)
+                {
+                  time = pv.pod<double>();
+                  name = pv.text();
+                }
+              pv.done();
+              if (f == 0)
+                {
+                  l.counters = counters;
+                  l.budget   = budget_v;
+                  l.pvd      = pvd;
+                  if (optional.has_partition)
+                    {
+                      Reader     pr(data,
+                                optional.partition_begin,
+                                optional.partition_end,
+                                "partition");
+                      const auto m = pr.pod<std::uint64_t>();
+                      if (m !=
+                          optional.partition_end - optional.partition_begin - 8)
+                        throw Malformed{"record 'partition' ends early"};
+                      l.partition.assign(data.begin() +
+                                           optional.partition_begin + 8,
+                                         data.begin() + optional.partition_end);
+                    }
+                }
+              // the State: the fields this run's State has, each particle's
+              // rows appended
+              std::vector<StateField> theirs;
+              if (!state_fields(data.data() + records[6].begin,
+                                records[6].end - records[6].begin,
+                                theirs))
+                throw Malformed{"record 'state' does not hold State fields"};
+              for (std::size_t k = 0; k < std::max(mine.size(), theirs.size());
+                   ++k)
+                {
+                  const std::uint64_t want =
+                    std::uint64_t(per_particle[std::min(k, mine.size() - 1)]) *
+                    n_owned;
+                  if (k >= mine.size() || k >= theirs.size() ||
+                      theirs[k].name != mine[k].name || theirs[k].bytes != want)
+                    return mismatch(
+                      dir,
+                      "a checkpoint of this formulation (its State holds " +
+                        (k < theirs.size() ?
+                           "field '" + theirs[k].name + "' (" +
+                             std::to_string(theirs[k].bytes) + " bytes)" :
+                           std::string("no more fields")) +
+                        " where " +
+                        (k < mine.size() ?
+                           "'" + mine[k].name + "' (" + std::to_string(want) +
+                             " bytes) was expected)" :
+                           std::string("none was expected)")));
+                  const char *at =
+                    data.data() + records[6].begin + theirs[k].at;
+                  rows[k].insert(rows[k].end(), at, at + theirs[k].bytes);
+                }
+            }
+          catch (const Malformed &e)
+            {
+              return mismatch(file,
+                              "a checkpoint file as this alesph writes it (" +
+                                e.reason + ")");
+            }
+        }
+      // the rows of the files read, as State::serialize() lays them out
+      for (std::size_t k = 0; k < mine.size(); ++k)
+        {
+          const std::uint64_t n = mine[k].name.size(), b = rows[k].size();
+          const char         *c = reinterpret_cast<const char *>(&n);
+          l.state.insert(l.state.end(), c, c + 8);
+          l.state.insert(l.state.end(),
+                         mine[k].name.begin(),
+                         mine[k].name.end());
+          c = reinterpret_cast<const char *>(&b);
+          l.state.insert(l.state.end(), c, c + 8);
+          l.state.insert(l.state.end(), rows[k].begin(), rows[k].end());
+        }
+      v.kind = Verdict::good;
+      return v;
+    };
+
     const auto load = [&](const std::string &dir, Loaded &l) -> Verdict {
+      l = Loaded();
+      if (const unsigned int n_files = count_rank_files(dir);
+          n_files > 0 && n_files != ranks)
+        return load_other(dir, n_files, l);
       const std::string file = rank_file(dir, rank);
       Verdict           v;
       v.value            = file;
@@ -707,15 +1085,10 @@ namespace alesph
         }
       try
         {
-          // (a multirate run's "partition" record, ours, before the state)
-          std::vector<Record> partition_record;
-          if (records.size() == record_names().size() + 1 &&
-              records[records.size() - 2].name == "partition")
-            {
-              partition_record.push_back(records[records.size() - 2]);
-              records.erase(records.end() - 2);
-            }
-          bool in_order = records.size() == record_names().size();
+          // (a multirate run's "partition" record and the "ids", ours,
+          // before the state)
+          const Optional optional = take_optional_records(records);
+          bool           in_order = records.size() == record_names().size();
           for (std::size_t i = 0; in_order && i < records.size(); ++i)
             in_order = records[i].name == record_names()[i];
           if (!in_order)
@@ -747,17 +1120,17 @@ namespace alesph
           const auto n_owned  = h.pod<std::uint64_t>();
           h.done();
           std::vector<unsigned char> levels;
-          if (!partition_record.empty())
+          if (optional.has_partition)
             {
               Reader     pr(data,
-                        partition_record[0].begin,
-                        partition_record[0].end,
-                        partition_record[0].name);
+                        optional.partition_begin,
+                        optional.partition_end,
+                        "partition");
               const auto n = pr.pod<std::uint64_t>();
-              if (n != partition_record[0].end - partition_record[0].begin - 8)
+              if (n != optional.partition_end - optional.partition_begin - 8)
                 throw Malformed{"record 'partition' ends early"};
-              levels.assign(data.begin() + partition_record[0].begin + 8,
-                            data.begin() + partition_record[0].end);
+              levels.assign(data.begin() + optional.partition_begin + 8,
+                            data.begin() + optional.partition_end);
             }
           if (n_global == pair_graph.n_global && levels != partition_levels &&
               multirate_on && prm.multirate_partition == "levels" &&
@@ -862,6 +1235,60 @@ namespace alesph
     for (std::size_t i = 0; i < candidates.size(); ++i)
       {
         const Verdict v = agree(load(candidates[i], loaded), comm);
+        if (v.kind == Verdict::good && loaded.other_ranks)
+          {
+            // written on another rank count: what is global from rank 0
+            // (file 0), the counts of shortened remaps summed onto rank 0,
+            // each probe's twist to its particle's rank
+            loaded.counters = Utilities::MPI::broadcast(comm, loaded.counters);
+            loaded.budget   = Utilities::MPI::broadcast(comm, loaded.budget);
+            loaded.pvd      = Utilities::MPI::broadcast(comm, loaded.pvd);
+            loaded.partition =
+              Utilities::MPI::broadcast(comm, loaded.partition);
+            const double limited = Utilities::MPI::sum(loaded.limited, comm);
+            loaded.counters[13]  = rank == 0 ? limited : 0.;
+            Utilities::MPI::sum(loaded.probes, comm, loaded.probes);
+            const unsigned int nq = the_scene.probes.size();
+            for (unsigned int q = 0; q < nq; ++q)
+              if (!probes.owns(q))
+                {
+                  loaded.probes[q] = 0.;
+                  for (unsigned int k = 0; k < 3; ++k)
+                    loaded.probes[nq + 3 * q + k] = 0.;
+                }
+            // (Multirate partition = levels: the partition made anew, for
+            // this rank count, from the checkpoint's levels, then read
+            // again on it; on 1 rank there is none to make)
+            if (ranks > 1 && multirate_on &&
+                prm.multirate_partition == "levels" &&
+                loaded.partition != partition_levels &&
+                loaded.partition.size() == the_scene.lattice.size())
+              {
+                pending_partition = loaded.partition;
+                pending_directory = candidates[i];
+                for (const auto &line : skipped)
+                  pout << line << std::endl;
+                return;
+              }
+            // each particle's rows to the rank that owns it now
+            const std::vector<global_dof_index> ids(
+              pair_graph.lattice_id.begin(),
+              pair_graph.lattice_id.begin() + pair_graph.n_owned);
+            const std::vector<char> state =
+              redistribute_state(loaded.state.data(),
+                                 loaded.state.size(),
+                                 loaded.ids,
+                                 ids,
+                                 the_scene.lattice.size(),
+                                 comm);
+            AssertThrow(fields.deserialize(state, 0, true) == state.size(),
+                        ExcInternalError());
+            pout << "alesph: checkpoint " << candidates[i] << " was written on "
+                 << loaded.n_written
+                 << (loaded.n_written == 1 ? " rank" : " ranks") << ": its "
+                 << pair_graph.n_global << " particles read by lattice id onto "
+                 << ranks << (ranks == 1 ? " rank" : " ranks") << std::endl;
+          }
         if (v.kind == Verdict::good)
           {
             dir = candidates[i];
@@ -1190,8 +1617,7 @@ namespace alesph
     bool                other_format = false;
     AssertThrow(verify(s.data, records, other_format).empty(),
                 ExcInternalError());
-    if (records.size() == record_names().size() + 1)
-      records.erase(records.end() - 2); // (the partition)
+    take_optional_records(records); // (the partition, the ids)
     AssertThrow(records.size() == record_names().size(), ExcInternalError());
     const auto numbers = [&](const std::size_t i) {
       Reader r(s.data, records[i].begin, records[i].end, records[i].name);
