@@ -4,8 +4,10 @@
 // checkpoint leaves monitors.csv and solution.pvd identical, byte for byte,
 // to those of an uninterrupted run (nothing duplicated or lost); the
 // checkpoints kept are the newest J - Checkpoint/Keep; a resume with other
-// physics parameters, on another rank count, or without a checkpoint is
-// refused with exit code 2 and a message saying what differs. And the same
+// physics parameters or without a checkpoint is refused with exit code 2
+// and a message saying what differs; on 2 ranks, a checkpoint of 2 ranks
+// resumed on 1 and one of 1 rank resumed on 2 end as the uninterrupted
+// run to round-off (doc/multirate.md). And the same
 // run twice, on the same rank count, gives monitors.csv equal byte for byte
 // (determinism).
 //
@@ -25,6 +27,7 @@
 #include <alesph/solver/application.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -173,6 +176,82 @@ namespace
     std::string d = contents(file);
     d.at(where) ^= 8;
     std::ofstream(file, std::ios::binary) << d;
+  }
+
+  /**
+   * The largest difference between the monitors.csv files @p a and @p b
+   * (the same header and steps), each column relative to its scale: the
+   * energies (and their rates, work, balance) to the largest total energy,
+   * the numerical dissipation (a rate) and time, step, dt to their largest
+   * value, the momenta to the largest component of their kind or the
+   * momentum scale sqrt(2 max kinetic energy), the probes to their largest
+   * value + 1e-3 (as tests/partition_independence); 1e300 if the files do
+   * not compare.
+   */
+  double
+  monitors_difference(const std::string &a, const std::string &b)
+  {
+    const auto load = [](const std::string                &file,
+                         std::vector<std::string>         &header,
+                         std::vector<std::vector<double>> &rows) {
+      std::istringstream in(contents(file));
+      std::string        line, field;
+      if (!std::getline(in, line))
+        return;
+      std::istringstream h(line);
+      while (std::getline(h, field, ','))
+        header.push_back(field.substr(field.find_first_not_of(' ')));
+      while (std::getline(in, line))
+        {
+          std::istringstream r(line);
+          rows.emplace_back();
+          while (std::getline(r, field, ','))
+            rows.back().push_back(std::stod(field));
+        }
+    };
+    std::vector<std::string>         ha, hb;
+    std::vector<std::vector<double>> ra, rb;
+    load(a, ha, ra);
+    load(b, hb, rb);
+    if (ha.empty() || ha != hb || ra.size() != rb.size() || ra.empty())
+      return 1e300;
+    const auto column_max = [&](const std::string &name) {
+      const auto j = std::find(ha.begin(), ha.end(), name) - ha.begin();
+      double     m = 0;
+      for (const auto &r : ra)
+        m = std::max(m, std::abs(r.at(j)));
+      return m;
+    };
+    const double energy = column_max("total_energy");
+    double       d      = 0;
+    for (std::size_t j = 0; j < ha.size(); ++j)
+      {
+        const std::string &name = ha[j];
+        double             scale;
+        if (name.find("momentum") != std::string::npos)
+          {
+            const std::string kind = name.substr(0, name.size() - 1);
+            scale = std::sqrt(2. * column_max("kinetic_energy"));
+            for (const char *c : {"x", "y", "z"})
+              scale = std::max(scale, column_max(kind + c));
+          }
+        else if (name.rfind("probe", 0) == 0)
+          scale = column_max(name) + 1e-3;
+        else if (name == "time" || name == "step" || name == "dt" ||
+                 name == "numerical_dissipation")
+          scale = column_max(name);
+        else
+          scale = energy;
+        for (std::size_t k = 0; k < ra.size(); ++k)
+          {
+            if (ra[k].size() != ha.size() || rb[k].size() != ha.size())
+              return 1e300;
+            d =
+              std::max(d,
+                       std::abs(ra[k][j] - rb[k][j]) / std::max(scale, 1e-300));
+          }
+      }
+    return d;
   }
 
   /** @p file cut to its first @p size bytes. */
@@ -633,7 +712,60 @@ main(int argc, char **argv)
 
   if (ranks > 1)
     {
-      // a checkpoint of a 1-rank run, resumed on this rank count
+      // another rank count (doc/multirate.md, "Checkpoints and --resume"):
+      // a checkpoint of 2 ranks resumed on 1 and one of 1 rank resumed on
+      // 2 end as the uninterrupted 2-rank run to round-off (the sums'
+      // order changes with the partition): 1e-10 relative, as the 1- and
+      // 2-rank runs of tests/partition_independence (measured: about
+      // 1e-14). The twisting column (its probes' twist moves with their
+      // particles), and the ALE Taylor bar with multirate steps (Multirate
+      // partition = levels; resumed on 2 ranks it moves to the partition
+      // of its levels at step 64). Checked to fail (2026-12-24) with the
+      // probes' twist not carried over and with one file's ids reversed.
+      const auto resumed_on = [&](const std::vector<std::string> &args,
+                                  const std::string              &dir,
+                                  const MPI_Comm                  on) {
+        std::vector<std::string> r = args;
+        r.push_back("--resume");
+        if (!dir.empty())
+          r.push_back(dir);
+        std::string m, out;
+        int         code = 0;
+        if (on == MPI_COMM_SELF)
+          {
+            if (root)
+              code = run(r, m, MPI_COMM_SELF, &out);
+            code = Utilities::MPI::max(code, MPI_COMM_WORLD);
+          }
+        else
+          code = run(r, m, on, &out);
+        return code == 0 &&
+               (!root || contains(out, "particles read by lattice id onto"));
+      };
+      const auto report = [&](const std::string &what,
+                              const bool         ok,
+                              const std::string &file,
+                              const std::string &reference) {
+        if (!root)
+          return;
+        const double d = monitors_difference(reference, file);
+        deallog << what << ": resumed: " << testing::yes_no(ok)
+                << ", monitors.csv as the uninterrupted 2-rank run's to 1e-10 "
+                   "relative: "
+                << testing::yes_no(d <= 1e-10) << std::endl;
+        std::cout << what << ": largest relative difference " << d << std::endl;
+      };
+
+      // 2 -> 1: the interrupted run's checkpoint of step 19
+      const std::string two_one = "two_to_one_" + tag;
+      prepare(base, two_one);
+      bool ok = resumed_on(scene(two_one, {}), "", MPI_COMM_SELF);
+      report("a 2-rank checkpoint resumed on 1 rank",
+             ok,
+             two_one + "/monitors.csv",
+             whole + "/monitors.csv");
+
+      // 1 -> 2
       const std::string single = "single_" + tag;
       if (root)
         {
@@ -642,14 +774,56 @@ main(int argc, char **argv)
           run(scene(single, {"D - Time/Maximum steps=8"}), m, MPI_COMM_SELF);
         }
       MPI_Barrier(MPI_COMM_WORLD);
-      std::vector<std::string> again = scene(single, {});
-      again.push_back("--resume");
-      const int f = run(again, msg);
-      deallog << "a 1-rank checkpoint on " << ranks
-              << " ranks: exit code 2: " << testing::yes_no(f == 2)
-              << ", says why: "
-              << testing::yes_no(!root ||
-                                 msg.find("rank count") != std::string::npos)
-              << std::endl;
+      ok = resumed_on(scene(single, {}), "", MPI_COMM_WORLD);
+      report("a 1-rank checkpoint resumed on 2 ranks",
+             ok,
+             single + "/monitors.csv",
+             whole + "/monitors.csv");
+
+      // the multirate ALE bar (its checkpoint at 5 us, step 60)
+      std::vector<std::string> bar;
+      for (const auto &b : testing::taylor_bar_table5_sets(10e-6))
+        bar.insert(bar.end(), {"--set", b});
+      for (const char *b : {"D - Time/Time stepping=multirate",
+                            "J - Checkpoint/Interval=5e-6",
+                            "I - ALE motion/Plastic remap energy=free",
+                            "C - Discretisation/Formulation=ale",
+                            "I - ALE motion/Motion=solved",
+                            "I - ALE motion/F bar=axial_z"})
+        bar.insert(bar.end(), {"--set", b});
+      const auto bar_in = [&](const std::string &dir, const std::string &more) {
+        std::vector<std::string> args = bar;
+        args.insert(args.end(), {"--set", "G - Output/Directory=" + dir});
+        if (!more.empty())
+          args.insert(args.end(), {"--set", more});
+        return args;
+      };
+      const std::string bar_whole = "multirate_ale_whole_" + tag,
+                        bar_two   = "multirate_ale_two_to_one_" + tag,
+                        bar_one   = "multirate_ale_one_to_two_" + tag;
+      prepare("multirate_ale_parts_" + tag, bar_two);
+      ok = resumed_on(bar_in(bar_two, ""),
+                      bar_two + "/checkpoint_00000060",
+                      MPI_COMM_SELF);
+      report("the multirate ALE bar's 2-rank checkpoint (step 60) resumed on "
+             "1 rank",
+             ok,
+             bar_two + "/monitors.csv",
+             bar_whole + "/monitors.csv");
+      if (root)
+        {
+          std::filesystem::remove_all(bar_one);
+          std::string m;
+          run(bar_in(bar_one, "D - Time/Maximum steps=80"), m, MPI_COMM_SELF);
+        }
+      MPI_Barrier(MPI_COMM_WORLD);
+      ok = resumed_on(bar_in(bar_one, ""),
+                      bar_one + "/checkpoint_00000060",
+                      MPI_COMM_WORLD);
+      report("the multirate ALE bar's 1-rank checkpoint (step 60) resumed on "
+             "2 ranks",
+             ok,
+             bar_one + "/monitors.csv",
+             bar_whole + "/monitors.csv");
     }
 }
