@@ -32,7 +32,16 @@
 //
 // The records are, in this order: header (ranks, rank, particles, owned
 // particles), parameters (the physics parameters, "path = value" lines),
-// counters, budget, probes, pvd, state (State::serialize(), last).
+// counters, budget, probes, pvd, [partition], [ids], state
+// (State::serialize(), last). "partition" (multirate, Multirate
+// partition = levels) holds the levels the partition was made with, "ids"
+// the owned particles' lattice ids in the State's order; a checkpoint
+// without "ids" (of before) resumes on its own rank count only. On another
+// rank count (doc/multirate.md, "Checkpoints and --resume") rank r reads
+// the files r, r + M, ..., each particle's rows go to its rank by lattice
+// id, the global records come from rank 0's file, the counts of shortened
+// remaps are summed onto rank 0 and each probe's twist goes to its
+// particle's rank.
 // A file whose size is not the recorded one, or a record or the file whose
 // checksum does not match, is damaged; a resume without a named directory
 // then falls back to the previous checkpoint.
