@@ -765,6 +765,29 @@ main(int argc, char **argv)
              two_one + "/monitors.csv",
              whole + "/monitors.csv");
 
+      // 2 -> 1, the newest checkpoint lacking rank_0001.bin: damaged, the
+      // previous one resumed
+      const std::string lacking = "lacking_" + tag;
+      prepare(base, lacking, [&] {
+        std::filesystem::remove(checkpoints(lacking).back() + "/rank_0001.bin");
+      });
+      std::string said;
+      if (root)
+        {
+          std::string              m;
+          std::vector<std::string> args = scene(lacking, {});
+          args.push_back("--resume");
+          ok = run(args, m, MPI_COMM_SELF, &said) == 0;
+        }
+      report("a 2-rank checkpoint lacking rank_0001.bin, on 1 rank: the "
+             "previous one",
+             ok && (!root || contains(said,
+                                      "(rank_0000.bin: it was written by 2 "
+                                      "ranks, and rank_0001.bin is missing); "
+                                      "resuming from the previous one")),
+             lacking + "/monitors.csv",
+             whole + "/monitors.csv");
+
       // 1 -> 2
       const std::string single = "single_" + tag;
       if (root)

@@ -1116,13 +1116,21 @@ namespace alesph
           };
 
           Reader h = reader(0);
-          if (const auto n = h.pod<std::uint64_t>(); n != ranks)
-            return mismatch(dir,
-                            "a run on the rank count that wrote it (" +
-                              std::to_string(n) + " ranks; this run has " +
-                              std::to_string(ranks) +
-                              "): the particle partition, and with it the "
-                              "order of the sums, depends on it");
+          // (as many rank files as ranks: a header of another rank count
+          // is a directory that lacks files, or holds foreign ones)
+          if (const auto n = h.pod<std::uint64_t>(); n > ranks)
+            return damaged(
+              "it was written by " + std::to_string(n) + " ranks, and " +
+                std::filesystem::path(rank_file(dir, ranks))
+                  .filename()
+                  .string() +
+                " is missing",
+              "a checkpoint directory with the files of all the ranks "
+              "that wrote it");
+          else if (n != ranks)
+            throw Malformed{"it was written by " + std::to_string(n) +
+                            " ranks, the directory holds " +
+                            std::to_string(ranks) + " rank files"};
           if (const auto r = h.pod<std::uint64_t>(); r != rank)
             throw Malformed{"it holds the part of rank " + std::to_string(r)};
           const auto n_global = h.pod<std::uint64_t>();
