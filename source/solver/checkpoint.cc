@@ -526,6 +526,65 @@ namespace alesph
       return "";
     }
 
+    /** What read_verified() found wrong with a rank file. */
+    enum class FileProblem
+    {
+      none,
+      unreadable,
+      damaged,
+      other_format
+    };
+
+    /** Read the rank file @p file into @p data and check it (verify())
+     * into @p records; the reason of a problem in @p reason (unreadable:
+     * the system's). Shared by the resume on the writing rank count and
+     * on another one. */
+    FileProblem
+    read_verified(const std::string   &file,
+                  std::vector<char>   &data,
+                  std::vector<Record> &records,
+                  std::string         &reason)
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!in)
+        {
+          reason = std::strerror(errno);
+          return FileProblem::unreadable;
+        }
+      data.assign(std::istreambuf_iterator<char>(in),
+                  std::istreambuf_iterator<char>());
+      if (in.bad())
+        {
+          reason = "it cannot be read to its end";
+          return FileProblem::damaged;
+        }
+      bool other_format = false;
+      reason            = verify(data, records, other_format);
+      if (reason.empty())
+        return FileProblem::none;
+      return other_format ? FileProblem::other_format : FileProblem::damaged;
+    }
+
+    /** The optional records taken out of @p records (take_optional_records())
+     * and the rest checked to be record_names() in order; throws
+     * Malformed naming them otherwise. */
+    Optional
+    ordered_records(std::vector<Record> &records)
+    {
+      const Optional optional = take_optional_records(records);
+      bool           in_order = records.size() == record_names().size();
+      for (std::size_t i = 0; in_order && i < records.size(); ++i)
+        in_order = records[i].name == record_names()[i];
+      if (!in_order)
+        {
+          std::string names;
+          for (const auto &r : records)
+            names += (names.empty() ? "'" : ", '") + printable(r.name) + "'";
+          throw Malformed{"its records are " + names};
+        }
+      return optional;
+    }
+
     std::string
     rank_file(const std::string &dir, const unsigned int rank)
     {
@@ -848,43 +907,27 @@ namespace alesph
           const std::string file = rank_file(dir, f);
           v.value                = file;
           v.file = std::filesystem::path(file).filename().string();
-          std::ifstream in(file, std::ios::binary);
-          if (!in)
-            {
-              const std::string why = std::strerror(errno);
-              return damaged("the file cannot be read: " + why);
-            }
-          std::vector<char> data((std::istreambuf_iterator<char>(in)),
-                                 std::istreambuf_iterator<char>());
-          if (in.bad())
-            return damaged("it cannot be read to its end");
+          std::vector<char>   data;
           std::vector<Record> records;
-          bool                other_format = false;
-          if (const std::string reason = verify(data, records, other_format);
-              !reason.empty())
+          std::string         reason;
+          switch (read_verified(file, data, records, reason))
             {
-              if (!other_format)
+              case FileProblem::unreadable:
+                return damaged("the file cannot be read: " + reason);
+              case FileProblem::damaged:
                 return damaged(reason);
-              return mismatch(dir,
-                              "a checkpoint of format " +
-                                std::to_string(format_version) + " (" + reason +
-                                ")");
+              case FileProblem::other_format:
+                return mismatch(dir,
+                                "a checkpoint of format " +
+                                  std::to_string(format_version) + " (" +
+                                  reason + ")");
+              case FileProblem::none:
+                break;
             }
           try
             {
-              const Optional optional = take_optional_records(records);
-              bool           in_order = records.size() == record_names().size();
-              for (std::size_t i = 0; in_order && i < records.size(); ++i)
-                in_order = records[i].name == record_names()[i];
-              if (!in_order)
-                {
-                  std::string names;
-                  for (const auto &r : records)
-                    names +=
-                      (names.empty() ? "'" : ", '") + printable(r.name) + "'";
-                  throw Malformed{"its records are " + names};
-                }
-              const auto reader = [&](const std::size_t i) {
+              const Optional optional = ordered_records(records);
+              const auto     reader   = [&](const std::size_t i) {
                 return Reader(data,
                               records[i].begin,
                               records[i].end,
@@ -1082,48 +1125,32 @@ namespace alesph
         return v;
       };
 
-      std::ifstream in(file, std::ios::binary);
-      if (!in)
-        {
-          const std::string why = std::strerror(errno);
-          return damaged("the file cannot be read: " + why,
-                         "a checkpoint directory written by this many ranks (" +
-                           std::to_string(ranks) + ")");
-        }
-      std::vector<char> data((std::istreambuf_iterator<char>(in)),
-                             std::istreambuf_iterator<char>());
-      if (in.bad())
-        return damaged("it cannot be read to its end");
-
+      std::vector<char>   data;
       std::vector<Record> records;
-      bool                other_format = false;
-      if (const std::string reason = verify(data, records, other_format);
-          !reason.empty())
+      std::string         reason;
+      switch (read_verified(file, data, records, reason))
         {
-          if (!other_format)
+          case FileProblem::unreadable:
+            return damaged(
+              "the file cannot be read: " + reason,
+              "a checkpoint directory written by this many ranks (" +
+                std::to_string(ranks) + ")");
+          case FileProblem::damaged:
             return damaged(reason);
-          return mismatch(dir,
-                          "a checkpoint of format " +
-                            std::to_string(format_version) + " (" + reason +
-                            ")");
+          case FileProblem::other_format:
+            return mismatch(dir,
+                            "a checkpoint of format " +
+                              std::to_string(format_version) + " (" + reason +
+                              ")");
+          case FileProblem::none:
+            break;
         }
       try
         {
           // (a multirate run's "partition" record and the "ids", ours,
           // before the state)
-          const Optional optional = take_optional_records(records);
-          bool           in_order = records.size() == record_names().size();
-          for (std::size_t i = 0; in_order && i < records.size(); ++i)
-            in_order = records[i].name == record_names()[i];
-          if (!in_order)
-            {
-              std::string names;
-              for (const auto &r : records)
-                names +=
-                  (names.empty() ? "'" : ", '") + printable(r.name) + "'";
-              throw Malformed{"its records are " + names};
-            }
-          const auto reader = [&](const std::size_t i) {
+          const Optional optional = ordered_records(records);
+          const auto     reader   = [&](const std::size_t i) {
             return Reader(data,
                           records[i].begin,
                           records[i].end,
