@@ -628,7 +628,7 @@ namespace alesph
                            ale_motion->plastic_remap_energy,
                            "free with I - ALE motion/Plastic remap split = " +
                              ale_motion->plastic_remap_split +
-                             " (consistent, the default, corrects the "
+                             " (consistent, ours, corrects the "
                              "corrector (74) after the step: Plastic remap "
                              "split = corrector)");
       }

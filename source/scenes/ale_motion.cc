@@ -186,30 +186,27 @@ namespace alesph
           Patterns::Selection("centred|upwind"));
     s.add("Plastic remap energy",
           plastic_remap_energy,
-          "consistent",
+          "free",
           "The stored energy of the ALE remap (74) of a plastic model: "
-          "consistent (ours, not in the paper, the default: after the remap "
-          "each particle's deviatoric "
+          "free (the paper's, the default: what the remapped state stores) "
+          "| consistent (ours, not in the paper; the three plastic ALE prm "
+          "files set it: after the remap each particle's deviatoric "
           "elastic stretches are scaled so that the deviatoric stored energy "
           "its convection changed over the step, the stages' work of the "
           "convected F at the fixed plastic state plus the remap's change, "
           "equals the conservative pair flux of that energy psi' H_Psi^T W, "
           "as (47d) carries J_Psi; the convection of the plastic state then "
-          "makes no energy) | free (the paper's: what the remapped state "
-          "stores). consistent is the default because on the Taylor bar ALE "
-          "(M1-M3 to 80 us) its energy balance is -0.76 / -0.53 / -0.34% of "
-          "E(0) and falls with resolution where free's is +2.3 / +2.4 / +2.5% "
+          "makes no energy). On the Taylor bar ALE (M1-M3 to 80 us) "
+          "consistent's energy balance is -0.76 / -0.53 / -0.34% of E(0) "
+          "and falls with resolution where free's is +2.3 / +2.4 / +2.5% "
           "and grows (with the return's loss after the remap booked, "
           "remap_return_loss), and its plastic dissipation is within 1.2% of "
-          "the total "
-          "Lagrangian one; necking's neck radius and coining's probe move by "
-          "under 0.4%; it costs "
-          "15% of the Taylor bar run. With Plastic remap split = corrector; "
-          "with "
-          "Model = hencky_plasticity or thermo_plasticity (their deviatoric "
-          "part is the same Hencky energy). doc/ale_plasticity.md (The "
-          "energy-consistent remap) "
-          "measures it.",
+          "the total Lagrangian one; necking's neck radius and coining's "
+          "probe move by under 0.4%; it costs 15% of the Taylor bar run. "
+          "consistent needs Plastic remap split = corrector and Model = "
+          "hencky_plasticity or thermo_plasticity (their deviatoric part is "
+          "the same Hencky energy). doc/ale_plasticity.md (The "
+          "energy-consistent remap) measures it.",
           Patterns::Selection("free|consistent"));
     s.add("Volumetric convection energy",
           volumetric_convection_energy,
