@@ -236,6 +236,8 @@ main(int argc, char **argv)
              "--set",
              "C - Discretisation/Formulation=ale",
              "--set",
+             "I - ALE motion/Plastic remap energy=consistent",
+             "--set",
              "I - ALE motion/Volumetric convection energy=consistent"},
             {"I - ALE motion/Volumetric convection energy",
              "consistent",
