@@ -1,8 +1,10 @@
 // SPH discretisation: kernel normalisation, neighbour lists against a brute
 // force search, and the corrected gradient exact for linear fields at
-// interior and boundary particles (DESIGN §4), on 1 and 2 ranks.
+// interior and boundary particles (DESIGN §4), on 1 and 2 ranks; the
+// exchange of a subset of the ghost rows (RowExchange, multirate's levels).
 
 #include <alesph/base/tensor_ops.h>
+#include <alesph/discretisation/row_exchange.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/operators/gradient.h>
 #include <alesph/operators/internal_forces.h>
@@ -238,6 +240,51 @@ main(int argc, char **argv)
               << testing::yes_no(std::sqrt(total_norm) < 1e-10 * area)
               << std::endl;
     }
+
+  // RowExchange: rows of width 5 and then 9 with one set-up; the chosen
+  // ghost rows (those of odd global index) get their owners' values, the
+  // others keep what they held
+  {
+    const PairGraph g =
+      build_sph_graph(Lattice::box(Point<3>(0, 0, 0), Point<3>(3, 3, 3), n),
+                      SphGraphParameters(),
+                      MPI_COMM_WORLD);
+    const auto               &part = *g.partitioner;
+    std::vector<unsigned int> chosen;
+    for (unsigned int b = g.n_owned; b < g.n_total(); ++b)
+      if (part.local_to_global(b) % 2 == 1)
+        chosen.push_back(b);
+    RowExchange exchange;
+    exchange.reinit(part, chosen);
+    bool equal = true, untouched = true;
+    for (const unsigned int width : {5u, 9u})
+      {
+        std::vector<double> data(width * g.n_total(), -1.);
+        const auto value = [&](const unsigned int a, const unsigned int k) {
+          return 1e3 * double(part.local_to_global(a)) + k + 0.25;
+        };
+        for (unsigned int a = 0; a < g.n_owned; ++a)
+          for (unsigned int k = 0; k < width; ++k)
+            data[width * a + k] = value(a, k);
+        exchange.exchange(data.data(), width);
+        for (unsigned int b = g.n_owned; b < g.n_total(); ++b)
+          for (unsigned int k = 0; k < width; ++k)
+            if (part.local_to_global(b) % 2 == 1)
+              equal = equal && data[width * b + k] == value(b, k);
+            else
+              untouched = untouched && data[width * b + k] == -1.;
+      }
+    const unsigned int received =
+      Utilities::MPI::sum(exchange.n_received(), MPI_COMM_WORLD);
+    deallog << "row exchange of the odd ghosts, widths 5 and 9: rows "
+               "received on some rank: "
+            << testing::yes_no(received > 0) << ", equal to their owners': "
+            << testing::yes_no(Utilities::MPI::min(int(equal), MPI_COMM_WORLD))
+            << ", the other ghost rows untouched: "
+            << testing::yes_no(
+                 Utilities::MPI::min(int(untouched), MPI_COMM_WORLD))
+            << std::endl;
+  }
 
   // volumes of the lattices sum to the body's volume
   const auto cyl = Lattice::cylinder(1., 2., 6, 9, false);

@@ -121,19 +121,43 @@ namespace alesph
         pair_graph, mr.dt, prm.multirate_levels, prm.end_time - t, mr.scalar);
       if (Utilities::MPI::n_mpi_processes(comm) > 1)
         {
-          // the balance of the ranks (counts): per level, the most
-          // particles on one rank and the sum over the ranks
-          std::vector<double> most(multirate.n_levels, 0.);
-          for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
-            most[multirate.n_levels == 1 ? 0 : multirate.level[a]] += 1.;
-          std::vector<double> all(most);
-          Utilities::MPI::max(most, comm, most);
-          Utilities::MPI::sum(all, comm, all);
-          for (unsigned int l = 0; l < multirate.n_levels; ++l)
+          // the levels' ghost exchanges, made again when the lists changed
+          // on some rank (a rank's sends follow the others' levels)
+          const bool changed = Utilities::MPI::max(
+            mr.exchange_generation != multirate.generation ? 1u : 0u, comm);
+          if (changed && multirate.n_levels > 1)
             {
-              mr.critical_path += 3. * std::ldexp(most[l], int(l));
-              mr.all_ranks_path += 3. * std::ldexp(all[l], int(l));
+              mr.level_exchange.resize(multirate.n_levels);
+              std::vector<unsigned int> ghosts;
+              const unsigned int        n = pair_graph.n_owned;
+              for (unsigned int l = 1; l < multirate.n_levels; ++l)
+                {
+                  ghosts.clear();
+                  const PairGraph &r = multirate.all[l];
+                  for (const auto *cols : {&r.sym_col, &r.asym_col, &r.col})
+                    for (const unsigned int b : *cols)
+                      if (b >= n)
+                        ghosts.push_back(b);
+                  mr.level_exchange[l].reinit(*pair_graph.partitioner, ghosts);
+                }
             }
+          if (changed)
+            mr.exchange_generation = multirate.generation;
+          {
+            // the balance of the ranks (counts): per level, the most
+            // particles on one rank and the sum over the ranks
+            std::vector<double> most(multirate.n_levels, 0.);
+            for (unsigned int a = 0; a < pair_graph.n_owned; ++a)
+              most[multirate.n_levels == 1 ? 0 : multirate.level[a]] += 1.;
+            std::vector<double> all(most);
+            Utilities::MPI::max(most, comm, most);
+            Utilities::MPI::sum(all, comm, all);
+            for (unsigned int l = 0; l < multirate.n_levels; ++l)
+              {
+                mr.critical_path += 3. * std::ldexp(most[l], int(l));
+                mr.all_ranks_path += 3. * std::ldexp(all[l], int(l));
+              }
+          }
         }
     }
     if (multirate.n_levels == 1)
@@ -387,6 +411,18 @@ namespace alesph
   }
 
   void
+  Solver::multirate_exchange(
+    const unsigned int                                  l,
+    dealii::LinearAlgebra::distributed::Vector<double> &v,
+    const unsigned int                                  width)
+  {
+    if (l == 0 || Utilities::MPI::n_mpi_processes(comm) == 1)
+      v.update_ghost_values();
+    else
+      mr.level_exchange[l].exchange(v.begin(), width);
+  }
+
+  void
   Solver::multirate_evaluate(const unsigned int l,
                              const unsigned int stage,
                              const double       h)
@@ -413,7 +449,7 @@ namespace alesph
     // one timer section for the stage's pair loops and ghost exchanges:
     // a finer level's stage is short, and a section costs two getrusage()
     TimerOutput::Scope scope(computing_timer, "pair loops (multirate)");
-    fields.nodes.update_ghost_values();
+    multirate_exchange(l, fields.nodes, fields.layout().node_size);
     // grad theta of (47e) rides along in the gradient pass (heat), into a
     // scratch: the restricted graph writes the coarser neighbours too
     constexpr unsigned int                     nt = THERMAL ? 1 : 0;
@@ -464,7 +500,7 @@ namespace alesph
                         &fields.ale_gradients[18 * std::size_t(a)]);
           }
         heat_flux();
-        fields.gradients.update_ghost_values();
+        multirate_exchange(l, fields.gradients, G::size);
         // (66) with the pair averages of rho_chi and of the speeds (18)
         d_all =
           pair_loops::internal_forces<NA::size, G::size, NA::upwind_metric>(
@@ -501,7 +537,7 @@ namespace alesph
                       G::size,
                       g + G::size * a);
         heat_flux();
-        fields.gradients.update_ghost_values();
+        multirate_exchange(l, fields.gradients, G::size);
         d_all =
           pair_loops::internal_forces<N::size, G::size, 0>(multirate.all[l],
                                                            s,
@@ -537,7 +573,7 @@ namespace alesph
         // flux of (47d) in one pass over the level's half list, then over
         // the pairs with finer nodes; both are pair sums, refluxed as T is
         // (with heat the J_Psi flux is the transport loop's, below)
-        fields.material.update_ghost_values();
+        multirate_exchange(l, fields.material, M::size);
         const double dm_all =
           pair_loops::material_forces(multirate.all[l],
                                       mr.material_all[l],

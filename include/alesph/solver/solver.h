@@ -4,6 +4,7 @@
 #include <deal.II/base/timer.h>
 
 #include <alesph/discretisation/pair_graph.h>
+#include <alesph/discretisation/row_exchange.h>
 #include <alesph/discretisation/sph_graph_builder.h>
 #include <alesph/io/parameters.h>
 #include <alesph/io/probes.h>
@@ -786,7 +787,21 @@ namespace alesph
       double critical_path = 0., all_ranks_path = 0.;
       /** Ghosted scalar (wave speeds, levels). */
       dealii::LinearAlgebra::distributed::Vector<double> scalar;
+      /** Several ranks: per level l >= 1, the exchange of the ghost rows
+       * its pair loops read (the ghost columns of MultirateLevels::all[l]),
+       * of the lists' generation (exchange_generation); level 0 exchanges
+       * every ghost row (doc/multirate.md, "The ghost exchange of a
+       * level"). */
+      std::vector<RowExchange> level_exchange;
+      unsigned long            exchange_generation = 0;
     } mr;
+    /** The ghost rows level @p l's stage reads, of the node rows, the
+     * gradient rows and (solved motion) the material rows: every ghost row
+     * at level 0 and on one rank, mr.level_exchange[l] otherwise. */
+    void
+    multirate_exchange(const unsigned int                                  l,
+                       dealii::LinearAlgebra::distributed::Vector<double> &v,
+                       const unsigned int width);
 
     RunParameters              prm;
     MPI_Comm                   comm;
