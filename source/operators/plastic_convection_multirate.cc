@@ -16,15 +16,21 @@ namespace alesph
   PlasticConvection::level_gradients(const PairGraph &restricted,
                                      const std::vector<unsigned int> &nodes,
                                      State                           &fields,
-                                     std::vector<double> &scratch) const
+                                     std::vector<double>             &scratch,
+                                     RowExchange *exchange) const
   {
+    // (@p exchange: the ghost rows the restricted graph reads, of a level
+    // l >= 1 on several ranks; otherwise every ghost row)
     Assert(restricted.row_subset, dealii::ExcInternalError());
     Assert(increment_kind == PlasticRemap::Increment::centred,
            dealii::ExcNotImplemented());
     double *v = fields.plastic_ghosted.begin();
     for (const unsigned int a : restricted.touched)
       remap.values(&fields.F[9 * a], fields.plastic[a], &v[10 * a]);
-    fields.plastic_ghosted.update_ghost_values();
+    if (exchange)
+      exchange->exchange(v, 10);
+    else
+      fields.plastic_ghosted.update_ghost_values();
     scratch.resize(30 * std::size_t(restricted.n_owned));
     pair_loops::gradient_gather<1, 10, 10>(
       restricted, v, 10, {{0u}}, {{{scratch.data(), 30}}});
@@ -184,7 +190,8 @@ namespace alesph
     const std::vector<std::vector<unsigned int>> &coarser,
     const BoundaryConditions                     &boundary,
     const HenckyPlasticity                       &model,
-    State                                        &fields)
+    State                                        &fields,
+    RowExchange                                  *exchange)
   {
     // psi' of the nodes the level's pairs read (a coarser neighbour's at
     // its extrapolated F, its plastic state of its step's start); with
@@ -224,7 +231,10 @@ namespace alesph
         both(a);
         flux_mark[a] = 0;
       }
-    psi.update_ghost_values();
+    if (exchange)
+      exchange->exchange(e, 1);
+    else
+      psi.update_ghost_values();
     double *f = flux_scratch.data();
     pair_flux(all, fields, psi, f);
     for (const unsigned int a : nodes)
@@ -241,7 +251,10 @@ namespace alesph
       flux_up[a] = h * f[a];
     if (!volumetric)
       return;
-    psi_vol.update_ghost_values();
+    if (exchange)
+      exchange->exchange(ev, 1);
+    else
+      psi_vol.update_ghost_values();
     pair_flux(all, fields, psi_vol, f);
     for (const unsigned int a : nodes)
       {

@@ -410,16 +410,24 @@ namespace alesph
       }
   }
 
+  RowExchange *
+  Solver::level_exchange(const unsigned int l)
+  {
+    return l == 0 || Utilities::MPI::n_mpi_processes(comm) == 1 ?
+             nullptr :
+             &mr.level_exchange[l];
+  }
+
   void
   Solver::multirate_exchange(
     const unsigned int                                  l,
     dealii::LinearAlgebra::distributed::Vector<double> &v,
     const unsigned int                                  width)
   {
-    if (l == 0 || Utilities::MPI::n_mpi_processes(comm) == 1)
-      v.update_ghost_values();
+    if (RowExchange *e = level_exchange(l))
+      e->exchange(v.begin(), width);
     else
-      mr.level_exchange[l].exchange(v.begin(), width);
+      v.update_ghost_values();
   }
 
   void
@@ -732,7 +740,8 @@ namespace alesph
         convection.level_gradients(multirate.all[l],
                                    level_nodes,
                                    fields,
-                                   mr.plastic_gradient_scratch);
+                                   mr.plastic_gradient_scratch,
+                                   level_exchange(l));
       }
     // the consistent remap energy: each stage's work of the convection at
     // the fixed plastic state, for the level's nodes (Solver::step())
@@ -770,7 +779,8 @@ namespace alesph
                                     multirate.lower[l],
                                     boundary,
                                     hencky_part(),
-                                    fields);
+                                    fields,
+                                    level_exchange(l));
       }
     stage_work(0);
     for (const unsigned int a : level_nodes)

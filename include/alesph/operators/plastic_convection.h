@@ -1,6 +1,7 @@
 #pragma once
 
 #include <alesph/discretisation/pair_graph.h>
+#include <alesph/discretisation/row_exchange.h>
 #include <alesph/operators/boundary_conditions.h>
 #include <alesph/operators/plastic_remap.h>
 #include <alesph/physics/hencky_plasticity.h>
@@ -273,7 +274,8 @@ namespace alesph
     level_gradients(const PairGraph                 &restricted,
                     const std::vector<unsigned int> &nodes,
                     State                           &fields,
-                    std::vector<double>             &scratch) const;
+                    std::vector<double>             &scratch,
+                    RowExchange                     *exchange = nullptr) const;
 
     /** Multirate: the corrector (74) of convect() over @p dt for the owned
      * @p nodes (a level's, at the end of its step), Plastic remap energy =
@@ -308,7 +310,8 @@ namespace alesph
                      const std::vector<std::vector<unsigned int>> &coarser,
                      const BoundaryConditions                     &boundary,
                      const HenckyPlasticity                       &model,
-                     State                                        &fields);
+                     State                                        &fields,
+                     RowExchange *exchange = nullptr);
     /** Multirate, consistent: start a macro step on @p graph (zeroes the
      * flux impulses, the correction and the volumetric work). */
     void

@@ -798,6 +798,10 @@ namespace alesph
     /** The ghost rows level @p l's stage reads, of the node rows, the
      * gradient rows and (solved motion) the material rows: every ghost row
      * at level 0 and on one rank, mr.level_exchange[l] otherwise. */
+    /** mr.level_exchange[l] for a level l >= 1 on several ranks, else
+     * nullptr (every ghost row). */
+    RowExchange *
+    level_exchange(const unsigned int l);
     void
     multirate_exchange(const unsigned int                                  l,
                        dealii::LinearAlgebra::distributed::Vector<double> &v,
