@@ -17,7 +17,9 @@
 # shifting (19), the Fickian law at its default), ur_sph (updated reference
 # (20), F_bar_Psi = I), ru_sph (the same with the reference update, ours:
 # Reference update stretch = 0.2), eu_sph (Eulerian (22), which refuses both
-# scenes: free surfaces). Sweeps, each about the scene's prm file:
+# scenes: free surfaces), and tl_sph_multirate / ale_sph_multirate (tl_sph
+# and ale_sph with D - Time/Time stepping = multirate, ours,
+# doc/multirate.md). Sweeps, each about the scene's prm file:
 #   twisting column (prm/twisting_column.prm, RES, to 0.1 s): CFL 0.3-1.5,
 #     Omega_0 105-400 rad/s, resolution M1-M3, beta of (79) 0-0.1 m (ALE);
 #   Taylor bar (prm/taylor_bar.prm / taylor_bar_ale.prm, RES, to 80 us):
@@ -63,6 +65,9 @@ method_sets() { # scene method
     # F_Phi passes 0.2)
     ru_sph) echo "C - Discretisation/Formulation=updated_reference;C - Discretisation/Reference update stretch=0.2;I - ALE motion/Motion=none" ;;
     eu_sph) echo "C - Discretisation/Formulation=eulerian;I - ALE motion/Motion=none" ;;
+    # (ours, doc/multirate.md: the same methods with the levels)
+    tl_sph_multirate | ale_sph_multirate)
+      echo "$(method_sets "$1" "${2%_multirate}");D - Time/Time stepping=multirate" ;;
     ale_fv)
       if [ "$1" = twisting ]; then
         echo "C - Discretisation/Method=fv;C - Discretisation/Formulation=ale;I - ALE motion/Motion=sinusoidal;I - ALE motion/Amplitude=0.02;I - ALE motion/Period=0.1"
@@ -134,14 +139,14 @@ for scene in $scenes; do
     done
     for b in 0 0.02 0.05 0.1; do
       for m in $methods; do
-        case $m in ale_sph | ale_fv) run twisting $m beta $b $prm "I - ALE motion/Amplitude=$b" ;; esac
+        case $m in ale_sph | ale_fv | ale_sph_multirate) run twisting $m beta $b $prm "I - ALE motion/Amplitude=$b" ;; esac
       done
     done
   else
     for m in $methods; do
       prm=prm/taylor_bar.prm
       # the ALE methods run the solved motion of prm/taylor_bar_ale.prm
-      case $m in ale_sph | ale_fv) prm=prm/taylor_bar_ale.prm ;; esac
+      case $m in ale_sph | ale_fv | ale_sph_multirate) prm=prm/taylor_bar_ale.prm ;; esac
       for c in 0.3 0.9 1.2 1.5; do run taylor $m CFL $c $prm "D - Time/CFL=$c"; done
       for v in 100 200 300 400; do run taylor $m velocity $v $prm "A - Scene/Impact velocity=$v"; done
     done
