@@ -283,7 +283,10 @@ namespace alesph
           Utilities::MPI::sum(double(mr.extrapolated), comm)};
         pout << "alesph: multirate: " << counts[0]
              << " particle-stage updates, " << counts[1]
-             << " extrapolations of coarser neighbours" << std::endl;
+             << " extrapolations of coarser neighbours, the level lists "
+                "rebuilt "
+             << Utilities::MPI::max(multirate.generation, comm) << " times"
+             << std::endl;
         if (const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
             ranks > 1)
           {

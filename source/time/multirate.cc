@@ -112,24 +112,32 @@ namespace alesph
         for (unsigned int a = 0; a < n; ++a)
           if (next_to[l][a])
             lower[l][level[a]].push_back(a);
-        const auto of_level = [&](const unsigned int a) {
-          return level[a] == l;
-        };
-        restrict_pairs(
-          graph,
-          [&](const unsigned int a, const unsigned int b) {
-            return level[a] == l || level[b] == l;
-          },
-          of_level,
-          all[l]);
-        restrict_pairs(
-          graph,
-          [&](const unsigned int a, const unsigned int b) {
-            return (level[a] == l && level[b] > l) ||
-                   (level[b] == l && level[a] > l);
-          },
-          of_level, // (zeroes force_up at every node of the level)
-          up[l]);
       }
+    // all[l]: the pairs with a node of level l; up[l]: those whose other
+    // node is finer, in one pass (graph i < L is all[i], L + i is up[i];
+    // each keeps the rows of its level: up[l] zeroes force_up at every
+    // node of the level)
+    const unsigned int       L = n_levels;
+    std::vector<PairGraph *> out(2 * L);
+    for (unsigned int l = 0; l < L; ++l)
+      {
+        out[l]     = &all[l];
+        out[L + l] = &up[l];
+      }
+    restrict_pairs(
+      graph,
+      out,
+      [&](const unsigned int a, const unsigned int b, unsigned int *t) {
+        const unsigned int la = level[a], lb = level[b];
+        t[0] = la;
+        if (la == lb)
+          return 1u;
+        t[1] = lb;
+        t[2] = L + std::min(la, lb);
+        return 3u;
+      },
+      [&](const unsigned int i, const unsigned int a) {
+        return level[a] == i % L;
+      });
   }
 } // namespace alesph

@@ -63,61 +63,71 @@ namespace alesph
   };
 
   /**
-   * Into @p r: the pairs (a, b) of the force loop's lists of @p graph (a owned,
-   * b owned or ghost) with @p keep(a, b), in their order, with the node data
-   * the force loop and the half-list gradient read (chi, volumes): a lean
-   * graph (PairGraph::has_full_list() false) whose loops visit only the
-   * rows with pairs and those with @p keep_row(a) (whose nodes need their
-   * sums: an empty row still scales a gradient). Where @p graph holds the
-   * pair vectors of the half list (PairGraph::has_pair_vectors(): ALE),
-   * the kept pairs of that list too (col, c_ab, c_ba, area: what the
-   * material force loop (50) reads), in its order.
+   * Into the graphs @p out, in one pass over @p graph: the pairs (a, b) of
+   * the force loop's lists (a owned, b owned or ghost) that
+   * @p route(a, b, t) sends to them (it writes the indices into @p out of
+   * the graphs that keep the pair, each at most once, into t[0..] and
+   * returns how many, at most 4), each graph's pairs in @p graph's order,
+   * with the node data the force loop and the half-list gradient read (chi,
+   * volumes): lean graphs (PairGraph::has_full_list() false) whose loops
+   * visit only the rows with pairs and those with @p keep_row(i, a) for
+   * graph i (whose nodes need their sums: an empty row still scales a
+   * gradient). Where @p graph holds the pair vectors of the half list
+   * (PairGraph::has_pair_vectors(): ALE), the kept pairs of that list too
+   * (col, c_ab, c_ba, area: what the material force loop (50) reads), in
+   * its order.
    */
-  template <typename Keep, typename KeepRow>
+  template <typename Route, typename KeepRow>
   void
-  restrict_pairs(const PairGraph &graph,
-                 const Keep      &keep,
-                 const KeepRow   &keep_row,
-                 PairGraph       &r)
+  restrict_pairs(const PairGraph                &graph,
+                 const std::vector<PairGraph *> &out,
+                 const Route                    &route,
+                 const KeepRow                  &keep_row)
   {
-    // (into @p r, whose arrays keep their capacity between rebuilds)
-    if (r.chi.size() != graph.chi.size())
+    const bool         half_list = graph.has_pair_vectors();
+    const unsigned int n         = graph.n_owned;
+    // (into the graphs of @p out, whose arrays keep their capacity between
+    // rebuilds)
+    for (PairGraph *r : out)
       {
-        r.comm        = graph.comm;
-        r.n_owned     = graph.n_owned;
-        r.n_ghost     = graph.n_ghost;
-        r.chi         = graph.chi;
-        r.volume      = graph.volume;
-        r.h           = graph.h;
-        r.dx          = graph.dx;
-        r.n_global    = graph.n_global;
-        r.partitioner = graph.partitioner;
+        if (r->chi.size() != graph.chi.size())
+          {
+            r->comm        = graph.comm;
+            r->n_owned     = graph.n_owned;
+            r->n_ghost     = graph.n_ghost;
+            r->chi         = graph.chi;
+            r->volume      = graph.volume;
+            r->h           = graph.h;
+            r->dx          = graph.dx;
+            r->n_global    = graph.n_global;
+            r->partitioner = graph.partitioner;
+          }
+        for (auto *v : {&r->sym_row_start,
+                        &r->asym_row_start,
+                        &r->sym_col,
+                        &r->asym_col,
+                        &r->asym_pair,
+                        &r->rows,
+                        &r->touched,
+                        &r->row_start,
+                        &r->col})
+          v->clear();
+        for (auto *v : {&r->c_ab,
+                        &r->c_ba,
+                        &r->area,
+                        &r->sym_normal,
+                        &r->sym_area,
+                        &r->asym_c_ab,
+                        &r->asym_c_ba,
+                        &r->asym_normal,
+                        &r->asym_area})
+          v->clear();
+        r->sym_row_start.push_back(0);
+        r->asym_row_start.push_back(0);
+        if (half_list)
+          r->row_start.push_back(0);
       }
-    for (auto *v : {&r.sym_row_start,
-                    &r.asym_row_start,
-                    &r.sym_col,
-                    &r.asym_col,
-                    &r.asym_pair,
-                    &r.rows,
-                    &r.touched})
-      v->clear();
-    for (auto *v : {&r.row_start, &r.col})
-      v->clear();
-    for (auto *v : {&r.c_ab, &r.c_ba, &r.area})
-      v->clear();
-    const bool half_list = graph.has_pair_vectors();
-    for (auto *v : {&r.sym_normal,
-                    &r.sym_area,
-                    &r.asym_c_ab,
-                    &r.asym_c_ba,
-                    &r.asym_normal,
-                    &r.asym_area})
-      v->clear();
-    const unsigned int n = graph.n_owned;
-    r.sym_row_start.push_back(0);
-    r.asym_row_start.push_back(0);
-    if (half_list)
-      r.row_start.push_back(0);
+    unsigned int t[4];
     for (unsigned int a = 0; a < n; ++a)
       {
         if (half_list)
@@ -125,8 +135,10 @@ namespace alesph
             for (unsigned int k = graph.row_start[a];
                  k < graph.row_start[a + 1];
                  ++k)
-              if (keep(a, graph.col[k]))
+              for (unsigned int q = 0, m = route(a, graph.col[k], t); q < m;
+                   ++q)
                 {
+                  PairGraph &r = *out[t[q]];
                   r.col.push_back(graph.col[k]);
                   for (unsigned int i = 0; i < 3; ++i)
                     {
@@ -135,52 +147,65 @@ namespace alesph
                     }
                   r.area.push_back(graph.area[k]);
                 }
-            r.row_start.push_back(r.col.size());
+            for (PairGraph *r : out)
+              r->row_start.push_back(r->col.size());
           }
-        for (unsigned int q = graph.sym_row_start[a];
-             q < graph.sym_row_start[a + 1];
-             ++q)
-          if (keep(a, graph.sym_col[q]))
+        for (unsigned int p = graph.sym_row_start[a];
+             p < graph.sym_row_start[a + 1];
+             ++p)
+          for (unsigned int q = 0, m = route(a, graph.sym_col[p], t); q < m;
+               ++q)
             {
-              r.sym_col.push_back(graph.sym_col[q]);
+              PairGraph &r = *out[t[q]];
+              r.sym_col.push_back(graph.sym_col[p]);
               for (unsigned int i = 0; i < 3; ++i)
-                r.sym_normal.push_back(graph.sym_normal[3 * q + i]);
-              r.sym_area.push_back(graph.sym_area[q]);
+                r.sym_normal.push_back(graph.sym_normal[3 * p + i]);
+              r.sym_area.push_back(graph.sym_area[p]);
             }
-        r.sym_row_start.push_back(r.sym_col.size());
-        for (unsigned int q = graph.asym_row_start[a];
-             q < graph.asym_row_start[a + 1];
-             ++q)
-          if (keep(a, graph.asym_col[q]))
+        for (unsigned int p = graph.asym_row_start[a];
+             p < graph.asym_row_start[a + 1];
+             ++p)
+          for (unsigned int q = 0, m = route(a, graph.asym_col[p], t); q < m;
+               ++q)
             {
-              r.asym_col.push_back(graph.asym_col[q]);
-              r.asym_pair.push_back(graph.asym_pair[q]);
+              PairGraph &r = *out[t[q]];
+              r.asym_col.push_back(graph.asym_col[p]);
+              r.asym_pair.push_back(graph.asym_pair[p]);
               for (unsigned int i = 0; i < 3; ++i)
                 {
-                  r.asym_c_ab.push_back(graph.asym_c_ab[3 * q + i]);
-                  r.asym_c_ba.push_back(graph.asym_c_ba[3 * q + i]);
-                  r.asym_normal.push_back(graph.asym_normal[3 * q + i]);
+                  r.asym_c_ab.push_back(graph.asym_c_ab[3 * p + i]);
+                  r.asym_c_ba.push_back(graph.asym_c_ba[3 * p + i]);
+                  r.asym_normal.push_back(graph.asym_normal[3 * p + i]);
                 }
-              r.asym_area.push_back(graph.asym_area[q]);
+              r.asym_area.push_back(graph.asym_area[p]);
             }
-        r.asym_row_start.push_back(r.asym_col.size());
-        if (keep_row(a) || r.sym_row_start[a + 1] > r.sym_row_start[a] ||
-            r.asym_row_start[a + 1] > r.asym_row_start[a])
-          r.rows.push_back(a);
+        for (unsigned int i = 0; i < out.size(); ++i)
+          {
+            PairGraph &r = *out[i];
+            r.sym_row_start.push_back(r.sym_col.size());
+            r.asym_row_start.push_back(r.asym_col.size());
+            if (keep_row(i, a) || r.sym_row_start[a + 1] > r.sym_row_start[a] ||
+                r.asym_row_start[a + 1] > r.asym_row_start[a])
+              r.rows.push_back(a);
+          }
       }
     // the nodes the loops write: the rows and their owned neighbours
     std::vector<unsigned char> written(n, 0);
-    for (const unsigned int a : r.rows)
-      written[a] = 1;
-    for (const unsigned int b : r.sym_col)
-      if (b < n)
-        written[b] = 1;
-    for (const unsigned int b : r.asym_col)
-      if (b < n)
-        written[b] = 1;
-    for (unsigned int a = 0; a < n; ++a)
-      if (written[a])
-        r.touched.push_back(a);
-    r.row_subset = true;
+    for (PairGraph *r : out)
+      {
+        std::fill(written.begin(), written.end(), 0);
+        for (const unsigned int a : r->rows)
+          written[a] = 1;
+        for (const unsigned int b : r->sym_col)
+          if (b < n)
+            written[b] = 1;
+        for (const unsigned int b : r->asym_col)
+          if (b < n)
+            written[b] = 1;
+        for (unsigned int a = 0; a < n; ++a)
+          if (written[a])
+            r->touched.push_back(a);
+        r->row_subset = true;
+      }
   }
 } // namespace alesph
