@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 
+#include "taylor_bar_parameters.h"
 #include "tests.h"
 #include <fcntl.h>
 #include <sys/file.h>
@@ -973,6 +974,45 @@ main(int argc, char **argv)
             << testing::yes_no(datasets >= 2 &&
                                contains(r.err, "was written to clumped"))
             << std::endl;
+    if (r.code != 3)
+      deallog << "  message was: " << r.err << std::endl;
+  }
+
+  // multirate: the finest level's pairs are checked at the end of each of
+  // its steps, so the Taylor bar's wall corner, crushed in the fine steps,
+  // stops the run as clumping there (just below the fraction), not at the
+  // next macro step
+  {
+    std::vector<std::string> args;
+    for (const std::string &s : testing::taylor_bar_table5_sets(2e-5))
+      {
+        args.push_back("--set");
+        args.push_back(s);
+      }
+    for (const std::string s : {"D - Time/Time stepping=multirate",
+                                "H - Stability/Clumping fraction=0.5",
+                                "G - Output/Directory=clumped_multirate"})
+      {
+        args.push_back("--set");
+        args.push_back(s);
+      }
+    const Outcome     r   = run(args);
+    const std::string key = " of their referential distance";
+    const auto        end = r.err.find(key);
+    const auto        begin =
+      end == std::string::npos ? end : r.err.rfind(' ', end - 1);
+    const double ratio = begin == std::string::npos ?
+                           0. :
+                           std::stod(r.err.substr(begin + 1, end - begin - 1));
+    deallog << "clumping under multirate: exit code 3: "
+            << testing::yes_no(r.code == 3) << ", caught in a step of the "
+            << "finest level: "
+            << testing::yes_no(contains(
+                 r.err,
+                 "particle clumping (at the end of a step of the finest "
+                 "multirate level)"))
+            << ", the ratio just below 0.5: "
+            << testing::yes_no(ratio < 0.5 && ratio > 0.49) << std::endl;
     if (r.code != 3)
       deallog << "  message was: " << r.err << std::endl;
   }

@@ -171,41 +171,60 @@ namespace alesph
   }
 
   void
-  Solver::check_clumping()
+  Solver::check_clumping(const PairGraph *level)
   {
     // the smallest squared ratio over the half list (owned-owned pairs once,
     // owned-ghost pairs in the owned row; the ghosts' positions are those
-    // of the time step's ghost update)
+    // of the time step's ghost update); of a multirate level: over its
+    // restricted graph's force lists, which hold each of its pairs once
     const unsigned int n      = pair_graph.n_owned;
     const unsigned int offset = fields.layout().position;
     double             r2min  = std::numeric_limits<double>::infinity();
     unsigned int       amin = 0, bmin = 0;
-    for (unsigned int a = 0; a < n; ++a)
-      {
-        const double *xa = fields.node(a) + offset;
-        const double *ca = &pair_graph.chi[3 * a];
+    const auto         pair = [&](const unsigned int a, const unsigned int b) {
+      const double *xa  = fields.node(a) + offset;
+      const double *ca  = &pair_graph.chi[3 * a];
+      const double *xb  = fields.node(b) + offset;
+      const double *cb  = &pair_graph.chi[3 * b];
+      double        dx2 = 0., dc2 = 0.;
+      for (unsigned int i = 0; i < 3; ++i)
+        {
+          dx2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
+          dc2 += (cb[i] - ca[i]) * (cb[i] - ca[i]);
+        }
+      if (dx2 < r2min * dc2)
+        {
+          r2min = dx2 / dc2;
+          amin  = a;
+          bmin  = b;
+        }
+    };
+    if (level)
+      for (const unsigned int a : level->rows)
+        {
+          for (unsigned int q = level->sym_row_start[a];
+               q < level->sym_row_start[a + 1];
+               ++q)
+            pair(a, level->sym_col[q]);
+          for (unsigned int q = level->asym_row_start[a];
+               q < level->asym_row_start[a + 1];
+               ++q)
+            pair(a, level->asym_col[q]);
+        }
+    else
+      for (unsigned int a = 0; a < n; ++a)
         for (unsigned int k = pair_graph.row_start[a];
              k < pair_graph.row_start[a + 1];
              ++k)
-          {
-            const unsigned int b   = pair_graph.col[k];
-            const double      *xb  = fields.node(b) + offset;
-            const double      *cb  = &pair_graph.chi[3 * b];
-            double             dx2 = 0., dc2 = 0.;
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                dx2 += (xb[i] - xa[i]) * (xb[i] - xa[i]);
-                dc2 += (cb[i] - ca[i]) * (cb[i] - ca[i]);
-              }
-            if (dx2 < r2min * dc2)
-              {
-                r2min = dx2 / dc2;
-                amin  = a;
-                bmin  = b;
-              }
-          }
+          pair(a, pair_graph.col[k]);
+    if (level)
+      {
+        // (a fine level's check: it stops the run only)
+        if (!(Utilities::MPI::min(std::sqrt(r2min), comm) <
+              prm.clumping_fraction))
+          return;
       }
-    if (prm.updates_reference())
+    else if (prm.updates_reference())
       {
         // (the updated reference form's reference update, doc/forms.md:
         // the ratio above is to the last update's chi; this one to the
@@ -234,8 +253,11 @@ namespace alesph
       }
     const double ratio  = std::sqrt(r2min);
     const double gratio = Utilities::MPI::min(ratio, comm);
-    smallest_ratio      = std::min(smallest_ratio, gratio);
-    current_ratio       = gratio;
+    if (!level)
+      {
+        smallest_ratio = std::min(smallest_ratio, gratio);
+        current_ratio  = gratio;
+      }
     if (!(gratio < prm.clumping_fraction))
       return;
     const bool         mine = ratio == gratio && n > 0;
@@ -266,7 +288,10 @@ namespace alesph
     const std::string  where_text = from_owner(where.str(), mine, comm, owner);
     std::ostringstream msg;
     msg << "Instability at t = " << t << " s, step " << step_number
-        << " (cause: clumping): particle clumping: " << where_text
+        << " (cause: clumping): particle clumping"
+        << (level ? " (at the end of a step of the finest multirate level)" :
+                    "")
+        << ": " << where_text
         << ", below H - Stability/Clumping fraction = " << prm.clumping_fraction
         << "."
         << shortened_remaps(form.plastic && form.ale,

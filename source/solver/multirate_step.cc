@@ -943,6 +943,12 @@ namespace alesph
               for (unsigned int i = 0; i < 3; ++i)
                 mr.work += v[i] * (dm * v[i] - mr.force_up[3 * a + i]);
             }
+      // the finest level's pairs are those that clump: checked at the end
+      // of each of its steps (the macro step checks every pair at its
+      // start), so that such a pair stops the run as clumping, not later
+      // as a NaN (doc/comparison.md, "Multirate")
+      if (!has_finer && l > 0)
+        check_clumping(&multirate.all[l]);
       // the step's return mapping is the plastic state at t0 + h
       if (form.plastic)
         {

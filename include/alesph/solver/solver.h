@@ -679,9 +679,15 @@ namespace alesph
     /** Stop if a pair of neighbours came closer than H - Stability/Clumping
      * fraction of its referential distance (state at the start of the
      * step, ghosts up to date): the state is written, and InstabilityError
-     * says when, where and what. Keeps the run's smallest ratio. */
+     * says when, where and what. Keeps the run's smallest ratio.
+     *
+     * With @p level (multirate, ours): the same check over the pairs of
+     * the restricted graph @p level only, at the end of a fine level's
+     * step, so that a pair the finest steps crush stops the run as
+     * clumping before it turns into a NaN; it does not change the ratios
+     * the monitors report (those of the macro steps). Collective. */
     void
-    check_clumping();
+    check_clumping(const PairGraph *level = nullptr);
     /** Stop on NaN, J <= 0, J_Psi <= 0 or energy growth: the state at the
      * start of the step is restored and written, and InstabilityError says
      * when, where and what. */
