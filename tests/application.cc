@@ -351,18 +351,18 @@ main(int argc, char **argv)
             {"D - Time/Time stepping",
              "multirate",
              "Plastic remap split = stages"});
-  // (heat is covered since 2026-12-24; its weak heat flux faces and
-  // entropy sources are not)
-  bad_input("multirate with a heat flux face",
+  // (heat, heat flux faces, entropy sources, body forces and tractions are
+  // covered since 2026-12-24; the projection is not)
+  bad_input("multirate with the angular momentum projection",
             {"--set",
-             "A - Scene/Scene=box",
+             "A - Scene/Scene=rotating_column",
              "--set",
-             "B - Material/Model=mie_gruneisen",
-             "--set",
-             "E - Box/Face x+/Thermal condition=heat_flux",
+             "D - Time/Angular momentum projection=true",
              "--set",
              "D - Time/Time stepping=multirate"},
-            {"D - Time/Time stepping", "multirate", "heat flux face"});
+            {"D - Time/Time stepping",
+             "multirate",
+             "Angular momentum projection = true"});
   bad_input("multirate with FV",
             {"--set",
              "C - Discretisation/Method=fv",

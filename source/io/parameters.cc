@@ -420,9 +420,10 @@ namespace alesph
             "motion/Motion = solved (its material pair forces and J_Psi "
             "flux refluxed too, the plastic remap once per level step), "
             "isothermal or with heat (the entropy (47e) per level step, its "
-            "pair rates refluxed), without body forces, tractions, heat "
-            "flux faces, entropy sources, the angular momentum projection "
-            "or prescribed-strain layers, for now.",
+            "pair rates refluxed); the scene's body force, tractions, heat "
+            "flux faces and entropy sources act on each node at its own "
+            "level's stages. Not with the angular momentum projection, "
+            "prescribed-strain layers or dummy particles, for now.",
             Patterns::Selection("global|multirate"));
       s.add("Multirate levels",
             multirate_levels,

@@ -563,7 +563,10 @@ namespace alesph
                                                            stabilisation,
                                                            mr.force_up.data());
       }
-    const double weight = h * SspRk3::weight[stage];
+    // the scene's sources of the level's nodes at their stage's time
+    // (47a): a node's own, integrated by its own level's steps
+    double       source_power = add_force_sources(l);
+    const double weight       = h * SspRk3::weight[stage];
     mr.dissipation += weight * (d_all - d_up);
     // the pairs with finer nodes: this stage's estimate of their impulse
     for (const unsigned int a : level_nodes)
@@ -641,6 +644,8 @@ namespace alesph
                   fields.rate_J_psi.data(),
                   fields.rate_entropy.data());
         transport(multirate.up[l], mr.rate_J_up.data(), mr.rate_eta_up.data());
+        // (47e): the entropy source and heat flux loads of the level's nodes
+        source_power = add_entropy_sources(source_power, l);
         // refluxed as the forces: the level's estimate of its pairs with
         // finer nodes, and what its pairs give the coarser nodes
         for (const unsigned int a : level_nodes)
@@ -675,7 +680,7 @@ namespace alesph
                               model.density(),
                               t,
                               prm.end_time,
-                              0.,
+                              source_power,
                               form.ale ? fields.rate_J_psi.data() : nullptr,
                               multirate.level.data(),
                               l);

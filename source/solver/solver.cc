@@ -112,19 +112,10 @@ namespace alesph
                 }(prm.cfl) +
                 " (multirate FV needs D - Time/CFL <= 0.45: it is unstable "
                 "at 0.9 on the Taylor bar from M2 on)";
-        else if (form.thermal && the_scene.entropy_source)
-          why = "a thermal scene with an entropy source";
         else if (prm.projection)
           why = "D - Time/Angular momentum projection = true";
-        else if (the_scene.body_force)
-          why = "a scene with a body force";
         else if (the_scene.dirichlet_deformation || the_scene.dummy_region)
           why = "a scene with a prescribed-strain layer or dummy particles";
-        for (const auto &f : the_scene.faces)
-          if (why.empty() && f.traction)
-            why = "a scene with a traction face";
-          else if (why.empty() && form.thermal && f.heat_flux)
-            why = "a thermal scene with a heat flux face";
         if (!why.empty())
           throw InputError("D - Time/Time stepping",
                            "multirate",
@@ -132,10 +123,9 @@ namespace alesph
                              " (multirate covers total Lagrangian and ALE "
                              "(Motion = solved) SPH runs, isothermal or with "
                              "heat, and FV runs with CFL <= 0.45, "
-                             "without body forces, tractions, heat fluxes "
-                             "or entropy sources, the "
-                             "angular momentum projection or prescribed "
-                             "strains, for now)");
+                             "without the angular momentum projection, "
+                             "prescribed strains or dummy particles, for "
+                             "now)");
       }
     if (prm.updates_reference())
       {

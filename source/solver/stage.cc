@@ -165,43 +165,7 @@ namespace alesph
     // sources at the material points of the nodes, at the state's time t:
     // Omega_a f_chi (47a) and Omega_a J_Psi s / theta (47e); not on dummy
     // particles, whose state is prescribed
-    rhs_body_power = 0.;
-    if (the_scene.body_force)
-      {
-        TimerOutput::Scope scope(computing_timer, "scene sources");
-        for (unsigned int a = 0; a < n; ++a)
-          if (!boundary.is_dummy(a))
-            {
-              const double *X  = material_point(a);
-              const double  Jp = ALE ? fields.J_psi[a] : 1.;
-              double        f[3];
-              the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
-              for (unsigned int i = 0; i < 3; ++i)
-                {
-                  fields.force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
-                  rhs_body_power += pair_graph.volume[a] * Jp * f[i] *
-                                    s[N::size * a + N::velocity + i];
-                }
-            }
-      }
-    if (!traction_loads.empty())
-      {
-        // (47a): A_a t_B at the node's material point, and its power
-        TimerOutput::Scope scope(computing_timer, "scene sources");
-        for (const FaceLoad &l : traction_loads)
-          {
-            const double *X  = material_point(l.node);
-            auto         &tB = *the_scene.faces[l.face].traction;
-            tB.set_time(t);
-            const Point<3> p(X[0], X[1], X[2]);
-            for (unsigned int i = 0; i < 3; ++i)
-              {
-                const double f = l.area * tB.value(p, i);
-                fields.force[3 * l.node + i] += f;
-                rhs_body_power += f * s[N::size * l.node + N::velocity + i];
-              }
-          }
-      }
+    rhs_body_power = add_force_sources();
     if constexpr (ALE || THERMAL)
       // (else in the material loop; (20) has no mass flux)
       if (THERMAL || (!form.solved_motion &&
@@ -221,38 +185,107 @@ namespace alesph
             fields.rate_entropy.data());
         }
     if constexpr (THERMAL)
-      if (the_scene.entropy_source)
-        {
-          TimerOutput::Scope scope(computing_timer, "scene sources");
-          for (unsigned int a = 0; a < n; ++a)
-            if (!boundary.is_dummy(a))
-              {
-                const double *X  = material_point(a);
-                const double  Jp = ALE ? fields.J_psi[a] : 1.;
-                // the energy rate theta d(eta)/dt it puts in: Omega J_Psi s
-                const double q =
-                  pair_graph.volume[a] * Jp *
-                  the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t);
-                fields.rate_entropy[a] += q / s[N::size * a + N::temperature];
-                rhs_body_power += q;
-              }
-        }
-    if constexpr (THERMAL)
-      if (!heat_flux_loads.empty())
-        {
-          // (47e): - A_a Q_B / theta_a (outward flux: the entropy leaves)
-          TimerOutput::Scope scope(computing_timer, "scene sources");
-          for (const FaceLoad &l : heat_flux_loads)
+      rhs_body_power = add_entropy_sources(rhs_body_power);
+  }
+
+  double
+  Solver::add_force_sources(const unsigned int level)
+  {
+    // (a node of the multirate level @p level only, or every node)
+    const bool all = level == numbers::invalid_unsigned_int;
+    const auto in  = [&](const unsigned int a) {
+      return all || multirate.level[a] == level;
+    };
+    const bool         ale    = form.ale;
+    const unsigned int n      = pair_graph.n_owned;
+    const unsigned int stride = fields.layout().node_size;
+    const unsigned int vel    = fields.layout().velocity;
+    const double      *s      = fields.nodes.begin();
+    double             power  = 0.;
+    if (the_scene.body_force)
+      {
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a) && in(a))
+            {
+              const double *X  = material_point(a);
+              const double  Jp = ale ? fields.J_psi[a] : 1.;
+              double        f[3];
+              the_scene.body_force(Point<3>(X[0], X[1], X[2]), t, f);
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  fields.force[3 * a + i] += pair_graph.volume[a] * Jp * f[i];
+                  power +=
+                    pair_graph.volume[a] * Jp * f[i] * s[stride * a + vel + i];
+                }
+            }
+      }
+    if (!traction_loads.empty())
+      {
+        // (47a): A_a t_B at the node's material point, and its power
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (const FaceLoad &l : traction_loads)
+          if (in(l.node))
+            {
+              const double *X  = material_point(l.node);
+              auto         &tB = *the_scene.faces[l.face].traction;
+              tB.set_time(t);
+              const Point<3> p(X[0], X[1], X[2]);
+              for (unsigned int i = 0; i < 3; ++i)
+                {
+                  const double f = l.area * tB.value(p, i);
+                  fields.force[3 * l.node + i] += f;
+                  power += f * s[stride * l.node + vel + i];
+                }
+            }
+      }
+    return power;
+  }
+
+  double
+  Solver::add_entropy_sources(double power, const unsigned int level)
+  {
+    const bool all = level == numbers::invalid_unsigned_int;
+    const auto in  = [&](const unsigned int a) {
+      return all || multirate.level[a] == level;
+    };
+    const bool         ale    = form.ale;
+    const unsigned int n      = pair_graph.n_owned;
+    const unsigned int stride = fields.layout().node_size;
+    const unsigned int temp   = fields.layout().temperature;
+    const double      *s      = fields.nodes.begin();
+    if (the_scene.entropy_source)
+      {
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (unsigned int a = 0; a < n; ++a)
+          if (!boundary.is_dummy(a) && in(a))
+            {
+              const double *X  = material_point(a);
+              const double  Jp = ale ? fields.J_psi[a] : 1.;
+              // the energy rate theta d(eta)/dt it puts in: Omega J_Psi s
+              const double q =
+                pair_graph.volume[a] * Jp *
+                the_scene.entropy_source(Point<3>(X[0], X[1], X[2]), t);
+              fields.rate_entropy[a] += q / s[stride * a + temp];
+              power += q;
+            }
+      }
+    if (!heat_flux_loads.empty())
+      {
+        // (47e): - A_a Q_B / theta_a (outward flux: the entropy leaves)
+        TimerOutput::Scope scope(computing_timer, "scene sources");
+        for (const FaceLoad &l : heat_flux_loads)
+          if (in(l.node))
             {
               const double *X  = material_point(l.node);
               auto         &qB = *the_scene.faces[l.face].heat_flux;
               qB.set_time(t);
               const double q = l.area * qB.value(Point<3>(X[0], X[1], X[2]), 0);
-              fields.rate_entropy[l.node] -=
-                q / s[N::size * l.node + N::temperature];
-              rhs_body_power -= q; // the heat that leaves
+              fields.rate_entropy[l.node] -= q / s[stride * l.node + temp];
+              power -= q; // the heat that leaves
             }
-        }
+      }
+    return power;
   }
 
   void

@@ -804,6 +804,22 @@ namespace alesph
     /** The ghost rows level @p l's stage reads, of the node rows, the
      * gradient rows and (solved motion) the material rows: every ghost row
      * at level 0 and on one rank, mr.level_exchange[l] otherwise. */
+    /** The scene's sources of (47a) at the nodes' material points at the
+     * time t, added into `force`: the body force Omega_a J_Psi f_chi and
+     * the traction loads A_a t_B; of the nodes of multirate level @p level
+     * only, or (invalid_unsigned_int) of every node. Returns their power
+     * sum_a f_a . v_a. Not on dummy particles. */
+    double
+    add_force_sources(
+      const unsigned int level = dealii::numbers::invalid_unsigned_int);
+    /** The same for (47e), into `rate_entropy`: the entropy source
+     * Omega_a J_Psi s / theta_a and the heat flux loads - A_a Q_B /
+     * theta_a; returns @p power plus their heat rate (the order of the
+     * sum: @p power first, then node by node). */
+    double
+    add_entropy_sources(
+      double             power,
+      const unsigned int level = dealii::numbers::invalid_unsigned_int);
     /** mr.level_exchange[l] for a level l >= 1 on several ranks, else
      * nullptr (every ghost row). */
     RowExchange *
