@@ -53,6 +53,19 @@ namespace
     return text.find(what) != std::string::npos;
   }
 
+  /** The ratio a clumping message names: "..., 0.9xx of their
+   * referential distance ..." (0 if there is none). */
+  double
+  clumping_ratio(const std::string &err)
+  {
+    const std::string key = " of their referential distance";
+    const auto        end = err.find(key);
+    const auto begin = end == std::string::npos ? end : err.rfind(' ', end - 1);
+    return begin == std::string::npos ?
+             0. :
+             std::stod(err.substr(begin + 1, end - begin - 1));
+  }
+
   /** Some line of @p text contains both @p a and @p b. */
   bool
   line_with(const std::string &text, const std::string &a, const std::string &b)
@@ -931,26 +944,19 @@ main(int argc, char **argv)
   // neighbours is closer than 0.95 of its referential distance
   {
     fs::remove_all("clumped");
-    const Outcome r = run({"--set",
-                           "A - Scene/Scene=box",
-                           "--set",
-                           "E - Box/Face y-/Condition=clamped",
-                           "--set",
-                           "E - Box/Face y+/Condition=velocity",
-                           "--set",
-                           "E - Box/Face y+/Velocity=0; -10; 0",
-                           "--set",
-                           "H - Stability/Clumping fraction=0.95",
-                           "--set",
-                           "G - Output/Directory=clumped"});
-    // "..., 0.9xx of their referential distance ..."
-    const std::string key = " of their referential distance";
-    const auto        end = r.err.find(key);
-    const auto        begin =
-      end == std::string::npos ? end : r.err.rfind(' ', end - 1);
-    const double  ratio = begin == std::string::npos ?
-                            0. :
-                            std::stod(r.err.substr(begin + 1, end - begin - 1));
+    const Outcome r     = run({"--set",
+                               "A - Scene/Scene=box",
+                               "--set",
+                               "E - Box/Face y-/Condition=clamped",
+                               "--set",
+                               "E - Box/Face y+/Condition=velocity",
+                               "--set",
+                               "E - Box/Face y+/Velocity=0; -10; 0",
+                               "--set",
+                               "H - Stability/Clumping fraction=0.95",
+                               "--set",
+                               "G - Output/Directory=clumped"});
+    const double  ratio = clumping_ratio(r.err);
     std::ifstream pvd("clumped/solution.pvd");
     std::string   line;
     unsigned int  datasets = 0;
@@ -996,14 +1002,8 @@ main(int argc, char **argv)
         args.push_back("--set");
         args.push_back(s);
       }
-    const Outcome     r   = run(args);
-    const std::string key = " of their referential distance";
-    const auto        end = r.err.find(key);
-    const auto        begin =
-      end == std::string::npos ? end : r.err.rfind(' ', end - 1);
-    const double ratio = begin == std::string::npos ?
-                           0. :
-                           std::stod(r.err.substr(begin + 1, end - begin - 1));
+    const Outcome r     = run(args);
+    const double  ratio = clumping_ratio(r.err);
     deallog << "clumping under multirate: exit code 3: "
             << testing::yes_no(r.code == 3) << ", caught in a step of the "
             << "finest level: "

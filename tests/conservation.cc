@@ -25,6 +25,34 @@
 using namespace alesph;
 using namespace dealii;
 
+namespace
+{
+  /**
+   * The settings of the free box whose middle the initial velocity crushes,
+   * off-centre (rho_X 1100 kg/m^3, E 17 MPa, nu 0.45, 5 x 21 x 5
+   * particles, to 4 ms), stepped by @p stepping, with @p more settings.
+   */
+  std::vector<std::string>
+  crushed_box(const std::string &stepping, std::vector<std::string> more)
+  {
+    std::vector<std::string> sets = {
+      "A - Scene/Scene=box",
+      "B - Material/Density=1100",
+      "B - Material/Young's modulus=17e6",
+      "B - Material/Poisson's ratio=0.45",
+      "D - Time/End time=0.004",
+      "D - Time/Time stepping=" + stepping,
+      "E - Box/Lower corner=-0.1, 0, -0.1",
+      "E - Box/Upper corner=0.1, 1, 0.1",
+      "E - Box/Particles per direction=5, 21, 5",
+      "E - Box/Initial velocity=5 * z + 2 * y; -80 * tanh(20 * (y - 0.4)); "
+      "5 * x",
+      "G - Output/Write VTU=false"};
+    sets.insert(sets.end(), more.begin(), more.end());
+    return sets;
+  }
+} // namespace
+
 int
 main(int argc, char **argv)
 {
@@ -450,20 +478,8 @@ main(int argc, char **argv)
   // balance closes as the global step's does.
   {
     const auto run = [&](const std::string &stepping) {
-      const RunParameters prm =
-        testing::parameters({"A - Scene/Scene=box",
-                             "B - Material/Density=1100",
-                             "B - Material/Young's modulus=17e6",
-                             "B - Material/Poisson's ratio=0.45",
-                             "D - Time/End time=0.004",
-                             "D - Time/Time stepping=" + stepping,
-                             "E - Box/Lower corner=-0.1, 0, -0.1",
-                             "E - Box/Upper corner=0.1, 1, 0.1",
-                             "E - Box/Particles per direction=5, 21, 5",
-                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
-                             "tanh(20 * (y - 0.4)); 5 * x",
-                             "G - Output/Write VTU=false"});
-      Solver solver(prm, MPI_COMM_WORLD, quiet);
+      const RunParameters prm = testing::parameters(crushed_box(stepping, {}));
+      Solver              solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
       const Monitors m0         = solver.compute_monitors();
       const double   p_scale    = testing::momentum_scale(solver, prm.density);
@@ -510,22 +526,11 @@ main(int argc, char **argv)
   // shown).
   {
     const auto run = [&](const std::string &stepping) {
-      const RunParameters prm =
-        testing::parameters({"A - Scene/Scene=box",
-                             "A - Scene/Gravity=0, -1e4, 0",
-                             "B - Material/Density=1100",
-                             "B - Material/Young's modulus=17e6",
-                             "B - Material/Poisson's ratio=0.45",
-                             "D - Time/End time=0.004",
-                             "D - Time/Time stepping=" + stepping,
-                             "E - Box/Lower corner=-0.1, 0, -0.1",
-                             "E - Box/Upper corner=0.1, 1, 0.1",
-                             "E - Box/Particles per direction=5, 21, 5",
-                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
-                             "tanh(20 * (y - 0.4)); 5 * x",
-                             "E - Box/Face x+/Condition=traction",
-                             "E - Box/Face x+/Traction=0; 0; 1e9 * t",
-                             "G - Output/Write VTU=false"});
+      const RunParameters prm = testing::parameters(
+        crushed_box(stepping,
+                    {"A - Scene/Gravity=0, -1e4, 0",
+                     "E - Box/Face x+/Condition=traction",
+                     "E - Box/Face x+/Traction=0; 0; 1e9 * t"}));
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
       const Monitors m0         = solver.compute_monitors();
@@ -582,29 +587,18 @@ main(int argc, char **argv)
   // tangential on the faces (Algorithm 1 step 9), in the global step too.
   {
     const auto run = [&](const std::string &stepping) {
-      const RunParameters prm =
-        testing::parameters({"A - Scene/Scene=box",
-                             "B - Material/Model=hencky_plasticity",
-                             "B - Material/Density=1100",
-                             "B - Material/Young's modulus=17e6",
-                             "B - Material/Poisson's ratio=0.45",
-                             "B - Material/Yield stress=0.5e6",
-                             "B - Material/Hardening modulus=0.1e6",
-                             "C - Discretisation/Formulation=ale",
-                             "I - ALE motion/Motion=solved",
-                             // (the paper's remap energy, which multirate
-                             // covers; main's default is consistent)
-                             "I - ALE motion/Plastic remap energy=free",
-                             "I - ALE motion/Gamma=0.5",
-                             "I - ALE motion/F bar=full",
-                             "D - Time/End time=0.004",
-                             "D - Time/Time stepping=" + stepping,
-                             "E - Box/Lower corner=-0.1, 0, -0.1",
-                             "E - Box/Upper corner=0.1, 1, 0.1",
-                             "E - Box/Particles per direction=5, 21, 5",
-                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
-                             "tanh(20 * (y - 0.4)); 5 * x",
-                             "G - Output/Write VTU=false"});
+      const RunParameters prm = testing::parameters(
+        crushed_box(stepping,
+                    {"B - Material/Model=hencky_plasticity",
+                     "B - Material/Yield stress=0.5e6",
+                     "B - Material/Hardening modulus=0.1e6",
+                     "C - Discretisation/Formulation=ale",
+                     "I - ALE motion/Motion=solved",
+                     // (the paper's remap energy, the default,
+                     // written out)
+                     "I - ALE motion/Plastic remap energy=free",
+                     "I - ALE motion/Gamma=0.5",
+                     "I - ALE motion/F bar=full"}));
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
       const Monitors m0      = solver.compute_monitors();
@@ -657,27 +651,16 @@ main(int argc, char **argv)
   // follows the global step's, and moves when the flux is dropped.
   {
     const auto run = [&](const std::string &stepping, const bool flux) {
-      const RunParameters prm =
-        testing::parameters({"A - Scene/Scene=box",
-                             "B - Material/Model=hencky_plasticity",
-                             "B - Material/Density=1100",
-                             "B - Material/Young's modulus=17e6",
-                             "B - Material/Poisson's ratio=0.45",
-                             "B - Material/Yield stress=0.5e6",
-                             "B - Material/Hardening modulus=0.1e6",
-                             "C - Discretisation/Formulation=ale",
-                             "I - ALE motion/Motion=solved",
-                             "I - ALE motion/Plastic remap energy=consistent",
-                             "I - ALE motion/Gamma=0.5",
-                             "I - ALE motion/F bar=full",
-                             "D - Time/End time=0.004",
-                             "D - Time/Time stepping=" + stepping,
-                             "E - Box/Lower corner=-0.1, 0, -0.1",
-                             "E - Box/Upper corner=0.1, 1, 0.1",
-                             "E - Box/Particles per direction=5, 21, 5",
-                             "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
-                             "tanh(20 * (y - 0.4)); 5 * x",
-                             "G - Output/Write VTU=false"});
+      const RunParameters prm = testing::parameters(
+        crushed_box(stepping,
+                    {"B - Material/Model=hencky_plasticity",
+                     "B - Material/Yield stress=0.5e6",
+                     "B - Material/Hardening modulus=0.1e6",
+                     "C - Discretisation/Formulation=ale",
+                     "I - ALE motion/Motion=solved",
+                     "I - ALE motion/Plastic remap energy=consistent",
+                     "I - ALE motion/Gamma=0.5",
+                     "I - ALE motion/F bar=full"}));
       Solver solver(prm, MPI_COMM_WORLD, quiet);
       solver.setup();
       solver.set_multirate_remap_flux(flux);

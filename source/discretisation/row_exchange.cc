@@ -64,40 +64,37 @@ namespace alesph
     send_buffer.resize(std::size_t(width) * n_send);
     recv_buffer.resize(std::size_t(width) * n_recv);
     unsigned int q = 0;
-    {
+    // one message per rank, its rows consecutive in the buffer
+    const auto post = [&](const bool send) {
       std::size_t offset = 0;
-      for (const auto &[rank, rows] : recv_from)
+      for (const auto &[rank, rows] : send ? send_to : recv_from)
         {
-          const int ierr = MPI_Irecv(recv_buffer.data() + offset,
-                                     int(width * rows),
-                                     MPI_DOUBLE,
-                                     int(rank),
-                                     row_exchange_tag,
-                                     comm,
-                                     &requests[q++]);
+          double   *buffer = (send ? send_buffer : recv_buffer).data() + offset;
+          const int count  = int(width * rows);
+          const int ierr   = send ? MPI_Isend(buffer,
+                                            count,
+                                            MPI_DOUBLE,
+                                            int(rank),
+                                            row_exchange_tag,
+                                            comm,
+                                            &requests[q++]) :
+                                    MPI_Irecv(buffer,
+                                            count,
+                                            MPI_DOUBLE,
+                                            int(rank),
+                                            row_exchange_tag,
+                                            comm,
+                                            &requests[q++]);
           AssertThrowMPI(ierr);
           offset += std::size_t(width) * rows;
         }
-    }
+    };
+    post(false);
     for (unsigned int k = 0; k < n_send; ++k)
       std::copy_n(data + std::size_t(width) * send_rows[k],
                   width,
                   send_buffer.data() + std::size_t(width) * k);
-    {
-      std::size_t offset = 0;
-      for (const auto &[rank, rows] : send_to)
-        {
-          const int ierr = MPI_Isend(send_buffer.data() + offset,
-                                     int(width * rows),
-                                     MPI_DOUBLE,
-                                     int(rank),
-                                     row_exchange_tag,
-                                     comm,
-                                     &requests[q++]);
-          AssertThrowMPI(ierr);
-          offset += std::size_t(width) * rows;
-        }
-    }
+    post(true);
     const int ierr = MPI_Waitall(int(q), requests.data(), MPI_STATUSES_IGNORE);
     AssertThrowMPI(ierr);
     double *ghost = data + std::size_t(width) * n_owned;
