@@ -676,19 +676,8 @@ namespace alesph
                          "built; doc/forms.md)");
     if (updates_reference())
       {
-        const std::string which  = reference_update_interval > 0 ?
-                                     "C - Discretisation/Reference update "
-                                     "interval" :
-                                     "C - Discretisation/Reference update "
-                                     "stretch";
-        const std::string value  = reference_update_interval > 0 ?
-                                     std::to_string(reference_update_interval) :
-                                     [](const double x) {
-                                      std::ostringstream o;
-                                      o << x;
-                                      return o.str();
-                                    }(reference_update_stretch);
-        const auto        refuse = [&](const std::string &why) {
+        const auto [which, value] = reference_update_setting();
+        const auto refuse         = [&](const std::string &why) {
           throw InputError(which, value, "0 (no reference update) " + why);
         };
         if (!is_updated_reference())
@@ -1094,5 +1083,14 @@ namespace alesph
       throw InputError("--set", assignment, "\"Subsection/Name=value\"");
     declarations.set(Utilities::trim(assignment.substr(0, eq)),
                      Utilities::trim(assignment.substr(eq + 1)));
+  }
+  std::pair<std::string, std::string>
+  RunParameters::reference_update_setting() const
+  {
+    if (reference_update_interval > 0)
+      return {"C - Discretisation/Reference update interval",
+              std::to_string(reference_update_interval)};
+    return {"C - Discretisation/Reference update stretch",
+            number_text(reference_update_stretch)};
   }
 } // namespace alesph

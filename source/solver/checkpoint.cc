@@ -836,20 +836,11 @@ namespace alesph
     const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
     const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
     if (prm.updates_reference())
-      throw InputError(
-        prm.reference_update_interval > 0 ?
-          "C - Discretisation/Reference update interval" :
-          "C - Discretisation/Reference update stretch",
-        prm.reference_update_interval > 0 ?
-          std::to_string(prm.reference_update_interval) :
-          [](const double x) {
-            std::ostringstream o;
-            o << x;
-            return o.str();
-          }(prm.reference_update_stretch),
-        "0 (no reference update) with --resume (a checkpoint "
-        "does not hold the updated referential configuration: "
-        "not built; doc/forms.md)");
+      throw InputError(prm.reference_update_setting().first,
+                       prm.reference_update_setting().second,
+                       "0 (no reference update) with --resume (a checkpoint "
+                       "does not hold the updated referential configuration: "
+                       "not built; doc/forms.md)");
 
     // this rank's file of the checkpoint @p dir: checked, the State read
     // into fields, the rest into @p l

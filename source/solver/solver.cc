@@ -105,11 +105,7 @@ namespace alesph
           // bar TL FV stopped at M2 / M3 at 0.9; at 0.45 M2 and M3 run to
           // 80 us within 0.02% of the global step's foot radius
           why = "C - Discretisation/Method = fv and D - Time/CFL = " +
-                [](const double x) {
-                  std::ostringstream o;
-                  o << x;
-                  return o.str();
-                }(prm.cfl) +
+                number_text(prm.cfl) +
                 " (multirate FV needs D - Time/CFL <= 0.45: it is unstable "
                 "at 0.9 on the Taylor bar from M2 on)";
         else if (prm.projection)
@@ -141,20 +137,11 @@ namespace alesph
             why = "a traction or heat flux face (its loads are shares of "
                   "the referential face area)";
         if (!why.empty())
-          throw InputError(
-            prm.reference_update_interval > 0 ?
-              "C - Discretisation/Reference update interval" :
-              "C - Discretisation/Reference update stretch",
-            prm.reference_update_interval > 0 ?
-              std::to_string(prm.reference_update_interval) :
-              [](const double x) {
-                std::ostringstream o;
-                o << x;
-                return o.str();
-              }(prm.reference_update_stretch),
-            "0 (no reference update) for scene " + the_scene.name +
-              ", which has " + why +
-              " (not carried across the update: not built)");
+          throw InputError(prm.reference_update_setting().first,
+                           prm.reference_update_setting().second,
+                           "0 (no reference update) for scene " +
+                             the_scene.name + ", which has " + why +
+                             " (not carried across the update: not built)");
       }
     budget.classify(the_scene, form.thermal);
     has_contact = false;

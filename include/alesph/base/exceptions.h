@@ -1,11 +1,22 @@
 #pragma once
 
 #include <cctype>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace alesph
 {
+  /** @p x as a stream writes it (6 significant digits): the value an
+   * InputError names. */
+  inline std::string
+  number_text(const double x)
+  {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+  }
+
   /**
    * The human part of a deal.II exception's text (ExceptionBase::what()),
    * on one line: its "Additional information" (else its violated

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace alesph
@@ -94,6 +95,11 @@ namespace alesph
     {
       return reference_update_interval > 0 || reference_update_stretch > 0.;
     }
+    /** The reference update law that is on (the interval, else the
+     * stretch): its parameter's path and its value, as an InputError
+     * names them. */
+    std::pair<std::string, std::string>
+    reference_update_setting() const;
 
     // D - Time
     double       end_time;
