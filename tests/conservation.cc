@@ -51,6 +51,37 @@ namespace
     sets.insert(sets.end(), more.begin(), more.end());
     return sets;
   }
+
+  /**
+   * Run @p prm to its end: the largest drift of the linear momentum over
+   * the run (over the body's momentum scale sum_a |p_a|), the most levels
+   * a step took (1 with the global step) and the final energy balance over
+   * E(0).
+   */
+  std::array<double, 3>
+  momentum_levels_balance(const RunParameters &prm, std::ostream &quiet)
+  {
+    Solver solver(prm, MPI_COMM_WORLD, quiet);
+    solver.setup();
+    const Monitors m0         = solver.compute_monitors();
+    const double   p_scale    = testing::momentum_scale(solver, prm.density);
+    double         max_p      = 0.;
+    double         max_levels = 1.;
+    while (solver.time() < prm.end_time * (1 - 1e-12))
+      {
+        solver.take_step();
+        const Monitors m = solver.compute_monitors();
+        for (unsigned int i = 0; i < 3; ++i)
+          max_p =
+            std::max(max_p,
+                     std::abs(m.linear_momentum[i] - m0.linear_momentum[i]) /
+                       p_scale);
+        if (prm.time_stepping == "multirate")
+          max_levels = std::max(max_levels, m.extra.back());
+      }
+    const Monitors m = solver.compute_monitors();
+    return {{max_p, max_levels, m.energy_balance / m0.total_energy}};
+  }
 } // namespace
 
 int
@@ -478,28 +509,8 @@ main(int argc, char **argv)
   // balance closes as the global step's does.
   {
     const auto run = [&](const std::string &stepping) {
-      const RunParameters prm = testing::parameters(crushed_box(stepping, {}));
-      Solver              solver(prm, MPI_COMM_WORLD, quiet);
-      solver.setup();
-      const Monitors m0         = solver.compute_monitors();
-      const double   p_scale    = testing::momentum_scale(solver, prm.density);
-      double         max_p      = 0.;
-      double         max_levels = 1.;
-      while (solver.time() < prm.end_time * (1 - 1e-12))
-        {
-          solver.take_step();
-          const Monitors m = solver.compute_monitors();
-          for (unsigned int i = 0; i < 3; ++i)
-            max_p =
-              std::max(max_p,
-                       std::abs(m.linear_momentum[i] - m0.linear_momentum[i]) /
-                         p_scale);
-          if (stepping == "multirate")
-            max_levels = std::max(max_levels, m.extra.back());
-        }
-      const Monitors m = solver.compute_monitors();
-      return std::array<double, 3>{
-        {max_p, max_levels, m.energy_balance / m0.total_energy}};
+      return momentum_levels_balance(
+        testing::parameters(crushed_box(stepping, {})), quiet);
     };
     const auto global = run("global"), multirate = run("multirate");
     deallog << "multirate, free crushed box: 2 or more levels: "
@@ -642,8 +653,8 @@ main(int argc, char **argv)
             << std::endl;
   }
 
-  // The same ALE box with Plastic remap energy = consistent (ours; main's
-  // default for plastic ALE): each level step's remap corrects the
+  // The same ALE box with Plastic remap energy = consistent (ours; set by
+  // the plastic ALE prm files): each level step's remap corrects the
   // deviatoric energy its convection made to the pair flux impulse h T_a,
   // the flux of the pairs across levels refluxed as the pair forces are,
   // so that the impulses sum to zero over the body at every macro step
@@ -737,52 +748,21 @@ main(int argc, char **argv)
   for (const bool ale : {false, true})
     {
       const auto run = [&](const std::string &stepping) {
-        std::vector<std::string> sets = {
-          "A - Scene/Scene=box",
+        std::vector<std::string> more = {
           "B - Material/Model=thermo_plasticity",
-          "B - Material/Density=1100",
-          "B - Material/Young's modulus=17e6",
-          "B - Material/Poisson's ratio=0.45",
           "B - Material/Yield stress=0.5e6",
           "B - Material/Hardening modulus=0.1e6",
           "B - Material/Specific heat=10",
-          "B - Material/Thermal conductivity=3e4",
-          "D - Time/End time=0.004",
-          "D - Time/Time stepping=" + stepping,
-          "E - Box/Lower corner=-0.1, 0, -0.1",
-          "E - Box/Upper corner=0.1, 1, 0.1",
-          "E - Box/Particles per direction=5, 21, 5",
-          "E - Box/Initial velocity=5 * z + 2 * y; -80 * "
-          "tanh(20 * (y - 0.4)); 5 * x",
-          "G - Output/Write VTU=false"};
+          "B - Material/Thermal conductivity=3e4"};
         if (ale)
-          sets.insert(sets.end(),
+          more.insert(more.end(),
                       {"C - Discretisation/Formulation=ale",
                        "I - ALE motion/Motion=solved",
                        "I - ALE motion/Gamma=0.5",
                        "I - ALE motion/F bar=full",
                        "I - ALE motion/Plastic remap energy=consistent"});
-        const RunParameters prm = testing::parameters(sets);
-        Solver              solver(prm, MPI_COMM_WORLD, quiet);
-        solver.setup();
-        const Monitors m0      = solver.compute_monitors();
-        const double   p_scale = testing::momentum_scale(solver, prm.density);
-        double         max_p = 0., max_levels = 1.;
-        while (solver.time() < prm.end_time * (1 - 1e-12))
-          {
-            solver.take_step();
-            const Monitors m = solver.compute_monitors();
-            for (unsigned int i = 0; i < 3; ++i)
-              max_p = std::max(max_p,
-                               std::abs(m.linear_momentum[i] -
-                                        m0.linear_momentum[i]) /
-                                 p_scale);
-            if (stepping == "multirate")
-              max_levels = std::max(max_levels, m.extra.back());
-          }
-        const Monitors m = solver.compute_monitors();
-        return std::array<double, 3>{
-          {max_p, max_levels, m.energy_balance / m0.total_energy}};
+        return momentum_levels_balance(
+          testing::parameters(crushed_box(stepping, more)), quiet);
       };
       const auto global = run("global"), multirate = run("multirate");
       deallog << (ale ? "multirate ALE" : "multirate")
